@@ -1,0 +1,2 @@
+# Google Benchmark programs (speed is measured here, never asserted in tests).
+find_package(benchmark REQUIRED)

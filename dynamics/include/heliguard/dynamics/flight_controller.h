@@ -1,0 +1,72 @@
+// The quadrotor's flight-control stack: DSC waypoint controller over sliding-mode inner loops.
+#pragma once
+
+#include <heliguard/dynamics/motor_mixer.h>
+#include <heliguard/dynamics/position_controller.h>
+#include <heliguard/dynamics/quadrotor_params.h>
+#include <heliguard/dynamics/quadrotor_state.h>
+#include <heliguard/dynamics/sliding_mode.h>
+
+namespace heliguard::dynamics {
+
+/// Parameters of the whole stack. All loops run at `rate_hz` (default 500 Hz, a common
+/// attitude-loop rate for small autopilots); outputs are held between ticks.
+struct FlightControllerParams {
+  double rate_hz = 500.0;  ///< controller rate, Hz, > 0
+  PositionControllerParams position;
+  AttitudeControllerGains attitude;
+  SlidingModeGains altitude{2.0, 10.0, 2.0};
+
+  /// Throws std::invalid_argument naming the first field out of range.
+  void Validate() const;
+};
+
+/// One tick's output and the references behind it (for logs and plots).
+struct FlightControlOutput {
+  AttitudeReference attitude;     ///< what the attitude controller tracked
+  AltitudeReference altitude;     ///< what the altitude controller tracked
+  ControlInputs desired = ControlInputs::Zero();  ///< U before allocation
+  MotorCommand motors;            ///< allocation result (applied U, motor speeds)
+};
+
+/// Composes DscPositionController, SlidingModeAttitudeController,
+/// SlidingModeAltitudeController and MotorMixer. Waypoint flight calls Update(); a mode that
+/// commands attitude itself (the safety maneuver, a test) calls TrackAttitude(). Both are
+/// allocation-free.
+class FlightController {
+ public:
+  explicit FlightController(const QuadrotorParams& quad, const FlightControllerParams& params = {});
+
+  /// Re-initialises the filters at `x` (bumpless take-over) and forgets the last Omega.
+  void Reset(const QuadrotorState& x);
+  /// Waypoint in NED (m) and yaw (rad).
+  void SetWaypoint(const Eigen::Vector3d& waypoint_ned, double yaw = 0.0);
+
+  /// One tick of waypoint flight.
+  const FlightControlOutput& Update(const QuadrotorState& x);
+  /// One tick tracking the given attitude and altitude references directly.
+  const FlightControlOutput& TrackAttitude(const QuadrotorState& x,
+                                           const AttitudeReference& attitude,
+                                           const AltitudeReference& altitude);
+
+  double period() const { return period_; }  ///< s
+  const FlightControlOutput& output() const { return out_; }
+  const PositionControlOutput& position_output() const { return position_out_; }
+  const FlightControllerParams& params() const { return params_; }
+
+ private:
+  const FlightControlOutput& Finish(const QuadrotorState& x, const AttitudeReference& attitude,
+                                    const AltitudeReference& altitude);
+
+  FlightControllerParams params_;
+  double period_;
+  MotorMixer mixer_;
+  DscPositionController position_;
+  SlidingModeAttitudeController attitude_;
+  SlidingModeAltitudeController altitude_;
+  double rotor_speed_sum_ = 0.0;
+  PositionControlOutput position_out_;
+  FlightControlOutput out_;
+};
+
+}  // namespace heliguard::dynamics

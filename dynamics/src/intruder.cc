@@ -1,0 +1,75 @@
+// Constant-velocity and recorded intruders.
+#include <heliguard/dynamics/intruder.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "validate.h"
+
+namespace heliguard::dynamics {
+
+ConstantVelocityIntruder::ConstantVelocityIntruder(const Eigen::Vector3d& position_ned_at_t0,
+                                                   const Eigen::Vector3d& velocity_ned, double t0)
+    : p0_(position_ned_at_t0), v_(velocity_ned), t0_(t0) {
+  for (int i = 0; i < 3; ++i) {
+    internal::RequireFinite("ConstantVelocityIntruder", "position_ned", p0_[i], "m");
+    internal::RequireFinite("ConstantVelocityIntruder", "velocity_ned", v_[i], "m/s");
+  }
+  internal::RequireFinite("ConstantVelocityIntruder", "t0", t0_, "s");
+}
+
+ConstantVelocityIntruder ConstantVelocityIntruder::FromHeading(
+    const Eigen::Vector3d& position_ned_at_t0, double heading, double ground_speed, double t0) {
+  internal::RequireFinite("ConstantVelocityIntruder", "heading", heading, "rad");
+  internal::RequireNonNegative("ConstantVelocityIntruder", "ground_speed", ground_speed, "m/s");
+  return ConstantVelocityIntruder(
+      position_ned_at_t0,
+      Eigen::Vector3d(ground_speed * std::cos(heading), ground_speed * std::sin(heading), 0.0),
+      t0);
+}
+
+IntruderState ConstantVelocityIntruder::StateAt(double t) const {
+  return {p0_ + (t - t0_) * v_, v_};
+}
+
+RecordedTrack::RecordedTrack(std::vector<TrackSample> samples) : samples_(std::move(samples)) {
+  if (samples_.size() < 2) {
+    throw std::invalid_argument("RecordedTrack: " + std::to_string(samples_.size()) +
+                                " samples given, at least 2 are needed");
+  }
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    const TrackSample& s = samples_[i];
+    const std::string where = "RecordedTrack sample " + std::to_string(i);
+    if (!std::isfinite(s.t) || !s.position_ned.allFinite()) {
+      throw std::invalid_argument(where + ": time or position is not finite");
+    }
+    if (i > 0 && !(s.t > samples_[i - 1].t)) {
+      throw std::invalid_argument(where + ": time " + internal::Format(s.t) +
+                                  " s is not after the previous sample's " +
+                                  internal::Format(samples_[i - 1].t) + " s");
+    }
+  }
+}
+
+bool RecordedTrack::Covers(double t) const { return t >= start_time() && t <= end_time(); }
+
+IntruderState RecordedTrack::StateAt(double t) const {
+  if (!Covers(t)) {
+    throw std::out_of_range("RecordedTrack: t = " + internal::Format(t) +
+                            " s is outside the track [" + internal::Format(start_time()) + ", " +
+                            internal::Format(end_time()) + "] s");
+  }
+  // First sample strictly after t, so that a sample time uses the segment that starts there.
+  auto next = std::upper_bound(samples_.begin(), samples_.end(), t,
+                               [](double value, const TrackSample& s) { return value < s.t; });
+  if (next == samples_.end()) --next;
+  const TrackSample& b = *next;
+  const TrackSample& a = *(next - 1);
+  const double span = b.t - a.t;
+  const Eigen::Vector3d velocity = (b.position_ned - a.position_ned) / span;
+  return {a.position_ned + (t - a.t) * velocity, velocity};
+}
+
+}  // namespace heliguard::dynamics

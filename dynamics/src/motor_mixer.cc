@@ -1,0 +1,60 @@
+// Eq. (1) mixing and the prioritised inverse.
+#include <heliguard/dynamics/motor_mixer.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace heliguard::dynamics {
+
+MotorMixer::MotorMixer(const QuadrotorParams& params)
+    : kf_(params.thrust_coefficient),
+      km_(params.torque_coefficient),
+      w2max_(params.max_motor_speed * params.max_motor_speed) {
+  params.Validate();
+}
+
+ControlInputs MotorMixer::Mix(const Eigen::Vector4d& w) const {
+  const Eigen::Vector4d s = w.array().square();
+  return {kf_ * (s[0] + s[1] + s[2] + s[3]), kf_ * (s[1] - s[3]), kf_ * (s[0] - s[2]),
+          km_ * (s[0] - s[1] + s[2] - s[3])};
+}
+
+MotorCommand MotorMixer::Allocate(const ControlInputs& desired) const {
+  // Work in squared motor speeds: T = U1/kf, A = U2/kf, B = U3/kf, C = U4/km, so that
+  //   s1 = T/4 + C/4 + B/2,  s3 = T/4 + C/4 - B/2,  s2 = T/4 - C/4 + A/2,  s4 = T/4 - C/4 - A/2,
+  // each of which must lie in [0, S] with S = wmax^2.
+  MotorCommand cmd;
+  const double S = w2max_;
+  const double t_want = desired[0] / kf_;
+  double T = std::clamp(t_want, 0.0, 4.0 * S);
+  const double A = std::clamp(desired[1] / kf_, -S, S);
+  const double B = std::clamp(desired[2] / kf_, -S, S);
+  const double c_want = desired[3] / km_;
+  double C = std::clamp(c_want, -2.0 * S, 2.0 * S);
+  cmd.roll_pitch_limited = A != desired[1] / kf_ || B != desired[2] / kf_;
+
+  // With C = 0 each motor pair spreads +-|A|/2 (or +-|B|/2) about base = T/4, so base must
+  // lie in [h, S - h], h = max(|A|, |B|)/2 <= S/2: never empty.
+  const double h = 0.5 * std::max(std::abs(A), std::abs(B));
+  const double base = std::clamp(0.25 * T, h, S - h);
+  T = 4.0 * base;
+  cmd.thrust_limited = T != t_want;
+
+  // Yaw takes what is left: C/4 within the intersection of the four motors' ranges.
+  const double ha = 0.5 * std::abs(A);
+  const double hb = 0.5 * std::abs(B);
+  const double c_lo = std::max(-(base - hb), -(S - base - ha));
+  const double c_hi = std::min(S - base - hb, base - ha);
+  C = 4.0 * std::clamp(0.25 * C, c_lo, c_hi);
+  cmd.yaw_limited = C != c_want;
+
+  Eigen::Vector4d s{base + 0.25 * C + 0.5 * B, base - 0.25 * C + 0.5 * A,
+                    base + 0.25 * C - 0.5 * B, base - 0.25 * C - 0.5 * A};
+  // Round-off can leave -1e-13; motor speeds are real.
+  s = s.cwiseMax(0.0).cwiseMin(S);
+  cmd.motor_speeds = s.cwiseSqrt();
+  cmd.applied = {kf_ * T, kf_ * A, kf_ * B, km_ * C};
+  return cmd;
+}
+
+}  // namespace heliguard::dynamics

@@ -1,0 +1,2 @@
+# Example programs: one small main() each, public API only.
+heliguard_program(waypoint_flight waypoint_flight.cc LIBS heliguard::safety)
