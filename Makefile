@@ -7,7 +7,7 @@ JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
 # Debian packages the build and the demo need; `make deps` installs the missing ones.
-PACKAGES := cmake g++ make libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+PACKAGES := cmake g++ make libeigen3-dev libgtest-dev libbenchmark-dev
 
 .PHONY: all deps configure build test demo bench clean
 

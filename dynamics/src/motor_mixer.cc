@@ -33,9 +33,10 @@ MotorCommand MotorMixer::Allocate(const ControlInputs& desired) const {
   double C = std::clamp(c_want, -2.0 * S, 2.0 * S);
   cmd.roll_pitch_limited = A != desired[1] / kf_ || B != desired[2] / kf_;
 
-  // With C = 0 each motor pair spreads +-|A|/2 (or +-|B|/2) about base = T/4, so base must
-  // lie in [h, S - h], h = max(|A|, |B|)/2 <= S/2: never empty.
-  const double h = 0.5 * std::max(std::abs(A), std::abs(B));
+  // Pair (1, 3) spreads +-|B|/2 about c1 = base + C/4 and pair (2, 4) +-|A|/2 about
+  // c2 = base - C/4, so some yaw C exists iff base = (c1 + c2)/2 lies in [h, S - h] with
+  // h = (|A| + |B|)/4 <= S/2: never empty. Thrust moves only when base is outside it.
+  const double h = 0.25 * (std::abs(A) + std::abs(B));
   const double base = std::clamp(0.25 * T, h, S - h);
   T = 4.0 * base;
   cmd.thrust_limited = T != t_want;

@@ -29,9 +29,11 @@ struct MotorCommand {
 ///   1. every input is first clamped to its eq. (1) box (0 <= U1 <= 4 kf wmax^2,
 ///      |U2|, |U3| <= kf wmax^2, |U4| <= 2 km wmax^2);
 ///   2. roll and pitch (U2, U3) are kept exactly;
-///   3. thrust U1 is moved to the nearest value that leaves room for them (at full thrust the
-///      quadrotor would otherwise have no attitude authority at all);
-///   4. yaw U4 is reduced to what the motors have left.
+///   3. yaw U4 is reduced to what the motors have left at the commanded thrust;
+///   4. only if no yaw at all makes room, thrust U1 moves to the nearest value that does (by
+///      |U2| + |U3| at most; at full thrust the quadrotor would otherwise have no roll or
+///      pitch authority), and U4 takes the one value left there.
+/// A command the motors can produce is returned unchanged.
 /// This keeps the thrust direction, the quantity the position and safety controllers rely on.
 class MotorMixer {
  public:
