@@ -1,2 +1,5 @@
 # Google Benchmark programs (speed is measured here, never asserted in tests).
 find_package(benchmark REQUIRED)
+
+heliguard_program(closed_loop_bench closed_loop_bench.cc
+  LIBS heliguard::safety benchmark::benchmark)

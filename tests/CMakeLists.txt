@@ -19,3 +19,18 @@ heliguard_test(dynamics_mixer_test LIBS heliguard::dynamics)
 heliguard_test(dynamics_plant_test LIBS heliguard::dynamics heliguard::automaton)
 heliguard_test(safety_closed_loop_test LIBS heliguard::safety heliguard_test_support)
 heliguard_test(dynamics_traffic_test LIBS heliguard::dynamics)
+
+# The installed package works for a consumer project (find_package(heliguard)).
+set(consumer_flags "")
+if(HELIGUARD_SANITIZE)
+  set(consumer_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${PROJECT_BINARY_DIR}/install-consumer
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -DEXTRA_FLAGS=${consumer_flags}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)

@@ -36,6 +36,7 @@ DscPositionController::DscPositionController(const QuadrotorParams& quad,
     : quad_(quad), params_(params), dt_(dt) {
   quad_.Validate();
   params_.Validate();
+  tan_max_tilt_ = std::tan(params_.max_tilt);
   internal::RequirePositive("DscPositionController", "dt", dt, "s");
   // A DSC filter discretised with forward Euler is stable only for dt < 2 tau; ask for margin.
   const double fastest = std::min({params_.velocity_filter_time, params_.attitude_filter_time,
@@ -95,7 +96,7 @@ const PositionControlOutput& DscPositionController::Update(const QuadrotorState&
   Eigen::Vector2d acc = v_ref_dot - P.velocity_gain * e2 -
                         P.velocity_integral_gain * velocity_integral_ + drag_per_mass * v;
   const double f_max = P.thrust_margin * quad_.MaxThrust() / quad_.mass;
-  const double acc_max = std::min(f_z * std::tan(P.max_tilt),
+  const double acc_max = std::min(f_z * tan_max_tilt_,
                                   std::sqrt(std::max(f_max * f_max - f_z * f_z, 0.0)));
   const double acc_norm = acc.norm();
   out_.tilt_limited = acc_norm > acc_max;
@@ -113,8 +114,10 @@ const PositionControlOutput& DscPositionController::Update(const QuadrotorState&
   const double c = std::cos(psi), s = std::sin(psi);
   const double ax = c * acc[0] + s * acc[1];
   const double ay = -s * acc[0] + c * acc[1];
-  const double theta_cmd = std::atan2(-ax, f_z);
-  const double phi_cmd = std::atan2(ay * std::cos(theta_cmd), f_z);
+  // f_z > 0, so atan2(-ax, f_z) = atan(-ax / f_z), and cos of it is f_z / |(ax, f_z)|.
+  const double theta_cmd = std::atan(-ax / f_z);
+  const double cos_theta_cmd = f_z / std::sqrt(ax * ax + f_z * f_z);
+  const double phi_cmd = std::atan(ay * cos_theta_cmd / f_z);
   Eigen::Vector3d angle_rate;
   angle_rate[0] = (phi_cmd - angle_filter_[0]) / P.attitude_filter_time;
   angle_rate[1] = (theta_cmd - angle_filter_[1]) / P.attitude_filter_time;
@@ -124,7 +127,7 @@ const PositionControlOutput& DscPositionController::Update(const QuadrotorState&
   out_.attitude.accelerations.setZero();
   out_.velocity_reference = velocity_filter_;
   out_.acceleration_command = acc;
-  out_.desired_thrust = quad_.mass * std::hypot(acc.norm(), f_z);
+  out_.desired_thrust = quad_.mass * std::sqrt(acc.squaredNorm() + f_z * f_z);
 
   // Advance the filters (forward Euler at the controller period).
   velocity_filter_ += dt_ * v_ref_dot;

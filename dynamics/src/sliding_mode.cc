@@ -22,6 +22,8 @@ void SlidingModeGains::Validate(const char* who) const {
 }
 
 double WrapAngle(double angle) {
+  // Fast path: controllers call this every tick with angles that are almost always in range.
+  if (angle >= -std::numbers::pi && angle < std::numbers::pi) return angle;
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   double a = std::fmod(angle + std::numbers::pi, kTwoPi);
   if (a < 0.0) a += kTwoPi;
@@ -47,7 +49,8 @@ Eigen::Vector3d SlidingModeAttitudeController::Compute(const QuadrotorState& x,
   const double phi = x[kAttitudeIndex], theta = x[kAttitudeIndex + 1];
   const double sphi = std::sin(phi), cphi = std::cos(phi);
   const double sth = std::sin(theta), cth = std::cos(theta);
-  const double tth = sth / cth;
+  const double inv_cth = 1.0 / cth;
+  const double tth = sth * inv_cth;
   const Eigen::Vector3d w = BodyRates(x);
   const double p = w[0], q = w[1], r = w[2];
 
@@ -55,10 +58,11 @@ Eigen::Vector3d SlidingModeAttitudeController::Compute(const QuadrotorState& x,
   // (d/dt W) omega at fixed omega.
   const double a = q * sphi + r * cphi;
   const double b = q * cphi - r * sphi;
-  const Eigen::Vector3d euler_rate{p + a * tth, b, a / cth};
+  const Eigen::Vector3d euler_rate{p + a * tth, b, a * inv_cth};
   const double phid = euler_rate[0], thd = euler_rate[1];
-  const Eigen::Vector3d wdot_w{b * phid * tth + a * thd / (cth * cth), -a * phid,
-                               b * phid / cth + a * sth * thd / (cth * cth)};
+  const double inv_cth2 = inv_cth * inv_cth;
+  const Eigen::Vector3d wdot_w{b * phid * tth + a * thd * inv_cth2, -a * phid,
+                               b * phid * inv_cth + a * sth * thd * inv_cth2};
 
   Eigen::Vector3d e = Attitude(x) - ref.angles;
   e[2] = WrapAngle(e[2]);

@@ -86,6 +86,7 @@ class DscPositionController {
   QuadrotorParams quad_;
   PositionControllerParams params_;
   double dt_;
+  double tan_max_tilt_;
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
   double target_yaw_ = 0.0;
   // Filter and integrator state.
