@@ -17,6 +17,7 @@ heliguard_test(automaton_integrators_test LIBS heliguard::automaton heliguard_te
 heliguard_test(dynamics_params_test LIBS heliguard::dynamics)
 heliguard_test(dynamics_mixer_test LIBS heliguard::dynamics)
 heliguard_test(dynamics_plant_test LIBS heliguard::dynamics heliguard::automaton)
+heliguard_test(dynamics_control_test LIBS heliguard::dynamics)
 heliguard_test(safety_closed_loop_test LIBS heliguard::safety heliguard_test_support)
 heliguard_test(dynamics_traffic_test LIBS heliguard::dynamics)
 

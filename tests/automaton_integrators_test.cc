@@ -1,4 +1,15 @@
 // RK4 and Dormand-Prince 5(4): observed order, error control, dense output, no allocation.
+
+// Eigen allocates dynamic vectors with malloc, which the counting operator new does not see:
+// make every Eigen heap allocation in this file checkable, and count failed checks ourselves
+// (eigen_assert is compiled out in Release otherwise).
+#include <atomic>
+inline std::atomic<int> g_eigen_check_failures{0};
+#define EIGEN_RUNTIME_NO_MALLOC
+#define eigen_assert(x)                                    \
+  do {                                                     \
+    if (!(x)) g_eigen_check_failures.fetch_add(1);         \
+  } while (false)
 #include <heliguard/automaton/dormand_prince.h>
 #include <heliguard/automaton/rk4.h>
 
@@ -109,9 +120,12 @@ TYPED_TEST(IntegratorTest, DormandPrinceAdaptiveErrorIsUnderTolerance) {
   }
 }
 
-// The continuous extension is exact at both ends of a step and fourth-order inside it. Against
-// the exact flow from the step's start, its error inside every step stays within the step's
-// tolerance (rtol = atol = 1e-8 here, |x| <= 1, so 2e-8).
+// The continuous extension is exact at both ends of a step and fourth-order inside it. Error
+// control does not bound the interpolant, but its error is of the size of the step's local
+// error, which the controller keeps near atol + rtol |x| (2e-8 here, |x| <= 1). Against the
+// exact flow from each step's start we check that bound, which holds with a margin of ~2 on
+// this problem: an empirical bound, tight enough to catch a wrong coefficient (that gives
+// errors orders of magnitude larger).
 TYPED_TEST(IntegratorTest, DenseOutputMatchesSolutionBetweenSteps) {
   DormandPrinceOptions opt;
   opt.relative_tolerance = 1e-8;
@@ -160,15 +174,30 @@ TYPED_TEST(IntegratorTest, StepsDoNotAllocate) {
   DormandPrince54<TypeParam> dp({}, 2);
   TypeParam x = Make<TypeParam>(1.0, 0.0), y = x, at = x;
   const std::size_t before = heliguard::testing::AllocationCount();
+  const int failures_before = g_eigen_check_failures.load();
+  Eigen::internal::set_is_malloc_allowed(false);
   for (int i = 0; i < 100; ++i) {
     rk4.Step(Oscillator{}, 0.01 * i, 0.01, x);
     dp.TryStep(Oscillator{}, 0.01 * i, 0.01, y);
     dp.Interpolate(0.01 * i + 0.005, at);
   }
+  Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_EQ(heliguard::testing::AllocationCount(), before);
+  EXPECT_EQ(g_eigen_check_failures.load(), failures_before);
 }
 
-TEST(DormandPrinceTest, RejectsAndRetriesATooLargeStep) {
+// The checks above must be able to fail: an Eigen heap allocation while forbidden is counted.
+TEST(DormandPrinceTest, ForbiddenEigenAllocationIsDetected) {
+  const int before = g_eigen_check_failures.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  Eigen::VectorXd v(16);
+  Eigen::internal::set_is_malloc_allowed(true);
+  v.setZero();
+  EXPECT_GT(g_eigen_check_failures.load(), before);
+  g_eigen_check_failures = before;
+}
+
+TEST(DormandPrinceTest, RejectedStepLeavesStateAndDenseOutputAlone) {
   DormandPrinceOptions opt;
   opt.relative_tolerance = 1e-10;
   opt.absolute_tolerance = 1e-10;
@@ -181,6 +210,37 @@ TEST(DormandPrinceTest, RejectsAndRetriesATooLargeStep) {
   EXPECT_LT(r.next_step, 1.0);
   EXPECT_EQ(x, before);  // a rejected step leaves the state alone
   EXPECT_FALSE(dp.has_dense_output());
+
+  // Accept a small step, then have a large one rejected: the accepted step's dense output
+  // must survive the rejected attempt unchanged.
+  ASSERT_TRUE(dp.TryStep(Oscillator{}, 0.0, 0.01, x).accepted);
+  Eigen::Vector2d mid_before, mid_after;
+  dp.Interpolate(0.005, mid_before);
+  ASSERT_FALSE(dp.TryStep(Oscillator{}, 0.01, 1.0, x).accepted);
+  dp.Interpolate(0.005, mid_after);
+  EXPECT_EQ(mid_before, mid_after);
+  EXPECT_NEAR(mid_after[0], std::cos(0.005), 1e-12);
+}
+
+TEST(DormandPrinceTest, NonPositiveOrNonFiniteStepsAreRejected) {
+  DormandPrince54<Eigen::Vector2d> dp;
+  Eigen::Vector2d x(1.0, 0.0);
+  EXPECT_THROW(dp.TryStep(Oscillator{}, 0.0, 0.0, x), std::invalid_argument);
+  EXPECT_THROW(dp.Step(Oscillator{}, 0.0, -0.1, x), std::invalid_argument);
+  EXPECT_THROW(dp.TryStep(Oscillator{}, 0.0, NAN, x), std::invalid_argument);
+  double h = 0.1;
+  EXPECT_THROW(dp.Integrate(Oscillator{}, 0.0, INFINITY, x, h), std::invalid_argument);
+}
+
+TEST(DormandPrinceTest, IntegrateRespectsMaxStep) {
+  DormandPrinceOptions opt;
+  opt.max_step = 0.01;
+  DormandPrince54<Eigen::Vector2d> dp(opt);
+  Eigen::Vector2d x(1.0, 0.0);
+  double h = 0.5, longest = 0.0;
+  dp.Integrate(Oscillator{}, 0.0, 1.0, x, h,
+               [&](double t0, double t1, const Eigen::Vector2d&) { longest = std::max(longest, t1 - t0); });
+  EXPECT_LE(longest, 0.01 * (1.0 + 1e-12));
 }
 
 TEST(DormandPrinceTest, InterpolateOutsideTheStepThrows) {

@@ -40,8 +40,8 @@ StepResponse RollStep(double step_rad, double duration) {
   return r;
 }
 
-// Stated response (sliding_mode.h): a 30 deg roll step settles into +-2 % within 0.8 s with
-// under 2 % overshoot. The surface slope lambda = 6 1/s alone would give ln(50)/6 = 0.65 s;
+// Stated response (AttitudeControllerGains in sliding_mode.h): a 30 deg roll step settles into
+// +-2 % within 0.8 s with under 2 % overshoot. The surface slope lambda = 6 1/s alone would give ln(50)/6 = 0.65 s;
 // the rest is the reaching phase and the torque lost to rotational drag.
 TEST(ClosedLoopTest, ThirtyDegreeRollStepSettlesQuickly) {
   const StepResponse r = RollStep(30.0 * kDeg, 3.0);
@@ -120,6 +120,8 @@ TEST(ClosedLoopTest, StepDoesNotAllocate) {
   EXPECT_EQ(heliguard::testing::AllocationCount(), before);
 }
 
+// Catches reads of uninitialised or stale state between runs (and, later, any hidden global
+// state); bit-for-bit equality is the promise, so no tolerance.
 TEST(ClosedLoopTest, SameInputsSameBits) {
   auto fly = [] {
     ClosedLoopQuadrotor sim(hd::QuadrotorParams{}, {}, 1e-3,

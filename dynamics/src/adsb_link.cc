@@ -1,6 +1,7 @@
 // ADS-B link simulation.
 #include <heliguard/dynamics/adsb_link.h>
 
+#include <cmath>
 #include <string>
 
 #include "validate.h"
@@ -35,6 +36,9 @@ AdsbLink::AdsbLink(const AdsbLinkParams& params, const AdsbIdentity& identity)
 }
 
 int AdsbLink::Poll(double t, const Intruder& truth, std::vector<AdsbReport>& out) {
+  if (!std::isfinite(t)) {
+    throw std::invalid_argument("AdsbLink::Poll: t = " + internal::Format(t) + " s is not finite");
+  }
   if (!(t >= last_poll_)) {
     throw std::invalid_argument("AdsbLink::Poll: t = " + internal::Format(t) +
                                 " s is before the previous poll at " +

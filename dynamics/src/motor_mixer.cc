@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
 
 namespace heliguard::dynamics {
 
@@ -23,6 +25,14 @@ MotorCommand MotorMixer::Allocate(const ControlInputs& desired) const {
   // Work in squared motor speeds: T = U1/kf, A = U2/kf, B = U3/kf, C = U4/km, so that
   //   s1 = T/4 + C/4 + B/2,  s3 = T/4 + C/4 - B/2,  s2 = T/4 - C/4 + A/2,  s4 = T/4 - C/4 - A/2,
   // each of which must lie in [0, S] with S = wmax^2.
+  if (!desired.allFinite()) {
+    // NaN would slip through every clamp below; it means an upstream fault (e.g. a controller
+    // at pitch = 90 deg), which must not become silent motor speeds.
+    std::ostringstream msg;
+    msg << "MotorMixer::Allocate: desired U = [" << desired.transpose()
+        << "] is out of range: every component must be finite";
+    throw std::invalid_argument(msg.str());
+  }
   MotorCommand cmd;
   const double S = w2max_;
   const double t_want = desired[0] / kf_;

@@ -27,7 +27,8 @@ double WrapAngle(double angle) {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   double a = std::fmod(angle + std::numbers::pi, kTwoPi);
   if (a < 0.0) a += kTwoPi;
-  return a - std::numbers::pi;
+  a -= std::numbers::pi;
+  return a >= std::numbers::pi ? a - kTwoPi : a;  // rounding can land exactly on +pi
 }
 
 SlidingModeAttitudeController::SlidingModeAttitudeController(const QuadrotorParams& params,

@@ -54,8 +54,8 @@ class DormandPrince54 {
                            Eigen::Index size = State::RowsAtCompileTime)
       : options_(options), size_(size) {
     options_.Validate();
-    for (State* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &stage_, &x0_, &k1_at_, &r1_, &r2_,
-                     &r3_, &r4_, &r5_}) {
+    for (State* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &stage_, &x0_, &k1_at_, &err_,
+                     &r1_, &r2_, &r3_, &r4_, &r5_}) {
       internal::SizeStateVector(*v, size, "DormandPrince54");
     }
   }
@@ -65,9 +65,12 @@ class DormandPrince54 {
 
   /// Attempts a step of `h` s from (t, x). When the error is within tolerance `x` becomes the
   /// state at t + h and the dense output covers [t, t + h]; otherwise `x` is left unchanged.
+  /// `h` must be finite and > 0 (std::invalid_argument otherwise); it may exceed max_step,
+  /// which bounds only the steps the controller proposes and Integrate() takes.
   template <class Flow>
   DormandPrinceStepResult TryStep(Flow&& f, double t, double h, State& x) {
     internal::CheckStateSize(x, size_, "DormandPrince54::TryStep");
+    CheckStep(h, "TryStep");
     const double err = Attempt(f, t, h, x);
     DormandPrinceStepResult result;
     result.error_norm = err;
@@ -94,6 +97,7 @@ class DormandPrince54 {
   template <class Flow>
   double Step(Flow&& f, double t, double h, State& x) {
     internal::CheckStateSize(x, size_, "DormandPrince54::Step");
+    CheckStep(h, "Step");
     const double err = Attempt(f, t, h, x);
     Accept(t, h, x);
     return err;
@@ -107,13 +111,22 @@ class DormandPrince54 {
   DormandPrinceStats Integrate(Flow&& f, double t, double t_end, State& x, double& h,
                                Observer&& on_step) {
     internal::CheckStateSize(x, size_, "DormandPrince54::Integrate");
+    if (!std::isfinite(t) || !std::isfinite(t_end)) {
+      throw std::invalid_argument("DormandPrince54::Integrate: t = " + std::to_string(t) +
+                                  " s and t_end = " + std::to_string(t_end) +
+                                  " s must be finite");
+    }
     DormandPrinceStats stats;
     const long evals_before = evaluations_;
-    if (!(h > 0.0)) h = InitialStep(f, t, x, t_end - t);
+    if (!(h > 0.0) || !std::isfinite(h)) h = InitialStep(f, t, x, t_end - t);
+    h = std::min(h, options_.max_step);
     while (t < t_end) {
       const bool last = t + h >= t_end;
       const double step = last ? t_end - t : h;
-      if (step < options_.min_step && !last) {
+      // Below a few ulps of t, t + step would round back to t and the loop would never end.
+      const double floor =
+          std::max(options_.min_step, 16.0 * std::numeric_limits<double>::epsilon() * std::abs(t));
+      if (step < floor && !last) {
         throw std::runtime_error("DormandPrince54: step size " + std::to_string(step) +
                                  " s fell below min_step at t = " + std::to_string(t) + " s");
       }
@@ -189,8 +202,9 @@ class DormandPrince54 {
   bool has_dense_output() const { return has_dense_; }
   long flow_evaluations() const { return evaluations_; }
 
-  /// Forgets the cached first stage and the dense output, e.g. after a discrete jump.
-  /// (A changed state or time is also detected on its own, by comparison.)
+  /// Forgets the cached first stage and the dense output. Call it whenever the flow itself
+  /// changes (a mode switch, a new held input): the cache of f(t, x) is keyed on (t, x) only,
+  /// so a changed state or time is detected on its own, but a changed flow is not.
   void Reset() {
     k1_valid_ = false;
     has_dense_ = false;
@@ -216,6 +230,13 @@ class DormandPrince54 {
   static constexpr double d1 = -12715105075.0 / 11282082432, d3 = 87487479700.0 / 32700410799,
                           d4 = -10690763975.0 / 1880347072, d5 = 701980252875.0 / 199316789632,
                           d6 = -1453857185.0 / 822651844, d7 = 69997945.0 / 29380423;
+
+  void CheckStep(double h, const char* who) const {
+    if (!(std::isfinite(h) && h > 0.0)) {
+      throw std::invalid_argument(std::string("DormandPrince54::") + who + ": step h = " +
+                                  std::to_string(h) + " s is out of range: must be finite and > 0");
+    }
+  }
 
   // Evaluates the stages from (t, x); leaves the fifth-order solution in stage_ and returns
   // the scaled error norm. x is not modified.
@@ -247,8 +268,8 @@ class DormandPrince54 {
 
     const double rtol = options_.relative_tolerance;
     const double atol = options_.absolute_tolerance;
-    r5_ = h * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);  // error, scratch
-    const double sum = (r5_.array() /
+    err_ = h * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
+    const double sum = (err_.array() /
                         (atol + rtol * x.array().abs().max(stage_.array().abs())))
                            .square()
                            .sum();
@@ -275,7 +296,7 @@ class DormandPrince54 {
 
   DormandPrinceOptions options_;
   Eigen::Index size_;
-  State k1_, k2_, k3_, k4_, k5_, k6_, k7_, stage_, x0_, k1_at_;
+  State k1_, k2_, k3_, k4_, k5_, k6_, k7_, stage_, x0_, k1_at_, err_;
   State r1_, r2_, r3_, r4_, r5_;  // dense-output coefficients of the last accepted step
   double k1_at_t_ = 0.0;
   bool k1_valid_ = false;

@@ -44,7 +44,7 @@ class MotorMixer {
   ControlInputs Mix(const Eigen::Vector4d& motor_speeds) const;
 
   /// Motor speeds that realise `desired` as closely as the priority above allows.
-  /// Allocation-free.
+  /// Allocation-free. Throws std::invalid_argument if a component of `desired` is not finite.
   MotorCommand Allocate(const ControlInputs& desired) const;
 
   /// Omega = -w1 + w2 - w3 + w4 (rad/s), the rotor-speed sum of the gyroscopic term.

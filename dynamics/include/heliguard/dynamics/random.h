@@ -1,4 +1,4 @@
-// Reproducible Gaussian noise: the same seed gives the same numbers on every platform.
+// Reproducible Gaussian noise: the same seed gives the same numbers with the same maths library.
 #pragma once
 
 #include <cstdint>
@@ -8,7 +8,8 @@ namespace heliguard::dynamics {
 
 /// Standard normal samples from std::mt19937_64 (whose sequence the C++ standard fixes) by the
 /// Box-Muller transform written here, because std::normal_distribution's algorithm is left to
-/// each standard library and would make "same seed, same noise" depend on it.
+/// each standard library. The uniform stream is identical everywhere; the normals are identical
+/// wherever std::log, std::sin and std::cos are (the same libm), and agree to ~1 ulp elsewhere.
 class GaussianNoise {
  public:
   explicit GaussianNoise(std::uint64_t seed) : engine_(seed) {}

@@ -37,7 +37,8 @@ struct AltitudeReference {
 };
 
 /// Sliding-mode attitude gains, one surface per Euler angle. Defaults: roll and pitch settle a
-/// 30 deg step in about 0.7 s with no overshoot (tests/dynamics_control_test.cc); lambda = 6
+/// 30 deg step into +-2 % within 0.8 s with under 2 % overshoot (measured: 0.68 s, none; see
+/// tests/safety_closed_loop_test.cc); lambda = 6
 /// keeps the rate the surface asks for, lambda |e| = 3.1 rad/s at 30 deg, below the rate at
 /// which the paper's large rotational drag (cr = 0.1) eats the whole torque authority
 /// (sqrt(l kf wmax^2 / cr) = 3.8 rad/s). Yaw is slower: its authority (U4) is small.
