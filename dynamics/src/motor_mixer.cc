@@ -11,6 +11,8 @@ namespace heliguard::dynamics {
 MotorMixer::MotorMixer(const QuadrotorParams& params)
     : kf_(params.thrust_coefficient),
       km_(params.torque_coefficient),
+      inv_kf_(1.0 / params.thrust_coefficient),
+      inv_km_(1.0 / params.torque_coefficient),
       w2max_(params.max_motor_speed * params.max_motor_speed) {
   params.Validate();
 }
@@ -35,13 +37,15 @@ MotorCommand MotorMixer::Allocate(const ControlInputs& desired) const {
   }
   MotorCommand cmd;
   const double S = w2max_;
-  const double t_want = desired[0] / kf_;
+  const double t_want = desired[0] * inv_kf_;
   double T = std::clamp(t_want, 0.0, 4.0 * S);
-  const double A = std::clamp(desired[1] / kf_, -S, S);
-  const double B = std::clamp(desired[2] / kf_, -S, S);
-  const double c_want = desired[3] / km_;
+  const double a_want = desired[1] * inv_kf_;
+  const double b_want = desired[2] * inv_kf_;
+  const double A = std::clamp(a_want, -S, S);
+  const double B = std::clamp(b_want, -S, S);
+  const double c_want = desired[3] * inv_km_;
   double C = std::clamp(c_want, -2.0 * S, 2.0 * S);
-  cmd.roll_pitch_limited = A != desired[1] / kf_ || B != desired[2] / kf_;
+  cmd.roll_pitch_limited = A != a_want || B != b_want;
 
   // Pair (1, 3) spreads +-|B|/2 about c1 = base + C/4 and pair (2, 4) +-|A|/2 about
   // c2 = base - C/4, so some yaw C exists iff base = (c1 + c2)/2 lies in [h, S - h] with

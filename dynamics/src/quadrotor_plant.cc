@@ -28,9 +28,10 @@ void QuadrotorPlant::Derivative(const QuadrotorState& x, const PlantInput& in,
 
   // Euler rates from body rates.
   const double a = q * sphi + r * cphi;
-  xdot[kAttitudeIndex] = p + a * sth / cth;
+  const double inv_cth = 1.0 / cth;
+  xdot[kAttitudeIndex] = p + a * sth * inv_cth;
   xdot[kAttitudeIndex + 1] = q * cphi - r * sphi;
-  xdot[kAttitudeIndex + 2] = a / cth;
+  xdot[kAttitudeIndex + 2] = a * inv_cth;
 
   // Translation: the thrust -U1 along body z, i.e. -U1 times the third column of R_BW.
   const double u1 = in.u[0];

@@ -60,6 +60,8 @@ class MotorMixer {
  private:
   double kf_;
   double km_;
+  double inv_kf_;
+  double inv_km_;
   double w2max_;  // wmax^2
 };
 
