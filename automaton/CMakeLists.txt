@@ -1,6 +1,9 @@
-# heliguard::automaton: the generic hybrid engine (integrators so far). Depends on Eigen only.
+# heliguard::automaton: the generic hybrid engine (modes, transitions, witnesses, integrators,
+# simulator). Depends on Eigen only.
 heliguard_library(automaton
   SOURCES
     src/dormand_prince.cc
+    src/hybrid_automaton.cc
+    src/simulator.cc
   DEPENDS
     Eigen3::Eigen)

@@ -14,6 +14,7 @@ add_library(heliguard_test_support STATIC support/allocation_counter.cc)
 heliguard_warnings(heliguard_test_support)
 
 heliguard_test(automaton_integrators_test LIBS heliguard::automaton heliguard_test_support)
+heliguard_test(automaton_simulator_test LIBS heliguard::automaton)
 heliguard_test(dynamics_params_test LIBS heliguard::dynamics)
 heliguard_test(dynamics_mixer_test LIBS heliguard::dynamics)
 heliguard_test(dynamics_plant_test LIBS heliguard::dynamics heliguard::automaton)

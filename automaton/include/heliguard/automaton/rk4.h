@@ -25,8 +25,24 @@ class Rk4 {
   template <class Flow>
   void Step(Flow&& f, double t, double h, State& x) {
     internal::CheckStateSize(x, size_, "Rk4::Step");
-    const double half = 0.5 * h;
     f(t, x, k1_);
+    Stages(f, t, h, x);
+  }
+
+  /// Same, with the first stage f(t, x) already known (e.g. from the previous step's end,
+  /// as a simulator that also builds a Hermite dense output has it): three evaluations.
+  template <class Flow>
+  void Step(Flow&& f, double t, double h, State& x, const State& xdot_at_start) {
+    internal::CheckStateSize(x, size_, "Rk4::Step");
+    internal::CheckStateSize(xdot_at_start, size_, "Rk4::Step");
+    k1_ = xdot_at_start;
+    Stages(f, t, h, x);
+  }
+
+ private:
+  template <class Flow>
+  void Stages(Flow& f, double t, double h, State& x) {
+    const double half = 0.5 * h;
     stage_ = x + half * k1_;
     f(t + half, stage_, k2_);
     stage_ = x + half * k2_;
@@ -36,7 +52,6 @@ class Rk4 {
     x += (h / 6.0) * (k1_ + 2.0 * (k2_ + k3_) + k4_);
   }
 
- private:
   Eigen::Index size_;
   State k1_, k2_, k3_, k4_, stage_;
 };

@@ -1,0 +1,221 @@
+// The hybrid simulator: integrates the current mode, localizes guard crossings on the dense
+// output, fires transitions, applies discrete inputs, and records what happened.
+#pragma once
+
+#include <heliguard/automaton/dormand_prince.h>
+#include <heliguard/automaton/hybrid_automaton.h>
+#include <heliguard/automaton/rk4.h>
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <iosfwd>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace heliguard::automaton {
+
+/// How the simulator integrates and localizes.
+struct SimulatorOptions {
+  enum class Integrator {
+    kDormandPrince,  ///< adaptive 5(4); events located on its 4th-order continuous extension
+    kRk4,            ///< fixed step rk4_step; events located on the cubic Hermite interpolant
+  };
+  Integrator integrator = Integrator::kDormandPrince;
+  DormandPrinceOptions dormand_prince;  ///< tolerances and step limits (max_step caps steps)
+  double rk4_step = 1e-3;               ///< s, > 0
+  double event_time_tolerance = 1e-9;   ///< width of the bracket a crossing is localized to, s
+  /// Zeno protection: more than zeno_max_jumps jumps within zeno_window seconds stops the run
+  /// with ZenoError. The defaults allow 10 jumps in 1 ms: with the 1e-9 s localization, a Zeno
+  /// accumulation is caught long before its inter-jump times fall below the resolution.
+  int zeno_max_jumps = 10;
+  double zeno_window = 1e-3;  ///< s, > 0
+  bool record_steps = true;   ///< a trajectory point per accepted step (events are always kept)
+
+  /// Throws std::invalid_argument naming the first field out of range.
+  void Validate() const;
+};
+
+/// A discrete input: may change the discrete variables (not the continuous state); guards and
+/// the invariant are re-evaluated right after it.
+using DiscreteUpdate = std::function<void(double t, const Vector& x, Vector& discrete)>;
+
+/// What the simulator owns: the run's changing values.
+struct HybridState {
+  ModeId mode = 0;
+  double time = 0.0;  ///< s
+  long jumps = 0;
+  Vector x;         ///< continuous state of `mode`
+  Vector discrete;  ///< discrete variables
+};
+
+/// Why a trajectory point was recorded.
+enum class PointKind { kInitial, kStep, kPreJump, kPostJump, kInput };
+
+/// Time, mode and state at each accepted step and on both sides of each jump. Stored flat
+/// (no allocation per point beyond the vectors' amortized growth).
+class Trajectory {
+ public:
+  std::size_t size() const { return time_.size(); }
+  double time(std::size_t i) const { return time_[i]; }
+  ModeId mode(std::size_t i) const { return mode_[i]; }
+  PointKind kind(std::size_t i) const { return kind_[i]; }
+  Eigen::Map<const Vector> state(std::size_t i) const {
+    return {values_.data() + offset_[i], static_cast<Eigen::Index>(offset_[i + 1] - offset_[i])};
+  }
+
+  void Append(double t, ModeId mode, PointKind kind, const Vector& x);
+  void Clear();
+
+ private:
+  std::vector<double> time_;
+  std::vector<ModeId> mode_;
+  std::vector<PointKind> kind_;
+  std::vector<double> values_;
+  std::vector<std::size_t> offset_{0};
+};
+
+/// One fired transition: time, which transition, and the states before and after the reset.
+class EventLog {
+ public:
+  std::size_t size() const { return time_.size(); }
+  double time(std::size_t i) const { return time_[i]; }
+  std::size_t transition(std::size_t i) const { return transition_[i]; }
+  ModeId from(std::size_t i) const { return from_[i]; }
+  ModeId to(std::size_t i) const { return to_[i]; }
+  Eigen::Map<const Vector> pre_state(std::size_t i) const { return pre_.state(i); }
+  Eigen::Map<const Vector> post_state(std::size_t i) const { return post_.state(i); }
+
+  void Append(double t, std::size_t transition, ModeId from, ModeId to, const Vector& pre,
+              const Vector& post);
+  void Clear();
+
+ private:
+  std::vector<double> time_;
+  std::vector<std::size_t> transition_;
+  std::vector<ModeId> from_, to_;
+  Trajectory pre_, post_;  // reused for their flat storage
+};
+
+/// Runs a HybridAutomaton (copied at construction; its modes are shared).
+///
+/// Each AdvanceTo() integrates the current mode step by step. Steps never cross the time of a
+/// discrete input. After every accepted step each armed guard of the mode's urgent transitions
+/// (and the mode's invariant) is evaluated at the step's end; a sign change in the trigger
+/// direction, or a possible hidden one for a guard with a rate bound, is localized on the step's
+/// dense output by the Illinois variant of regula falsi to a bracket of event_time_tolerance;
+/// the event time is the bracket's far end, where the guard has crossed. The earliest event
+/// fires (within the tolerance, the highest priority, then the first declared); the state at
+/// the event comes from the dense output, never from re-integration.
+///
+/// Re-arming: when a mode is entered (and at the start) a guard is armed only if it is strictly
+/// on its pre-crossing side (g > 0 for kPositiveToNonPositive, g < 0 for
+/// kNonPositiveToPositive, g != 0 for kEither); otherwise it arms at the first step end where
+/// it is (while disarmed, four interior points of each step's dense output are also probed, so
+/// that arming and crossing within one step is seen). So a reset that leaves a guard at zero
+/// does not fire it again at once. After every jump the adaptive step restarts from Hairer's
+/// starting-step heuristic.
+class Simulator {
+ public:
+  /// Validates the automaton and options (throws SpecificationError / std::invalid_argument).
+  explicit Simulator(HybridAutomaton automaton, SimulatorOptions options = {});
+  ~Simulator();
+  Simulator(Simulator&&) noexcept;
+  Simulator& operator=(Simulator&&) noexcept;
+
+  /// Starts a run in mode `mode` at time `t0` (s). Throws UnknownModeError,
+  /// StateSizeMismatchError (x0 of the wrong size) or InvariantViolationError (x0 outside the
+  /// mode's invariant). Clears the trajectory and the event log.
+  void Initialize(std::string_view mode, double t0, const Vector& x0,
+                  const Vector& discrete = Vector());
+
+  /// A discrete input every `period` s starting at `first_time` s (a sampled controller with
+  /// zero-order hold: it writes its held output into the discrete variables).
+  void AddPeriodicUpdate(std::string name, double period, double first_time, DiscreteUpdate update);
+  /// A time-stamped discrete input (e.g. an ADS-B report arriving at `time`). Events at the same
+  /// time run in the order they were scheduled. A time already past throws.
+  void ScheduleEvent(std::string name, double time, DiscreteUpdate update);
+
+  /// Runs until `t_final` (s). Throws ZenoError, BlockedError, or the errors of user functions.
+  void AdvanceTo(double t_final);
+
+  const HybridState& state() const { return state_; }
+  const HybridAutomaton& automaton() const { return automaton_; }
+  const SimulatorOptions& options() const { return options_; }
+  const Trajectory& trajectory() const { return trajectory_; }
+  const EventLog& events() const { return events_; }
+  long accepted_steps() const { return accepted_steps_; }
+  long rejected_steps() const { return rejected_steps_; }
+  long guard_evaluations() const { return guard_evaluations_; }
+
+  /// CSV with header `t_s,mode,kind,x0,x1,...` (full precision, one row per trajectory point).
+  void WriteTrajectoryCsv(std::ostream& out) const;
+  /// CSV with header `t_s,transition,from,to,pre_state,post_state`; states space-separated.
+  void WriteEventsCsv(std::ostream& out) const;
+
+ private:
+  struct ModeData;
+  struct Candidate;
+  struct Input {
+    std::string name;
+    double period = 0.0;  // 0 for a one-off event
+    double first = 0.0;
+    long count = 0;       // periodic: how many have run
+    DiscreteUpdate update;
+  };
+
+  // A witness of the current mode: the guard of urgent transition `index` (position in
+  // ModeData::urgent), or the mode's invariant.
+  struct WitnessRef {
+    bool invariant = false;
+    std::size_t index = 0;
+  };
+
+  void CheckInitialized() const;
+  double NextInputTime() const;
+  void ProcessInputsAt(double t);
+  void StepOnce(double t_stop);
+  void EnterMode(ModeId mode, double t);
+  void Fire(std::size_t transition, double t, const Vector& x_pre);
+  void FireAtInvariantBoundary(double t, const Vector& x);
+  void ReevaluateAfterDiscreteChange(double t);
+  bool StrictlyPreCrossing(std::size_t urgent_index, double g) const;
+  void CheckZeno(double t, std::size_t transition);
+  void InterpolateStep(double t, Vector& out) const;
+  double Evaluate(WitnessRef w, double t, const Vector& x);
+  double EvaluateInStep(WitnessRef w, double t);
+  bool Side(WitnessRef w, double g) const;
+  bool Crossed(WitnessRef w, double g_prev, double g_now) const;
+  bool FindHidden(WitnessRef w, double a, double ga, double b, double gb, int depth, double& lo,
+                  double& glo, double& hi, double& ghi);
+  double Localize(WitnessRef w, double a, double ga, double b, double gb);
+
+  HybridAutomaton automaton_;
+  SimulatorOptions options_;
+  std::vector<std::unique_ptr<ModeData>> modes_;
+  HybridState state_;
+  bool initialized_ = false;
+  double h_ = 0.0;  // proposed adaptive step
+  double step_t0_ = 0.0, step_t1_ = 0.0;  // the step whose dense output is current
+
+  std::vector<Input> periodic_;
+  std::multimap<double, Input> scheduled_;
+
+  // Witness state of the current mode, indexed like ModeData::urgent / permissive.
+  std::vector<double> guard_prev_;
+  std::vector<char> guard_armed_;
+  std::vector<double> guard_end_;
+  double invariant_prev_ = 0.0;
+  std::vector<double> recent_jumps_;  // ring buffer for Zeno detection
+  std::size_t recent_next_ = 0;
+
+  Trajectory trajectory_;
+  EventLog events_;
+  long accepted_steps_ = 0;
+  long rejected_steps_ = 0;
+  long guard_evaluations_ = 0;
+};
+
+}  // namespace heliguard::automaton

@@ -1,0 +1,69 @@
+// Construction and validation of hybrid automata.
+#include <heliguard/automaton/hybrid_automaton.h>
+
+#include <cmath>
+#include <string>
+
+namespace heliguard::automaton {
+
+ModeId HybridAutomaton::AddMode(std::shared_ptr<const Mode> mode) {
+  if (!mode) throw InvalidModeError("HybridAutomaton::AddMode: null mode");
+  const std::string name(mode->name());
+  if (name.empty()) throw InvalidModeError("HybridAutomaton::AddMode: a mode has an empty name");
+  for (const auto& m : modes_) {
+    if (m->name() == name) {
+      throw InvalidModeError("HybridAutomaton::AddMode: mode '" + name + "' is already defined");
+    }
+  }
+  if (mode->state_size() <= 0) {
+    throw InvalidModeError("HybridAutomaton::AddMode: mode '" + name + "' has state size " +
+                           std::to_string(mode->state_size()) + ", must be > 0");
+  }
+  modes_.push_back(std::move(mode));
+  return modes_.size() - 1;
+}
+
+void HybridAutomaton::AddTransition(Transition transition) {
+  transitions_.push_back(std::move(transition));
+}
+
+ModeId HybridAutomaton::FindMode(std::string_view name) const {
+  for (ModeId i = 0; i < modes_.size(); ++i) {
+    if (modes_[i]->name() == name) return i;
+  }
+  throw UnknownModeError("HybridAutomaton: no mode named '" + std::string(name) + "'", "",
+                         std::string(name));
+}
+
+void HybridAutomaton::Validate() const {
+  if (modes_.empty()) throw EmptyAutomatonError("HybridAutomaton: the automaton has no mode");
+  for (const Transition& tr : transitions_) {
+    const std::string label = "transition '" + tr.name + "' (" + tr.source + " -> " + tr.target + ")";
+    for (const std::string* end : {&tr.source, &tr.target}) {
+      bool found = false;
+      for (const auto& m : modes_) found = found || m->name() == *end;
+      if (!found) {
+        throw UnknownModeError("HybridAutomaton: " + label + " names unknown mode '" + *end + "'",
+                               tr.name, *end);
+      }
+    }
+    if (!tr.guard.function) {
+      throw InvalidTransitionError("HybridAutomaton: " + label + " has no guard function");
+    }
+    if (!(tr.guard.max_rate > 0.0) || std::isnan(tr.guard.max_rate)) {
+      throw InvalidTransitionError("HybridAutomaton: " + label + " has guard max_rate = " +
+                                   std::to_string(tr.guard.max_rate) + ", must be > 0");
+    }
+    const Mode& src = mode(FindMode(tr.source));
+    const Mode& dst = mode(FindMode(tr.target));
+    if (!tr.reset && src.state_size() != dst.state_size()) {
+      throw StateSizeMismatchError("HybridAutomaton: " + label +
+                                   " has the identity reset but mode '" + tr.source +
+                                   "' has state size " + std::to_string(src.state_size()) +
+                                   " and mode '" + tr.target + "' has " +
+                                   std::to_string(dst.state_size()));
+    }
+  }
+}
+
+}  // namespace heliguard::automaton

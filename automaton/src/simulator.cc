@@ -1,0 +1,649 @@
+// The hybrid simulator: stepping, event localization on dense output, jumps, discrete inputs.
+#include <heliguard/automaton/simulator.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+namespace heliguard::automaton {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void RequirePositive(bool ok, const char* field, double value) {
+  if (!ok) {
+    std::ostringstream msg;
+    msg << "SimulatorOptions." << field << " = " << value << " is out of range: must be > 0";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+std::string Num(double v) {
+  std::ostringstream out;
+  out << std::setprecision(12) << v;
+  return out.str();
+}
+
+}  // namespace
+
+void SimulatorOptions::Validate() const {
+  dormand_prince.Validate();
+  RequirePositive(std::isfinite(rk4_step) && rk4_step > 0.0, "rk4_step", rk4_step);
+  RequirePositive(std::isfinite(event_time_tolerance) && event_time_tolerance > 0.0,
+                  "event_time_tolerance", event_time_tolerance);
+  RequirePositive(zeno_max_jumps > 0, "zeno_max_jumps", zeno_max_jumps);
+  RequirePositive(std::isfinite(zeno_window) && zeno_window > 0.0, "zeno_window", zeno_window);
+}
+
+// ---- Trajectory / EventLog ----------------------------------------------------------------
+
+void Trajectory::Append(double t, ModeId mode, PointKind kind, const Vector& x) {
+  time_.push_back(t);
+  mode_.push_back(mode);
+  kind_.push_back(kind);
+  values_.insert(values_.end(), x.data(), x.data() + x.size());
+  offset_.push_back(values_.size());
+}
+
+void Trajectory::Clear() {
+  time_.clear();
+  mode_.clear();
+  kind_.clear();
+  values_.clear();
+  offset_.assign(1, 0);
+}
+
+void EventLog::Append(double t, std::size_t transition, ModeId from, ModeId to, const Vector& pre,
+                      const Vector& post) {
+  time_.push_back(t);
+  transition_.push_back(transition);
+  from_.push_back(from);
+  to_.push_back(to);
+  pre_.Append(t, from, PointKind::kPreJump, pre);
+  post_.Append(t, to, PointKind::kPostJump, post);
+}
+
+void EventLog::Clear() {
+  time_.clear();
+  transition_.clear();
+  from_.clear();
+  to_.clear();
+  pre_.Clear();
+  post_.Clear();
+}
+
+// ---- Simulator ----------------------------------------------------------------------------
+
+struct Simulator::ModeData {
+  const Mode* mode = nullptr;
+  Eigen::Index size = 0;
+  std::vector<std::size_t> urgent;      // transitions leaving this mode, urgent
+  std::vector<std::size_t> permissive;  // transitions leaving this mode, permissive
+  std::optional<DormandPrince54<Vector>> dp;
+  std::optional<Rk4<Vector>> rk4;
+  Vector x1, x_at, f0, f1, x_post;  // step end, interpolation scratch, Hermite slopes, reset out
+  bool f0_valid = false;
+};
+
+Simulator::Simulator(HybridAutomaton automaton, SimulatorOptions options)
+    : automaton_(std::move(automaton)), options_(options) {
+  options_.Validate();
+  automaton_.Validate();
+  std::size_t most_urgent = 0;
+  for (ModeId id = 0; id < automaton_.mode_count(); ++id) {
+    auto data = std::make_unique<ModeData>();
+    data->mode = &automaton_.mode(id);
+    data->size = data->mode->state_size();
+    const auto& trs = automaton_.transitions();
+    for (std::size_t k = 0; k < trs.size(); ++k) {
+      if (automaton_.FindMode(trs[k].source) != id) continue;
+      (trs[k].kind == TransitionKind::kUrgent ? data->urgent : data->permissive).push_back(k);
+    }
+    most_urgent = std::max(most_urgent, data->urgent.size());
+    if (options_.integrator == SimulatorOptions::Integrator::kDormandPrince) {
+      data->dp.emplace(options_.dormand_prince, data->size);
+    } else {
+      data->rk4.emplace(data->size);
+    }
+    for (Vector* v : {&data->x1, &data->x_at, &data->f0, &data->f1, &data->x_post}) {
+      v->setZero(data->size);
+    }
+    modes_.push_back(std::move(data));
+  }
+  guard_prev_.assign(most_urgent, 0.0);
+  guard_armed_.assign(most_urgent, 0);
+  guard_end_.assign(most_urgent, 0.0);
+  recent_jumps_.assign(static_cast<std::size_t>(options_.zeno_max_jumps) + 1, -kInf);
+}
+
+Simulator::~Simulator() = default;
+Simulator::Simulator(Simulator&&) noexcept = default;
+Simulator& Simulator::operator=(Simulator&&) noexcept = default;
+
+void Simulator::Initialize(std::string_view mode_name, double t0, const Vector& x0,
+                           const Vector& discrete) {
+  const ModeId id = automaton_.FindMode(mode_name);
+  const ModeData& m = *modes_[id];
+  if (!std::isfinite(t0)) {
+    throw std::invalid_argument("Simulator::Initialize: t0 = " + Num(t0) + " s is not finite");
+  }
+  if (x0.size() != m.size) {
+    throw StateSizeMismatchError("Simulator::Initialize: initial state for mode '" +
+                                 std::string(mode_name) + "' has size " +
+                                 std::to_string(x0.size()) + ", the mode's state size is " +
+                                 std::to_string(m.size));
+  }
+  state_ = HybridState{id, t0, 0, x0, discrete};
+  if (m.mode->has_invariant()) {
+    const double inv = m.mode->Invariant(t0, x0, state_.discrete);
+    if (!(inv >= 0.0)) {
+      throw InvariantViolationError("Simulator::Initialize: the initial state is outside the "
+                                    "invariant of mode '" + std::string(mode_name) +
+                                    "' (invariant = " + Num(inv) + " < 0)");
+    }
+  }
+  trajectory_.Clear();
+  events_.Clear();
+  std::fill(recent_jumps_.begin(), recent_jumps_.end(), -kInf);
+  recent_next_ = 0;
+  accepted_steps_ = rejected_steps_ = guard_evaluations_ = 0;
+  for (Input& p : periodic_) p.count = 0;
+  h_ = 0.0;
+  initialized_ = true;
+  trajectory_.Append(t0, id, PointKind::kInitial, state_.x);
+  EnterMode(id, t0);
+}
+
+void Simulator::AddPeriodicUpdate(std::string name, double period, double first_time,
+                                  DiscreteUpdate update) {
+  if (!(std::isfinite(period) && period > 0.0)) {
+    throw std::invalid_argument("Simulator::AddPeriodicUpdate('" + name + "'): period = " +
+                                Num(period) + " s is out of range: must be finite and > 0");
+  }
+  if (!std::isfinite(first_time)) {
+    throw std::invalid_argument("Simulator::AddPeriodicUpdate('" + name + "'): first_time = " +
+                                Num(first_time) + " s is not finite");
+  }
+  if (!update) throw std::invalid_argument("Simulator::AddPeriodicUpdate('" + name + "'): empty update");
+  periodic_.push_back(Input{std::move(name), period, first_time, 0, std::move(update)});
+}
+
+void Simulator::ScheduleEvent(std::string name, double time, DiscreteUpdate update) {
+  if (!std::isfinite(time) || (initialized_ && time < state_.time)) {
+    throw std::invalid_argument("Simulator::ScheduleEvent('" + name + "'): time = " + Num(time) +
+                                " s is not finite or already past (now " + Num(state_.time) + " s)");
+  }
+  if (!update) throw std::invalid_argument("Simulator::ScheduleEvent('" + name + "'): empty update");
+  scheduled_.emplace(time, Input{std::move(name), 0.0, time, 0, std::move(update)});
+}
+
+void Simulator::CheckInitialized() const {
+  if (!initialized_) throw std::logic_error("Simulator: call Initialize() before AdvanceTo()");
+}
+
+double Simulator::NextInputTime() const {
+  double next = scheduled_.empty() ? kInf : scheduled_.begin()->first;
+  for (const Input& p : periodic_) {
+    next = std::min(next, p.first + static_cast<double>(p.count) * p.period);
+  }
+  return next;
+}
+
+void Simulator::AdvanceTo(double t_final) {
+  CheckInitialized();
+  if (!(t_final >= state_.time) || !std::isfinite(t_final)) {
+    throw std::invalid_argument("Simulator::AdvanceTo: t_final = " + Num(t_final) +
+                                " s must be finite and not before the current time " +
+                                Num(state_.time) + " s");
+  }
+  for (;;) {
+    const double t_input = NextInputTime();
+    if (t_input <= state_.time) {
+      ProcessInputsAt(state_.time);
+      continue;
+    }
+    if (state_.time >= t_final) break;
+    StepOnce(std::min(t_final, t_input));
+  }
+}
+
+void Simulator::ProcessInputsAt(double t) {
+  bool any = false;
+  for (Input& p : periodic_) {
+    while (p.first + static_cast<double>(p.count) * p.period <= t) {
+      p.update(t, state_.x, state_.discrete);
+      ++p.count;
+      any = true;
+    }
+  }
+  while (!scheduled_.empty() && scheduled_.begin()->first <= t) {
+    auto node = scheduled_.extract(scheduled_.begin());
+    node.mapped().update(t, state_.x, state_.discrete);
+    any = true;
+  }
+  if (!any) return;
+  trajectory_.Append(t, state_.mode, PointKind::kInput, state_.x);
+  ReevaluateAfterDiscreteChange(t);
+}
+
+void Simulator::ReevaluateAfterDiscreteChange(double t) {
+  ModeData& m = *modes_[state_.mode];
+  // The flow may depend on the discrete variables: forget cached derivatives.
+  if (m.dp) m.dp->Reset();
+  m.f0_valid = false;
+  // A discrete change makes a guard jump: a crossing happens here, at t, with no localization.
+  std::optional<std::size_t> fire;
+  for (std::size_t i = 0; i < m.urgent.size(); ++i) {
+    const double g = Evaluate({false, i}, t, state_.x);
+    if (guard_armed_[i] && Crossed({false, i}, guard_prev_[i], g)) {
+      const std::size_t k = m.urgent[i];
+      if (!fire || automaton_.transitions()[k].priority > automaton_.transitions()[*fire].priority) {
+        fire = k;
+      }
+    }
+    guard_end_[i] = g;
+  }
+  if (fire) {
+    trajectory_.Append(t, state_.mode, PointKind::kPreJump, state_.x);
+    Fire(*fire, t, state_.x);
+    return;
+  }
+  for (std::size_t i = 0; i < m.urgent.size(); ++i) {
+    guard_prev_[i] = guard_end_[i];
+    if (!guard_armed_[i]) guard_armed_[i] = StrictlyPreCrossing(i, guard_end_[i]);
+  }
+  if (m.mode->has_invariant()) {
+    const double inv = m.mode->Invariant(t, state_.x, state_.discrete);
+    if (inv < 0.0) {
+      trajectory_.Append(t, state_.mode, PointKind::kPreJump, state_.x);
+      FireAtInvariantBoundary(t, state_.x);
+      return;
+    }
+    invariant_prev_ = inv;
+  }
+}
+
+void Simulator::EnterMode(ModeId id, double t) {
+  ModeData& m = *modes_[id];
+  if (m.dp) m.dp->Reset();
+  m.f0_valid = false;
+  for (std::size_t i = 0; i < m.urgent.size(); ++i) {
+    const double g = Evaluate({false, i}, t, state_.x);
+    guard_prev_[i] = g;
+    guard_armed_[i] = StrictlyPreCrossing(i, g);
+  }
+  if (m.mode->has_invariant()) {
+    invariant_prev_ = m.mode->Invariant(t, state_.x, state_.discrete);
+    if (!(invariant_prev_ >= 0.0)) {
+      throw BlockedError("Simulator: at t = " + Num(t) + " s mode '" + std::string(m.mode->name()) +
+                         "' was entered outside its invariant (invariant = " +
+                         Num(invariant_prev_) + ")");
+    }
+  }
+}
+
+// Re-arming rule (see the class comment): a guard arms only strictly on its pre-crossing side.
+bool Simulator::StrictlyPreCrossing(std::size_t i, double g) const {
+  const ModeData& m = *modes_[state_.mode];
+  switch (automaton_.transitions()[m.urgent[i]].guard.direction) {
+    case TriggerDirection::kPositiveToNonPositive: return g > 0.0;
+    case TriggerDirection::kNonPositiveToPositive: return g < 0.0;
+    case TriggerDirection::kEither: return g != 0.0;
+  }
+  return false;
+}
+
+// ---- one step -----------------------------------------------------------------------------
+
+void Simulator::InterpolateStep(double t, Vector& out) const {
+  const ModeData& m = *modes_[state_.mode];
+  if (m.dp) {
+    m.dp->Interpolate(t, out);
+    return;
+  }
+  // Cubic Hermite on (x0, f0) at t0 and (x1, f1) at t1: third order, exact at both ends.
+  const double h = step_t1_ - step_t0_;
+  const double s = (t - step_t0_) / h;
+  const double s2 = s * s, s3 = s2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s;
+  const double h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+  out = h00 * state_.x + (h10 * h) * m.f0 + h01 * m.x1 + (h11 * h) * m.f1;
+}
+
+double Simulator::Evaluate(WitnessRef w, double t, const Vector& x) {
+  const ModeData& m = *modes_[state_.mode];
+  if (w.invariant) return m.mode->Invariant(t, x, state_.discrete);
+  ++guard_evaluations_;
+  return automaton_.transitions()[m.urgent[w.index]].guard.function(t, x, state_.discrete);
+}
+
+double Simulator::EvaluateInStep(WitnessRef w, double t) {
+  ModeData& m = *modes_[state_.mode];
+  InterpolateStep(t, m.x_at);
+  return Evaluate(w, t, m.x_at);
+}
+
+bool Simulator::Side(WitnessRef w, double g) const {
+  return w.invariant ? g >= 0.0 : g > 0.0;
+}
+
+bool Simulator::Crossed(WitnessRef w, double g_prev, double g_now) const {
+  if (w.invariant) return g_prev >= 0.0 && g_now < 0.0;
+  const ModeData& m = *modes_[state_.mode];
+  switch (automaton_.transitions()[m.urgent[w.index]].guard.direction) {
+    case TriggerDirection::kPositiveToNonPositive: return g_prev > 0.0 && g_now <= 0.0;
+    case TriggerDirection::kNonPositiveToPositive: return g_prev <= 0.0 && g_now > 0.0;
+    case TriggerDirection::kEither: return (g_prev > 0.0) != (g_now > 0.0);
+  }
+  return false;
+}
+
+// Searches [a, b], with ga and gb on the same side, for a sub-interval where the side changed,
+// using the guard's rate bound L: over [a, b] the guard stays on its side if the tent bound
+// (|ga| + |gb| - L (b - a)) / 2 is positive. Depth-first, left first, so the earliest is found.
+bool Simulator::FindHidden(WitnessRef w, double a, double ga, double b, double gb, int depth,
+                           double& lo, double& glo, double& hi, double& ghi) {
+  const ModeData& m = *modes_[state_.mode];
+  const double rate = automaton_.transitions()[m.urgent[w.index]].guard.max_rate;
+  if (0.5 * (std::abs(ga) + std::abs(gb) - rate * (b - a)) > 0.0) return false;
+  if (b - a <= options_.event_time_tolerance || depth > 60) return false;
+  const double mid = 0.5 * (a + b);
+  const double gm = EvaluateInStep(w, mid);
+  if (Side(w, gm) != Side(w, ga)) {
+    lo = a, glo = ga, hi = mid, ghi = gm;
+    return true;
+  }
+  return FindHidden(w, a, ga, mid, gm, depth + 1, lo, glo, hi, ghi) ||
+         FindHidden(w, mid, gm, b, gb, depth + 1, lo, glo, hi, ghi);
+}
+
+// Illinois regula falsi on [a, b] with the witness on its pre side at a and past it at b.
+// Returns the far end of the final bracket (width <= event_time_tolerance).
+double Simulator::Localize(WitnessRef w, double a, double ga, double b, double gb) {
+  const bool pre = Side(w, ga);
+  const double tol = options_.event_time_tolerance;
+  int retained = 0;  // +1: a kept last time, -1: b kept last time
+  double fa = ga, fb = gb;
+  for (int iter = 0; iter < 200 && b - a > tol; ++iter) {
+    double c = (fa != fb) ? b - fb * (b - a) / (fb - fa) : 0.5 * (a + b);
+    // Keep c strictly inside, and bisect every fourth iteration to guarantee shrinkage.
+    if (!(c > a && c < b) || iter % 4 == 3) c = 0.5 * (a + b);
+    const double gc = EvaluateInStep(w, c);
+    if (Side(w, gc) == pre) {
+      a = c;
+      fa = gc;
+      if (retained == +1) fb *= 0.5;
+      retained = +1;
+    } else {
+      b = c;
+      fb = gc;
+      if (retained == -1) fa *= 0.5;
+      retained = -1;
+    }
+  }
+  return b;
+}
+
+struct Simulator::Candidate {
+  double time = kInf;
+  int priority = std::numeric_limits<int>::min();
+  std::size_t order = 0;  // transition index, or past-the-end for the invariant
+  bool invariant = false;
+};
+
+void Simulator::StepOnce(double t_stop) {
+  ModeData& m = *modes_[state_.mode];
+  const Mode& mode = *m.mode;
+  const Vector& discrete = state_.discrete;
+  auto flow = [&mode, &discrete](double t, const Vector& x, Vector& xdot) {
+    mode.Flow(t, x, discrete, xdot);
+  };
+  const double t0 = state_.time;
+  double t1;
+  if (m.dp) {
+    if (!(h_ > 0.0)) h_ = m.dp->InitialStep(flow, t0, state_.x, t_stop - t0);
+    for (;;) {
+      const bool last = t0 + h_ >= t_stop;
+      const double h = last ? t_stop - t0 : h_;
+      const double floor = std::max(options_.dormand_prince.min_step,
+                                    16.0 * std::numeric_limits<double>::epsilon() * std::abs(t0));
+      if (h < floor && !last) {
+        throw std::runtime_error("Simulator: step size " + Num(h) + " s fell below min_step at t = " +
+                                 Num(t0) + " s in mode '" + std::string(mode.name()) + "'");
+      }
+      m.x1 = state_.x;
+      const DormandPrinceStepResult r = m.dp->TryStep(flow, t0, h, m.x1);
+      if (r.accepted) {
+        t1 = last ? t_stop : t0 + h;
+        if (!last || r.next_step > h_) h_ = r.next_step;
+        break;
+      }
+      ++rejected_steps_;
+      h_ = r.next_step;
+    }
+  } else {
+    const double h = std::min(options_.rk4_step, t_stop - t0);
+    if (!m.f0_valid) flow(t0, state_.x, m.f0);
+    m.x1 = state_.x;
+    m.rk4->Step(flow, t0, h, m.x1, m.f0);
+    t1 = (t0 + options_.rk4_step >= t_stop) ? t_stop : t0 + h;
+    flow(t1, m.x1, m.f1);
+  }
+  step_t0_ = t0;
+  step_t1_ = t1;
+  ++accepted_steps_;
+
+  // Witnesses over [t0, t1].
+  Candidate best;
+  const auto& trs = automaton_.transitions();
+  const double tol = options_.event_time_tolerance;
+  auto consider = [&](const Candidate& c) {
+    const bool earlier = c.time < best.time - tol;
+    const bool tie = std::abs(c.time - best.time) <= tol;
+    const bool preferred = !c.invariant && (best.invariant || c.priority > best.priority ||
+                                            (c.priority == best.priority && c.order < best.order));
+    if (earlier || (tie && preferred)) best = c;
+  };
+  for (std::size_t i = 0; i < m.urgent.size(); ++i) {
+    const WitnessRef w{false, i};
+    const double g1 = Evaluate(w, t1, m.x1);
+    guard_end_[i] = g1;
+    if (!guard_armed_[i]) {
+      // Disarmed since the last jump: it may have armed and crossed inside this very step (a
+      // ball leaving the floor and landing again within one step). Look at a few interior
+      // points of the dense output for the first one strictly on the pre-crossing side.
+      if (StrictlyPreCrossing(i, g1)) continue;
+      constexpr int kProbes = 4;
+      for (int p = 1; p <= kProbes; ++p) {
+        const double tp = t0 + (t1 - t0) * p / (kProbes + 1);
+        const double gp = EvaluateInStep(w, tp);
+        if (!StrictlyPreCrossing(i, gp)) continue;
+        if (Crossed(w, gp, g1)) {
+          const Transition& tr = trs[m.urgent[i]];
+          consider({Localize(w, tp, gp, t1, g1), tr.priority, m.urgent[i], false});
+        }
+        break;
+      }
+      continue;
+    }
+    double lo = t0, glo = guard_prev_[i], hi = t1, ghi = g1;
+    bool bracketed = Crossed(w, guard_prev_[i], g1);
+    if (!bracketed && std::isfinite(trs[m.urgent[i]].guard.max_rate)) {
+      bracketed = FindHidden(w, t0, guard_prev_[i], t1, g1, 0, lo, glo, hi, ghi) &&
+                  Crossed(w, glo, ghi);
+    }
+    if (bracketed) {
+      const Transition& tr = trs[m.urgent[i]];
+      consider({Localize(w, lo, glo, hi, ghi), tr.priority, m.urgent[i], false});
+    }
+  }
+  double inv1 = 0.0;
+  if (mode.has_invariant()) {
+    const WitnessRef w{true, 0};
+    inv1 = Evaluate(w, t1, m.x1);
+    if (Crossed(w, invariant_prev_, inv1)) {
+      consider({Localize(w, t0, invariant_prev_, t1, inv1), std::numeric_limits<int>::min(),
+                trs.size(), true});
+    }
+  }
+
+  if (best.time < kInf) {
+    InterpolateStep(best.time, m.x_at);
+    trajectory_.Append(best.time, state_.mode, PointKind::kPreJump, m.x_at);
+    if (best.invariant) {
+      FireAtInvariantBoundary(best.time, m.x_at);
+    } else {
+      Fire(best.order, best.time, m.x_at);
+    }
+    return;
+  }
+
+  // No event: commit the step.
+  state_.time = t1;
+  std::swap(state_.x, m.x1);  // same size: the buffers trade places, nothing is allocated
+  if (m.rk4) {
+    std::swap(m.f0, m.f1);
+    m.f0_valid = true;
+  }
+  for (std::size_t i = 0; i < m.urgent.size(); ++i) {
+    const double g = guard_end_[i];
+    guard_prev_[i] = g;
+    if (!guard_armed_[i]) guard_armed_[i] = StrictlyPreCrossing(i, g);
+  }
+  invariant_prev_ = inv1;
+  if (options_.record_steps) trajectory_.Append(t1, state_.mode, PointKind::kStep, state_.x);
+}
+
+// ---- jumps --------------------------------------------------------------------------------
+
+void Simulator::FireAtInvariantBoundary(double t, const Vector& x) {
+  const ModeData& m = *modes_[state_.mode];
+  const auto& trs = automaton_.transitions();
+  std::optional<std::size_t> choice;
+  for (std::size_t k : m.permissive) {
+    const Witness& g = trs[k].guard;
+    const double value = g.function(t, x, state_.discrete);
+    ++guard_evaluations_;
+    const bool enabled = g.direction == TriggerDirection::kEither ||
+                         (g.direction == TriggerDirection::kPositiveToNonPositive && value <= 0.0) ||
+                         (g.direction == TriggerDirection::kNonPositiveToPositive && value > 0.0);
+    if (enabled && (!choice || trs[k].priority > trs[*choice].priority)) choice = k;
+  }
+  if (!choice) {
+    throw BlockedError("Simulator: at t = " + Num(t) + " s the state leaves the invariant of mode '" +
+                       std::string(m.mode->name()) + "' and no permissive transition is enabled");
+  }
+  Fire(*choice, t, x);
+}
+
+void Simulator::Fire(std::size_t k, double t, const Vector& x_pre) {
+  const Transition& tr = automaton_.transitions()[k];
+  const ModeId from = state_.mode;
+  const ModeId to = automaton_.FindMode(tr.target);
+  ModeData& target = *modes_[to];
+  if (tr.reset) {
+    target.x_post.setZero(target.size);
+    tr.reset(t, x_pre, state_.discrete, target.x_post);
+    if (target.x_post.size() != target.size) {
+      throw StateSizeMismatchError("Simulator: the reset of transition '" + tr.name + "' (" +
+                                   tr.source + " -> " + tr.target + ") produced a state of size " +
+                                   std::to_string(target.x_post.size()) + ", mode '" + tr.target +
+                                   "' has state size " + std::to_string(target.size));
+    }
+  } else {
+    target.x_post = x_pre;
+  }
+  events_.Append(t, k, from, to, x_pre, target.x_post);
+  state_.mode = to;
+  state_.time = t;
+  state_.x = target.x_post;
+  ++state_.jumps;
+  // A jump is a discontinuity: let the adaptive integrator pick its first step afresh
+  // (Hairer's heuristic), small enough for the re-armed guards to be seen again.
+  h_ = 0.0;
+  trajectory_.Append(t, to, PointKind::kPostJump, state_.x);
+  CheckZeno(t, k);
+  EnterMode(to, t);
+}
+
+void Simulator::CheckZeno(double t, std::size_t k) {
+  // recent_jumps_ holds the last N+1 jump times; the oldest is overwritten next.
+  const std::size_t n = recent_jumps_.size();
+  recent_jumps_[recent_next_] = t;
+  recent_next_ = (recent_next_ + 1) % n;
+  const double oldest = recent_jumps_[recent_next_ % n];
+  if (t - oldest <= options_.zeno_window) {
+    const Transition& tr = automaton_.transitions()[k];
+    throw ZenoError("Simulator: Zeno behaviour at t = " + Num(t) + " s: " + std::to_string(n) +
+                        " jumps within " + Num(t - oldest) + " s (limit: more than " +
+                        std::to_string(options_.zeno_max_jumps) + " within " +
+                        Num(options_.zeno_window) + " s), last by transition '" + tr.name +
+                        "' from mode '" + tr.source + "' to mode '" + tr.target + "'",
+                    t);
+  }
+}
+
+// ---- CSV ------------------------------------------------------------------------------------
+
+namespace {
+
+const char* KindName(PointKind k) {
+  switch (k) {
+    case PointKind::kInitial: return "initial";
+    case PointKind::kStep: return "step";
+    case PointKind::kPreJump: return "pre_jump";
+    case PointKind::kPostJump: return "post_jump";
+    case PointKind::kInput: return "input";
+  }
+  return "?";
+}
+
+void WriteState(std::ostream& out, const Eigen::Map<const Vector>& x, char sep) {
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (i > 0) out << sep;
+    out << x[i];
+  }
+}
+
+}  // namespace
+
+void Simulator::WriteTrajectoryCsv(std::ostream& out) const {
+  Eigen::Index width = 0;
+  for (const auto& m : modes_) width = std::max(width, m->size);
+  const auto precision = out.precision(17);
+  out << "t_s,mode,kind";
+  for (Eigen::Index i = 0; i < width; ++i) out << ",x" << i;
+  out << '\n';
+  for (std::size_t p = 0; p < trajectory_.size(); ++p) {
+    const auto x = trajectory_.state(p);
+    out << trajectory_.time(p) << ',' << automaton_.mode(trajectory_.mode(p)).name() << ','
+        << KindName(trajectory_.kind(p));
+    for (Eigen::Index i = 0; i < width; ++i) {
+      out << ',';
+      if (i < x.size()) out << x[i];
+    }
+    out << '\n';
+  }
+  out.precision(precision);
+}
+
+void Simulator::WriteEventsCsv(std::ostream& out) const {
+  const auto precision = out.precision(17);
+  out << "t_s,transition,from,to,pre_state,post_state\n";
+  for (std::size_t e = 0; e < events_.size(); ++e) {
+    out << events_.time(e) << ',' << automaton_.transitions()[events_.transition(e)].name << ','
+        << automaton_.mode(events_.from(e)).name() << ',' << automaton_.mode(events_.to(e)).name()
+        << ',';
+    WriteState(out, events_.pre_state(e), ' ');
+    out << ',';
+    WriteState(out, events_.post_state(e), ' ');
+    out << '\n';
+  }
+  out.precision(precision);
+}
+
+}  // namespace heliguard::automaton
