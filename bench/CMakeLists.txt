@@ -3,3 +3,5 @@ find_package(benchmark REQUIRED)
 
 heliguard_program(closed_loop_bench closed_loop_bench.cc
   LIBS heliguard::safety benchmark::benchmark)
+heliguard_program(automaton_bench automaton_bench.cc
+  LIBS heliguard::automaton benchmark::benchmark)

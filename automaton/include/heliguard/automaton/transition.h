@@ -27,7 +27,7 @@ enum class TriggerDirection {
 /// subdivides any step over which g could have reached the other side. Without a bound, cap
 /// the step (SimulatorOptions::max_step, or the RK4 step) below the shortest excursion.
 struct Witness {
-  std::function<double(double t, const Vector& x, const Vector& discrete)> function;
+  std::function<double(double t, const Vector& x, const Vector& discrete)> function{};
   TriggerDirection direction = TriggerDirection::kPositiveToNonPositive;
   double max_rate = std::numeric_limits<double>::infinity();  ///< (unit of g)/s, > 0
 };
@@ -50,11 +50,13 @@ using ResetMap =
 
 /// A transition from `source` to `target` (mode names).
 struct Transition {
-  std::string name;    ///< shown in errors and in the event log
-  std::string source;  ///< source mode name
-  std::string target;  ///< target mode name
-  Witness guard;
-  ResetMap reset;      ///< empty: identity
+  // Every member has a default, so that designated initializers may leave any out (and
+  // -Wmissing-field-initializers stays quiet for users who build with -Wextra).
+  std::string name{};    ///< shown in errors and in the event log
+  std::string source{};  ///< source mode name
+  std::string target{};  ///< target mode name
+  Witness guard{};
+  ResetMap reset{};      ///< empty: identity
   int priority = 0;    ///< among simultaneous events the highest priority fires
   TransitionKind kind = TransitionKind::kUrgent;
 };
