@@ -207,6 +207,32 @@ TEST(SimulatorTest, ShortExcursionIsFoundOnlyWithARateBound) {
   EXPECT_NEAR(bounded.events().time(0), 0.99, 1e-8);
 }
 
+// Two guards crossing at the same instant: the higher priority fires; at equal priority, the
+// first declared.
+TEST(SimulatorTest, PriorityBreaksTiesBetweenSimultaneousCrossings) {
+  for (int low_first : {0, 1}) {
+    HybridAutomaton a;
+    auto clock = [](double, const Vector&, const Vector&, Vector& xd) { xd[0] = 1.0; };
+    for (const char* name : {"a", "low", "high"}) a.AddMode(std::make_shared<LambdaMode>(name, 1, clock));
+    auto at_two = [](double, const Vector& x, const Vector&) { return 2.0 - x[0]; };
+    Transition low{"to_low", "a", "low", {at_two}, {}, 1, TransitionKind::kUrgent};
+    Transition high{"to_high", "a", "high", {at_two}, {}, 5, TransitionKind::kUrgent};
+    if (low_first) {
+      a.AddTransition(low);
+      a.AddTransition(high);
+    } else {
+      a.AddTransition(high);
+      a.AddTransition(low);
+    }
+    Simulator sim(a, Tight(Integrator::kRk4));
+    sim.Initialize("a", 0.0, Vector{{0.0}});
+    sim.AdvanceTo(3.0);
+    ASSERT_EQ(sim.events().size(), 1u);
+    EXPECT_EQ(sim.automaton().mode(sim.state().mode).name(), "high");
+    EXPECT_NEAR(sim.events().time(0), 2.0, 1e-8);
+  }
+}
+
 // A guard the reset puts exactly at zero: it fires at its crossing, not again right after.
 TEST(SimulatorTest, ResetThatLeavesTheGuardAtZeroFiresOnce) {
   for (TriggerDirection dir : {TriggerDirection::kNonPositiveToPositive, TriggerDirection::kEither}) {
