@@ -1,2 +1,7 @@
-# heliguard::reach: avoid sets (closed form, CGAL polygons, Ipopt validation). Empty so far.
-heliguard_library(reach DEPENDS Eigen3::Eigen)
+# heliguard::reach: avoid sets (closed form, CGAL polygons, Ipopt validation). CGAL and Ipopt are
+# private: no public header includes them.
+heliguard_library(reach
+  SOURCES
+    src/avoid_set.cc
+  DEPENDS
+    Eigen3::Eigen)

@@ -36,3 +36,4 @@ add_test(NAME install_consumer
     -DEXTRA_FLAGS=${consumer_flags}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+heliguard_test(reach_avoid_set_test LIBS heliguard::reach)
