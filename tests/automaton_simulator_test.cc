@@ -233,15 +233,77 @@ TEST(SimulatorTest, PriorityBreaksTiesBetweenSimultaneousCrossings) {
   }
 }
 
+// Crossings at 1.0 (low priority) and 1.0 + 5e-10 s (high priority), different functions, in
+// the same step: within the 1e-9 s tolerance they are simultaneous, so the high one fires.
+TEST(SimulatorTest, PriorityWinsWithinTheTimeTolerance) {
+  HybridAutomaton a;
+  auto clock = [](double, const Vector&, const Vector&, Vector& xd) { xd[0] = 1.0; };
+  for (const char* name : {"a", "low", "high"}) a.AddMode(std::make_shared<LambdaMode>(name, 1, clock));
+  a.AddTransition({.name = "to_low", .source = "a", .target = "low",
+                   .guard = {[](double, const Vector& x, const Vector&) { return 1.0 - x[0]; }},
+                   .priority = 1});
+  a.AddTransition({.name = "to_high", .source = "a", .target = "high",
+                   .guard = {[](double, const Vector& x, const Vector&) { return 3.0 * (1.0 + 5e-10 - x[0]); }},
+                   .priority = 2});
+  Simulator sim(a, Tight(Integrator::kRk4));
+  sim.Initialize("a", 0.0, Vector{{0.3005}});  // both crossings fall mid-step (near t = 0.6995)
+  sim.AdvanceTo(2.0);
+  ASSERT_EQ(sim.events().size(), 1u);
+  EXPECT_EQ(sim.automaton().mode(sim.state().mode).name(), "high");
+}
+
+// g = -(x - 0.2)(x - 0.4)(x - 2.9) crosses downwards at 0.2 and 2.9 inside one 3 s RK4 step.
+// With a rate bound (|g'| <= 20 on [0, 3]) the earliest crossing is found, not the last.
+TEST(SimulatorTest, RateBoundFindsTheEarliestOfSeveralCrossingsInOneStep) {
+  SimulatorOptions o = Tight(Integrator::kRk4);
+  o.rk4_step = 3.0;
+  auto cubic = [](double x) { return -(x - 0.2) * (x - 0.4) * (x - 2.9); };
+  Simulator sim = ClockWithGuard(cubic, TriggerDirection::kPositiveToNonPositive, o, 20.0);
+  sim.AdvanceTo(3.0);
+  ASSERT_EQ(sim.events().size(), 1u);
+  EXPECT_NEAR(sim.events().time(0), 0.2, 1e-8);
+}
+
+TEST(SimulatorTest, CrossingExactlyAtTheFinalTimeFires) {
+  Simulator sim = ClockWithGuard([](double x) { return 1.5 - x; }, TriggerDirection::kPositiveToNonPositive,
+                                 Tight(Integrator::kRk4));
+  sim.AdvanceTo(1.5);
+  ASSERT_EQ(sim.events().size(), 1u);
+  EXPECT_DOUBLE_EQ(sim.events().time(0), 1.5);
+}
+
+// A discrete input that breaks the invariant takes the enabled permissive exit at its time.
+TEST(SimulatorTest, DiscreteInputThatBreaksTheInvariantTakesThePermissiveExit) {
+  HybridAutomaton a;
+  auto clock = [](double, const Vector&, const Vector&, Vector& xd) { xd[0] = 1.0; };
+  a.AddMode(std::make_shared<LambdaMode>("a", 1, clock,
+                                         [](double, const Vector&, const Vector& d) { return 0.5 - d[0]; }));
+  a.AddMode(std::make_shared<LambdaMode>("b", 1, clock));
+  a.AddTransition({.name = "leave", .source = "a", .target = "b",
+                   .guard = {.function = [](double, const Vector&, const Vector&) { return 1.0; },
+                             .direction = TriggerDirection::kEither},
+                   .kind = TransitionKind::kPermissive});
+  Simulator sim(a, Tight(Integrator::kDormandPrince));
+  sim.Initialize("a", 0.0, Vector{{0.0}}, Vector{{0.0}});
+  sim.ScheduleEvent("forbid", 0.75, [](double, const Vector&, Vector& d) { d[0] = 1.0; });
+  sim.AdvanceTo(2.0);
+  ASSERT_EQ(sim.events().size(), 1u);
+  EXPECT_DOUBLE_EQ(sim.events().time(0), 0.75);
+  EXPECT_EQ(sim.state().mode, 1u);
+}
+
 // A guard the reset puts exactly at zero: it fires at its crossing, not again right after.
 TEST(SimulatorTest, ResetThatLeavesTheGuardAtZeroFiresOnce) {
-  for (TriggerDirection dir : {TriggerDirection::kNonPositiveToPositive, TriggerDirection::kEither}) {
+  for (TriggerDirection dir : {TriggerDirection::kNonPositiveToPositive, TriggerDirection::kEither,
+                               TriggerDirection::kPositiveToNonPositive}) {
     HybridAutomaton a;
     a.AddMode(std::make_shared<LambdaMode>("a", 1, [](double, const Vector&, const Vector&, Vector& xd) {
       xd[0] = 1.0;
     }));
     Transition t{"hit", "a", "a", {}, {}, 0, TransitionKind::kUrgent};
-    t.guard.function = [](double, const Vector& x, const Vector&) { return x[0] - 1.0; };
+    // x - 1 crosses upwards at x = 1; for the falling direction use 1 - x (same crossing).
+    const double sign = dir == TriggerDirection::kPositiveToNonPositive ? -1.0 : 1.0;
+    t.guard.function = [sign](double, const Vector& x, const Vector&) { return sign * (x[0] - 1.0); };
     t.guard.direction = dir;
     t.reset = [](double, const Vector&, Vector&, Vector& post) { post[0] = 1.0; };
     a.AddTransition(t);
@@ -267,6 +329,18 @@ HybridAutomaton PermissiveClock(double enabled_from) {
   t.guard.direction = TriggerDirection::kNonPositiveToPositive;
   a.AddTransition(t);
   return a;
+}
+
+TEST(SimulatorTest, FailedInitializeLeavesNoRunAndPeriodicInputsStartAtTheRun) {
+  Simulator sim(PermissiveClock(1.0));
+  EXPECT_THROW(sim.Initialize("a", 0.0, Vector{{6.0}}), InvariantViolationError);
+  EXPECT_THROW(sim.AdvanceTo(1.0), std::logic_error);
+  EXPECT_THROW(sim.ScheduleEvent("early", 1.0, [](double, const Vector&, Vector&) {}), std::logic_error);
+  int calls = 0;
+  sim.AddPeriodicUpdate("fast", 1e-3, 0.0, [&calls](double, const Vector&, Vector&) { ++calls; });
+  sim.Initialize("a", 100.0, Vector{{0.0}});  // the samples before t0 = 100 s are not replayed
+  sim.AdvanceTo(100.0105);
+  EXPECT_EQ(calls, 11);  // 100.000, 100.001, ..., 100.010
 }
 
 TEST(SimulatorTest, PermissiveTransitionIsNotTakenWhileTheInvariantHolds) {

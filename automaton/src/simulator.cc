@@ -114,6 +114,8 @@ Simulator::Simulator(HybridAutomaton automaton, SimulatorOptions options)
     }
     modes_.push_back(std::move(data));
   }
+  for (const Transition& tr : automaton_.transitions()) target_of_.push_back(automaton_.FindMode(tr.target));
+  candidates_.reserve(most_urgent + 1);
   guard_prev_.assign(most_urgent, 0.0);
   guard_armed_.assign(most_urgent, 0);
   guard_end_.assign(most_urgent, 0.0);
@@ -137,21 +139,25 @@ void Simulator::Initialize(std::string_view mode_name, double t0, const Vector& 
                                  std::to_string(x0.size()) + ", the mode's state size is " +
                                  std::to_string(m.size));
   }
-  state_ = HybridState{id, t0, 0, x0, discrete};
+  // Validate before touching the simulator, so that a failed Initialize() leaves it as it was.
+  initialized_ = false;
   if (m.mode->has_invariant()) {
-    const double inv = m.mode->Invariant(t0, x0, state_.discrete);
+    const double inv = m.mode->Invariant(t0, x0, discrete);
     if (!(inv >= 0.0)) {
       throw InvariantViolationError("Simulator::Initialize: the initial state is outside the "
                                     "invariant of mode '" + std::string(mode_name) +
                                     "' (invariant = " + Num(inv) + " < 0)");
     }
   }
+  state_ = HybridState{id, t0, 0, x0, discrete};
+  discrete_scratch_ = discrete;
   trajectory_.Clear();
   events_.Clear();
+  scheduled_.clear();
   std::fill(recent_jumps_.begin(), recent_jumps_.end(), -kInf);
   recent_next_ = 0;
   accepted_steps_ = rejected_steps_ = guard_evaluations_ = 0;
-  for (Input& p : periodic_) p.count = 0;
+  for (Input& p : periodic_) p.count = FirstCount(p, t0);
   h_ = 0.0;
   initialized_ = true;
   trajectory_.Append(t0, id, PointKind::kInitial, state_.x);
@@ -169,11 +175,26 @@ void Simulator::AddPeriodicUpdate(std::string name, double period, double first_
                                 Num(first_time) + " s is not finite");
   }
   if (!update) throw std::invalid_argument("Simulator::AddPeriodicUpdate('" + name + "'): empty update");
-  periodic_.push_back(Input{std::move(name), period, first_time, 0, std::move(update)});
+  Input input{std::move(name), period, first_time, 0, std::move(update)};
+  if (initialized_) input.count = FirstCount(input, state_.time);
+  periodic_.push_back(std::move(input));
+}
+
+// Index of the first sample at or after t: a periodic input does not replay the samples it
+// would have had before the run started.
+long Simulator::FirstCount(const Input& p, double t) {
+  if (t <= p.first) return 0;
+  long k = static_cast<long>(std::ceil((t - p.first) / p.period));
+  while (k > 0 && p.first + static_cast<double>(k - 1) * p.period >= t) --k;
+  return k;
 }
 
 void Simulator::ScheduleEvent(std::string name, double time, DiscreteUpdate update) {
-  if (!std::isfinite(time) || (initialized_ && time < state_.time)) {
+  if (!initialized_) {
+    throw std::logic_error("Simulator::ScheduleEvent('" + name +
+                           "'): events belong to a run: call Initialize() first");
+  }
+  if (!std::isfinite(time) || time < state_.time) {
     throw std::invalid_argument("Simulator::ScheduleEvent('" + name + "'): time = " + Num(time) +
                                 " s is not finite or already past (now " + Num(state_.time) + " s)");
   }
@@ -248,7 +269,6 @@ void Simulator::ReevaluateAfterDiscreteChange(double t) {
     guard_end_[i] = g;
   }
   if (fire) {
-    trajectory_.Append(t, state_.mode, PointKind::kPreJump, state_.x);
     Fire(*fire, t, state_.x);
     return;
   }
@@ -259,7 +279,6 @@ void Simulator::ReevaluateAfterDiscreteChange(double t) {
   if (m.mode->has_invariant()) {
     const double inv = m.mode->Invariant(t, state_.x, state_.discrete);
     if (inv < 0.0) {
-      trajectory_.Append(t, state_.mode, PointKind::kPreJump, state_.x);
       FireAtInvariantBoundary(t, state_.x);
       return;
     }
@@ -363,10 +382,11 @@ bool Simulator::FindHidden(WitnessRef w, double a, double ga, double b, double g
 
 // Illinois regula falsi on [a, b] with the witness on its pre side at a and past it at b.
 // Returns the far end of the final bracket (width <= event_time_tolerance).
-double Simulator::Localize(WitnessRef w, double a, double ga, double b, double gb) {
+double Simulator::Localize(WitnessRef w, double a, double ga, double b, double gb, double& lo) {
   const bool pre = Side(w, ga);
-  const double tol = options_.event_time_tolerance;
-  int retained = 0;  // +1: a kept last time, -1: b kept last time
+  const double tol = std::max(options_.event_time_tolerance,
+                              8.0 * std::numeric_limits<double>::epsilon() * std::abs(b));
+  int retained = 0;  // +1: the last update moved a (b was kept), -1: it moved b
   double fa = ga, fb = gb;
   for (int iter = 0; iter < 200 && b - a > tol; ++iter) {
     double c = (fa != fb) ? b - fb * (b - a) / (fb - fa) : 0.5 * (a + b);
@@ -385,15 +405,28 @@ double Simulator::Localize(WitnessRef w, double a, double ga, double b, double g
       retained = -1;
     }
   }
+  lo = a;
   return b;
 }
 
-struct Simulator::Candidate {
-  double time = kInf;
-  int priority = std::numeric_limits<int>::min();
-  std::size_t order = 0;  // transition index, or past-the-end for the invariant
-  bool invariant = false;
-};
+// The earliest crossing in [a, b], where the witness is on its pre side at a and past it at b.
+// Without a rate bound that is the crossing Illinois converges to (with several crossings in
+// one step it may be a later one: cap the step). With a rate bound, the part before the found
+// bracket is searched again with FindHidden until no earlier side change can exist.
+double Simulator::EarliestCrossing(WitnessRef w, double a, double ga, double b, double gb) {
+  double lo = a;
+  double t = Localize(w, a, ga, b, gb, lo);
+  const bool bounded = !w.invariant &&
+                       std::isfinite(automaton_.transitions()[modes_[state_.mode]->urgent[w.index]]
+                                         .guard.max_rate);
+  while (bounded && lo > a) {
+    const double g_lo = EvaluateInStep(w, lo);
+    double l2, gl2, h2, gh2;
+    if (!FindHidden(w, a, ga, lo, g_lo, 0, l2, gl2, h2, gh2)) break;
+    t = Localize(w, l2, gl2, h2, gh2, lo);
+  }
+  return t;
+}
 
 void Simulator::StepOnce(double t_stop) {
   ModeData& m = *modes_[state_.mode];
@@ -426,30 +459,27 @@ void Simulator::StepOnce(double t_stop) {
       h_ = r.next_step;
     }
   } else {
-    const double h = std::min(options_.rk4_step, t_stop - t0);
+    // Snap to t_stop when a full step would land within a few ulps of it, so that accumulated
+    // rounding never leaves a sliver step.
+    const bool last =
+        t0 + options_.rk4_step >= t_stop - 8.0 * std::numeric_limits<double>::epsilon() * std::abs(t_stop);
+    const double h = last ? t_stop - t0 : options_.rk4_step;
     if (!m.f0_valid) flow(t0, state_.x, m.f0);
     m.x1 = state_.x;
     m.rk4->Step(flow, t0, h, m.x1, m.f0);
-    t1 = (t0 + options_.rk4_step >= t_stop) ? t_stop : t0 + h;
+    t1 = last ? t_stop : t0 + h;
     flow(t1, m.x1, m.f1);
   }
   step_t0_ = t0;
   step_t1_ = t1;
   ++accepted_steps_;
 
-  // Witnesses over [t0, t1].
-  Candidate best;
+  // Witnesses over [t0, t1]: collect every crossing, then pick.
+  candidates_.clear();
   const auto& trs = automaton_.transitions();
-  const double tol = options_.event_time_tolerance;
-  auto consider = [&](const Candidate& c) {
-    const bool earlier = c.time < best.time - tol;
-    const bool tie = std::abs(c.time - best.time) <= tol;
-    const bool preferred = !c.invariant && (best.invariant || c.priority > best.priority ||
-                                            (c.priority == best.priority && c.order < best.order));
-    if (earlier || (tie && preferred)) best = c;
-  };
   for (std::size_t i = 0; i < m.urgent.size(); ++i) {
     const WitnessRef w{false, i};
+    const Transition& tr = trs[m.urgent[i]];
     const double g1 = Evaluate(w, t1, m.x1);
     guard_end_[i] = g1;
     if (!guard_armed_[i]) {
@@ -463,8 +493,7 @@ void Simulator::StepOnce(double t_stop) {
         const double gp = EvaluateInStep(w, tp);
         if (!StrictlyPreCrossing(i, gp)) continue;
         if (Crossed(w, gp, g1)) {
-          const Transition& tr = trs[m.urgent[i]];
-          consider({Localize(w, tp, gp, t1, g1), tr.priority, m.urgent[i], false});
+          candidates_.push_back({EarliestCrossing(w, tp, gp, t1, g1), tr.priority, m.urgent[i], false});
         }
         break;
       }
@@ -472,13 +501,12 @@ void Simulator::StepOnce(double t_stop) {
     }
     double lo = t0, glo = guard_prev_[i], hi = t1, ghi = g1;
     bool bracketed = Crossed(w, guard_prev_[i], g1);
-    if (!bracketed && std::isfinite(trs[m.urgent[i]].guard.max_rate)) {
+    if (!bracketed && std::isfinite(tr.guard.max_rate)) {
       bracketed = FindHidden(w, t0, guard_prev_[i], t1, g1, 0, lo, glo, hi, ghi) &&
                   Crossed(w, glo, ghi);
     }
     if (bracketed) {
-      const Transition& tr = trs[m.urgent[i]];
-      consider({Localize(w, lo, glo, hi, ghi), tr.priority, m.urgent[i], false});
+      candidates_.push_back({EarliestCrossing(w, lo, glo, hi, ghi), tr.priority, m.urgent[i], false});
     }
   }
   double inv1 = 0.0;
@@ -486,18 +514,31 @@ void Simulator::StepOnce(double t_stop) {
     const WitnessRef w{true, 0};
     inv1 = Evaluate(w, t1, m.x1);
     if (Crossed(w, invariant_prev_, inv1)) {
-      consider({Localize(w, t0, invariant_prev_, t1, inv1), std::numeric_limits<int>::min(),
-                trs.size(), true});
+      candidates_.push_back({EarliestCrossing(w, t0, invariant_prev_, t1, inv1),
+                             std::numeric_limits<int>::min(), trs.size(), true});
     }
   }
 
-  if (best.time < kInf) {
-    InterpolateStep(best.time, m.x_at);
-    trajectory_.Append(best.time, state_.mode, PointKind::kPreJump, m.x_at);
-    if (best.invariant) {
-      FireAtInvariantBoundary(best.time, m.x_at);
+  if (!candidates_.empty()) {
+    // Two passes: the earliest time, then among the crossings within the tolerance of it the
+    // highest priority (the invariant last), then the first declared.
+    double earliest = kInf;
+    for (const Candidate& c : candidates_) earliest = std::min(earliest, c.time);
+    const Candidate* best = nullptr;
+    for (const Candidate& c : candidates_) {
+      if (c.time > earliest + options_.event_time_tolerance) continue;
+      const bool better = !best || (best->invariant && !c.invariant) ||
+                          (c.invariant == best->invariant &&
+                           (c.priority > best->priority ||
+                            (c.priority == best->priority && c.order < best->order)));
+      if (better) best = &c;
+    }
+    const Candidate chosen = *best;
+    InterpolateStep(chosen.time, m.x_at);
+    if (chosen.invariant) {
+      FireAtInvariantBoundary(chosen.time, m.x_at);
     } else {
-      Fire(best.order, best.time, m.x_at);
+      Fire(chosen.order, chosen.time, m.x_at);
     }
     return;
   }
@@ -543,20 +584,24 @@ void Simulator::FireAtInvariantBoundary(double t, const Vector& x) {
 void Simulator::Fire(std::size_t k, double t, const Vector& x_pre) {
   const Transition& tr = automaton_.transitions()[k];
   const ModeId from = state_.mode;
-  const ModeId to = automaton_.FindMode(tr.target);
+  const ModeId to = target_of_[k];
   ModeData& target = *modes_[to];
+  // The reset works on copies: if it throws, the simulator is left as it was before the jump.
   if (tr.reset) {
+    discrete_scratch_ = state_.discrete;
     target.x_post.setZero(target.size);
-    tr.reset(t, x_pre, state_.discrete, target.x_post);
+    tr.reset(t, x_pre, discrete_scratch_, target.x_post);
     if (target.x_post.size() != target.size) {
       throw StateSizeMismatchError("Simulator: the reset of transition '" + tr.name + "' (" +
                                    tr.source + " -> " + tr.target + ") produced a state of size " +
                                    std::to_string(target.x_post.size()) + ", mode '" + tr.target +
                                    "' has state size " + std::to_string(target.size));
     }
+    std::swap(state_.discrete, discrete_scratch_);
   } else {
     target.x_post = x_pre;
   }
+  trajectory_.Append(t, from, PointKind::kPreJump, x_pre);
   events_.Append(t, k, from, to, x_pre, target.x_post);
   state_.mode = to;
   state_.time = t;
@@ -566,8 +611,9 @@ void Simulator::Fire(std::size_t k, double t, const Vector& x_pre) {
   // (Hairer's heuristic), small enough for the re-armed guards to be seen again.
   h_ = 0.0;
   trajectory_.Append(t, to, PointKind::kPostJump, state_.x);
-  CheckZeno(t, k);
+  // Enter first, so that after a ZenoError the simulator is consistent (in the target mode).
   EnterMode(to, t);
+  CheckZeno(t, k);
 }
 
 void Simulator::CheckZeno(double t, std::size_t k) {

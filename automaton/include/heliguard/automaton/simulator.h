@@ -131,14 +131,20 @@ class Simulator {
   void Initialize(std::string_view mode, double t0, const Vector& x0,
                   const Vector& discrete = Vector());
 
-  /// A discrete input every `period` s starting at `first_time` s (a sampled controller with
-  /// zero-order hold: it writes its held output into the discrete variables).
+  /// A discrete input every `period` s at first_time + k period (a sampled controller with
+  /// zero-order hold: it writes its held output into the discrete variables). It persists across
+  /// runs; a run starting at t0 begins with the first sample at or after t0.
   void AddPeriodicUpdate(std::string name, double period, double first_time, DiscreteUpdate update);
   /// A time-stamped discrete input (e.g. an ADS-B report arriving at `time`). Events at the same
-  /// time run in the order they were scheduled. A time already past throws.
+  /// time run in the order they were scheduled. Events belong to a run: schedule them after
+  /// Initialize() (which clears them); before it, or at a time already past, throws.
   void ScheduleEvent(std::string name, double time, DiscreteUpdate update);
 
   /// Runs until `t_final` (s). Throws ZenoError, BlockedError, or the errors of user functions.
+  /// After a ZenoError or a BlockedError the state is the one just after the offending jump (or
+  /// at the invariant's boundary); a reset that throws leaves the simulator as before the jump.
+  /// A crossing of the flow that coincides with the time of a discrete input fires before the
+  /// input is applied; crossings are compared for ties only within the step they are found in.
   void AdvanceTo(double t_final);
 
   const HybridState& state() const { return state_; }
@@ -157,7 +163,6 @@ class Simulator {
 
  private:
   struct ModeData;
-  struct Candidate;
   struct Input {
     std::string name;
     double period = 0.0;  // 0 for a one-off event
@@ -166,6 +171,12 @@ class Simulator {
     DiscreteUpdate update;
   };
 
+  struct Candidate {
+    double time = 0.0;
+    int priority = 0;
+    std::size_t order = 0;  // transition index, or past-the-end for the invariant
+    bool invariant = false;
+  };
   // A witness of the current mode: the guard of urgent transition `index` (position in
   // ModeData::urgent), or the mode's invariant.
   struct WitnessRef {
@@ -174,6 +185,7 @@ class Simulator {
   };
 
   void CheckInitialized() const;
+  static long FirstCount(const Input& p, double t);
   double NextInputTime() const;
   void ProcessInputsAt(double t);
   void StepOnce(double t_stop);
@@ -190,7 +202,8 @@ class Simulator {
   bool Crossed(WitnessRef w, double g_prev, double g_now) const;
   bool FindHidden(WitnessRef w, double a, double ga, double b, double gb, int depth, double& lo,
                   double& glo, double& hi, double& ghi);
-  double Localize(WitnessRef w, double a, double ga, double b, double gb);
+  double Localize(WitnessRef w, double a, double ga, double b, double gb, double& lo);
+  double EarliestCrossing(WitnessRef w, double a, double ga, double b, double gb);
 
   HybridAutomaton automaton_;
   SimulatorOptions options_;
@@ -208,6 +221,9 @@ class Simulator {
   std::vector<char> guard_armed_;
   std::vector<double> guard_end_;
   double invariant_prev_ = 0.0;
+  std::vector<ModeId> target_of_;      // target mode of each transition
+  std::vector<Candidate> candidates_;  // events found in the current step
+  Vector discrete_scratch_;            // a reset works on this copy until it succeeds
   std::vector<double> recent_jumps_;  // ring buffer for Zeno detection
   std::size_t recent_next_ = 0;
 
