@@ -7,7 +7,8 @@ JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
 # Debian packages the build and the demo need; `make deps` installs the missing ones.
-PACKAGES := cmake g++ make libeigen3-dev libgtest-dev libbenchmark-dev
+PACKAGES := cmake g++ make pkg-config libeigen3-dev libgtest-dev libbenchmark-dev libcgal-dev \
+            coinor-libipopt-dev gnuplot-nox
 
 .PHONY: all deps configure build test demo bench clean
 

@@ -37,3 +37,4 @@ add_test(NAME install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 heliguard_test(reach_avoid_set_test LIBS heliguard::reach)
+heliguard_test(reach_guarded_set_test LIBS heliguard::reach heliguard_test_support)

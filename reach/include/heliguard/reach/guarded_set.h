@@ -1,0 +1,57 @@
+// The set the hybrid controller guards: K_h grown for early reaction and position uncertainty.
+#pragma once
+
+#include <heliguard/reach/avoid_set.h>
+#include <heliguard/reach/flat_polygon.h>
+
+#include <Eigen/Core>
+
+namespace heliguard::reach {
+
+/// How a GuardedSet is built.
+struct GuardedSetOptions {
+  int points_per_branch = 200;  ///< samples of each branch of dK_h (and of the half circle), >= 8
+  double offset_tolerance = 1e-3;  ///< CGAL's approximation bound for the disk offset, m, > 0
+  double arc_chord_error = 1e-3;   ///< sagitta allowed when flattening offset arcs, m, > 0
+};
+
+/// G = K_h (+) [0, v tau] e_y (+) disk(rho), in the encounter frame at relative speed v.
+///
+/// Early reaction by tau (s) is the Minkowski sum with the segment v tau along +y. K_h is
+/// vertically convex ({lower(x) < y < upper(x)} over |x| < r), so that sum is exactly K_h with
+/// its upper boundary raised by v tau (and vertical sides from (+-r, 0) to (+-r, v tau)): it is
+/// built that way, without approximation. The position uncertainty rho (m) is then the
+/// Minkowski sum with a disk, CGAL's approximated_offset_2 on the exact-constructions kernel. The
+/// result is flattened to doubles once (offset arcs become chords within arc_chord_error); all
+/// queries run on doubles and never allocate. CGAL appears in no public header.
+class GuardedSet {
+ public:
+  /// Throws std::invalid_argument for v < 0 or non-finite, tau < 0, rho < 0, bad options.
+  GuardedSet(const AvoidSet& avoid, double speed, double reaction_time, double inflation,
+             const GuardedSetOptions& options = {});
+
+  /// Whether an encounter-frame point (m) is inside. Allocation-free.
+  bool ContainsPoint(const Eigen::Vector2d& encounter_point) const { return polygon_.Contains(encounter_point); }
+  /// Whether a relative state is inside, rotating it into the encounter frame without
+  /// trigonometry. The set is built for one speed: the state's |velocity| is assumed to be it
+  /// (the caller rebuilds or picks another set when the speed changes). Allocation-free.
+  bool Contains(const RelativeState& s) const;
+
+  double area() const { return polygon_.SignedArea(); }  ///< m^2
+  const FlatPolygon& polygon() const { return polygon_; }
+  double speed() const { return speed_; }
+  double reaction_time() const { return reaction_time_; }
+  double inflation() const { return inflation_; }
+
+ private:
+  FlatPolygon polygon_;
+  double speed_, reaction_time_, inflation_;
+};
+
+/// The polygon of K_h raised by `lift` m (early reaction), in the encounter frame:
+/// counter-clockwise, from (r, 0) up the right branch, over the apex, down the left branch, along
+/// the lower half circle. `per_branch` points per branch and on the half circle.
+std::vector<Eigen::Vector2d> AvoidSetPolygon(const AvoidSet& avoid, double speed, double lift,
+                                             int per_branch);
+
+}  // namespace heliguard::reach
