@@ -16,3 +16,11 @@ target_link_libraries(heliguard_reach PRIVATE
   $<BUILD_INTERFACE:CGAL::CGAL>
   $<INSTALL_INTERFACE:gmp>
   $<INSTALL_INTERFACE:mpfr>)
+
+# Ipopt through pkg-config (Debian's coinor-libipopt-dev), likewise private.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+target_sources(heliguard_reach PRIVATE src/ipopt_validation.cc)
+target_link_libraries(heliguard_reach PRIVATE
+  $<BUILD_INTERFACE:PkgConfig::IPOPT>
+  $<INSTALL_INTERFACE:ipopt>)

@@ -38,3 +38,4 @@ add_test(NAME install_consumer
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 heliguard_test(reach_avoid_set_test LIBS heliguard::reach)
 heliguard_test(reach_guarded_set_test LIBS heliguard::reach heliguard_test_support)
+heliguard_test(reach_ipopt_validation_test LIBS heliguard::reach)

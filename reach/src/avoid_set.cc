@@ -224,4 +224,27 @@ double AvoidSet::TimeToManeuver(const RelativeState& s) const {
   return (p.y() - UpperBoundary(p.x(), v)) / v;
 }
 
+double MinimumRangeUnderOptimalHeading(const AvoidSet& set, const RelativeState& start,
+                                       double horizon, double dt) {
+  Require(std::isfinite(horizon) && horizon > 0.0, "horizon", horizon, "finite and > 0 s");
+  Require(std::isfinite(dt) && dt > 0.0 && dt <= horizon, "dt", dt, "in (0, horizon] s");
+  const double heading = set.OptimalHeading(start);
+  const Eigen::Vector2d acc = set.max_acceleration() * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+  auto range = [&](double t) { return (start.position + start.velocity * t + 0.5 * t * t * acc).norm(); };
+  const long n = static_cast<long>(std::ceil(horizon / dt));
+  long best = 0;
+  double best_range = range(0.0);
+  for (long i = 1; i <= n; ++i) {
+    const double r = range(std::min(horizon, i * dt));
+    if (r < best_range) best_range = r, best = i;
+  }
+  double lo = std::max(0.0, (best - 1) * dt), hi = std::min(horizon, (best + 1) * dt);
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < 100 && hi - lo > 1e-12; ++i) {
+    const double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    if (range(x1) < range(x2)) hi = x2; else lo = x1;
+  }
+  return std::min(best_range, range(0.5 * (lo + hi)));
+}
+
 }  // namespace heliguard::reach

@@ -111,4 +111,12 @@ class AvoidSet {
   double r_;
 };
 
+/// Smallest range (m) over [0, horizon] s when the ownship applies the full acceleration a_max
+/// of `set` along the constant heading OptimalHeading(start) from the start on: the relative
+/// kinematics is integrated exactly (constant acceleration) and sampled every `dt` s, then the
+/// best sample is refined by golden section (the range is smooth). Used to check that the
+/// closed-form control keeps a state outside K_h clear of the circle.
+double MinimumRangeUnderOptimalHeading(const AvoidSet& set, const RelativeState& start,
+                                       double horizon, double dt = 1e-3);
+
 }  // namespace heliguard::reach
