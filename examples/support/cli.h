@@ -1,0 +1,104 @@
+// Command-line flags for the example programs: every flag known, typed, range-checked.
+#pragma once
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace heliguard::examples {
+
+/// A bad command line: the programs print it with the usage and exit 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// `--name value` or `--name=value` flags, plus boolean `--name` switches.
+class CommandLine {
+ public:
+  explicit CommandLine(std::string program) : program_(std::move(program)) {}
+
+  void AddValue(const std::string& name, const std::string& default_value, const std::string& help) {
+    flags_[name] = {default_value, default_value, help, false};
+    order_.push_back(name);
+  }
+  void AddSwitch(const std::string& name, const std::string& help) {
+    flags_[name] = {"false", "false", help, true};
+    order_.push_back(name);
+  }
+
+  void Parse(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+      std::string arg = argv[i];
+      if (arg == "--help" || arg == "-h") throw UsageError("");
+      if (arg.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + arg + "'");
+      std::string name = arg.substr(2), value;
+      const auto eq = name.find('=');
+      const bool inline_value = eq != std::string::npos;
+      if (inline_value) value = name.substr(eq + 1), name = name.substr(0, eq);
+      auto it = flags_.find(name);
+      if (it == flags_.end()) throw UsageError("unknown flag --" + name);
+      if (it->second.is_switch) {
+        if (inline_value) throw UsageError("flag --" + name + " takes no value");
+        it->second.value = "true";
+        continue;
+      }
+      if (!inline_value) {
+        if (i + 1 >= argc) throw UsageError("flag --" + name + " needs a value");
+        value = argv[++i];
+      }
+      it->second.value = value;
+    }
+  }
+
+  std::string String(const std::string& name) const { return flags_.at(name).value; }
+  bool Switch(const std::string& name) const { return flags_.at(name).value == "true"; }
+
+  /// The flag as a finite number in [lo, hi] (an exclusive bound when `open_lo`).
+  double Number(const std::string& name, double lo, double hi, bool open_lo = false) const {
+    const std::string& text = flags_.at(name).value;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    const bool parsed = !text.empty() && end == text.c_str() + text.size();
+    if (!parsed || !std::isfinite(v) || v > hi || (open_lo ? v <= lo : v < lo)) {
+      std::ostringstream msg;
+      msg << "--" << name << " = '" << text << "' is out of range: must be a number in "
+          << (open_lo ? "(" : "[") << lo << ", " << hi << "]";
+      throw UsageError(msg.str());
+    }
+    return v;
+  }
+
+  int Integer(const std::string& name, int lo, int hi) const {
+    const double v = Number(name, lo, hi);
+    if (v != std::floor(v)) throw UsageError("--" + name + " = '" + String(name) + "' must be an integer");
+    return static_cast<int>(v);
+  }
+
+  std::string Usage() const {
+    std::ostringstream out;
+    out << "usage: " << program_ << " [flags]\n";
+    for (const std::string& name : order_) {
+      const Flag& f = flags_.at(name);
+      out << "  --" << name << (f.is_switch ? "" : " VALUE") << "  " << f.help;
+      if (!f.is_switch) out << " (default " << f.default_value << ")";
+      out << '\n';
+    }
+    return out.str();
+  }
+
+ private:
+  struct Flag {
+    std::string value, default_value, help;
+    bool is_switch = false;
+  };
+  std::string program_;
+  std::map<std::string, Flag> flags_;
+  std::vector<std::string> order_;
+};
+
+}  // namespace heliguard::examples
