@@ -5,3 +5,5 @@ heliguard_program(closed_loop_bench closed_loop_bench.cc
   LIBS heliguard::safety benchmark::benchmark)
 heliguard_program(automaton_bench automaton_bench.cc
   LIBS heliguard::automaton benchmark::benchmark)
+heliguard_program(reach_bench reach_bench.cc
+  LIBS heliguard::reach benchmark::benchmark)

@@ -17,8 +17,9 @@ struct Case {
 };
 const Case kCases[] = {{2, 20}, {5, 50}, {5, 100}, {10, 70}, {15, 100}, {14, 98.3}, {10, 15}};
 
-// An inscribed polygon loses O(h^2 curvature) of area per edge; with 200 samples per branch and
-// on the half circle the loss is ~1e-5 relative, well inside the 0.1 % the issue asks for.
+// An inscribed polygon loses O(h^2 curvature) of area per edge; with the default 64 samples per
+// branch and on the half circle the loss is at most ~2.5e-4 relative over these cases, inside
+// the 0.1 % the issue asks for (200 samples: ~2.5e-5).
 TEST(GuardedSetTest, PolygonAreaIsWithinATenthOfAPercentOfTheExactArea) {
   for (const Case& c : kCases) {
     const AvoidSet avoid(c.a, 20.0);
@@ -43,7 +44,8 @@ TEST(GuardedSetTest, EarlyReactionAddsTheSweptStrip) {
 
 // Inflated by rho: a point is inside when its distance to K_h is below rho and outside when
 // above, except within delta of the offset boundary. delta = 0.05 m covers CGAL's offset bound
-// (1e-3 m), the arc flattening (1e-3 m) and the sagitta of the branch sampling (< 1e-2 m).
+// (1e-3 m), the arc flattening (1e-3 m) and the sagitta of the branch sampling (< 0.03 m for
+// 64 samples: chords of <= 5 m on curvature radii >= 100 m).
 TEST(GuardedSetTest, DiskOffsetMatchesTheClosedFormDistance) {
   std::mt19937_64 rng(21);
   for (const Case& c : kCases) {

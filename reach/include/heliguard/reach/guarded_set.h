@@ -10,7 +10,9 @@ namespace heliguard::reach {
 
 /// How a GuardedSet is built.
 struct GuardedSetOptions {
-  int points_per_branch = 200;  ///< samples of each branch of dK_h (and of the half circle), >= 8
+  /// Samples of each branch of dK_h (and of the half circle), >= 8. 64 keeps the polygon's area
+  /// within 2.5e-4 of the exact area over a_max 2..15 m/s^2, v 15..100 m/s, and the build fast.
+  int points_per_branch = 64;
   double offset_tolerance = 1e-3;  ///< CGAL's approximation bound for the disk offset, m, > 0
   double arc_chord_error = 1e-3;   ///< sagitta allowed when flattening offset arcs, m, > 0
 };
