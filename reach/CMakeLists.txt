@@ -24,3 +24,9 @@ target_sources(heliguard_reach PRIVATE src/ipopt_validation.cc)
 target_link_libraries(heliguard_reach PRIVATE
   $<BUILD_INTERFACE:PkgConfig::IPOPT>
   $<INSTALL_INTERFACE:ipopt>)
+
+# CGAL's arrangement iterators downcast from base face records (Arrangement_2_iterators.h), which
+# UBSan's vptr check reports inside CGAL's headers. Keep every other check on that file.
+if(HELIGUARD_SANITIZE)
+  set_source_files_properties(src/guarded_set.cc PROPERTIES COMPILE_OPTIONS "-fno-sanitize=vptr")
+endif()
