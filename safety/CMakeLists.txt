@@ -1,7 +1,11 @@
-# heliguard::safety: closed-loop vehicle, safety and hybrid controllers. Composes the layers below.
+# heliguard::safety: closed-loop vehicle, intruder tracks, safety and hybrid controllers.
+# Composes the layers below.
 heliguard_library(safety
   SOURCES
     src/closed_loop.cc
+    src/hybrid_controller.cc
+    src/intruder_track.cc
+    src/safety_controller.cc
   DEPENDS
     heliguard::automaton
     heliguard::dynamics

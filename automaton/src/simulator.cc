@@ -166,6 +166,13 @@ void Simulator::Initialize(std::string_view mode_name, double t0, const Vector& 
 
 void Simulator::AddPeriodicUpdate(std::string name, double period, double first_time,
                                   DiscreteUpdate update) {
+  if (!update) throw std::invalid_argument("Simulator::AddPeriodicUpdate('" + name + "'): empty update");
+  AddPeriodicUpdate(std::move(name), period, first_time,
+                    [u = std::move(update)](double t, ModeId, const Vector& x, Vector& d) { u(t, x, d); });
+}
+
+void Simulator::AddPeriodicUpdate(std::string name, double period, double first_time,
+                                  ModeAwareUpdate update) {
   if (!(std::isfinite(period) && period > 0.0)) {
     throw std::invalid_argument("Simulator::AddPeriodicUpdate('" + name + "'): period = " +
                                 Num(period) + " s is out of range: must be finite and > 0");
@@ -199,7 +206,10 @@ void Simulator::ScheduleEvent(std::string name, double time, DiscreteUpdate upda
                                 " s is not finite or already past (now " + Num(state_.time) + " s)");
   }
   if (!update) throw std::invalid_argument("Simulator::ScheduleEvent('" + name + "'): empty update");
-  scheduled_.emplace(time, Input{std::move(name), 0.0, time, 0, std::move(update)});
+  scheduled_.emplace(time, Input{std::move(name), 0.0, time, 0,
+                                 [u = std::move(update)](double t, ModeId, const Vector& x, Vector& d) {
+                                   u(t, x, d);
+                                 }});
 }
 
 void Simulator::CheckInitialized() const {
@@ -236,14 +246,14 @@ void Simulator::ProcessInputsAt(double t) {
   bool any = false;
   for (Input& p : periodic_) {
     while (p.first + static_cast<double>(p.count) * p.period <= t) {
-      p.update(t, state_.x, state_.discrete);
+      p.update(t, state_.mode, state_.x, state_.discrete);
       ++p.count;
       any = true;
     }
   }
   while (!scheduled_.empty() && scheduled_.begin()->first <= t) {
     auto node = scheduled_.extract(scheduled_.begin());
-    node.mapped().update(t, state_.x, state_.discrete);
+    node.mapped().update(t, state_.mode, state_.x, state_.discrete);
     any = true;
   }
   if (!any) return;

@@ -64,6 +64,21 @@ bool FlatPolygon::Contains(const Eigen::Vector2d& p) const {
   return inside;
 }
 
+bool FlatPolygon::VerticalExtent(double x, double& lo, double& hi) const {
+  if (!(x >= x_min_ && x < x_max_)) return false;
+  const int s = std::min(static_cast<int>((x - x_min_) * inv_width_), slabs_ - 1);
+  lo = INFINITY;
+  hi = -INFINITY;
+  for (int k = slab_start_[s]; k < slab_start_[s + 1]; ++k) {
+    const Edge& e = edges_[static_cast<std::size_t>(slab_edges_[static_cast<std::size_t>(k)])];
+    if ((e.x0 <= x) == (e.x1 <= x)) continue;
+    const double y = e.y0 + (x - e.x0) * (e.y1 - e.y0) / (e.x1 - e.x0);
+    lo = std::min(lo, y);
+    hi = std::max(hi, y);
+  }
+  return lo <= hi;
+}
+
 double FlatPolygon::SignedArea() const {
   double twice = 0.0;
   for (const auto& ring : rings_) {

@@ -111,15 +111,30 @@ GuardedSet::GuardedSet(const AvoidSet& avoid, double speed, double reaction_time
   polygon_ = FlatPolygon(std::move(rings));
 }
 
-bool GuardedSet::Contains(const RelativeState& s) const {
+Eigen::Vector2d GuardedSet::ToEncounter(const RelativeState& s) {
   const double v2 = s.velocity.squaredNorm();
-  if (v2 == 0.0) return polygon_.Contains(s.position);
+  if (v2 == 0.0) return s.position;
   // R u = (0, -1) for the unit velocity u: R = [-uy ux; -ux -uy].
   const double inv = 1.0 / std::sqrt(v2);
   const double ux = s.velocity.x() * inv, uy = s.velocity.y() * inv;
-  const Eigen::Vector2d p(-uy * s.position.x() + ux * s.position.y(),
-                          -ux * s.position.x() - uy * s.position.y());
-  return polygon_.Contains(p);
+  return {-uy * s.position.x() + ux * s.position.y(), -ux * s.position.x() - uy * s.position.y()};
 }
+
+bool GuardedSet::Contains(const RelativeState& s) const { return polygon_.Contains(ToEncounter(s)); }
+
+double GuardedSet::VerticalMargin(const Eigen::Vector2d& p) const {
+  double lo, hi;
+  if (polygon_.VerticalExtent(p.x(), lo, hi)) return -std::min(p.y() - lo, hi - p.y());
+  // Beside the set: continue from the vertical extent at the nearer edge.
+  const double span = polygon_.x_max() - polygon_.x_min();
+  const double edge = p.x() < polygon_.x_min() ? polygon_.x_min() + 1e-9 * span
+                                               : polygon_.x_max() - 1e-9 * span;
+  const double gap = p.x() < polygon_.x_min() ? polygon_.x_min() - p.x() : p.x() - polygon_.x_max();
+  if (!polygon_.VerticalExtent(edge, lo, hi)) return gap;
+  const double vertical = p.y() > hi ? p.y() - hi : (p.y() < lo ? lo - p.y() : 0.0);
+  return gap + vertical;
+}
+
+double GuardedSet::VerticalMargin(const RelativeState& s) const { return VerticalMargin(ToEncounter(s)); }
 
 }  // namespace heliguard::reach

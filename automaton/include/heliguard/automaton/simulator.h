@@ -41,6 +41,9 @@ struct SimulatorOptions {
 /// A discrete input: may change the discrete variables (not the continuous state); guards and
 /// the invariant are re-evaluated right after it.
 using DiscreteUpdate = std::function<void(double t, const Vector& x, Vector& discrete)>;
+/// A discrete input that also sees the current mode (a controller whose law depends on it).
+using ModeAwareUpdate =
+    std::function<void(double t, ModeId mode, const Vector& x, Vector& discrete)>;
 
 /// What the simulator owns: the run's changing values.
 struct HybridState {
@@ -135,6 +138,8 @@ class Simulator {
   /// zero-order hold: it writes its held output into the discrete variables). It persists across
   /// runs; a run starting at t0 begins with the first sample at or after t0.
   void AddPeriodicUpdate(std::string name, double period, double first_time, DiscreteUpdate update);
+  /// Same, for an update that depends on the current mode.
+  void AddPeriodicUpdate(std::string name, double period, double first_time, ModeAwareUpdate update);
   /// A time-stamped discrete input (e.g. an ADS-B report arriving at `time`). Events at the same
   /// time run in the order they were scheduled. Events belong to a run: schedule them after
   /// Initialize() (which clears them); before it, or at a time already past, throws.
@@ -168,7 +173,7 @@ class Simulator {
     double period = 0.0;  // 0 for a one-off event
     double first = 0.0;
     long count = 0;       // periodic: how many have run
-    DiscreteUpdate update;
+    ModeAwareUpdate update;
   };
 
   struct Candidate {

@@ -20,6 +20,12 @@ class FlatPolygon {
 
   /// Whether `p` is inside (even-odd rule over all rings). Allocation-free.
   bool Contains(const Eigen::Vector2d& p) const;
+  /// Lowest and highest boundary crossing of the vertical line at x (m): for a vertically convex
+  /// polygon, the interval of y inside it. False when the line misses the polygon.
+  /// Allocation-free.
+  bool VerticalExtent(double x, double& lo, double& hi) const;
+  double x_min() const { return x_min_; }
+  double x_max() const { return x_max_; }
   /// Area by the shoelace formula, outer minus holes (ring orientations taken as given:
   /// counter-clockwise positive).
   double SignedArea() const;

@@ -39,6 +39,17 @@ class GuardedSet {
   /// (the caller rebuilds or picks another set when the speed changes). Allocation-free.
   bool Contains(const RelativeState& s) const;
 
+  /// A continuous witness of membership, m: for an encounter-frame point with lower and upper
+  /// boundaries L(x) < U(x) above and below it, -min(y - L(x), U(x) - y), i.e. negative inside
+  /// (minus the vertical depth), positive outside; beside the set it is the lateral gap plus
+  /// the vertical clearance at the set's edge. Exact for the vertically convex sets built here.
+  /// Allocation-free.
+  double VerticalMargin(const Eigen::Vector2d& encounter_point) const;
+  /// Same for a relative state (rotated as in Contains()).
+  double VerticalMargin(const RelativeState& s) const;
+  /// The encounter-frame coordinates of a relative state (no trigonometry).
+  static Eigen::Vector2d ToEncounter(const RelativeState& s);
+
   double area() const { return polygon_.SignedArea(); }  ///< m^2
   const FlatPolygon& polygon() const { return polygon_; }
   double speed() const { return speed_; }

@@ -1,0 +1,131 @@
+// The hybrid controller of the paper's Fig. 2 on the automaton engine: position mode flies the
+// waypoint, safety mode flies the optimal avoidance, with ADS-B reports as discrete inputs.
+#pragma once
+
+#include <heliguard/automaton/simulator.h>
+#include <heliguard/dynamics/adsb_link.h>
+#include <heliguard/dynamics/flight_controller.h>
+#include <heliguard/dynamics/quadrotor_plant.h>
+#include <heliguard/dynamics/random.h>
+#include <heliguard/dynamics/wind.h>
+#include <heliguard/safety/safety_controller.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace heliguard::safety {
+
+/// Parameters of the hybrid controller and its simulation.
+struct HybridParams {
+  dynamics::QuadrotorParams quad;
+  dynamics::FlightControllerParams control;  ///< 500 Hz by default, zero-order hold
+  SafetyParams safety;
+  double step = 1e-3;             ///< RK4 step, s, > 0, dividing the controller period
+  double gps_rate = 5.0;          ///< ownship GPS fixes used by the safety logic, Hz, > 0
+  double gps_sigma = 5.0;         ///< their horizontal error, m, >= 0
+  double track_check_period = 0.5;  ///< how often stale tracks are dropped, s, > 0
+  double telemetry_period = 0.02;   ///< commanded attitude and thrust log, s, > 0
+  std::uint64_t seed = 1;          ///< GPS noise
+
+  /// Throws std::invalid_argument naming the first field out of range.
+  void Validate() const;
+};
+
+/// One sample of the commanded attitude and thrust (for the Fig. 6b plots).
+struct TelemetrySample {
+  double time = 0.0;  ///< s
+  automaton::ModeId mode = 0;
+  Eigen::Vector3d attitude_command = Eigen::Vector3d::Zero();  ///< roll, pitch, yaw, rad
+  double thrust = 0.0;  ///< applied U1, N
+};
+
+/// A line of the controller's log (activations, returns, dropped tracks).
+struct LogEntry {
+  double time = 0.0;  ///< s
+  std::string text;
+};
+
+/// Position and safety modes share one flow, the 6-DOF plant with the held motor speeds; what
+/// differs is the control law the 500 Hz controller update applies in each:
+///   position: the DSC waypoint controller;
+///   safety:   full acceleration a_max along the heading theta* fixed at activation (Pontryagin:
+///             a constant direction), through eq. 9 to roll and pitch, altitude held (the thrust
+///             saturates at full when drag demands it).
+/// Transitions: "conflict" (position -> safety) when the smallest guarded-set margin over all
+/// intruders reaches zero (SafetyController::Margin, with the ownship's GPS fix and its true
+/// velocity); the most urgent intruder gives theta*, and its range at activation is kept.
+/// "clear" (safety -> position) when the ownship is past the closest approach to that intruder
+/// (relative position . relative velocity > 0) and its range exceeds the range at activation
+/// (the paper's rule, with the first condition added: with 5 m GPS noise a fix can jump the
+/// range above its activation value right after activation); the waypoint controller then
+/// restarts bumplessly. Another helicopter
+/// re-arms "conflict" at once (its guard is armed whenever the margin is positive).
+///
+/// Users may add modes (with their own control law) and transitions before Start(), without
+/// touching this class: see AddMode().
+class HybridController {
+ public:
+  /// Indices of the discrete variables.
+  static constexpr Eigen::Index kMotors = 0;       // 4 held motor speeds, rad/s
+  static constexpr Eigen::Index kHeading = 4;      // theta* of the maneuver, rad
+  static constexpr Eigen::Index kRange = 5;        // range at activation, m
+  static constexpr Eigen::Index kIntruder = 6;     // track index driving the maneuver
+  static constexpr Eigen::Index kAltitude = 7;     // altitude held in safety mode, m (NED z)
+  static constexpr Eigen::Index kGpsError = 8;     // 2: the current GPS fix error, m
+  static constexpr Eigen::Index kDiscreteSize = 10;
+
+  /// A mode's control law: at each controller tick it writes the held motor speeds into
+  /// discrete[kMotors..kMotors+3] (SetMotors() helps).
+  using ControlLaw = std::function<void(double t, const dynamics::QuadrotorState& x,
+                                        dynamics::FlightController& controller,
+                                        automaton::Vector& discrete)>;
+
+  HybridController(const HybridParams& params, const Eigen::Vector3d& waypoint_ned,
+                   std::shared_ptr<const dynamics::WindModel> wind = nullptr);
+
+  /// Adds a user mode (same plant flow) with its control law. Before Start().
+  void AddMode(const std::string& name, ControlLaw law);
+  /// Adds a transition between any modes (names "position", "safety" or the user's). Before Start().
+  void AddTransition(automaton::Transition transition);
+
+  /// Builds and validates the automaton and starts in position mode at `x0`, time `t0`.
+  void Start(const dynamics::QuadrotorState& x0, double t0 = 0.0);
+  /// Delivers an ADS-B report at its time of receipt (after Start(), not in the past).
+  void Deliver(const dynamics::AdsbReport& report);
+  void AdvanceTo(double t);
+
+  const automaton::Simulator& simulator() const { return *sim_; }
+  const SafetyController& safety() const { return safety_; }
+  const std::vector<TelemetrySample>& telemetry() const { return telemetry_; }
+  const std::vector<LogEntry>& log() const { return log_; }
+  const HybridParams& params() const { return params_; }
+  dynamics::QuadrotorState state() const { return sim_->state().x; }
+  /// The ownship's horizontal GPS fix as the safety logic sees it, m.
+  static Eigen::Vector2d OwnFix(const automaton::Vector& x, const automaton::Vector& discrete);
+
+  static void SetMotors(const dynamics::MotorCommand& command, automaton::Vector& discrete);
+
+ private:
+  void Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& discrete);
+
+  HybridParams params_;
+  Eigen::Vector3d waypoint_;
+  std::shared_ptr<const dynamics::WindModel> wind_;
+  dynamics::QuadrotorPlant plant_;
+  dynamics::FlightController controller_;
+  SafetyController safety_;
+  dynamics::GaussianNoise gps_noise_;
+  automaton::HybridAutomaton automaton_;
+  std::vector<ControlLaw> laws_;  // by mode id
+  std::unique_ptr<automaton::Simulator> sim_;
+  std::vector<TelemetrySample> telemetry_;
+  std::vector<LogEntry> log_;
+  std::vector<std::uint32_t> dropped_;
+  long ticks_ = 0;
+  long telemetry_every_ = 1;
+};
+
+}  // namespace heliguard::safety

@@ -1,0 +1,99 @@
+// The horizontal safety controller (paper section IV): guarded sets per intruder, the decision
+// (inside or not, the optimal heading and acceleration), and the control conversion of eq. 9.
+#pragma once
+
+#include <heliguard/dynamics/adsb_link.h>
+#include <heliguard/dynamics/sliding_mode.h>
+#include <heliguard/reach/avoid_set.h>
+#include <heliguard/reach/guarded_set.h>
+#include <heliguard/safety/intruder_track.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace heliguard::safety {
+
+/// Safety-controller parameters (SI units). Defaults: the paper's Fig. 6 (a_max 14 m/s^2,
+/// r_min 20 m, WCERT 0.1 s) with the 5 m GPS error as the inflation radius.
+struct SafetyParams {
+  double max_acceleration = 14.0;  ///< a_max, m/s^2, > 0
+  double min_separation = 20.0;    ///< r_min, m, > 0
+  double reaction_time = 0.1;      ///< WCERT, s, >= 0
+  double max_latency = 2.0;        ///< worst ADS-B latency, s, >= 0 (added under kAddToReactionTime)
+  double inflation = 5.0;          ///< position-uncertainty radius, m, >= 0
+  TrackParams track;
+
+  /// Throws std::invalid_argument naming the first field out of range.
+  void Validate() const;
+  /// The early-reaction time the guarded sets use, s.
+  double EffectiveReactionTime() const {
+    return reaction_time + (track.latency_mode == LatencyMode::kAddToReactionTime ? max_latency : 0.0);
+  }
+};
+
+/// What the safety controller decides for the ownship at one instant.
+struct SafetyDecision {
+  bool inside = false;  ///< the ownship is in (or on) the most urgent intruder's guarded set
+  int intruder = -1;    ///< index of the most urgent track, -1 without tracks
+  double margin = std::numeric_limits<double>::infinity();   ///< its GuardedSet::VerticalMargin, m
+  double urgency = std::numeric_limits<double>::infinity();  ///< margin / relative speed, s
+  double heading = 0.0;       ///< optimal acceleration heading theta*, rad from north toward east
+  double acceleration = 0.0;  ///< a*, m/s^2 (a_max when inside, else 0)
+  double range = std::numeric_limits<double>::infinity();  ///< horizontal range to it, m
+};
+
+/// Keeps one track and one guarded set per intruder address. The guarded set of a track is
+/// rebuilt at each of its reports, for the track's current relative speed with the ownship
+/// velocity given then (the paper: "on a traffic report the avoid set is computed").
+/// The most urgent intruder is the one with the smallest margin per unit of relative speed
+/// (the least time before its set is reached): it drives the maneuver.
+class SafetyController {
+ public:
+  explicit SafetyController(const SafetyParams& params);
+
+  /// Processes a report received at `now` (s) with the ownship velocity then (m/s, NE).
+  void OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity);
+  /// Removes the tracks stale at `t` and appends their addresses to `dropped`.
+  void DropStale(double t, std::vector<std::uint32_t>& dropped);
+
+  /// The decision for the ownship at horizontal position `own_position` (m, NE) and velocity
+  /// (m/s) at time t (s). Allocation-free.
+  SafetyDecision Decide(double t, const Eigen::Vector2d& own_position,
+                        const Eigen::Vector2d& own_velocity) const;
+  /// The smallest guarded-set margin over all intruders, m (a large positive number without
+  /// tracks): the witness of the position -> safety transition. Allocation-free.
+  double Margin(double t, const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity) const;
+  /// Horizontal range to track `i` at time t, m.
+  double RangeTo(int i, double t, const Eigen::Vector2d& own_position) const;
+
+  /// Eq. 9: desired roll and pitch that give acceleration a along `heading` (rad from north) at
+  /// yaw psi: a_x = a cos(theta* - psi), a_y = a sin(theta* - psi), theta_d = -atan2(a_x, g),
+  /// phi_d = atan2(a_y, g); rates and accelerations zero (a step the attitude controller tracks).
+  dynamics::AttitudeReference AttitudeFor(double heading, double acceleration, double yaw) const;
+
+  /// Index of the track of `address`, -1 if there is none.
+  int FindTrack(std::uint32_t address) const;
+  std::size_t track_count() const { return tracks_.size(); }
+  const IntruderTrack& track(std::size_t i) const { return tracks_[i].track; }
+  const reach::GuardedSet* guarded_set(std::size_t i) const { return tracks_[i].set.get(); }
+  const reach::AvoidSet& avoid_set() const { return avoid_; }
+  const SafetyParams& params() const { return params_; }
+
+ private:
+  struct Entry {
+    IntruderTrack track;
+    std::unique_ptr<reach::GuardedSet> set;
+  };
+  reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
+                                const Eigen::Vector2d& own_velocity) const;
+
+  SafetyParams params_;
+  reach::AvoidSet avoid_;
+  std::vector<Entry> tracks_;
+};
+
+}  // namespace heliguard::safety

@@ -1,0 +1,207 @@
+// The hybrid controller: modes, transitions and discrete inputs on the automaton engine.
+#include <heliguard/safety/hybrid_controller.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace heliguard::safety {
+namespace {
+
+namespace ha = heliguard::automaton;
+namespace hd = heliguard::dynamics;
+
+void Require(bool ok, const char* field, double value, const char* range) {
+  if (!ok) {
+    std::ostringstream msg;
+    msg << "HybridParams." << field << " = " << value << " is out of range: must be " << range;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+// The 6-DOF plant driven by the held motor speeds in the discrete variables, in the wind.
+class PlantMode final : public ha::Mode {
+ public:
+  PlantMode(std::string name, const hd::QuadrotorPlant& plant, const hd::WindModel* wind)
+      : name_(std::move(name)), plant_(plant), wind_(wind) {}
+  std::string_view name() const override { return name_; }
+  Eigen::Index state_size() const override { return 12; }
+  void Flow(double t, const ha::Vector& x, const ha::Vector& d, ha::Vector& xdot) const override {
+    const hd::QuadrotorState s = x;
+    const Eigen::Vector3d wind = wind_ ? wind_->VelocityAt(t, hd::Position(s)) : Eigen::Vector3d::Zero();
+    const hd::PlantInput in =
+        plant_.InputFromMotors(d.segment<4>(HybridController::kMotors), wind);
+    hd::QuadrotorState out;
+    plant_.Derivative(s, in, out);
+    xdot = out;
+  }
+
+ private:
+  std::string name_;
+  const hd::QuadrotorPlant& plant_;
+  const hd::WindModel* wind_;
+};
+
+Eigen::Vector2d Velocity2(const ha::Vector& x) { return x.segment<2>(hd::kVelocityIndex); }
+
+}  // namespace
+
+void HybridParams::Validate() const {
+  quad.Validate();
+  control.Validate();
+  safety.Validate();
+  Require(std::isfinite(step) && step > 0.0, "step", step, "finite and > 0 s");
+  Require(std::isfinite(gps_rate) && gps_rate > 0.0, "gps_rate", gps_rate, "finite and > 0 Hz");
+  Require(std::isfinite(gps_sigma) && gps_sigma >= 0.0, "gps_sigma", gps_sigma, "finite and >= 0 m");
+  Require(std::isfinite(track_check_period) && track_check_period > 0.0, "track_check_period",
+          track_check_period, "finite and > 0 s");
+  Require(std::isfinite(telemetry_period) && telemetry_period > 0.0, "telemetry_period", telemetry_period,
+          "finite and > 0 s");
+}
+
+HybridController::HybridController(const HybridParams& params, const Eigen::Vector3d& waypoint_ned,
+                                   std::shared_ptr<const dynamics::WindModel> wind)
+    : params_((params.Validate(), params)),
+      waypoint_(waypoint_ned),
+      wind_(std::move(wind)),
+      plant_(params.quad),
+      controller_(params.quad, params.control),
+      safety_(params.safety),
+      gps_noise_(params.seed) {
+  controller_.SetWaypoint(waypoint_);
+  telemetry_every_ = std::max(1L, std::lround(params_.telemetry_period / controller_.period()));
+
+  automaton_.AddMode(std::make_shared<PlantMode>("position", plant_, wind_.get()));
+  laws_.push_back([](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
+    SetMotors(fc.Update(x).motors, d);
+  });
+  automaton_.AddMode(std::make_shared<PlantMode>("safety", plant_, wind_.get()));
+  laws_.push_back([this](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
+    const hd::AttitudeReference ref =
+        safety_.AttitudeFor(d[kHeading], params_.safety.max_acceleration, x[hd::kAttitudeIndex + 2]);
+    SetMotors(fc.TrackAttitude(x, ref, {d[kAltitude], 0.0, 0.0}).motors, d);
+  });
+
+  ha::Transition conflict;
+  conflict.name = "conflict";
+  conflict.source = "position";
+  conflict.target = "safety";
+  conflict.guard.function = [this](double t, const ha::Vector& x, const ha::Vector& d) {
+    return safety_.Margin(t, OwnFix(x, d), Velocity2(x));
+  };
+  conflict.guard.direction = ha::TriggerDirection::kPositiveToNonPositive;
+  conflict.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
+    post = pre;
+    const SafetyDecision decision = safety_.Decide(t, OwnFix(pre, d), Velocity2(pre));
+    d[kHeading] = decision.heading;
+    d[kRange] = decision.range;
+    d[kIntruder] = decision.intruder >= 0
+                       ? static_cast<double>(safety_.track(static_cast<std::size_t>(decision.intruder)).address())
+                       : -1.0;
+    d[kAltitude] = pre[hd::kPositionIndex + 2];
+    char text[128];
+    std::snprintf(text, sizeof text, "safety on: intruder %06X, heading %.1f deg, range %.1f m",
+                  static_cast<unsigned>(d[kIntruder]), decision.heading * 180.0 / 3.141592653589793,
+                  decision.range);
+    log_.push_back({t, text});
+  };
+  automaton_.AddTransition(conflict);
+
+  ha::Transition clear;
+  clear.name = "clear";
+  clear.source = "safety";
+  clear.target = "position";
+  clear.guard.function = [this](double t, const ha::Vector& x, const ha::Vector& d) {
+    const int i = safety_.FindTrack(static_cast<std::uint32_t>(d[kIntruder]));
+    if (i < 0) return 1.0;  // the track is gone: nothing left to avoid
+    const IntruderTrack& track = safety_.track(static_cast<std::size_t>(i));
+    const Eigen::Vector2d rel = OwnFix(x, d) - track.PositionAt(t);
+    const Eigen::Vector2d rel_v = Velocity2(x) - track.velocity();
+    // Past the closest approach (the along-track coordinate x . v / |v| is positive) and the
+    // range above its value at activation: both, so that a GPS fix jumping the range up right
+    // after activation does not end the maneuver.
+    const double along = rel.dot(rel_v) / std::max(rel_v.norm(), 1e-6);
+    return std::min(rel.norm() - d[kRange], along);
+  };
+  clear.guard.direction = ha::TriggerDirection::kNonPositiveToPositive;
+  clear.reset = [this](double t, const ha::Vector& pre, ha::Vector&, ha::Vector& post) {
+    post = pre;
+    controller_.Reset(hd::QuadrotorState(pre));
+    log_.push_back({t, "safety off: past the closest approach, range above its value at activation"});
+  };
+  automaton_.AddTransition(clear);
+}
+
+void HybridController::AddMode(const std::string& name, ControlLaw law) {
+  if (sim_) throw std::logic_error("HybridController::AddMode('" + name + "'): after Start()");
+  if (!law) throw std::invalid_argument("HybridController::AddMode('" + name + "'): empty control law");
+  automaton_.AddMode(std::make_shared<PlantMode>(name, plant_, wind_.get()));
+  laws_.push_back(std::move(law));
+}
+
+void HybridController::AddTransition(automaton::Transition transition) {
+  if (sim_) throw std::logic_error("HybridController::AddTransition('" + transition.name + "'): after Start()");
+  automaton_.AddTransition(std::move(transition));
+}
+
+void HybridController::SetMotors(const dynamics::MotorCommand& command, automaton::Vector& d) {
+  d.segment<4>(kMotors) = command.motor_speeds;
+}
+
+Eigen::Vector2d HybridController::OwnFix(const automaton::Vector& x, const automaton::Vector& d) {
+  return x.segment<2>(hd::kPositionIndex) + d.segment<2>(kGpsError);
+}
+
+void HybridController::Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& d) {
+  const hd::QuadrotorState s = x;
+  laws_[mode](t, s, controller_, d);
+  if (ticks_++ % telemetry_every_ == 0) {
+    telemetry_.push_back({t, mode, controller_.output().attitude.angles, controller_.output().motors.applied[0]});
+  }
+}
+
+void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
+  ha::SimulatorOptions options;
+  options.integrator = ha::SimulatorOptions::Integrator::kRk4;
+  options.rk4_step = params_.step;
+  sim_ = std::make_unique<ha::Simulator>(automaton_, options);
+  controller_.Reset(x0);
+  ha::Vector d = ha::Vector::Zero(kDiscreteSize);
+  d[kIntruder] = -1.0;
+  sim_->AddPeriodicUpdate("tracks", params_.track_check_period, t0,
+                          [this](double t, const ha::Vector&, ha::Vector&) {
+                            dropped_.clear();
+                            safety_.DropStale(t, dropped_);
+                            for (std::uint32_t a : dropped_) {
+                              char text[96];
+                              std::snprintf(text, sizeof text, "track %06X dropped: no report for %.1f s", a,
+                                            params_.safety.track.stale_after);
+                              log_.push_back({t, text});
+                            }
+                          });
+  sim_->AddPeriodicUpdate("gps", 1.0 / params_.gps_rate, t0, [this](double, const ha::Vector&, ha::Vector& dv) {
+    dv[kGpsError] = params_.gps_sigma * gps_noise_.Next();
+    dv[kGpsError + 1] = params_.gps_sigma * gps_noise_.Next();
+  });
+  sim_->AddPeriodicUpdate("controller", controller_.period(), t0,
+                          [this](double t, ha::ModeId mode, const ha::Vector& x, ha::Vector& dv) {
+                            Tick(t, mode, x, dv);
+                          });
+  sim_->Initialize("position", t0, x0, d);
+}
+
+void HybridController::Deliver(const dynamics::AdsbReport& report) {
+  if (!sim_) throw std::logic_error("HybridController::Deliver: call Start() first");
+  sim_->ScheduleEvent("adsb", report.time_of_receipt,
+                      [this, report](double, const ha::Vector& x, ha::Vector&) {
+                        safety_.OnReport(report, Velocity2(x));
+                      });
+}
+
+void HybridController::AdvanceTo(double t) {
+  if (!sim_) throw std::logic_error("HybridController::AdvanceTo: call Start() first");
+  sim_->AdvanceTo(t);
+}
+
+}  // namespace heliguard::safety

@@ -1,0 +1,118 @@
+// Safety decision and control conversion.
+#include <heliguard/safety/safety_controller.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace heliguard::safety {
+namespace {
+
+void Require(bool ok, const char* field, double value, const char* range) {
+  if (!ok) {
+    std::ostringstream msg;
+    msg << "SafetyParams." << field << " = " << value << " is out of range: must be " << range;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+constexpr double kNoThreat = 1e9;  // margin without any track, m: finite, for the root finder
+
+}  // namespace
+
+void SafetyParams::Validate() const {
+  Require(std::isfinite(max_acceleration) && max_acceleration > 0.0, "max_acceleration", max_acceleration,
+          "finite and > 0 m/s^2");
+  Require(std::isfinite(min_separation) && min_separation > 0.0, "min_separation", min_separation, "finite and > 0 m");
+  Require(std::isfinite(reaction_time) && reaction_time >= 0.0, "reaction_time", reaction_time, "finite and >= 0 s");
+  Require(std::isfinite(max_latency) && max_latency >= 0.0, "max_latency", max_latency, "finite and >= 0 s");
+  Require(std::isfinite(inflation) && inflation >= 0.0, "inflation", inflation, "finite and >= 0 m");
+  track.Validate();
+}
+
+SafetyController::SafetyController(const SafetyParams& params)
+    : params_((params.Validate(), params)), avoid_(params.max_acceleration, params.min_separation) {}
+
+void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity) {
+  Entry* entry = nullptr;
+  for (Entry& e : tracks_) {
+    if (e.track.address() == report.address) entry = &e;
+  }
+  if (entry == nullptr) {
+    tracks_.push_back(Entry{IntruderTrack(params_.track, report.address), nullptr});
+    entry = &tracks_.back();
+  }
+  if (!entry->track.Update(report)) return;
+  const double speed = (own_velocity - entry->track.velocity()).norm();
+  entry->set = std::make_unique<reach::GuardedSet>(avoid_, speed, params_.EffectiveReactionTime(),
+                                                   params_.inflation);
+}
+
+void SafetyController::DropStale(double t, std::vector<std::uint32_t>& dropped) {
+  for (std::size_t i = 0; i < tracks_.size();) {
+    if (tracks_[i].track.Stale(t)) {
+      dropped.push_back(tracks_[i].track.address());
+      tracks_.erase(tracks_.begin() + static_cast<std::ptrdiff_t>(i));
+    } else {
+      ++i;
+    }
+  }
+}
+
+reach::RelativeState SafetyController::Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
+                                                const Eigen::Vector2d& own_velocity) const {
+  return {own_position - e.track.PositionAt(t), own_velocity - e.track.velocity()};
+}
+
+double SafetyController::Margin(double t, const Eigen::Vector2d& own_position,
+                                const Eigen::Vector2d& own_velocity) const {
+  double m = kNoThreat;
+  for (const Entry& e : tracks_) {
+    if (e.set) m = std::min(m, e.set->VerticalMargin(Relative(e, t, own_position, own_velocity)));
+  }
+  return m;
+}
+
+SafetyDecision SafetyController::Decide(double t, const Eigen::Vector2d& own_position,
+                                        const Eigen::Vector2d& own_velocity) const {
+  SafetyDecision d;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const Entry& e = tracks_[i];
+    if (!e.set) continue;
+    const reach::RelativeState rel = Relative(e, t, own_position, own_velocity);
+    const double margin = e.set->VerticalMargin(rel);
+    const double urgency = margin / std::max(rel.velocity.norm(), 1e-6);
+    if (urgency < d.urgency) {
+      d.intruder = static_cast<int>(i);
+      d.margin = margin;
+      d.urgency = urgency;
+      d.range = rel.position.norm();
+      d.heading = avoid_.OptimalHeading(rel);
+    }
+  }
+  d.inside = d.intruder >= 0 && d.margin <= 0.0;
+  d.acceleration = d.inside ? params_.max_acceleration : 0.0;
+  return d;
+}
+
+int SafetyController::FindTrack(std::uint32_t address) const {
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (tracks_[i].track.address() == address) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+double SafetyController::RangeTo(int i, double t, const Eigen::Vector2d& own_position) const {
+  return (own_position - tracks_.at(static_cast<std::size_t>(i)).track.PositionAt(t)).norm();
+}
+
+dynamics::AttitudeReference SafetyController::AttitudeFor(double heading, double acceleration, double yaw) const {
+  constexpr double g = dynamics::kGravity;
+  const double ax = acceleration * std::cos(heading - yaw);
+  const double ay = acceleration * std::sin(heading - yaw);
+  dynamics::AttitudeReference ref;
+  ref.angles << std::atan2(ay, g), -std::atan2(ax, g), yaw;
+  return ref;
+}
+
+}  // namespace heliguard::safety
