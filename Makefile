@@ -38,7 +38,7 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 demo: build
-	./$(BUILD)/examples/waypoint_flight out/waypoint_flight
+	./$(BUILD)/examples/encounter --out out/encounter
 
 bench: build
 	./$(BUILD)/bench/closed_loop_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true

@@ -6,6 +6,7 @@ heliguard_library(safety
     src/hybrid_controller.cc
     src/intruder_track.cc
     src/safety_controller.cc
+    src/scenario.cc
   DEPENDS
     heliguard::automaton
     heliguard::dynamics

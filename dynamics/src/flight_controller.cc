@@ -30,6 +30,7 @@ void FlightController::Reset(const QuadrotorState& x) {
 
 void FlightController::SetWaypoint(const Eigen::Vector3d& waypoint_ned, double yaw) {
   position_.SetTarget(waypoint_ned, yaw);
+  position_target_yaw_ = yaw;
 }
 
 const FlightControlOutput& FlightController::Update(const QuadrotorState& x) {
@@ -41,6 +42,16 @@ const FlightControlOutput& FlightController::TrackAttitude(const QuadrotorState&
                                                            const AttitudeReference& attitude,
                                                            const AltitudeReference& altitude) {
   return Finish(x, attitude, altitude);
+}
+
+const FlightControlOutput& FlightController::TrackAttitudeHoldingAltitude(const QuadrotorState& x,
+                                                                         const AttitudeReference& attitude,
+                                                                         double z_hold) {
+  const Eigen::Vector3d waypoint = position_.target();
+  position_.SetTarget({waypoint.x(), waypoint.y(), z_hold}, position_target_yaw_);
+  position_out_ = position_.Update(x);
+  position_.SetTarget(waypoint, position_target_yaw_);
+  return Finish(x, attitude, position_out_.altitude);
 }
 
 const FlightControlOutput& FlightController::Finish(const QuadrotorState& x,

@@ -78,9 +78,9 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   });
   automaton_.AddMode(std::make_shared<PlantMode>("safety", plant_, wind_.get()));
   laws_.push_back([this](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
-    const hd::AttitudeReference ref =
-        safety_.AttitudeFor(d[kHeading], params_.safety.max_acceleration, x[hd::kAttitudeIndex + 2]);
-    SetMotors(fc.TrackAttitude(x, ref, {d[kAltitude], 0.0, 0.0}).motors, d);
+    const hd::AttitudeReference ref = safety_.AttitudeFor(
+        d[kHeading], params_.safety.max_acceleration, x[hd::kAttitudeIndex + 2], fc.target_yaw());
+    SetMotors(fc.TrackAttitudeHoldingAltitude(x, ref, d[kAltitude]).motors, d);
   });
 
   ha::Transition conflict;
@@ -105,6 +105,20 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
                   static_cast<unsigned>(d[kIntruder]), decision.heading * 180.0 / 3.141592653589793,
                   decision.range);
     log_.push_back({t, text});
+    ActivationRecord record{t, static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0)), decision.heading,
+                            decision.range, {}};
+    if (decision.intruder >= 0) {
+      const std::size_t i = static_cast<std::size_t>(decision.intruder);
+      const IntruderTrack& track = safety_.track(i);
+      const reach::GuardedSet* set = safety_.guarded_set(i);
+      const Eigen::Vector2d rel_v = Velocity2(pre) - track.velocity();
+      const reach::EncounterFrame frame = reach::EncounterFrame::For(rel_v);
+      const Eigen::Vector2d heli = track.PositionAt(t);
+      for (const Eigen::Vector2d& p : set->polygon().rings().front()) {
+        record.guarded_set.push_back(heli + frame.ToWorld(p));
+      }
+    }
+    activations_.push_back(std::move(record));
   };
   automaton_.AddTransition(conflict);
 

@@ -106,12 +106,13 @@ double SafetyController::RangeTo(int i, double t, const Eigen::Vector2d& own_pos
   return (own_position - tracks_.at(static_cast<std::size_t>(i)).track.PositionAt(t)).norm();
 }
 
-dynamics::AttitudeReference SafetyController::AttitudeFor(double heading, double acceleration, double yaw) const {
+dynamics::AttitudeReference SafetyController::AttitudeFor(double heading, double acceleration, double yaw,
+                                                          double yaw_reference) const {
   constexpr double g = dynamics::kGravity;
   const double ax = acceleration * std::cos(heading - yaw);
   const double ay = acceleration * std::sin(heading - yaw);
   dynamics::AttitudeReference ref;
-  ref.angles << std::atan2(ay, g), -std::atan2(ax, g), yaw;
+  ref.angles << std::atan2(ay, g), -std::atan2(ax, g), yaw_reference;
   return ref;
 }
 

@@ -44,6 +44,12 @@ class FlightController {
 
   /// One tick of waypoint flight.
   const FlightControlOutput& Update(const QuadrotorState& x);
+  /// One tick tracking `attitude` while the waypoint controller's vertical channel brings the
+  /// vehicle to altitude `z_hold` (NED z, m) smoothly (its rate and acceleration limits): the
+  /// safety maneuver's "altitude held". The horizontal waypoint is kept for the return.
+  const FlightControlOutput& TrackAttitudeHoldingAltitude(const QuadrotorState& x,
+                                                          const AttitudeReference& attitude,
+                                                          double z_hold);
   /// One tick tracking the given attitude and altitude references directly.
   const FlightControlOutput& TrackAttitude(const QuadrotorState& x,
                                            const AttitudeReference& attitude,
@@ -53,6 +59,7 @@ class FlightController {
   const FlightControlOutput& output() const { return out_; }
   const PositionControlOutput& position_output() const { return position_out_; }
   const FlightControllerParams& params() const { return params_; }
+  double target_yaw() const { return position_target_yaw_; }
 
  private:
   const FlightControlOutput& Finish(const QuadrotorState& x, const AttitudeReference& attitude,
@@ -65,6 +72,7 @@ class FlightController {
   SlidingModeAttitudeController attitude_;
   SlidingModeAltitudeController altitude_;
   double rotor_speed_sum_ = 0.0;
+  double position_target_yaw_ = 0.0;
   PositionControlOutput position_out_;
   FlightControlOutput out_;
 };

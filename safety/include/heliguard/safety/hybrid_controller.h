@@ -42,6 +42,15 @@ struct TelemetrySample {
   double thrust = 0.0;  ///< applied U1, N
 };
 
+/// A safety activation, with the guarded set that was entered, in world coordinates (N, E).
+struct ActivationRecord {
+  double time = 0.0;          ///< s
+  std::uint32_t intruder = 0;  ///< ICAO address
+  double heading = 0.0;       ///< theta*, rad from north
+  double range = 0.0;         ///< m
+  std::vector<Eigen::Vector2d> guarded_set;  ///< outer ring, m
+};
+
 /// A line of the controller's log (activations, returns, dropped tracks).
 struct LogEntry {
   double time = 0.0;  ///< s
@@ -101,6 +110,7 @@ class HybridController {
   const SafetyController& safety() const { return safety_; }
   const std::vector<TelemetrySample>& telemetry() const { return telemetry_; }
   const std::vector<LogEntry>& log() const { return log_; }
+  const std::vector<ActivationRecord>& activations() const { return activations_; }
   const HybridParams& params() const { return params_; }
   dynamics::QuadrotorState state() const { return sim_->state().x; }
   /// The ownship's horizontal GPS fix as the safety logic sees it, m.
@@ -123,6 +133,7 @@ class HybridController {
   std::unique_ptr<automaton::Simulator> sim_;
   std::vector<TelemetrySample> telemetry_;
   std::vector<LogEntry> log_;
+  std::vector<ActivationRecord> activations_;
   std::vector<std::uint32_t> dropped_;
   long ticks_ = 0;
   long telemetry_every_ = 1;

@@ -71,9 +71,11 @@ class SafetyController {
   double RangeTo(int i, double t, const Eigen::Vector2d& own_position) const;
 
   /// Eq. 9: desired roll and pitch that give acceleration a along `heading` (rad from north) at
-  /// yaw psi: a_x = a cos(theta* - psi), a_y = a sin(theta* - psi), theta_d = -atan2(a_x, g),
-  /// phi_d = atan2(a_y, g); rates and accelerations zero (a step the attitude controller tracks).
-  dynamics::AttitudeReference AttitudeFor(double heading, double acceleration, double yaw) const;
+  /// the current yaw psi: a_x = a cos(theta* - psi), a_y = a sin(theta* - psi),
+  /// theta_d = -atan2(a_x, g), phi_d = atan2(a_y, g); yaw held at `yaw_reference`; rates and
+  /// accelerations zero (a step the attitude controller tracks).
+  dynamics::AttitudeReference AttitudeFor(double heading, double acceleration, double yaw,
+                                          double yaw_reference) const;
 
   /// Index of the track of `address`, -1 if there is none.
   int FindTrack(std::uint32_t address) const;

@@ -1,0 +1,184 @@
+// The main job: flies an encounter with the hybrid controller and writes what happened.
+//
+//   encounter [--wcert S] [--latency S] [--latency-mode propagate|add] [--seed N] [--out DIR]
+//
+// With no arguments it flies the paper's Fig. 6 (DESIGN.md). Writes to DIR (out/encounter):
+// trajectory.csv, telemetry.csv (commanded attitude and thrust), events.csv (mode changes),
+// log.txt, summary.json, paths.png (horizontal paths with the guarded set at activation) and
+// history.png (X, Y, Z, roll, pitch, U1 against time, like the paper's Fig. 6b).
+#include <heliguard/dynamics/intruder.h>
+#include <heliguard/safety/scenario.h>
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <numbers>
+
+#include "support/cli.h"
+#include "support/output.h"
+
+namespace {
+
+namespace hs = heliguard::safety;
+namespace hd = heliguard::dynamics;
+namespace ex = heliguard::examples;
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+void WriteOutputs(ex::OutputDir& out, const hs::Scenario& sc, const hs::EncounterResult& r,
+                  const hs::HybridController& hc) {
+  const auto& sim = hc.simulator();
+  const auto& tr = sim.trajectory();
+  std::vector<hd::ConstantVelocityIntruder> truth;
+  for (const auto& spec : sc.intruders) truth.emplace_back(spec.position_ned, spec.velocity_ned);
+
+  std::ofstream& csv = out.Open("trajectory.csv");
+  csv << "t_s,mode,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,vx_mps,vy_mps,vz_mps";
+  for (std::size_t i = 0; i < truth.size(); ++i) csv << ",heli" << i + 1 << "_x_m,heli" << i + 1 << "_y_m";
+  csv << '\n';
+  for (std::size_t p = 0; p < tr.size(); ++p) {
+    const bool jump = tr.kind(p) != heliguard::automaton::PointKind::kStep;
+    if (!jump && p % 20 != 0) continue;  // 50 Hz, plus every jump
+    const auto x = tr.state(p);
+    csv << tr.time(p) << ',' << sim.automaton().mode(tr.mode(p)).name();
+    for (int k = 0; k < 9; ++k) csv << ',' << x[k];
+    for (const auto& h : truth) {
+      const Eigen::Vector3d q = h.StateAt(tr.time(p)).position_ned;
+      csv << ',' << q.x() << ',' << q.y();
+    }
+    csv << '\n';
+  }
+  std::ofstream& tel = out.Open("telemetry.csv");
+  tel << "t_s,mode,roll_cmd_rad,pitch_cmd_rad,yaw_cmd_rad,u1_n\n";
+  for (const auto& s : hc.telemetry()) {
+    tel << s.time << ',' << sim.automaton().mode(s.mode).name() << ',' << s.attitude_command.x() << ','
+        << s.attitude_command.y() << ',' << s.attitude_command.z() << ',' << s.thrust << '\n';
+  }
+  sim.WriteEventsCsv(out.Open("events.csv"));
+  std::ofstream& log = out.Open("log.txt");
+  for (const auto& l : hc.log()) log << l.time << " s: " << l.text << '\n';
+  std::ofstream& sets = out.Open("guarded_sets.csv");
+  sets << "activation,x_m,y_m\n";
+  for (std::size_t a = 0; a < hc.activations().size(); ++a) {
+    const auto& ring = hc.activations()[a].guarded_set;
+    for (const auto& p : ring) sets << a << ',' << p.x() << ',' << p.y() << '\n';
+    if (!ring.empty()) sets << a << ',' << ring.front().x() << ',' << ring.front().y() << "\n\n\n";
+  }
+  std::ofstream& js = out.Open("summary.json");
+  js << "{\n  \"scenario\": \"" << sc.name << "\",\n  \"min_separation_m\": " << r.min_separation
+     << ",\n  \"min_separation_time_s\": " << r.min_separation_time << ",\n  \"min_separation_3d_m\": "
+     << r.min_separation_3d << ",\n  \"activations\": [";
+  for (std::size_t a = 0; a < r.activations.size(); ++a) {
+    js << (a ? ", " : "") << "{\"t_on_s\": " << r.activations[a].on << ", \"t_off_s\": ";
+    if (r.activations[a].off >= 0) js << r.activations[a].off; else js << "null";
+    js << "}";
+  }
+  js << "],\n  \"flight_time_s\": " << r.flight_time << ",\n  \"baseline_flight_time_s\": " << r.baseline_flight_time
+     << ",\n  \"separation_violated\": " << (r.separation_violated ? "true" : "false")
+     << ",\n  \"r_min_m\": " << sc.hybrid.safety.min_separation << ",\n  \"wcert_s\": " << sc.hybrid.safety.reaction_time
+     << ",\n  \"effective_reaction_time_s\": " << sc.hybrid.safety.EffectiveReactionTime()
+     << ",\n  \"adsb_latency_s\": " << sc.link.latency << ",\n  \"reports_delivered\": " << r.reports_delivered
+     << "\n}\n";
+  out.Commit();
+
+  std::ofstream& gp = out.Open("plots.gp");
+  gp << "set datafile separator ','\nset terminal pngcairo size 1000,900\n"
+     << "set output '" << out.External("paths.png").string() << "'\n"
+     << "set size ratio -1\nset key top left\nset xlabel 'east Y (m)'\nset ylabel 'north X (m)'\n"
+     << "set xrange [" << std::min(sc.start_ned.y(), sc.waypoint_ned.y()) - 150 << ":"
+     << std::max(sc.start_ned.y(), sc.waypoint_ned.y()) + 150 << "]\nset yrange ["
+     << std::min(sc.start_ned.x(), sc.waypoint_ned.x()) - 150 << ":" << std::max(sc.start_ned.x(), sc.waypoint_ned.x()) + 150
+     << "]\n"
+     << "set title 'Horizontal paths (" << sc.name << "), guarded set at activation'\n"
+     << "plot '" << out.Final("guarded_sets.csv").string() << "' skip 1 u 3:2 w l lc rgb '#1f77b4' t 'guarded set at activation', \\\n"
+     << "     '" << out.Final("trajectory.csv").string() << "' skip 1 u 4:3 w l lw 2 lc rgb 'black' t 'quadrotor'";
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    gp << ", \\\n     '' skip 1 u " << 13 + 2 * i << ":" << 12 + 2 * i << " w l lw 2 dt 2 lc rgb '#d62728' t 'helicopter "
+       << i + 1 << "'";
+  }
+  gp << "\nunset xrange\nunset yrange\nset output '" << out.External("history.png").string() << "'\n"
+     << "set terminal pngcairo size 1200,1000\nset size noratio\nunset title\nset multiplot layout 3,2\nset key top left\n"
+     << "set xlabel 't (s)'\n"
+     << "set ylabel 'X (m)'\nplot '" << out.Final("trajectory.csv").string() << "' skip 1 u 1:3 w l lc rgb 'black' t 'X', "
+     << sc.waypoint_ned.x() << " w l dt 2 lc rgb 'red' t 'X_d'\n"
+     << "set ylabel 'Y (m)'\nplot '' skip 1 u 1:4 w l lc rgb 'black' t 'Y', " << sc.waypoint_ned.y() << " w l dt 2 lc rgb 'red' t 'Y_d'\n"
+     << "set ylabel 'altitude -Z (m)'\nplot '' skip 1 u 1:(-$5) w l lc rgb 'black' t '-Z', " << -sc.waypoint_ned.z()
+     << " w l dt 2 lc rgb 'red' t '-Z_d'\n"
+     << "set ylabel 'roll (deg)'\nplot '" << out.Final("telemetry.csv").string() << "' skip 1 u 1:($3*" << kDeg
+     << ") w l dt 2 lc rgb 'blue' t 'commanded', '" << out.Final("trajectory.csv").string() << "' skip 1 u 1:($6*" << kDeg
+     << ") w l lc rgb 'black' t 'actual'\n"
+     << "set ylabel 'pitch (deg)'\nplot '" << out.Final("telemetry.csv").string() << "' skip 1 u 1:($4*" << kDeg
+     << ") w l dt 2 lc rgb 'blue' t 'commanded', '" << out.Final("trajectory.csv").string() << "' skip 1 u 1:($7*" << kDeg
+     << ") w l lc rgb 'black' t 'actual'\n"
+     << "set ylabel 'U1 (N)'\nplot '" << out.Final("telemetry.csv").string() << "' skip 1 u 1:6 w l lc rgb 'black' t 'U1'\n"
+     << "unset multiplot\n";
+  gp.flush();
+  ex::RunGnuplot(out.Pending("plots.gp"));
+  out.Commit();
+}
+
+int Run(const ex::CommandLine& cli) {
+  hs::Scenario sc = hs::Fig6Scenario();
+  if (cli.String("wcert") != "paper") sc.hybrid.safety.reaction_time = cli.Number("wcert", 0.0, 100.0);
+  sc.link.latency = cli.Number("latency", 0.0, 100.0);
+  const std::string mode = cli.String("latency-mode");
+  if (mode == "add") {
+    sc.hybrid.safety.track.latency_mode = hs::LatencyMode::kAddToReactionTime;
+    sc.hybrid.safety.max_latency = sc.link.latency;
+  } else if (mode == "propagate") {
+    sc.hybrid.safety.track.latency_mode = hs::LatencyMode::kPropagateByAge;
+  } else {
+    throw ex::UsageError("--latency-mode = '" + mode + "' is out of range: must be propagate or add");
+  }
+  const int seed = cli.Integer("seed", 0, 1 << 30);
+  sc.link.seed = static_cast<std::uint64_t>(seed) * 2 + 7;
+  sc.hybrid.seed = static_cast<std::uint64_t>(seed) * 2 + 1;
+  sc.Validate();
+
+  std::unique_ptr<hs::HybridController> hc;
+  const hs::EncounterResult r = hs::RunScenario(sc, hc);
+  ex::OutputDir out(cli.String("out"));
+  WriteOutputs(out, sc, r, *hc);
+
+  std::printf("heliguard encounter: %s\n", sc.name.c_str());
+  std::printf("  a_max %.1f m/s^2, r_min %.0f m, WCERT %.2f s, ADS-B latency %.1f s (%s), GPS error %.0f m\n",
+              sc.hybrid.safety.max_acceleration, sc.hybrid.safety.min_separation, sc.hybrid.safety.reaction_time,
+              sc.link.latency, mode == "add" ? "added to the reaction time" : "reports propagated by age",
+              sc.hybrid.gps_sigma);
+  for (const auto& a : r.activations) {
+    std::printf("  safety mode from t = %.2f s to %.2f s (%.2f s)\n", a.on, a.off, a.off >= 0 ? a.off - a.on : -1.0);
+  }
+  std::printf("  minimum horizontal separation %.1f m at t = %.2f s: %s\n", r.min_separation, r.min_separation_time,
+              r.separation_violated ? "VIOLATED (below r_min)" : "kept");
+  std::printf("  flight time %.1f s, %.1f s without the helicopter\n", r.flight_time, r.baseline_flight_time);
+  if (r.separation_violated) {
+    std::printf("  note: this 6-DOF model with the paper's drag needs a larger WCERT than the paper's 0.1 s\n"
+                "        for this encounter (try --wcert 0.6); see README, 'The paper's encounters'.\n");
+  }
+  std::printf("  outputs in %s\n", cli.String("out").c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ex::CommandLine cli("encounter");
+  cli.AddValue("wcert", "paper", "reaction time (WCERT), s, or 'paper' for the paper's 0.1 s");
+  cli.AddValue("latency", "0", "ADS-B latency, s");
+  cli.AddValue("latency-mode", "propagate", "propagate (filter reports by age) or add (add latency to WCERT)");
+  cli.AddValue("seed", "0", "noise seed");
+  cli.AddValue("out", "out/encounter", "output directory");
+  try {
+    cli.Parse(argc, argv);
+    return Run(cli);
+  } catch (const ex::UsageError& e) {
+    if (*e.what() != '\0') std::fprintf(stderr, "encounter: %s\n", e.what());
+    std::fprintf(stderr, "%s", cli.Usage().c_str());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "encounter: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "encounter: %s\n", e.what());
+    return 1;
+  }
+}

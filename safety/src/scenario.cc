@@ -1,0 +1,130 @@
+// Scenario validation, the Fig. 6 default, and running an encounter.
+#include <heliguard/safety/scenario.h>
+
+#include <heliguard/dynamics/intruder.h>
+
+#include <limits>
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+namespace heliguard::safety {
+namespace {
+
+void RequireFinite(const char* field, const Eigen::Vector3d& v) {
+  if (!v.allFinite()) {
+    std::ostringstream msg;
+    msg << "Scenario." << field << " = (" << v.transpose() << ") is out of range: must be finite";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+}  // namespace
+
+void Scenario::Validate() const {
+  RequireFinite("start_ned", start_ned);
+  RequireFinite("waypoint_ned", waypoint_ned);
+  RequireFinite("wind_ned", wind_ned);
+  if (!(std::isfinite(duration) && duration > 0.0)) {
+    throw std::invalid_argument("Scenario.duration = " + std::to_string(duration) +
+                                " s is out of range: must be finite and > 0");
+  }
+  hybrid.Validate();
+  link.Validate();
+  for (std::size_t i = 0; i < intruders.size(); ++i) {
+    RequireFinite("intruders.position_ned", intruders[i].position_ned);
+    RequireFinite("intruders.velocity_ned", intruders[i].velocity_ned);
+    if (intruders[i].address > 0xFFFFFF || intruders[i].callsign.size() > 8) {
+      throw std::invalid_argument("Scenario.intruders[" + std::to_string(i) +
+                                  "]: address must be 24-bit and callsign at most 8 characters");
+    }
+  }
+}
+
+Scenario Fig6Scenario() {
+  Scenario s;
+  s.name = "paper Fig. 6";
+  s.waypoint_ned = {500.0, 500.0, -100.0};
+  s.wind_ned = {-10.0, -10.0, 0.0};
+  s.duration = 60.0;
+  s.hybrid.safety.max_acceleration = 14.0;
+  s.hybrid.safety.min_separation = 20.0;
+  s.hybrid.safety.reaction_time = 0.1;
+  s.hybrid.safety.max_latency = 0.0;
+  s.hybrid.safety.inflation = 5.0;
+  s.hybrid.gps_sigma = 5.0;
+  s.link.latency = 0.0;
+  s.link.position_sigma = 5.0;
+  s.link.seed = 7;
+  const double c = 70.0 / std::sqrt(2.0);
+  s.intruders.push_back({"HELI1", 0xA00001, {550.0, 550.0, -100.0}, {-c, -c, 0.0}});
+  return s;
+}
+
+double ArrivalTime(const automaton::Trajectory& tr, const Eigen::Vector3d& waypoint, double radius,
+                   double speed) {
+  for (std::size_t i = 0; i < tr.size(); ++i) {
+    const auto x = tr.state(i);
+    if ((x.head<3>() - waypoint).norm() < radius && x.segment<3>(dynamics::kVelocityIndex).norm() < speed) {
+      return tr.time(i);
+    }
+  }
+  return -1.0;
+}
+
+EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller) {
+  scenario.Validate();
+  const auto wind = std::make_shared<dynamics::ConstantWind>(scenario.wind_ned);
+  EncounterResult result;
+
+  // Baseline: the same mission and noise with nobody else in the sky.
+  {
+    HybridController baseline(scenario.hybrid, scenario.waypoint_ned, wind);
+    baseline.Start(dynamics::RestState(scenario.start_ned));
+    baseline.AdvanceTo(scenario.duration);
+    result.baseline_flight_time = ArrivalTime(baseline.simulator().trajectory(), scenario.waypoint_ned);
+  }
+
+  controller = std::make_unique<HybridController>(scenario.hybrid, scenario.waypoint_ned, wind);
+  controller->Start(dynamics::RestState(scenario.start_ned));
+  std::vector<dynamics::ConstantVelocityIntruder> truth;
+  for (std::size_t i = 0; i < scenario.intruders.size(); ++i) {
+    const IntruderSpec& spec = scenario.intruders[i];
+    truth.emplace_back(spec.position_ned, spec.velocity_ned);
+    dynamics::AdsbLinkParams link = scenario.link;
+    link.seed = scenario.link.seed + 7919 * i;  // independent noise per aircraft
+    dynamics::AdsbLink adsb(link, {spec.address, spec.callsign});
+    std::vector<dynamics::AdsbReport> reports;
+    adsb.Poll(scenario.duration, truth.back(), reports);
+    for (const dynamics::AdsbReport& r : reports) controller->Deliver(r);
+    result.reports_delivered += static_cast<long>(reports.size());
+  }
+  controller->AdvanceTo(scenario.duration);
+
+  const automaton::Trajectory& tr = controller->simulator().trajectory();
+  result.min_separation = result.min_separation_3d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < tr.size(); ++i) {
+    const auto x = tr.state(i);
+    for (const auto& heli : truth) {
+      const Eigen::Vector3d d = x.head<3>() - heli.StateAt(tr.time(i)).position_ned;
+      if (d.head<2>().norm() < result.min_separation) {
+        result.min_separation = d.head<2>().norm();
+        result.min_separation_time = tr.time(i);
+      }
+      result.min_separation_3d = std::min(result.min_separation_3d, d.norm());
+    }
+  }
+  const automaton::EventLog& ev = controller->simulator().events();
+  const automaton::ModeId safety_mode = controller->simulator().automaton().FindMode("safety");
+  for (std::size_t e = 0; e < ev.size(); ++e) {
+    if (ev.to(e) == safety_mode) result.activations.push_back({ev.time(e), -1.0});
+    if (ev.from(e) == safety_mode && !result.activations.empty()) result.activations.back().off = ev.time(e);
+  }
+  result.flight_time = ArrivalTime(tr, scenario.waypoint_ned);
+  result.separation_violated = result.min_separation < scenario.hybrid.safety.min_separation;
+  return result;
+}
+
+}  // namespace heliguard::safety
