@@ -74,13 +74,14 @@ double ArrivalTime(const automaton::Trajectory& tr, const Eigen::Vector3d& waypo
   return -1.0;
 }
 
-EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller) {
+EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller,
+                            bool with_baseline) {
   scenario.Validate();
   const auto wind = std::make_shared<dynamics::ConstantWind>(scenario.wind_ned);
   EncounterResult result;
 
   // Baseline: the same mission and noise with nobody else in the sky.
-  {
+  if (with_baseline) {
     HybridController baseline(scenario.hybrid, scenario.waypoint_ned, wind);
     baseline.Start(dynamics::RestState(scenario.start_ned));
     baseline.AdvanceTo(scenario.duration);

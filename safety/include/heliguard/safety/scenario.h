@@ -57,9 +57,10 @@ struct EncounterResult {
   long reports_delivered = 0;
 };
 
-/// Runs `scenario` (and its baseline without intruders). The controller is left at the end of the
-/// run for the caller's outputs.
-EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller);
+/// Runs `scenario` (and, if `with_baseline`, the same mission without intruders for
+/// baseline_flight_time). The controller is left at the end of the run for the caller's outputs.
+EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller,
+                            bool with_baseline = true);
 
 /// The time at which a trajectory first arrives (within `radius` m of `waypoint`, slower than
 /// `speed` m/s), or -1.
