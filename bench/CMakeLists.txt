@@ -7,3 +7,5 @@ heliguard_program(automaton_bench automaton_bench.cc
   LIBS heliguard::automaton benchmark::benchmark)
 heliguard_program(reach_bench reach_bench.cc
   LIBS heliguard::reach benchmark::benchmark)
+heliguard_program(safety_bench safety_bench.cc
+  LIBS heliguard::safety benchmark::benchmark)

@@ -160,6 +160,19 @@ TEST(AvoidSetTest, NearestGridHeadingAgreesOnTheBoundary) {
   }
 }
 
+// The safety controller rounds the relative speed up before building a guarded set; that is
+// conservative because the boundary rises with the speed at every lateral offset.
+TEST(AvoidSetTest, BoundaryRisesWithSpeed) {
+  for (double a : {2.0, 14.0}) {
+    const AvoidSet set(a, 20.0);
+    for (double v = 1.0; v < 120.0; v += 0.5) {
+      for (double x = 0.0; x < 20.0; x += 0.5) {
+        EXPECT_GE(set.UpperBoundary(x, v + 0.5), set.UpperBoundary(x, v) - 1e-9) << a << " " << v << " " << x;
+      }
+    }
+  }
+}
+
 TEST(AvoidSetTest, BadParametersNameThemselves) {
   try {
     AvoidSet(0.0, 20.0);

@@ -27,6 +27,7 @@ void SafetyParams::Validate() const {
   Require(std::isfinite(reaction_time) && reaction_time >= 0.0, "reaction_time", reaction_time, "finite and >= 0 s");
   Require(std::isfinite(max_latency) && max_latency >= 0.0, "max_latency", max_latency, "finite and >= 0 s");
   Require(std::isfinite(inflation) && inflation >= 0.0, "inflation", inflation, "finite and >= 0 m");
+  Require(std::isfinite(speed_quantum) && speed_quantum > 0.0, "speed_quantum", speed_quantum, "finite and > 0 m/s");
   track.Validate();
 }
 
@@ -39,13 +40,17 @@ void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen:
     if (e.track.address() == report.address) entry = &e;
   }
   if (entry == nullptr) {
-    tracks_.push_back(Entry{IntruderTrack(params_.track, report.address), nullptr});
+    tracks_.push_back(Entry{IntruderTrack(params_.track, report.address), nullptr, -1.0});
     entry = &tracks_.back();
   }
   if (!entry->track.Update(report)) return;
   const double speed = (own_velocity - entry->track.velocity()).norm();
-  entry->set = std::make_unique<reach::GuardedSet>(avoid_, speed, params_.EffectiveReactionTime(),
+  const double q = params_.speed_quantum;
+  const double rounded = std::ceil(speed / q) * q;
+  if (entry->set && entry->set_speed == rounded) return;
+  entry->set = std::make_unique<reach::GuardedSet>(avoid_, rounded, params_.EffectiveReactionTime(),
                                                    params_.inflation);
+  entry->set_speed = rounded;
 }
 
 void SafetyController::DropStale(double t, std::vector<std::uint32_t>& dropped) {

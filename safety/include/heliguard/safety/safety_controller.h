@@ -25,6 +25,11 @@ struct SafetyParams {
   double reaction_time = 0.1;      ///< WCERT, s, >= 0
   double max_latency = 2.0;        ///< worst ADS-B latency, s, >= 0 (added under kAddToReactionTime)
   double inflation = 5.0;          ///< position-uncertainty radius, m, >= 0
+  /// Guarded sets are built for the relative speed rounded up to this step (m/s, > 0) and kept
+  /// while the rounded speed does not change: K_h and the early-reaction lift grow with the
+  /// speed, so the rounding is conservative, and a steady encounter rebuilds (CGAL, ~2.4 ms)
+  /// only when the speed really changes.
+  double speed_quantum = 0.5;
   TrackParams track;
 
   /// Throws std::invalid_argument naming the first field out of range.
@@ -47,8 +52,9 @@ struct SafetyDecision {
 };
 
 /// Keeps one track and one guarded set per intruder address. The guarded set of a track is
-/// rebuilt at each of its reports, for the track's current relative speed with the ownship
-/// velocity given then (the paper: "on a traffic report the avoid set is computed").
+/// brought up to date at each of its reports, for the track's current relative speed with the
+/// ownship velocity given then (the paper: "on a traffic report the avoid set is computed"),
+/// rounded up to speed_quantum.
 /// The most urgent intruder is the one with the smallest margin per unit of relative speed
 /// (the least time before its set is reached): it drives the maneuver.
 class SafetyController {
@@ -89,6 +95,7 @@ class SafetyController {
   struct Entry {
     IntruderTrack track;
     std::unique_ptr<reach::GuardedSet> set;
+    double set_speed = -1.0;  // the rounded speed the set was built for, m/s
   };
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
