@@ -1,13 +1,17 @@
 // The main job: flies an encounter with the hybrid controller and writes what happened.
 //
-//   encounter [--wcert S] [--latency S] [--latency-mode propagate|add] [--seed N] [--out DIR]
+//   encounter [--scenario FILE.toml] [--wcert S] [--latency S] [--latency-mode propagate|add]
+//             [--seed N] [--out DIR]
 //
-// With no arguments it flies the paper's Fig. 6 (DESIGN.md). Writes to DIR (out/encounter):
+// With no arguments it flies the paper's Fig. 6 (DESIGN.md); --scenario flies a file (see
+// examples/scenarios/ and safety/include/heliguard/safety/scenario_file.h); the other flags
+// override the scenario's values. Writes to DIR (out/encounter):
 // trajectory.csv, telemetry.csv (commanded attitude and thrust), events.csv (mode changes),
 // log.txt, summary.json, paths.png (horizontal paths with the guarded set at activation) and
 // history.png (X, Y, Z, roll, pitch, U1 against time, like the paper's Fig. 6b).
 #include <heliguard/dynamics/intruder.h>
 #include <heliguard/safety/scenario.h>
+#include <heliguard/safety/scenario_file.h>
 
 #include <cmath>
 #include <cstdio>
@@ -117,21 +121,23 @@ void WriteOutputs(ex::OutputDir& out, const hs::Scenario& sc, const hs::Encounte
 }
 
 int Run(const ex::CommandLine& cli) {
-  hs::Scenario sc = hs::Fig6Scenario();
-  if (cli.String("wcert") != "paper") sc.hybrid.safety.reaction_time = cli.Number("wcert", 0.0, 100.0);
-  sc.link.latency = cli.Number("latency", 0.0, 100.0);
+  hs::Scenario sc = cli.String("scenario").empty() ? hs::Fig6Scenario() : hs::LoadScenario(cli.String("scenario"));
+  if (!cli.String("wcert").empty()) sc.hybrid.safety.reaction_time = cli.Number("wcert", 0.0, 100.0);
+  if (!cli.String("latency").empty()) sc.link.latency = cli.Number("latency", 0.0, 100.0);
   const std::string mode = cli.String("latency-mode");
   if (mode == "add") {
     sc.hybrid.safety.track.latency_mode = hs::LatencyMode::kAddToReactionTime;
-    sc.hybrid.safety.max_latency = sc.link.latency;
+    sc.hybrid.safety.max_latency = std::max(sc.hybrid.safety.max_latency, sc.link.latency);
   } else if (mode == "propagate") {
     sc.hybrid.safety.track.latency_mode = hs::LatencyMode::kPropagateByAge;
-  } else {
+  } else if (!mode.empty()) {
     throw ex::UsageError("--latency-mode = '" + mode + "' is out of range: must be propagate or add");
   }
-  const int seed = cli.Integer("seed", 0, 1 << 30);
-  sc.link.seed = static_cast<std::uint64_t>(seed) * 2 + 7;
-  sc.hybrid.seed = static_cast<std::uint64_t>(seed) * 2 + 1;
+  if (!cli.String("seed").empty()) {
+    const int seed = cli.Integer("seed", 0, 1 << 30);
+    sc.link.seed = static_cast<std::uint64_t>(seed) * 2 + 7;
+    sc.hybrid.seed = static_cast<std::uint64_t>(seed) * 2 + 1;
+  }
   sc.Validate();
 
   std::unique_ptr<hs::HybridController> hc;
@@ -142,7 +148,9 @@ int Run(const ex::CommandLine& cli) {
   std::printf("heliguard encounter: %s\n", sc.name.c_str());
   std::printf("  a_max %.1f m/s^2, r_min %.0f m, WCERT %.2f s, ADS-B latency %.1f s (%s), GPS error %.0f m\n",
               sc.hybrid.safety.max_acceleration, sc.hybrid.safety.min_separation, sc.hybrid.safety.reaction_time,
-              sc.link.latency, mode == "add" ? "added to the reaction time" : "reports propagated by age",
+              sc.link.latency,
+              sc.hybrid.safety.track.latency_mode == hs::LatencyMode::kAddToReactionTime ? "added to the reaction time"
+                                                                                         : "reports propagated by age",
               sc.hybrid.gps_sigma);
   for (const auto& a : r.activations) {
     std::printf("  safety mode from t = %.2f s to %.2f s (%.2f s)\n", a.on, a.off, a.off >= 0 ? a.off - a.on : -1.0);
@@ -162,10 +170,11 @@ int Run(const ex::CommandLine& cli) {
 
 int main(int argc, char** argv) {
   ex::CommandLine cli("encounter");
-  cli.AddValue("wcert", "paper", "reaction time (WCERT), s, or 'paper' for the paper's 0.1 s");
-  cli.AddValue("latency", "0", "ADS-B latency, s");
-  cli.AddValue("latency-mode", "propagate", "propagate (filter reports by age) or add (add latency to WCERT)");
-  cli.AddValue("seed", "0", "noise seed");
+  cli.AddValue("scenario", "", "scenario file (TOML); empty: the paper's Fig. 6");
+  cli.AddValue("wcert", "", "reaction time (WCERT), s; empty: the scenario's (Fig. 6: the paper's 0.1 s)");
+  cli.AddValue("latency", "", "ADS-B latency, s; empty: the scenario's");
+  cli.AddValue("latency-mode", "", "propagate (filter reports by age) or add (add the latency to WCERT)");
+  cli.AddValue("seed", "", "noise seed; empty: the scenario's");
   cli.AddValue("out", "out/encounter", "output directory");
   try {
     cli.Parse(argc, argv);
@@ -174,7 +183,7 @@ int main(int argc, char** argv) {
     if (*e.what() != '\0') std::fprintf(stderr, "encounter: %s\n", e.what());
     std::fprintf(stderr, "%s", cli.Usage().c_str());
     return 2;
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::invalid_argument& e) {  // includes ScenarioError
     std::fprintf(stderr, "encounter: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

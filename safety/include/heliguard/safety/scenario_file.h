@@ -1,0 +1,36 @@
+// Scenario files (TOML): every key carries its unit in its name, every value is checked.
+#pragma once
+
+#include <heliguard/safety/scenario.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace heliguard::safety {
+
+/// A scenario file that cannot be used: the message names the file, the key, its value and the
+/// valid range (or the TOML syntax error with its line).
+class ScenarioError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Parses a scenario; keys left out keep the values of Fig6Scenario(). Unknown keys are errors.
+/// Layout (all optional):
+///   name = "..."                 duration_s = 60.0
+///   [mission]  start_ned_m = [x, y, z]   waypoint_ned_m = [x, y, z]   cruise_speed_mps = 28.3
+///   [air]      wind_ned_mps = [x, y, z]
+///   [sensors]  gps_sigma_m = 5.0   gps_rate_hz = 5.0   seed = 1
+///   [adsb]     rate_hz = 2.0   latency_s = 0.0   drop_probability = 0.0   position_sigma_m = 5.0
+///              latency_mode = "propagate" | "add"   seed = 7
+///   [safety]   max_acceleration_mps2 = 14.0   min_separation_m = 20.0   wcert_s = 0.1
+///              max_latency_s = 2.0   inflation_m = 5.0   stale_after_s = 5.0
+///   [[intruder]]  callsign = "HELI1"   address = 0xA00001   position_ned_m = [...]
+///                 velocity_ned_mps = [...]      (any number; if present they replace Fig. 6's)
+Scenario ParseScenario(std::string_view toml_text, const std::string& source_name);
+/// Reads and parses a file; throws ScenarioError if it cannot be read.
+Scenario LoadScenario(const std::filesystem::path& path);
+
+}  // namespace heliguard::safety

@@ -1,0 +1,57 @@
+// Scenario files: the shipped Fig. 6 file equals the built-in default; every bad key, value or
+// syntax is rejected with its name.
+#include <heliguard/safety/scenario_file.h>
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace heliguard::safety {
+namespace {
+
+void ExpectError(const std::string& toml, const std::string& expected) {
+  try {
+    ParseScenario(toml, "test.toml");
+    ADD_FAILURE() << "accepted:\n" << toml;
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScenarioFileTest, ShippedFig6FileIsTheDefault) {
+  const Scenario file = LoadScenario(std::string(HELIGUARD_SCENARIO_DIR) + "/fig6.toml");
+  const Scenario built_in = Fig6Scenario();
+  EXPECT_EQ(file.name, built_in.name);
+  EXPECT_EQ(file.waypoint_ned, built_in.waypoint_ned);
+  EXPECT_EQ(file.wind_ned, built_in.wind_ned);
+  EXPECT_EQ(file.hybrid.safety.reaction_time, built_in.hybrid.safety.reaction_time);
+  EXPECT_EQ(file.hybrid.safety.max_acceleration, built_in.hybrid.safety.max_acceleration);
+  EXPECT_EQ(file.link.latency, built_in.link.latency);
+  EXPECT_EQ(file.link.seed, built_in.link.seed);
+  ASSERT_EQ(file.intruders.size(), 1u);
+  EXPECT_EQ(file.intruders[0].address, built_in.intruders[0].address);
+  EXPECT_LT((file.intruders[0].velocity_ned - built_in.intruders[0].velocity_ned).norm(), 1e-12);
+}
+
+TEST(ScenarioFileTest, KeysLeftOutKeepTheDefaults) {
+  const Scenario s = ParseScenario("[safety]\nwcert_s = 0.65\n", "test.toml");
+  EXPECT_EQ(s.hybrid.safety.reaction_time, 0.65);
+  EXPECT_EQ(s.waypoint_ned, Fig6Scenario().waypoint_ned);
+}
+
+TEST(ScenarioFileTest, BadInputNamesTheKey) {
+  ExpectError("[safety]\nwcert_s = -1\n", "key 'safety.wcert_s' = -1 is out of range: must be in [0, 60]");
+  ExpectError("[safety]\nwcert = 1\n", "key 'safety.wcert' is not a known scenario key");
+  ExpectError("durration_s = 3\n", "key 'durration_s' is not a known scenario key");
+  ExpectError("[air]\nwind_ned_mps = [1, 2]\n", "key 'air.wind_ned_mps' must be an array of 3 numbers");
+  ExpectError("[adsb]\nlatency_mode = \"late\"\n", "key 'adsb.latency_mode'");
+  ExpectError("[adsb]\ndrop_probability = 1.5\n", "key 'adsb.drop_probability' = 1.5");
+  ExpectError("[[intruder]]\naddress = 0x1000000\n", "intruder[0].address");
+  ExpectError("[[intruder]]\nspeed = 3\n", "intruder[0].speed' is not a known intruder key");
+  ExpectError("[safety\nwcert_s = 1\n", "test.toml:1:");
+  ExpectError("[mission]\ncruise_speed_mps = \"fast\"\n", "key 'mission.cruise_speed_mps' must be a number");
+  EXPECT_THROW(LoadScenario("no/such/file.toml"), ScenarioError);
+}
+
+}  // namespace
+}  // namespace heliguard::safety
