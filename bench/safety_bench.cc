@@ -13,44 +13,38 @@ namespace {
 namespace hs = heliguard::safety;
 namespace hd = heliguard::dynamics;
 
-// `n` helicopters spread around the ownship, each heard once, then the decision is timed.
-void Decide(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  hs::SafetyController safety(hs::SafetyParams{});
-  const Eigen::Vector2d own_v(20.0, 20.0);
+const Eigen::Vector2d kOwnVelocity(20.0, 20.0);
+
+// `n` helicopters spread around the ownship 600 m out, all closing at 70 m/s, each heard once.
+std::unique_ptr<hs::SafetyController> Surrounded(int n) {
+  auto safety = std::make_unique<hs::SafetyController>(hs::SafetyParams{});
   for (int i = 0; i < n; ++i) {
     const double bearing = 2.0 * M_PI * i / n;
     hd::AdsbReport r;
     r.address = 0x100000 + static_cast<std::uint32_t>(i);
-    r.time_of_applicability = r.time_of_receipt = 0.0;
     r.position_ned = {600.0 * std::cos(bearing), 600.0 * std::sin(bearing), -100.0};
     r.velocity_ned = {-70.0 * std::cos(bearing), -70.0 * std::sin(bearing), 0.0};
-    safety.OnReport(r, own_v);
+    safety->OnReport(r, kOwnVelocity);
   }
+  return safety;
+}
+
+void Decide(benchmark::State& state) {
+  const auto safety = Surrounded(static_cast<int>(state.range(0)));
   double t = 0.0;
   for (auto _ : state) {
     t += 1e-3;
-    benchmark::DoNotOptimize(safety.Decide(t, {1.0, 2.0}, own_v));
+    benchmark::DoNotOptimize(safety->Decide(t, {1.0, 2.0}, kOwnVelocity));
   }
 }
 BENCHMARK(Decide)->Arg(1)->Arg(50);
 
 void Margin(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  hs::SafetyController safety(hs::SafetyParams{});
-  const Eigen::Vector2d own_v(20.0, 20.0);
-  for (int i = 0; i < n; ++i) {
-    const double bearing = 2.0 * M_PI * i / n;
-    hd::AdsbReport r;
-    r.address = 0x100000 + static_cast<std::uint32_t>(i);
-    r.position_ned = {600.0 * std::cos(bearing), 600.0 * std::sin(bearing), -100.0};
-    r.velocity_ned = {-70.0 * std::cos(bearing), -70.0 * std::sin(bearing), 0.0};
-    safety.OnReport(r, own_v);
-  }
+  const auto safety = Surrounded(static_cast<int>(state.range(0)));
   double t = 0.0;
   for (auto _ : state) {
     t += 1e-3;
-    benchmark::DoNotOptimize(safety.Margin(t, {1.0, 2.0}, own_v));
+    benchmark::DoNotOptimize(safety->Margin(t, {1.0, 2.0}, kOwnVelocity));
   }
 }
 BENCHMARK(Margin)->Arg(1)->Arg(50);

@@ -101,18 +101,5 @@ int main(int argc, char** argv) {
   cli.AddValue("reaction-time", "0", "early reaction time, s, >= 0");
   cli.AddValue("points", "120", "boundary points, both branches together");
   cli.AddValue("out", "out/avoid_set", "output directory");
-  try {
-    cli.Parse(argc, argv);
-    return Run(cli);
-  } catch (const ex::UsageError& e) {
-    if (*e.what() != '\0') std::fprintf(stderr, "avoid_set: %s\n", e.what());
-    std::fprintf(stderr, "%s", cli.Usage().c_str());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "avoid_set: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "avoid_set: %s\n", e.what());
-    return 1;
-  }
+  return ex::RunProgram("avoid_set", cli, argc, argv, Run);
 }

@@ -176,18 +176,5 @@ int main(int argc, char** argv) {
   cli.AddValue("latency-mode", "", "propagate (filter reports by age) or add (add the latency to WCERT)");
   cli.AddValue("seed", "", "noise seed; empty: the scenario's");
   cli.AddValue("out", "out/encounter", "output directory");
-  try {
-    cli.Parse(argc, argv);
-    return Run(cli);
-  } catch (const ex::UsageError& e) {
-    if (*e.what() != '\0') std::fprintf(stderr, "encounter: %s\n", e.what());
-    std::fprintf(stderr, "%s", cli.Usage().c_str());
-    return 2;
-  } catch (const std::invalid_argument& e) {  // includes ScenarioError
-    std::fprintf(stderr, "encounter: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "encounter: %s\n", e.what());
-    return 1;
-  }
+  return ex::RunProgram("encounter", cli, argc, argv, Run);
 }

@@ -156,15 +156,5 @@ int Run(const ex::CommandLine& cli) {
 int main(int argc, char** argv) {
   ex::CommandLine cli("safety_response");
   cli.AddValue("out", "out/safety_response", "output directory");
-  try {
-    cli.Parse(argc, argv);
-    return Run(cli);
-  } catch (const ex::UsageError& e) {
-    if (*e.what() != '\0') std::fprintf(stderr, "safety_response: %s\n", e.what());
-    std::fprintf(stderr, "%s", cli.Usage().c_str());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "safety_response: %s\n", e.what());
-    return 1;
-  }
+  return ex::RunProgram("safety_response", cli, argc, argv, Run);
 }

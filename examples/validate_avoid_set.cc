@@ -185,18 +185,5 @@ int main(int argc, char** argv) {
   cli.AddValue("out", "out/validate_avoid_set", "output directory");
   cli.AddValue("intervals", "200", "transcription intervals");
   cli.AddSwitch("quick", "a 2 x 2 x 3 corner grid instead of the full 4 x 4 x 11");
-  try {
-    cli.Parse(argc, argv);
-    return Run(cli);
-  } catch (const ex::UsageError& e) {
-    if (*e.what() != '\0') std::fprintf(stderr, "validate_avoid_set: %s\n", e.what());
-    std::fprintf(stderr, "%s", cli.Usage().c_str());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "validate_avoid_set: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "validate_avoid_set: %s\n", e.what());
-    return 1;
-  }
+  return ex::RunProgram("validate_avoid_set", cli, argc, argv, Run);
 }

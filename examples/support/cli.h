@@ -2,7 +2,10 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -100,5 +103,26 @@ class CommandLine {
   std::map<std::string, Flag> flags_;
   std::vector<std::string> order_;
 };
+
+/// The programs' common main(): parses `cli`, runs `run`, and maps failures to exit codes:
+/// 2 for a bad command line or bad input (std::invalid_argument, with the message), 1 when the
+/// run itself failed.
+inline int RunProgram(const char* name, CommandLine& cli, int argc, char** argv,
+                      const std::function<int(const CommandLine&)>& run) {
+  try {
+    cli.Parse(argc, argv);
+    return run(cli);
+  } catch (const UsageError& e) {
+    if (*e.what() != '\0') std::fprintf(stderr, "%s: %s\n", name, e.what());
+    std::fprintf(stderr, "%s", cli.Usage().c_str());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 1;
+  }
+}
 
 }  // namespace heliguard::examples
