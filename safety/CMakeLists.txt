@@ -8,6 +8,7 @@ heliguard_library(safety
     src/safety_controller.cc
     src/scenario.cc
     src/scenario_file.cc
+    src/wcert.cc
   DEPENDS
     heliguard::automaton
     heliguard::dynamics

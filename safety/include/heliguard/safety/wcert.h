@@ -1,0 +1,76 @@
+// Worst-case earlier reaction time (paper Algorithm 1): how much earlier than the closed-form
+// boundary the 6-DOF quadrotor must start the maneuver to keep r_min.
+#pragma once
+
+#include <heliguard/dynamics/flight_controller.h>
+#include <heliguard/dynamics/quadrotor_params.h>
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace heliguard::safety {
+
+/// The four configurations of the paper's Figs. 4 and 5.
+enum class WcertConfiguration {
+  kKinematic,              ///< the relative kinematics the closed form assumes (WCERT must be 0)
+  kRotationalInertia,      ///< 6-DOF quadrotor, no translational drag (ct = 0)
+  kRotationalInertiaDrag,  ///< 6-DOF quadrotor with the paper's drag
+  kRotationalInertiaDragDelay,  ///< same WCERT as with drag; the ADS-B delay adds to the WCMMD
+};
+
+/// The ownship's horizontal displacement (m, N and E) from rest, sampled every `step` s, while it
+/// flies the maneuver: full a_max along a fixed heading, through eq. 9 and the attitude
+/// controller (altitude held), or ideally (kinematic).
+struct ManeuverResponse {
+  double step = 0.0;
+  std::vector<Eigen::Vector2d> displacement;
+};
+
+/// Runs the worst-case search. Head-on with the quadrotor at rest (the paper's case): the
+/// helicopter approaches at relative speed v, the maneuver starts `wcert` s before the boundary
+/// point of heading th (the apex th_c by default).
+///
+/// Hint followed (issue 6): the quadrotor's response does not depend on the helicopter, so
+/// FastSearch() simulates it once per (a, th) and evaluates every candidate WCERT on the stored
+/// response, while LinearSearch() is Algorithm 1 literally (a fresh simulation per candidate).
+/// Both evaluate the same candidates on the same samples and return the same grid value.
+class WcertSearch {
+ public:
+  WcertSearch(WcertConfiguration configuration, const dynamics::QuadrotorParams& quad = {},
+              const dynamics::FlightControllerParams& control = {}, double min_separation = 20.0,
+              double step = 1e-3);
+
+  /// The response to full acceleration `a` (m/s^2) along `heading` (rad from north) for
+  /// `duration` s.
+  ManeuverResponse Respond(double a, double heading, double duration) const;
+
+  /// min_t |x(t)| (m) for a maneuver started wcert s before the boundary point of heading th
+  /// (encounter frame, th in [0, th_c]) at relative speed v, using `response` (which must cover
+  /// the encounter: see Duration()).
+  double MinDistance(const ManeuverResponse& response, double a, double v, double theta, double wcert) const;
+  /// worst_case(wcert) of Algorithm 1: simulates afresh and returns min_t |x(t)|.
+  double WorstCase(double a, double v, double theta, double wcert) const;
+
+  /// Algorithm 1: wcert = 0, dt, 2 dt, ... until the minimum distance reaches r_min.
+  double LinearSearch(double a, double v, double theta, double dt, double max_wcert = 5.0) const;
+  /// The same grid value from one simulation.
+  double FastSearch(double a, double v, double theta, double dt, double max_wcert = 5.0) const;
+
+  /// Simulated time that covers the closest approach for any wcert up to max_wcert, s.
+  double Duration(double a, double v, double theta, double max_wcert) const;
+  /// The heading (world, rad) the maneuver from boundary point th uses.
+  double Heading(double a, double v, double theta) const;
+
+  WcertConfiguration configuration() const { return configuration_; }
+  double min_separation() const { return r_; }
+
+ private:
+  WcertConfiguration configuration_;
+  dynamics::QuadrotorParams quad_;
+  dynamics::FlightControllerParams control_;
+  double r_;
+  double step_;
+};
+
+}  // namespace heliguard::safety
