@@ -9,6 +9,7 @@ heliguard_library(safety
     src/scenario.cc
     src/scenario_file.cc
     src/wcert.cc
+    src/wcert_table.cc
   DEPENDS
     heliguard::automaton
     heliguard::dynamics
@@ -19,3 +20,9 @@ find_package(tomlplusplus REQUIRED)
 target_link_libraries(heliguard_safety PRIVATE
   $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>
   $<INSTALL_INTERFACE:tomlplusplus>)
+
+# nlohmann-json (header-only, Debian nlohmann-json3-dev) for table metadata; threads for tables.
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+target_link_libraries(heliguard_safety PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_link_libraries(heliguard_safety PUBLIC Threads::Threads)

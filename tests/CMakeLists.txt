@@ -44,3 +44,4 @@ heliguard_test(safety_scenario_file_test LIBS heliguard::safety)
 target_compile_definitions(safety_scenario_file_test PRIVATE
   HELIGUARD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 heliguard_test(safety_wcert_test LIBS heliguard::safety)
+heliguard_test(safety_wcert_table_test LIBS heliguard::safety)

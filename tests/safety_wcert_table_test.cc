@@ -1,0 +1,108 @@
+// WCERT tables: WCMMD on every cell, conservative lookup, out-of-grid errors, file round trip,
+// truncated and edited files rejected.
+#include <heliguard/safety/wcert_table.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace heliguard::safety {
+namespace {
+
+namespace fs = std::filesystem;
+
+WcertGrid Coarse() { return {5.0, 15.0, 5.0, 50.0, 100.0, 25.0}; }  // 3 x 3 nodes
+
+TEST(WcertTableTest, WcmmdIsTheClosedFormPlusTheReactionOnEveryCell) {
+  const WcertTable t = ComputeWcertTable(WcertConfiguration::kRotationalInertiaDragDelay, Coarse(), 0.05, 2.0, 2);
+  ASSERT_EQ(t.wcert.size(), 9u);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const double a = t.grid.a(i), v = t.grid.v(j);
+      EXPECT_GT(t.At(i, j), 0.0);
+      EXPECT_NEAR(t.Wcmmd(i, j), v * std::sqrt(2.0 * 20.0 / a) + v * (t.At(i, j) + 2.0), 1e-9);
+    }
+  }
+  // The delay configuration has the drag configuration's WCERT.
+  const WcertTable drag = ComputeWcertTable(WcertConfiguration::kRotationalInertiaDrag, Coarse(), 0.05, 2.0, 1);
+  EXPECT_EQ(drag.wcert, t.wcert);
+  EXPECT_EQ(drag.delay, 0.0);
+}
+
+WcertTable Synthetic() {
+  WcertTable t;
+  t.grid = Coarse();
+  t.wcert = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+  return t;
+}
+
+TEST(WcertTableTest, LookupIsConservativeAndRefusesToExtrapolate) {
+  const WcertTable t = Synthetic();
+  EXPECT_EQ(t.Lookup(5.0, 50.0), 0.1);     // a node: its own value
+  EXPECT_EQ(t.Lookup(7.5, 60.0), 0.5);     // between nodes: the largest of the four
+  EXPECT_EQ(t.Lookup(10.0, 60.0), 0.5);    // on an a-node, between v nodes: the larger of two
+  EXPECT_EQ(t.Lookup(10.0, 80.0), 0.6);
+  EXPECT_EQ(t.Lookup(15.0, 100.0), 0.9);
+  EXPECT_THROW(t.Lookup(4.9, 60.0), std::out_of_range);
+  EXPECT_THROW(t.Lookup(10.0, 100.5), std::out_of_range);
+  EXPECT_THROW(t.Lookup(NAN, 60.0), std::out_of_range);
+}
+
+class TableFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("heliguard_wcert_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                        "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    Synthetic().Write(dir_ / "t.csv", dir_ / "t.json");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Read(const std::string& name) {
+    std::ifstream in(dir_ / name);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  void WriteFile(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  void ExpectRejected(const std::string& reason) {
+    try {
+      WcertTable::Read(dir_ / "t.json");
+      ADD_FAILURE() << "accepted";
+    } catch (const WcertTableError& e) {
+      EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+    }
+  }
+  fs::path dir_;
+};
+
+TEST_F(TableFile, RoundTrips) {
+  const WcertTable t = WcertTable::Read(dir_ / "t.json");
+  EXPECT_EQ(t.wcert, Synthetic().wcert);
+  EXPECT_EQ(t.grid.a_count(), 3);
+}
+
+TEST_F(TableFile, TruncatedCsvIsRejected) {
+  const std::string csv = Read("t.csv");
+  WriteFile("t.csv", csv.substr(0, csv.size() / 2));
+  ExpectRejected("does not match its checksum");
+}
+
+TEST_F(TableFile, EditedValueIsRejected) {
+  std::string csv = Read("t.csv");
+  csv.replace(csv.find("0.5"), 3, "0.4");
+  WriteFile("t.csv", csv);
+  ExpectRejected("does not match its checksum");
+}
+
+TEST_F(TableFile, MissingMetadataFieldIsRejected) {
+  std::string json = Read("t.json");
+  json.replace(json.find("\"dt_s\""), 6, "\"dt__\"");
+  WriteFile("t.json", json);
+  ExpectRejected("missing or mistyped field");
+}
+
+}  // namespace
+}  // namespace heliguard::safety
