@@ -1,0 +1,138 @@
+// WCERT tables and WCMMD maps (paper Algorithm 1, Figs. 4 and 5).
+//
+//   wcert_table --config {kinematic,ri,ri_drag,ri_drag_delay,all} [--out DIR] [--delay S]
+//               [--a-min .. --a-max .. --a-step ..] [--v-min .. --v-max .. --v-step ..] [--threads N]
+//
+// Writes DIR/wcert_<config>.csv and .json (the table encounter --wcert-table loads),
+// DIR/summary.json (per configuration: min and max WCERT, WCMMD at the four grid corners, wall
+// time) and DIR/wcmmd_<config>.png, DIR/wcert_<config>.png (colour maps with labelled contours).
+#include <heliguard/safety/wcert_table.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+#include "support/cli.h"
+#include "support/output.h"
+
+namespace {
+
+namespace hs = heliguard::safety;
+namespace ex = heliguard::examples;
+
+void Progress(const char* name, int done, int total, double elapsed) {
+  const int width = 30;
+  const int filled = total > 0 ? width * done / total : width;
+  const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
+  std::fprintf(stderr, "\r%-14s [%.*s%*s] %3d/%d  ETA %5.1f s", name, filled, "==============================",
+               width - filled, "", done, total, eta);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+// The table as gnuplot grid data: one block per a_max, blank lines between (v, a, WCERT, WCMMD).
+void WriteGrid(std::ofstream& out, const hs::WcertTable& t) {
+  out << "# v_mps a_max_mps2 wcert_s wcmmd_m\n";
+  for (int i = 0; i < t.grid.a_count(); ++i) {
+    for (int j = 0; j < t.grid.v_count(); ++j) {
+      out << t.grid.v(j) << ' ' << t.grid.a(i) << ' ' << t.At(i, j) << ' ' << t.Wcmmd(i, j) << '\n';
+    }
+    out << '\n';
+  }
+}
+
+void WriteMap(std::ofstream& gp, ex::OutputDir& out, const std::string& data, const std::string& png,
+              const std::string& title, int column, const std::string& unit) {
+  const std::string f = out.Final(data).string();
+  gp << "reset\nset terminal pngcairo size 900,700\nset output '" << out.External(png).string() << "'\n"
+     << "set title '" << title << "' noenhanced\nset xlabel 'relative speed v (m/s)'\nset ylabel 'a_{max} (m/s^2)'\n"
+     << "set cblabel '" << unit << "'\nset view map\nset contour base\nset cntrparam levels auto 8\n"
+     << "set cntrlabel onecolor format '%.3g' font ',9' start 15 interval 60\nset key off\n"
+     << "set xrange [*:*] noextend\nset yrange [*:*] noextend\n"
+     << "splot '" << f << "' u 1:2:" << column << " w pm3d nocontour, '" << f << "' u 1:2:" << column
+     << " w l lc rgb 'black' nosurface, '" << f << "' u 1:2:" << column << " w labels nosurface\n";
+}
+
+int Run(const ex::CommandLine& cli) {
+  hs::WcertGrid grid{cli.Number("a-min", 0.0, 100.0, true), cli.Number("a-max", 0.0, 100.0, true),
+                     cli.Number("a-step", 0.0, 100.0, true), cli.Number("v-min", 0.0, 1000.0, true),
+                     cli.Number("v-max", 0.0, 1000.0, true), cli.Number("v-step", 0.0, 1000.0, true)};
+  grid.Validate();
+  const double delay = cli.Number("delay", 0.0, 60.0);
+  const int threads = cli.Integer("threads", 1, 256);
+  std::vector<hs::WcertConfiguration> configs;
+  if (cli.String("config") == "all") {
+    configs = {hs::WcertConfiguration::kKinematic, hs::WcertConfiguration::kRotationalInertia,
+               hs::WcertConfiguration::kRotationalInertiaDrag, hs::WcertConfiguration::kRotationalInertiaDragDelay};
+  } else {
+    configs = {hs::ParseConfiguration(cli.String("config"))};
+  }
+
+  ex::OutputDir out(cli.String("out"));
+  std::ofstream& summary = out.Open("summary.json");
+  summary << "{\n";
+  struct Done {
+    std::string name;
+    bool wcert_map;
+  };
+  std::vector<Done> maps;
+  double total_wall = 0.0;
+  for (std::size_t k = 0; k < configs.size(); ++k) {
+    const hs::WcertConfiguration c = configs[k];
+    const char* name = hs::ConfigurationName(c);
+    const double dt = (c == hs::WcertConfiguration::kRotationalInertia || c == hs::WcertConfiguration::kKinematic) ? 0.02 : 0.05;
+    const auto start = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    const hs::WcertTable table = hs::ComputeWcertTable(c, grid, dt, delay, threads, [&](int done, int total) {
+      Progress(name, done, total, elapsed());
+    });
+    const double wall = elapsed();
+    total_wall += wall;
+    const std::string stem = std::string("wcert_") + name;
+    table.Write(out.External(stem + ".csv"), out.External(stem + ".json"));
+    WriteGrid(out.Open(stem + "_grid.dat"), table);
+    // The JSON names its CSV by file name: after Commit() both sit side by side under their final names.
+    const auto [lo, hi] = std::minmax_element(table.wcert.begin(), table.wcert.end());
+    const int na = grid.a_count() - 1, nv = grid.v_count() - 1;
+    summary << (k ? ",\n" : "") << "  \"" << name << "\": {\"wcert_min_s\": " << *lo << ", \"wcert_max_s\": " << *hi
+            << ", \"dt_s\": " << dt << ", \"delay_s\": " << table.delay << ", \"wall_time_s\": " << wall
+            << ", \"wcmmd_m\": {\"a_min_v_min\": " << table.Wcmmd(0, 0) << ", \"a_min_v_max\": " << table.Wcmmd(0, nv)
+            << ", \"a_max_v_min\": " << table.Wcmmd(na, 0) << ", \"a_max_v_max\": " << table.Wcmmd(na, nv) << "}}";
+    std::printf("%-14s WCERT %.2f..%.2f s; WCMMD (a_min, v_max) %.0f m, (a_max, v_min) %.0f m; %.1f s\n", name, *lo,
+                *hi, table.Wcmmd(0, nv), table.Wcmmd(na, 0), wall);
+    maps.push_back({name, c == hs::WcertConfiguration::kRotationalInertia || c == hs::WcertConfiguration::kRotationalInertiaDrag});
+  }
+  summary << ",\n  \"total_wall_time_s\": " << total_wall << ", \"threads\": " << threads << "\n}\n";
+  out.Commit();
+
+  std::ofstream& gp = out.Open("maps.gp");
+  for (const Done& d : maps) {
+    const std::string grid_data = "wcert_" + d.name + "_grid.dat";
+    WriteMap(gp, out, grid_data, "wcmmd_" + d.name + ".png", "WCMMD (m), " + d.name + ", r_min = 20 m", 4, "m");
+    if (d.wcert_map) WriteMap(gp, out, grid_data, "wcert_" + d.name + ".png", "WCERT (s), " + d.name, 3, "s");
+  }
+  gp.flush();
+  ex::RunGnuplot(out.Pending("maps.gp"));
+  out.Commit();
+  std::printf("tables and maps in %s (%.1f s of computation on %d threads)\n", cli.String("out").c_str(), total_wall,
+              threads);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ex::CommandLine cli("wcert_table");
+  cli.AddValue("config", "all", "kinematic, ri, ri_drag, ri_drag_delay or all");
+  cli.AddValue("out", "out/wcert_table", "output directory");
+  cli.AddValue("delay", "2", "ADS-B delay of ri_drag_delay, s");
+  cli.AddValue("a-min", "5", "smallest a_max, m/s^2");
+  cli.AddValue("a-max", "15", "largest a_max, m/s^2");
+  cli.AddValue("a-step", "0.5", "a_max step, m/s^2");
+  cli.AddValue("v-min", "50", "smallest relative speed, m/s");
+  cli.AddValue("v-max", "100", "largest relative speed, m/s");
+  cli.AddValue("v-step", "2.5", "relative speed step, m/s");
+  cli.AddValue("threads", std::to_string(std::max(1u, std::thread::hardware_concurrency())), "worker threads");
+  return ex::RunProgram("wcert_table", cli, argc, argv, Run);
+}
