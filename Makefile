@@ -45,6 +45,7 @@ bench: build
 	./$(BUILD)/bench/automaton_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	./$(BUILD)/bench/reach_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 	./$(BUILD)/bench/safety_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+	./$(BUILD)/bench/wcert_bench
 
 clean:
 	rm -rf $(BUILD) out

@@ -9,3 +9,5 @@ heliguard_program(reach_bench reach_bench.cc
   LIBS heliguard::reach benchmark::benchmark)
 heliguard_program(safety_bench safety_bench.cc
   LIBS heliguard::safety benchmark::benchmark)
+heliguard_program(wcert_bench wcert_bench.cc
+  LIBS heliguard::safety benchmark::benchmark)

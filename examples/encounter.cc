@@ -12,6 +12,7 @@
 #include <heliguard/dynamics/intruder.h>
 #include <heliguard/safety/scenario.h>
 #include <heliguard/safety/scenario_file.h>
+#include <heliguard/safety/wcert_table.h>
 
 #include <cmath>
 #include <cstdio>
@@ -122,7 +123,25 @@ void WriteOutputs(ex::OutputDir& out, const hs::Scenario& sc, const hs::Encounte
 
 int Run(const ex::CommandLine& cli) {
   hs::Scenario sc = cli.String("scenario").empty() ? hs::Fig6Scenario() : hs::LoadScenario(cli.String("scenario"));
-  if (!cli.String("wcert").empty()) sc.hybrid.safety.reaction_time = cli.Number("wcert", 0.0, 100.0);
+  if (!cli.String("wcert-table").empty()) sc.wcert_table = cli.String("wcert-table");
+  std::string wcert_source = "scenario";
+  if (!sc.wcert_table.empty()) {
+    const hs::WcertTable table = hs::WcertTable::Read(sc.wcert_table);
+    const double v = sc.WorstClosingSpeed();
+    try {
+      sc.hybrid.safety.reaction_time = table.Lookup(sc.hybrid.safety.max_acceleration, v);
+    } catch (const std::out_of_range& e) {
+      throw std::invalid_argument(sc.wcert_table + ": " + e.what());
+    }
+    char text[256];
+    std::snprintf(text, sizeof text, "table %s (%s) at a_max %.1f m/s^2, v %.1f m/s", sc.wcert_table.c_str(),
+                  hs::ConfigurationName(table.configuration), sc.hybrid.safety.max_acceleration, v);
+    wcert_source = text;
+  }
+  if (!cli.String("wcert").empty()) {
+    sc.hybrid.safety.reaction_time = cli.Number("wcert", 0.0, 100.0);
+    wcert_source = "--wcert";
+  }
   if (!cli.String("latency").empty()) sc.link.latency = cli.Number("latency", 0.0, 100.0);
   const std::string mode = cli.String("latency-mode");
   if (mode == "add") {
@@ -146,6 +165,7 @@ int Run(const ex::CommandLine& cli) {
   WriteOutputs(out, sc, r, *hc);
 
   std::printf("heliguard encounter: %s\n", sc.name.c_str());
+  std::printf("  WCERT from %s\n", wcert_source.c_str());
   std::printf("  a_max %.1f m/s^2, r_min %.0f m, WCERT %.2f s, ADS-B latency %.1f s (%s), GPS error %.0f m\n",
               sc.hybrid.safety.max_acceleration, sc.hybrid.safety.min_separation, sc.hybrid.safety.reaction_time,
               sc.link.latency,
@@ -172,6 +192,7 @@ int main(int argc, char** argv) {
   ex::CommandLine cli("encounter");
   cli.AddValue("scenario", "", "scenario file (TOML); empty: the paper's Fig. 6");
   cli.AddValue("wcert", "", "reaction time (WCERT), s; empty: the scenario's (Fig. 6: the paper's 0.1 s)");
+  cli.AddValue("wcert-table", "", "WCERT table (.json from wcert_table), looked up at a_max and the worst closing speed");
   cli.AddValue("latency", "", "ADS-B latency, s; empty: the scenario's");
   cli.AddValue("latency-mode", "", "propagate (filter reports by age) or add (add the latency to WCERT)");
   cli.AddValue("seed", "", "noise seed; empty: the scenario's");

@@ -90,9 +90,8 @@ int Run(const ex::CommandLine& cli) {
     const double wall = elapsed();
     total_wall += wall;
     const std::string stem = std::string("wcert_") + name;
-    table.Write(out.External(stem + ".csv"), out.External(stem + ".json"));
+    table.Write(out.External(stem + ".csv"), out.External(stem + ".json"), stem + ".csv");
     WriteGrid(out.Open(stem + "_grid.dat"), table);
-    // The JSON names its CSV by file name: after Commit() both sit side by side under their final names.
     const auto [lo, hi] = std::minmax_element(table.wcert.begin(), table.wcert.end());
     const int na = grid.a_count() - 1, nv = grid.v_count() - 1;
     summary << (k ? ",\n" : "") << "  \"" << name << "\": {\"wcert_min_s\": " << *lo << ", \"wcert_max_s\": " << *hi

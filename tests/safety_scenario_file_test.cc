@@ -39,6 +39,12 @@ TEST(ScenarioFileTest, KeysLeftOutKeepTheDefaults) {
   EXPECT_EQ(s.waypoint_ned, Fig6Scenario().waypoint_ned);
 }
 
+TEST(ScenarioFileTest, WcertTablePathIsRelativeToTheScenarioFile) {
+  const Scenario s = ParseScenario("[safety]\nwcert_table = \"tables/wcert_ri_drag.json\"\n", "cases/s.toml");
+  EXPECT_EQ(s.wcert_table, "cases/tables/wcert_ri_drag.json");
+  EXPECT_NEAR(s.WorstClosingSpeed(), 28.3 + 70.0, 1e-9);  // cruise + the Fig. 6 helicopter
+}
+
 TEST(ScenarioFileTest, BadInputNamesTheKey) {
   ExpectError("[safety]\nwcert_s = -1\n", "key 'safety.wcert_s' = -1 is out of range: must be in [0, 60]");
   ExpectError("[safety]\nwcert = 1\n", "key 'safety.wcert' is not a known scenario key");

@@ -5,6 +5,7 @@
 
 #include <limits>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -41,6 +42,12 @@ void Scenario::Validate() const {
                                   "]: address must be 24-bit and callsign at most 8 characters");
     }
   }
+}
+
+double Scenario::WorstClosingSpeed() const {
+  double fastest = 0.0;
+  for (const IntruderSpec& i : intruders) fastest = std::max(fastest, i.velocity_ned.head<2>().norm());
+  return hybrid.control.position.cruise_speed + fastest;
 }
 
 Scenario Fig6Scenario() {

@@ -138,6 +138,11 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   r.Number("safety", "max_latency_s", s.hybrid.safety.max_latency, 0.0, 60.0);
   r.Number("safety", "inflation_m", s.hybrid.safety.inflation, 0.0, 1e3);
   r.Number("safety", "stale_after_s", s.hybrid.safety.track.stale_after, 0.0, 3600.0, true);
+  r.String("safety", "wcert_table", s.wcert_table);
+  if (!s.wcert_table.empty() && std::filesystem::path(s.wcert_table).is_relative()) {
+    // Relative to the scenario file.
+    s.wcert_table = (std::filesystem::path(source).parent_path() / s.wcert_table).string();
+  }
   if (const toml::node* list = root.get("intruder")) {
     const toml::array* a = list->as_array();
     if (!a) r.Fail("intruder", "must be an array of tables ([[intruder]])");

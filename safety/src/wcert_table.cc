@@ -100,7 +100,8 @@ double WcertTable::Lookup(double a, double v) const {
   return std::max({At(i0, j0), At(i0, j1), At(i1, j0), At(i1, j1)});
 }
 
-void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::path& json) const {
+void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::path& json,
+                       const std::string& csv_name) const {
   const std::string text = CsvText(*this);
   {
     std::ofstream out(csv);
@@ -117,7 +118,7 @@ void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::
   meta["delay_s"] = delay;
   meta["r_min_m"] = r_min;
   meta["case"] = "head-on, quadrotor at rest, boundary apex";
-  meta["csv"] = csv.filename().string();
+  meta["csv"] = csv_name.empty() ? csv.filename().string() : csv_name;
   meta["rows"] = static_cast<int>(wcert.size());
   meta["fnv1a64"] = std::to_string(Fnv1a(text));
   std::ofstream out(json);
@@ -184,7 +185,7 @@ WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
 }
 
 WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& grid, double dt, double delay,
-                             int threads, const std::function<void(int, int)>& progress) {
+                             int threads, const std::function<void(int, int)>& progress, WcertMethod method) {
   grid.Validate();
   if (!(dt > 0.0) || !(delay >= 0.0) || threads < 1) {
     throw std::invalid_argument("ComputeWcertTable: dt must be > 0, delay >= 0 and threads >= 1");
@@ -207,8 +208,9 @@ WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& 
     for (int cell; (cell = next.fetch_add(1)) < total;) {
       try {
         const double a = grid.a(cell / nv), v = grid.v(cell % nv);
+        const double th_c = reach::AvoidSet(a, t.r_min).CriticalAngle(v);
         t.wcert[static_cast<std::size_t>(cell)] =
-            search.FastSearch(a, v, reach::AvoidSet(a, t.r_min).CriticalAngle(v), dt);
+            method == WcertMethod::kFast ? search.FastSearch(a, v, th_c, dt) : search.LinearSearch(a, v, th_c, dt);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();

@@ -30,6 +30,12 @@ struct Scenario {
   HybridParams hybrid;     ///< vehicle, controllers, safety (a_max, r_min, WCERT, ...), GPS
   dynamics::AdsbLinkParams link;
   std::vector<IntruderSpec> intruders;
+  /// Optional WCERT table (its .json file, from wcert_table): the reaction time is then looked
+  /// up at (a_max, worst head-on closing speed = cruise speed + fastest intruder).
+  std::string wcert_table;
+
+  /// The closing speed the table is looked up at, m/s.
+  double WorstClosingSpeed() const;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;

@@ -25,9 +25,9 @@ struct WcertGrid {
 };
 
 /// A table file that cannot be used: names the file and the reason.
-class WcertTableError : public std::runtime_error {
+class WcertTableError : public std::invalid_argument {
  public:
-  using std::runtime_error::runtime_error;
+  using std::invalid_argument::invalid_argument;
 };
 
 const char* ConfigurationName(WcertConfiguration c);
@@ -51,19 +51,26 @@ class WcertTable {
   /// them). Outside the grid: std::out_of_range naming the value and the grid's range.
   double Lookup(double a, double v) const;
 
-  /// Writes `stem`.csv (a_max_mps2, v_mps, wcert_s, wcmmd_m) and `stem`.json (metadata, with the
-  /// CSV's row count and FNV-1a checksum).
-  void Write(const std::filesystem::path& csv, const std::filesystem::path& json) const;
+  /// Writes the CSV (a_max_mps2, v_mps, wcert_s, wcmmd_m) and the JSON metadata (with the CSV's
+  /// row count and FNV-1a checksum). The JSON names the CSV `csv_name` (default: the CSV path's
+  /// file name), to be found beside it.
+  void Write(const std::filesystem::path& csv, const std::filesystem::path& json,
+             const std::string& csv_name = "") const;
   /// Reads a table from its JSON metadata file (the CSV named in it, beside it); rejects a
   /// missing field, a grid mismatch, a missing/extra/reordered row, a non-finite or negative
   /// value, or a CSV whose checksum differs (truncated or edited) with WcertTableError.
   static WcertTable Read(const std::filesystem::path& json);
 };
 
+/// How each cell is searched: one simulation per cell (the default), or Algorithm 1 literally
+/// (a simulation per candidate; the benchmark's baseline). Both give the same table.
+enum class WcertMethod { kFast, kLinear };
+
 /// Computes a table on `threads` threads (>= 1). `progress(done, total)` is called from the
 /// calling thread as cells finish (may be empty).
 WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& grid, double dt,
                              double delay, int threads,
-                             const std::function<void(int, int)>& progress = {});
+                             const std::function<void(int, int)>& progress = {},
+                             WcertMethod method = WcertMethod::kFast);
 
 }  // namespace heliguard::safety
