@@ -6,6 +6,7 @@
 // Writes DIR/wcert_<config>.csv and .json (the table encounter --wcert-table loads),
 // DIR/summary.json (per configuration: min and max WCERT, WCMMD at the four grid corners, wall
 // time) and DIR/wcmmd_<config>.png, DIR/wcert_<config>.png (colour maps with labelled contours).
+#include <heliguard/reach/avoid_set.h>
 #include <heliguard/safety/wcert_table.h>
 
 #include <algorithm>
@@ -102,7 +103,33 @@ int Run(const ex::CommandLine& cli) {
                 *hi, table.Wcmmd(0, nv), table.Wcmmd(na, 0), wall);
     maps.push_back({name, c == hs::WcertConfiguration::kRotationalInertia || c == hs::WcertConfiguration::kRotationalInertiaDrag});
   }
-  summary << ",\n  \"total_wall_time_s\": " << total_wall << ", \"threads\": " << threads << "\n}\n";
+  // Beyond the paper's head-on case: the worst WCERT over the 120-point boundary grid (60 headings
+  // per branch; by symmetry one branch suffices) at the grid's corners.
+  summary << ",\n  \"boundary_grid_worst_case\": [";
+  int written = 0;
+  for (hs::WcertConfiguration c : configs) {
+    if (c != hs::WcertConfiguration::kRotationalInertia && c != hs::WcertConfiguration::kRotationalInertiaDrag) continue;
+    const hs::WcertSearch search(c);
+    const double dt = c == hs::WcertConfiguration::kRotationalInertia ? 0.02 : 0.05;
+    for (double a : {grid.a_min, grid.a_max}) {
+      for (double v : {grid.v_min, grid.v_max}) {
+        const double th_c = heliguard::reach::AvoidSet(a, 20.0).CriticalAngle(v);
+        double worst = -1.0, worst_th = 0.0;
+        for (int k = 0; k < 60; ++k) {
+          const double th = th_c * k / 59.0;
+          const double w = search.FastSearch(a, v, th, dt);
+          if (w > worst) worst = w, worst_th = th;
+        }
+        const double head_on = search.FastSearch(a, v, th_c, dt);
+        summary << (written++ ? ",\n    " : "\n    ") << "{\"configuration\": \"" << hs::ConfigurationName(c)
+                << "\", \"a_max_mps2\": " << a << ", \"v_mps\": " << v << ", \"head_on_wcert_s\": " << head_on
+                << ", \"worst_wcert_s\": " << worst << ", \"worst_theta_over_theta_c\": " << worst_th / th_c << "}";
+        std::printf("  %-8s a %4.1f v %5.1f: head-on WCERT %.2f s, worst over the boundary %.2f s at th = %.2f th_c\n",
+                    hs::ConfigurationName(c), a, v, head_on, worst, worst_th / th_c);
+      }
+    }
+  }
+  summary << "\n  ],\n  \"total_wall_time_s\": " << total_wall << ", \"threads\": " << threads << "\n}\n";
   out.Commit();
 
   std::ofstream& gp = out.Open("maps.gp");
