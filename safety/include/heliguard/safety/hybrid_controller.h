@@ -94,6 +94,9 @@ class HybridController {
 
   HybridController(const HybridParams& params, const Eigen::Vector3d& waypoint_ned,
                    std::shared_ptr<const dynamics::WindModel> wind = nullptr);
+  // Its modes and transitions refer back to it: it stays where it was built.
+  HybridController(const HybridController&) = delete;
+  HybridController& operator=(const HybridController&) = delete;
 
   /// Adds a user mode (same plant flow) with its control law. Before Start().
   void AddMode(const std::string& name, ControlLaw law);
