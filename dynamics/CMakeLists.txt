@@ -4,6 +4,7 @@ heliguard_library(dynamics
   SOURCES
     src/adsb_link.cc
     src/flight_controller.cc
+    src/gdl90.cc
     src/intruder.cc
     src/motor_mixer.cc
     src/position_controller.cc

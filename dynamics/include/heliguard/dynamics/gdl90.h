@@ -1,0 +1,87 @@
+// GDL90 (FAA / Garmin 560-1058-00 Rev A) framing and the Heartbeat, Ownship and Traffic reports.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace heliguard::dynamics::gdl90 {
+
+/// Message identifiers handled here.
+inline constexpr std::uint8_t kHeartbeat = 0x00;
+inline constexpr std::uint8_t kOwnshipReport = 0x0A;
+inline constexpr std::uint8_t kTrafficReport = 0x14;
+
+/// CRC-CCITT (polynomial 0x1021, initial value 0) over a message ID and its data, as GDL90 §2.2.3
+/// defines it; transmitted least significant byte first.
+std::uint16_t Crc(std::span<const std::uint8_t> bytes);
+
+/// A Traffic (0x14) or Ownship (0x0A) report, decoded. Optional fields are empty where the
+/// report says "no data".
+struct TrafficReport {
+  bool ownship = false;
+  std::uint8_t alert_status = 0;   ///< s, 4 bits
+  std::uint8_t address_type = 0;   ///< t, 4 bits
+  std::uint32_t address = 0;       ///< 24 bits
+  double latitude_deg = 0.0;       ///< 24-bit semicircles
+  double longitude_deg = 0.0;
+  std::optional<double> pressure_altitude_ft;  ///< 25 ft steps from -1000 ft; 0xFFF: none
+  std::uint8_t misc = 0;           ///< m, 4 bits (track type, report type, air/ground)
+  std::uint8_t nic = 0;            ///< navigation integrity category, 4 bits
+  std::uint8_t nacp = 0;           ///< navigation accuracy category for position, 4 bits
+  std::optional<double> horizontal_velocity_kt;  ///< 0xFFF: none
+  std::optional<double> vertical_velocity_fpm;   ///< 64 fpm steps, signed; 0x800: none
+  double track_deg = 0.0;          ///< 360/256 deg steps
+  std::uint8_t emitter_category = 0;
+  std::string callsign;            ///< trailing spaces removed
+  std::uint8_t emergency = 0;      ///< emergency/priority code, 4 bits
+};
+
+/// Heartbeat (0x00).
+struct Heartbeat {
+  std::uint8_t status1 = 0, status2 = 0;
+  std::uint32_t timestamp_s = 0;  ///< seconds since 0000Z, 17 bits
+  std::uint16_t message_counts = 0;
+};
+
+/// Why a frame was skipped.
+enum class SkipReason { kBadCrc, kTruncated, kUnknownId, kBadLength, kOutOfRange, kCount };
+const char* SkipReasonName(SkipReason r);
+
+/// Stream decoder: feed it arbitrary bytes; it finds frames between 0x7E flags, removes the byte
+/// stuffing (0x7D, next byte xor 0x20), checks the CRC and decodes the known messages. Anything
+/// else is counted by reason and skipped; a valid frame after garbage is still found.
+class Decoder {
+ public:
+  void Feed(std::span<const std::uint8_t> bytes);
+  /// Decoded reports since the last Take...() call.
+  std::vector<TrafficReport> TakeTraffic();
+  std::vector<Heartbeat> TakeHeartbeats();
+  long skipped(SkipReason r) const { return skipped_[static_cast<std::size_t>(r)]; }
+  long decoded() const { return decoded_; }
+
+ private:
+  void EndFrame();
+  std::vector<std::uint8_t> frame_;
+  bool in_frame_ = false;
+  bool escape_ = false;
+  std::vector<TrafficReport> traffic_;
+  std::vector<Heartbeat> heartbeats_;
+  std::array<long, static_cast<std::size_t>(SkipReason::kCount)> skipped_{};
+  long decoded_ = 0;
+};
+
+/// Decodes one unstuffed message (ID + data, without CRC); nullopt with `reason` if it cannot.
+std::optional<TrafficReport> DecodeTraffic(std::span<const std::uint8_t> message, SkipReason& reason);
+
+/// Encodes a report's message (ID + 27 data bytes). Throws std::invalid_argument for a field
+/// that does not fit its bits (named).
+std::vector<std::uint8_t> EncodeTraffic(const TrafficReport& r);
+/// Frames a message: flag, stuffed message and CRC, flag.
+std::vector<std::uint8_t> Frame(std::span<const std::uint8_t> message);
+
+}  // namespace heliguard::dynamics::gdl90

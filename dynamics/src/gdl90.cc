@@ -1,0 +1,228 @@
+// GDL90 framing, CRC and report codecs.
+#include <heliguard/dynamics/gdl90.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace heliguard::dynamics::gdl90 {
+namespace {
+
+constexpr std::uint8_t kFlag = 0x7E;
+constexpr std::uint8_t kEscape = 0x7D;
+constexpr double kSemicircle = 180.0 / 8388608.0;  // degrees per unit of a 24-bit semicircle
+
+constexpr std::array<std::uint16_t, 256> MakeTable() {
+  std::array<std::uint16_t, 256> t{};
+  for (int i = 0; i < 256; ++i) {
+    std::uint16_t crc = static_cast<std::uint16_t>(i << 8);
+    for (int b = 0; b < 8; ++b) crc = static_cast<std::uint16_t>((crc << 1) ^ ((crc & 0x8000) ? 0x1021 : 0));
+    t[static_cast<std::size_t>(i)] = crc;
+  }
+  return t;
+}
+constexpr std::array<std::uint16_t, 256> kTable = MakeTable();
+
+std::int32_t Signed24(std::uint32_t v) { return (v & 0x800000) ? static_cast<std::int32_t>(v) - 0x1000000 : static_cast<std::int32_t>(v); }
+
+std::uint32_t Unsigned24(double degrees, const char* field) {
+  const double units = std::round(degrees / kSemicircle);
+  if (!(std::isfinite(units) && units >= -8388608.0 && units <= 8388607.0)) {
+    throw std::invalid_argument(std::string("gdl90::EncodeTraffic: ") + field + " out of range");
+  }
+  return static_cast<std::uint32_t>(static_cast<std::int32_t>(units)) & 0xFFFFFF;
+}
+
+void Require(bool ok, const char* field) {
+  if (!ok) throw std::invalid_argument(std::string("gdl90::EncodeTraffic: ") + field + " does not fit its bits");
+}
+
+}  // namespace
+
+std::uint16_t Crc(std::span<const std::uint8_t> bytes) {
+  std::uint16_t crc = 0;
+  for (std::uint8_t b : bytes) crc = static_cast<std::uint16_t>(kTable[crc >> 8] ^ (crc << 8) ^ b);
+  return crc;
+}
+
+const char* SkipReasonName(SkipReason r) {
+  switch (r) {
+    case SkipReason::kBadCrc: return "bad_crc";
+    case SkipReason::kTruncated: return "truncated";
+    case SkipReason::kUnknownId: return "unknown_id";
+    case SkipReason::kBadLength: return "bad_length";
+    case SkipReason::kOutOfRange: return "out_of_range";
+    case SkipReason::kCount: break;
+  }
+  return "?";
+}
+
+std::optional<TrafficReport> DecodeTraffic(std::span<const std::uint8_t> m, SkipReason& reason) {
+  if (m.size() != 28) {
+    reason = SkipReason::kBadLength;
+    return std::nullopt;
+  }
+  TrafficReport r;
+  r.ownship = m[0] == kOwnshipReport;
+  r.alert_status = m[1] >> 4;
+  r.address_type = m[1] & 0x0F;
+  r.address = (std::uint32_t{m[2]} << 16) | (std::uint32_t{m[3]} << 8) | m[4];
+  r.latitude_deg = Signed24((std::uint32_t{m[5]} << 16) | (std::uint32_t{m[6]} << 8) | m[7]) * kSemicircle;
+  r.longitude_deg = Signed24((std::uint32_t{m[8]} << 16) | (std::uint32_t{m[9]} << 8) | m[10]) * kSemicircle;
+  if (r.latitude_deg < -90.0 || r.latitude_deg > 90.0) {
+    reason = SkipReason::kOutOfRange;
+    return std::nullopt;
+  }
+  const std::uint32_t alt = (std::uint32_t{m[11]} << 4) | (m[12] >> 4);
+  if (alt != 0xFFF) r.pressure_altitude_ft = alt * 25.0 - 1000.0;
+  r.misc = m[12] & 0x0F;
+  r.nic = m[13] >> 4;
+  r.nacp = m[13] & 0x0F;
+  const std::uint32_t hv = (std::uint32_t{m[14]} << 4) | (m[15] >> 4);
+  if (hv != 0xFFF) r.horizontal_velocity_kt = hv;
+  const std::uint32_t vv = ((std::uint32_t{m[15]} & 0x0F) << 8) | m[16];
+  if (vv != 0x800) r.vertical_velocity_fpm = ((vv & 0x800) ? static_cast<int>(vv) - 0x1000 : static_cast<int>(vv)) * 64.0;
+  r.track_deg = m[17] * (360.0 / 256.0);
+  r.emitter_category = m[18];
+  for (int i = 19; i < 27; ++i) r.callsign.push_back(static_cast<char>(m[static_cast<std::size_t>(i)]));
+  while (!r.callsign.empty() && r.callsign.back() == ' ') r.callsign.pop_back();
+  r.emergency = m[27] >> 4;
+  return r;
+}
+
+std::vector<std::uint8_t> EncodeTraffic(const TrafficReport& r) {
+  Require(r.alert_status < 16, "alert_status");
+  Require(r.address_type < 16, "address_type");
+  Require(r.address <= 0xFFFFFF, "address");
+  Require(r.misc < 16 && r.nic < 16 && r.nacp < 16 && r.emergency < 16, "misc/nic/nacp/emergency");
+  Require(r.callsign.size() <= 8, "callsign");
+  std::vector<std::uint8_t> m(28, 0);
+  m[0] = r.ownship ? kOwnshipReport : kTrafficReport;
+  m[1] = static_cast<std::uint8_t>((r.alert_status << 4) | r.address_type);
+  m[2] = static_cast<std::uint8_t>(r.address >> 16), m[3] = static_cast<std::uint8_t>(r.address >> 8),
+  m[4] = static_cast<std::uint8_t>(r.address);
+  const std::uint32_t lat = Unsigned24(r.latitude_deg, "latitude_deg");
+  const std::uint32_t lon = Unsigned24(r.longitude_deg, "longitude_deg");
+  m[5] = static_cast<std::uint8_t>(lat >> 16), m[6] = static_cast<std::uint8_t>(lat >> 8), m[7] = static_cast<std::uint8_t>(lat);
+  m[8] = static_cast<std::uint8_t>(lon >> 16), m[9] = static_cast<std::uint8_t>(lon >> 8), m[10] = static_cast<std::uint8_t>(lon);
+  std::uint32_t alt = 0xFFF;
+  if (r.pressure_altitude_ft) {
+    const double units = std::round((*r.pressure_altitude_ft + 1000.0) / 25.0);
+    Require(units >= 0.0 && units < 0xFFF, "pressure_altitude_ft");
+    alt = static_cast<std::uint32_t>(units);
+  }
+  m[11] = static_cast<std::uint8_t>(alt >> 4);
+  m[12] = static_cast<std::uint8_t>(((alt & 0x0F) << 4) | r.misc);
+  m[13] = static_cast<std::uint8_t>((r.nic << 4) | r.nacp);
+  std::uint32_t hv = 0xFFF;
+  if (r.horizontal_velocity_kt) {
+    Require(*r.horizontal_velocity_kt >= 0.0 && *r.horizontal_velocity_kt < 0xFFF, "horizontal_velocity_kt");
+    hv = static_cast<std::uint32_t>(std::round(*r.horizontal_velocity_kt));
+  }
+  std::uint32_t vv = 0x800;
+  if (r.vertical_velocity_fpm) {
+    const double units = std::round(*r.vertical_velocity_fpm / 64.0);
+    Require(units >= -2047.0 && units <= 2047.0, "vertical_velocity_fpm");
+    vv = static_cast<std::uint32_t>(static_cast<int>(units)) & 0xFFF;
+  }
+  m[14] = static_cast<std::uint8_t>(hv >> 4);
+  m[15] = static_cast<std::uint8_t>(((hv & 0x0F) << 4) | (vv >> 8));
+  m[16] = static_cast<std::uint8_t>(vv);
+  m[17] = static_cast<std::uint8_t>(static_cast<int>(std::round(r.track_deg / (360.0 / 256.0))) & 0xFF);
+  m[18] = r.emitter_category;
+  for (int i = 0; i < 8; ++i) {
+    m[static_cast<std::size_t>(19 + i)] =
+        static_cast<std::uint8_t>(i < static_cast<int>(r.callsign.size()) ? r.callsign[static_cast<std::size_t>(i)] : ' ');
+  }
+  m[27] = static_cast<std::uint8_t>(r.emergency << 4);
+  return m;
+}
+
+std::vector<std::uint8_t> Frame(std::span<const std::uint8_t> message) {
+  std::vector<std::uint8_t> out{kFlag};
+  auto put = [&out](std::uint8_t b) {
+    if (b == kFlag || b == kEscape) {
+      out.push_back(kEscape);
+      out.push_back(static_cast<std::uint8_t>(b ^ 0x20));
+    } else {
+      out.push_back(b);
+    }
+  };
+  for (std::uint8_t b : message) put(b);
+  const std::uint16_t crc = Crc(message);
+  put(static_cast<std::uint8_t>(crc & 0xFF));
+  put(static_cast<std::uint8_t>(crc >> 8));
+  out.push_back(kFlag);
+  return out;
+}
+
+void Decoder::Feed(std::span<const std::uint8_t> bytes) {
+  for (std::uint8_t b : bytes) {
+    if (b == kFlag) {
+      if (in_frame_ && !frame_.empty()) EndFrame();
+      in_frame_ = true;  // a flag both ends a frame and may start the next
+      frame_.clear();
+      escape_ = false;
+      continue;
+    }
+    if (!in_frame_) continue;  // garbage before the first flag
+    if (escape_) {
+      frame_.push_back(static_cast<std::uint8_t>(b ^ 0x20));
+      escape_ = false;
+    } else if (b == kEscape) {
+      escape_ = true;
+    } else {
+      frame_.push_back(b);
+    }
+    if (frame_.size() > 1024) {  // no GDL90 message is this long: resynchronise
+      ++skipped_[static_cast<std::size_t>(SkipReason::kBadLength)];
+      in_frame_ = false;
+      frame_.clear();
+    }
+  }
+}
+
+void Decoder::EndFrame() {
+  if (frame_.size() < 3 || escape_) {
+    ++skipped_[static_cast<std::size_t>(SkipReason::kTruncated)];
+    return;
+  }
+  const std::span<const std::uint8_t> message(frame_.data(), frame_.size() - 2);
+  const std::uint16_t crc = static_cast<std::uint16_t>(frame_[frame_.size() - 2] | (frame_[frame_.size() - 1] << 8));
+  if (Crc(message) != crc) {
+    ++skipped_[static_cast<std::size_t>(SkipReason::kBadCrc)];
+    return;
+  }
+  SkipReason reason = SkipReason::kUnknownId;
+  switch (message[0]) {
+    case kTrafficReport:
+    case kOwnshipReport:
+      if (auto r = DecodeTraffic(message, reason)) {
+        traffic_.push_back(std::move(*r));
+        ++decoded_;
+        return;
+      }
+      break;
+    case kHeartbeat:
+      if (message.size() == 7) {
+        Heartbeat h;
+        h.status1 = message[1];
+        h.status2 = message[2];
+        h.timestamp_s = (std::uint32_t{message[4]} << 8 | message[3]) | (static_cast<std::uint32_t>(message[2] >> 7) << 16);
+        h.message_counts = static_cast<std::uint16_t>(message[5] << 8 | message[6]);
+        heartbeats_.push_back(h);
+        ++decoded_;
+        return;
+      }
+      reason = SkipReason::kBadLength;
+      break;
+    default:
+      break;
+  }
+  ++skipped_[static_cast<std::size_t>(reason)];
+}
+
+std::vector<TrafficReport> Decoder::TakeTraffic() { return std::exchange(traffic_, {}); }
+std::vector<Heartbeat> Decoder::TakeHeartbeats() { return std::exchange(heartbeats_, {}); }
+
+}  // namespace heliguard::dynamics::gdl90

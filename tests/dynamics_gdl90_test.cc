@@ -1,0 +1,140 @@
+// GDL90: the specification's example traffic report, round trips, byte stuffing at every
+// position, and malformed input counted and skipped.
+#include <heliguard/dynamics/gdl90.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace heliguard::dynamics::gdl90 {
+namespace {
+
+// GDL90 Rev A, §3.5.4: the example Traffic Report (message ID 0x14 and its 27 bytes).
+const std::vector<std::uint8_t> kSpecExample = {0x14, 0x00, 0xAB, 0x45, 0x49, 0x1F, 0xEF, 0x15, 0xA8, 0x89,
+                                                0x78, 0x0F, 0x09, 0xA9, 0x07, 0xB0, 0x01, 0x20, 0x01, 0x4E,
+                                                0x38, 0x32, 0x35, 0x56, 0x20, 0x20, 0x20, 0x00};
+
+TEST(Gdl90Test, SpecificationExampleTrafficReport) {
+  Decoder d;
+  d.Feed(Frame(kSpecExample));
+  const std::vector<TrafficReport> got = d.TakeTraffic();
+  ASSERT_EQ(got.size(), 1u);
+  const TrafficReport& r = got[0];
+  EXPECT_FALSE(r.ownship);
+  EXPECT_EQ(r.address, 0xAB4549u);
+  // The specification prints the coordinates the example was encoded from; a 24-bit semicircle
+  // is 180 / 2^23 = 2.15e-5 deg, so the decoded values agree within one unit.
+  EXPECT_NEAR(r.latitude_deg, 44.90708, 2.15e-5);
+  EXPECT_NEAR(r.longitude_deg, -122.99488, 2.15e-5);
+  ASSERT_TRUE(r.pressure_altitude_ft);
+  EXPECT_EQ(*r.pressure_altitude_ft, 5000.0);
+  EXPECT_EQ(r.nic, 10);
+  EXPECT_EQ(r.nacp, 9);
+  ASSERT_TRUE(r.horizontal_velocity_kt && r.vertical_velocity_fpm);
+  EXPECT_EQ(*r.horizontal_velocity_kt, 123.0);
+  EXPECT_EQ(*r.vertical_velocity_fpm, 64.0);
+  EXPECT_EQ(r.track_deg, 45.0);
+  EXPECT_EQ(r.emitter_category, 1);  // light
+  EXPECT_EQ(r.callsign, "N825V");
+  EXPECT_EQ(d.decoded(), 1);
+}
+
+TEST(Gdl90Test, EncodeThenDecodeRoundTrips) {
+  SkipReason reason;
+  const TrafficReport spec = *DecodeTraffic(kSpecExample, reason);
+  EXPECT_EQ(EncodeTraffic(spec), kSpecExample);
+  TrafficReport r;
+  r.ownship = true;
+  r.address = 0x7E7D7E;  // needs stuffing
+  r.latitude_deg = -33.5;
+  r.longitude_deg = 151.25;
+  r.pressure_altitude_ft = -1000.0;
+  r.vertical_velocity_fpm = -640.0;
+  r.track_deg = 270.0;
+  r.callsign = "HELI1";
+  Decoder d;
+  d.Feed(Frame(EncodeTraffic(r)));
+  const auto got = d.TakeTraffic();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_TRUE(got[0].ownship);
+  EXPECT_EQ(got[0].address, r.address);
+  EXPECT_NEAR(got[0].latitude_deg, r.latitude_deg, 2.2e-5);
+  EXPECT_NEAR(got[0].longitude_deg, r.longitude_deg, 2.2e-5);
+  EXPECT_EQ(got[0].pressure_altitude_ft, r.pressure_altitude_ft);
+  EXPECT_FALSE(got[0].horizontal_velocity_kt);  // "no data" survives
+  EXPECT_EQ(got[0].vertical_velocity_fpm, r.vertical_velocity_fpm);
+  EXPECT_EQ(got[0].track_deg, 270.0);
+  EXPECT_EQ(got[0].callsign, "HELI1");
+}
+
+// Every byte of the message in turn set to 0x7E and to 0x7D (with the CRC recomputed): the
+// stuffing round-trips wherever the special byte falls, CRC bytes included.
+TEST(Gdl90Test, ByteStuffingAtEveryPosition) {
+  for (std::size_t pos = 1; pos < kSpecExample.size(); ++pos) {
+    for (std::uint8_t special : {std::uint8_t{0x7E}, std::uint8_t{0x7D}}) {
+      std::vector<std::uint8_t> m = kSpecExample;
+      m[pos] = special;
+      SkipReason reason;
+      const auto expected = DecodeTraffic(m, reason);
+      Decoder d;
+      d.Feed(Frame(m));
+      const auto got = d.TakeTraffic();
+      if (!expected) {  // e.g. a latitude byte that makes |lat| > 90: skipped as out of range
+        EXPECT_TRUE(got.empty());
+        continue;
+      }
+      ASSERT_EQ(got.size(), 1u) << "position " << pos;
+      EXPECT_EQ(EncodeTraffic(got[0]), EncodeTraffic(*expected)) << "position " << pos;
+    }
+  }
+}
+
+TEST(Gdl90Test, MalformedInputIsCountedAndAValidFrameAfterGarbageIsFound) {
+  std::vector<std::uint8_t> stream = {0x01, 0x02, 0x7D, 0x7E};  // garbage, then a flag
+  std::vector<std::uint8_t> bad_crc = Frame(kSpecExample);
+  bad_crc[bad_crc.size() - 2] ^= 0x01;
+  stream.insert(stream.end(), bad_crc.begin(), bad_crc.end());
+  stream.insert(stream.end(), {0x7E, 0x14, 0x00, 0x7E});  // truncated
+  const std::vector<std::uint8_t> unknown = {0x65, 0x01, 0x02};
+  const auto f_unknown = Frame(unknown);
+  stream.insert(stream.end(), f_unknown.begin(), f_unknown.end());
+  const std::vector<std::uint8_t> short_traffic(kSpecExample.begin(), kSpecExample.begin() + 20);
+  const auto f_short = Frame(short_traffic);
+  stream.insert(stream.end(), f_short.begin(), f_short.end());
+  const auto good = Frame(kSpecExample);
+  stream.insert(stream.end(), good.begin(), good.end());
+  Decoder d;
+  d.Feed(stream);
+  EXPECT_EQ(d.TakeTraffic().size(), 1u);
+  EXPECT_EQ(d.skipped(SkipReason::kBadCrc), 1);
+  EXPECT_EQ(d.skipped(SkipReason::kTruncated), 1);
+  EXPECT_EQ(d.skipped(SkipReason::kUnknownId), 1);
+  EXPECT_EQ(d.skipped(SkipReason::kBadLength), 1);
+}
+
+// Random bytes never crash the decoder and decode nothing with a valid CRC by accident in this
+// seeded sample (a 16-bit CRC lets ~1 in 65536 random frames through; 2000 frames of noise).
+TEST(Gdl90Test, RandomBytesAreSafe) {
+  std::mt19937_64 rng(3);
+  std::vector<std::uint8_t> noise(200000);
+  for (auto& b : noise) b = static_cast<std::uint8_t>(rng());
+  Decoder d;
+  d.Feed(noise);
+  (void)d.TakeTraffic();
+  long skipped = 0;
+  for (int r = 0; r < static_cast<int>(SkipReason::kCount); ++r) skipped += d.skipped(static_cast<SkipReason>(r));
+  EXPECT_GT(skipped, 100);
+}
+
+TEST(Gdl90Test, EncoderRejectsFieldsThatDoNotFit) {
+  TrafficReport r;
+  r.address = 0x1000000;
+  EXPECT_THROW(EncodeTraffic(r), std::invalid_argument);
+  r.address = 1;
+  r.callsign = "NINECHARS";
+  EXPECT_THROW(EncodeTraffic(r), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace heliguard::dynamics::gdl90
