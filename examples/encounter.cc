@@ -69,7 +69,7 @@ void WriteOutputs(ex::OutputDir& out, const hs::Scenario& sc, const hs::Encounte
     if (!ring.empty()) sets << a << ',' << ring.front().x() << ',' << ring.front().y() << "\n\n\n";
   }
   std::ofstream& js = out.Open("summary.json");
-  js << "{\n  \"scenario\": \"" << sc.name << "\",\n  \"min_separation_m\": " << r.min_separation
+  js << "{\n  \"scenario\": \"" << ex::JsonEscape(sc.name) << "\",\n  \"min_separation_m\": " << r.min_separation
      << ",\n  \"min_separation_time_s\": " << r.min_separation_time << ",\n  \"min_separation_3d_m\": "
      << r.min_separation_3d << ",\n  \"activations\": [";
   for (std::size_t a = 0; a < r.activations.size(); ++a) {
@@ -93,7 +93,7 @@ void WriteOutputs(ex::OutputDir& out, const hs::Scenario& sc, const hs::Encounte
      << std::max(sc.start_ned.y(), sc.waypoint_ned.y()) + 150 << "]\nset yrange ["
      << std::min(sc.start_ned.x(), sc.waypoint_ned.x()) - 150 << ":" << std::max(sc.start_ned.x(), sc.waypoint_ned.x()) + 150
      << "]\n"
-     << "set title 'Horizontal paths (" << sc.name << "), guarded set at activation'\n"
+     << "set title 'Horizontal paths (" << ex::GnuplotEscape(sc.name) << "), guarded set at activation' noenhanced\n"
      << "plot '" << out.Final("guarded_sets.csv").string() << "' skip 1 u 3:2 w l lc rgb '#1f77b4' t 'guarded set at activation', \\\n"
      << "     '" << out.Final("trajectory.csv").string() << "' skip 1 u 4:3 w l lw 2 lc rgb 'black' t 'quadrotor'";
   for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -146,11 +146,14 @@ int Run(const ex::CommandLine& cli) {
   const std::string mode = cli.String("latency-mode");
   if (mode == "add") {
     sc.hybrid.safety.track.latency_mode = hs::LatencyMode::kAddToReactionTime;
-    sc.hybrid.safety.max_latency = std::max(sc.hybrid.safety.max_latency, sc.link.latency);
   } else if (mode == "propagate") {
     sc.hybrid.safety.track.latency_mode = hs::LatencyMode::kPropagateByAge;
   } else if (!mode.empty()) {
     throw ex::UsageError("--latency-mode = '" + mode + "' is out of range: must be propagate or add");
+  }
+  // In "add" mode the reaction time must cover the latency actually flown.
+  if (sc.hybrid.safety.track.latency_mode == hs::LatencyMode::kAddToReactionTime) {
+    sc.hybrid.safety.max_latency = std::max(sc.hybrid.safety.max_latency, sc.link.latency);
   }
   if (!cli.String("seed").empty()) {
     const int seed = cli.Integer("seed", 0, 1 << 30);

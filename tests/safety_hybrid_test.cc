@@ -136,6 +136,22 @@ TEST(HybridControllerTest, TwoHelicopters) {
   EXPECT_EQ(hc->activations()[1].intruder, 0xA00002u);
 }
 
+// A second helicopter whose set is reached while the first maneuver is still on: the maneuver
+// re-targets to it (it would otherwise stay disarmed at the return and pass within metres).
+TEST(HybridControllerTest, ManeuverRetargetsToASecondHelicopter) {
+  Scenario s = Fig6Scenario();
+  s.hybrid.safety.reaction_time = kWcertFig6;
+  // From the west along the point the quadrotor passes at 14.5 s after the first maneuver.
+  s.intruders.push_back({"HELI2", 0xA00002, {152.2, -89.0 - 60.0 * 14.5, -100.0}, {0.0, 60.0, 0.0}});
+  std::unique_ptr<HybridController> hc;
+  const EncounterResult r = Fly(s, &hc);
+  EXPECT_GE(r.min_separation, s.hybrid.safety.min_separation);
+  ASSERT_GE(hc->activations().size(), 2u);
+  EXPECT_EQ(hc->activations()[0].intruder, 0xA00001u);
+  EXPECT_EQ(hc->activations()[1].intruder, 0xA00002u);
+  EXPECT_EQ(hc->simulator().automaton().transitions()[hc->simulator().events().transition(1)].name, "retarget");
+}
+
 // A user mode added from outside safety/: "hold" hovers in place; entered at t = 3 s by a guard
 // on time, it brings the vehicle to rest.
 TEST(HybridControllerTest, UserDefinedModeRunsWithoutTouchingSafety) {

@@ -52,8 +52,14 @@ TEST(ScenarioFileTest, BadInputNamesTheKey) {
   ExpectError("[air]\nwind_ned_mps = [1, 2]\n", "key 'air.wind_ned_mps' must be an array of 3 numbers");
   ExpectError("[adsb]\nlatency_mode = \"late\"\n", "key 'adsb.latency_mode'");
   ExpectError("[adsb]\ndrop_probability = 1.5\n", "key 'adsb.drop_probability' = 1.5");
-  ExpectError("[[intruder]]\naddress = 0x1000000\n", "intruder[0].address");
-  ExpectError("[[intruder]]\nspeed = 3\n", "intruder[0].speed' is not a known intruder key");
+  const std::string heli = "position_ned_m = [0, 0, 0]\nvelocity_ned_mps = [1, 0, 0]\n";
+  ExpectError("[[intruder]]\naddress = 0x1000000\n" + heli, "intruder[0].address");
+  ExpectError("[[intruder]]\naddress = 1\nspeed = 3\n" + heli, "intruder[0].speed' is not a known intruder key");
+  ExpectError("[[intruder]]\n" + heli, "key 'intruder[0].address' is required");
+  ExpectError("[[intruder]]\naddress = 7\n" + heli + "[[intruder]]\naddress = 7\n" + heli, "its own ICAO address");
+  ExpectError("[[intruder]]\naddress = true\n" + heli, "intruder[0].address");
+  ExpectError("[sensors]\nseed = 3.0\n", "key 'sensors.seed' must be an integer");
+  ExpectError("[adsb]\nlatency_s = 3\nlatency_mode = \"add\"\n[safety]\nmax_latency_s = 2\n", "max_latency");
   ExpectError("[safety\nwcert_s = 1\n", "test.toml:1:");
   ExpectError("[mission]\ncruise_speed_mps = \"fast\"\n", "key 'mission.cruise_speed_mps' must be a number");
   EXPECT_THROW(LoadScenario("no/such/file.toml"), ScenarioError);

@@ -16,6 +16,9 @@ namespace fs = std::filesystem;
 
 WcertGrid Coarse() { return {5.0, 15.0, 5.0, 50.0, 100.0, 25.0}; }  // 3 x 3 nodes
 
+// The recomputed WCMMD on every cell of a computed table (what the maps plot): the closed-form
+// WCMMD plus the distance covered during WCERT and the delay; and the delay configuration shares
+// the drag configuration's WCERT.
 TEST(WcertTableTest, WcmmdIsTheClosedFormPlusTheReactionOnEveryCell) {
   const WcertTable t = ComputeWcertTable(WcertConfiguration::kRotationalInertiaDragDelay, Coarse(), 0.05, 2.0, 2);
   ASSERT_EQ(t.wcert.size(), 9u);
@@ -37,6 +40,12 @@ WcertTable Synthetic() {
   t.grid = Coarse();
   t.wcert = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
   return t;
+}
+
+TEST(WcertTableTest, AThrowingProgressCallbackStopsTheWorkersAndPropagates) {
+  EXPECT_THROW(ComputeWcertTable(WcertConfiguration::kRotationalInertia, Coarse(), 0.02, 0.0, 2,
+                                 [](int, int) { throw std::runtime_error("stop"); }),
+               std::runtime_error);
 }
 
 TEST(WcertTableTest, LookupIsConservativeAndRefusesToExtrapolate) {
@@ -95,6 +104,22 @@ TEST_F(TableFile, EditedValueIsRejected) {
   csv.replace(csv.find("0.5"), 3, "0.4");
   WriteFile("t.csv", csv);
   ExpectRejected("does not match its checksum");
+}
+
+TEST_F(TableFile, ExtraRowsAreRejected) {
+  // Re-write with a consistent checksum but a row the grid does not have.
+  WcertTable t = Synthetic();
+  t.Write(dir_ / "t.csv", dir_ / "t.json");
+  std::string csv = Read("t.csv") + "20,50,0.1,1\n";
+  WriteFile("t.csv", csv);
+  std::string json = Read("t.json");
+  // Recompute the checksum the way Write() does (FNV-1a 64 of the CSV text).
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : csv) h = (h ^ c) * 1099511628211ULL;
+  const auto at = json.find("\"fnv1a64\": \"") + 12;
+  json.replace(at, json.find('"', at) - at, std::to_string(h));
+  WriteFile("t.json", json);
+  ExpectRejected("rows beyond the grid");
 }
 
 TEST_F(TableFile, MissingMetadataFieldIsRejected) {

@@ -26,7 +26,7 @@ TEST(WcertTest, KinematicWcertIsZeroAndTheManeuverTouchesRmin) {
 }
 
 // Algorithm 1 (a fresh 6-DOF simulation per candidate) against the one-simulation search, on a
-// coarse table of both drag configurations: the same grid value in every cell.
+// coarse table of the RI and RI + drag configurations: the same grid value in every cell.
 TEST(WcertTest, FastSearchEqualsAlgorithmOneOnACoarseGrid) {
   for (WcertConfiguration c : {WcertConfiguration::kRotationalInertia, WcertConfiguration::kRotationalInertiaDrag}) {
     const WcertSearch search(c);

@@ -72,8 +72,29 @@ class OutputDir {
   std::vector<File> files_;
 };
 
+/// `text` as the inside of a JSON string.
+inline std::string JsonEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;  // no control characters in names
+    out += c;
+  }
+  return out;
+}
+
+/// `text` as the inside of a single-quoted gnuplot string.
+inline std::string GnuplotEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) out += (c == '\'') ? std::string("''") : std::string(1, c);
+  return out;
+}
+
 /// Runs gnuplot on `script` (a file). Throws with gnuplot's exit status if it fails or is absent.
 inline void RunGnuplot(const std::filesystem::path& script) {
+  if (script.string().find('\'') != std::string::npos) {
+    throw std::runtime_error("output path " + script.string() + " contains a single quote, which gnuplot's command line cannot take");
+  }
   const std::string cmd = "gnuplot '" + script.string() + "' 2>&1";
   std::FILE* pipe = ::popen(cmd.c_str(), "r");
   if (pipe == nullptr) throw std::runtime_error("cannot start gnuplot");

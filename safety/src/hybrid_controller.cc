@@ -93,34 +93,22 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   conflict.guard.direction = ha::TriggerDirection::kPositiveToNonPositive;
   conflict.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
     post = pre;
-    const SafetyDecision decision = safety_.Decide(t, OwnFix(pre, d), Velocity2(pre));
-    d[kHeading] = decision.heading;
-    d[kRange] = decision.range;
-    d[kIntruder] = decision.intruder >= 0
-                       ? static_cast<double>(safety_.track(static_cast<std::size_t>(decision.intruder)).address())
-                       : -1.0;
-    d[kAltitude] = pre[hd::kPositionIndex + 2];
-    char text[128];
-    std::snprintf(text, sizeof text, "safety on: intruder %06X, heading %.1f deg, range %.1f m",
-                  static_cast<unsigned>(d[kIntruder]), decision.heading * 180.0 / 3.141592653589793,
-                  decision.range);
-    log_.push_back({t, text});
-    ActivationRecord record{t, static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0)), decision.heading,
-                            decision.range, {}};
-    if (decision.intruder >= 0) {
-      const std::size_t i = static_cast<std::size_t>(decision.intruder);
-      const IntruderTrack& track = safety_.track(i);
-      const reach::GuardedSet* set = safety_.guarded_set(i);
-      const Eigen::Vector2d rel_v = Velocity2(pre) - track.velocity();
-      const reach::EncounterFrame frame = reach::EncounterFrame::For(rel_v);
-      const Eigen::Vector2d heli = track.PositionAt(t);
-      for (const Eigen::Vector2d& p : set->polygon().rings().front()) {
-        record.guarded_set.push_back(heli + frame.ToWorld(p));
-      }
-    }
-    activations_.push_back(std::move(record));
+    BeginManeuver(t, pre, d);
   };
   automaton_.AddTransition(conflict);
+
+  // Another helicopter's set entered during a maneuver: re-aim at the most urgent intruder.
+  ha::Transition retarget;
+  retarget.name = "retarget";
+  retarget.source = "safety";
+  retarget.target = "safety";
+  retarget.guard.function = [this](double t, const ha::Vector& x, const ha::Vector& d) {
+    return safety_.MarginExcept(static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0)), t, OwnFix(x, d),
+                                Velocity2(x));
+  };
+  retarget.guard.direction = ha::TriggerDirection::kPositiveToNonPositive;
+  retarget.reset = conflict.reset;
+  automaton_.AddTransition(retarget);
 
   ha::Transition clear;
   clear.name = "clear";
@@ -128,7 +116,7 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   clear.target = "position";
   clear.guard.function = [this](double t, const ha::Vector& x, const ha::Vector& d) {
     const int i = safety_.FindTrack(static_cast<std::uint32_t>(d[kIntruder]));
-    if (i < 0) return 1.0;  // the track is gone: nothing left to avoid
+    if (i < 0) return 1.0;  // the track is gone: nothing left to avoid (logged as such below)
     const IntruderTrack& track = safety_.track(static_cast<std::size_t>(i));
     const Eigen::Vector2d rel = OwnFix(x, d) - track.PositionAt(t);
     const Eigen::Vector2d rel_v = Velocity2(x) - track.velocity();
@@ -136,15 +124,48 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
     // range above its value at activation: both, so that a GPS fix jumping the range up right
     // after activation does not end the maneuver.
     const double along = rel.dot(rel_v) / std::max(rel_v.norm(), 1e-6);
-    return std::min(rel.norm() - d[kRange], along);
+    // And not while inside another intruder's set (that one re-targets the maneuver instead).
+    const double others = safety_.MarginExcept(track.address(), t, OwnFix(x, d), Velocity2(x));
+    return std::min({rel.norm() - d[kRange], along, others});
   };
   clear.guard.direction = ha::TriggerDirection::kNonPositiveToPositive;
-  clear.reset = [this](double t, const ha::Vector& pre, ha::Vector&, ha::Vector& post) {
+  clear.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
     post = pre;
     controller_.Reset(hd::QuadrotorState(pre));
-    log_.push_back({t, "safety off: past the closest approach, range above its value at activation"});
+    const bool gone = safety_.FindTrack(static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0))) < 0;
+    log_.push_back({t, gone ? "safety off: the intruder's track was dropped"
+                            : "safety off: past the closest approach, range above its value at activation"});
   };
   automaton_.AddTransition(clear);
+}
+
+void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector& d) {
+  const SafetyDecision decision = safety_.Decide(t, OwnFix(pre, d), Velocity2(pre));
+  d[kHeading] = decision.heading;
+  d[kRange] = decision.range;
+  d[kIntruder] = decision.intruder >= 0
+                     ? static_cast<double>(safety_.track(static_cast<std::size_t>(decision.intruder)).address())
+                     : -1.0;
+  d[kAltitude] = pre[hd::kPositionIndex + 2];
+  char text[128];
+  std::snprintf(text, sizeof text, "safety on: intruder %06X, heading %.1f deg, range %.1f m",
+                static_cast<unsigned>(std::max(d[kIntruder], 0.0)), decision.heading * 180.0 / 3.141592653589793,
+                decision.range);
+  log_.push_back({t, text});
+  ActivationRecord record{t, static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0)), decision.heading,
+                          decision.range, {}};
+  if (decision.intruder >= 0) {
+    const std::size_t i = static_cast<std::size_t>(decision.intruder);
+    const IntruderTrack& track = safety_.track(i);
+    const reach::GuardedSet* set = safety_.guarded_set(i);
+    const Eigen::Vector2d rel_v = Velocity2(pre) - track.velocity();
+    const reach::EncounterFrame frame = reach::EncounterFrame::For(rel_v);
+    const Eigen::Vector2d heli = track.PositionAt(t);
+    for (const Eigen::Vector2d& p : set->polygon().rings().front()) {
+      record.guarded_set.push_back(heli + frame.ToWorld(p));
+    }
+  }
+  activations_.push_back(std::move(record));
 }
 
 void HybridController::AddMode(const std::string& name, ControlLaw law) {

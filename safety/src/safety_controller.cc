@@ -78,6 +78,17 @@ double SafetyController::Margin(double t, const Eigen::Vector2d& own_position,
   return m;
 }
 
+double SafetyController::MarginExcept(std::uint32_t address, double t, const Eigen::Vector2d& own_position,
+                                      const Eigen::Vector2d& own_velocity) const {
+  double m = kNoThreat;
+  for (const Entry& e : tracks_) {
+    if (e.set && e.track.address() != address) {
+      m = std::min(m, e.set->VerticalMargin(Relative(e, t, own_position, own_velocity)));
+    }
+  }
+  return m;
+}
+
 SafetyDecision SafetyController::Decide(double t, const Eigen::Vector2d& own_position,
                                         const Eigen::Vector2d& own_velocity) const {
   SafetyDecision d;

@@ -34,7 +34,18 @@ void Scenario::Validate() const {
   }
   hybrid.Validate();
   link.Validate();
+  if (hybrid.safety.track.latency_mode == LatencyMode::kAddToReactionTime && hybrid.safety.max_latency < link.latency) {
+    throw std::invalid_argument("Scenario: safety.max_latency = " + std::to_string(hybrid.safety.max_latency) +
+                                " s is out of range: with latency added to the reaction time it must be at least "
+                                "the link latency " + std::to_string(link.latency) + " s");
+  }
   for (std::size_t i = 0; i < intruders.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (intruders[j].address == intruders[i].address) {
+        throw std::invalid_argument("Scenario.intruders[" + std::to_string(i) + "].address is the same as intruder " +
+                                    std::to_string(j) + "'s: each aircraft needs its own ICAO address");
+      }
+    }
     RequireFinite("intruders.position_ned", intruders[i].position_ned);
     RequireFinite("intruders.velocity_ned", intruders[i].velocity_ned);
     if (intruders[i].address > 0xFFFFFF || intruders[i].callsign.size() > 8) {
@@ -127,8 +138,9 @@ EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridCont
   const automaton::EventLog& ev = controller->simulator().events();
   const automaton::ModeId safety_mode = controller->simulator().automaton().FindMode("safety");
   for (std::size_t e = 0; e < ev.size(); ++e) {
-    if (ev.to(e) == safety_mode) result.activations.push_back({ev.time(e), -1.0});
+    // A re-target (safety -> safety) closes one activation and opens the next.
     if (ev.from(e) == safety_mode && !result.activations.empty()) result.activations.back().off = ev.time(e);
+    if (ev.to(e) == safety_mode) result.activations.push_back({ev.time(e), -1.0});
   }
   result.flight_time = ArrivalTime(tr, scenario.waypoint_ned);
   result.separation_violated = result.min_separation < scenario.hybrid.safety.min_separation;

@@ -45,7 +45,7 @@ class Reader {
     const toml::node* n = Find(table, key);
     if (!n) return;
     const std::string path = table.empty() ? key : table + "." + key;
-    const std::optional<std::int64_t> v = n->value<std::int64_t>();
+    const std::optional<std::int64_t> v = n->value_exact<std::int64_t>();
     if (!v || *v < 0 || static_cast<std::uint64_t>(*v) > hi) {
       Fail(path, "must be an integer in [0, " + std::to_string(hi) + "]");
     }
@@ -152,6 +152,9 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
       const toml::table* t = (*a)[i].as_table();
       if (!t) r.Fail(path, "must be a table");
       IntruderSpec spec;
+      for (const char* required : {"address", "position_ned_m", "velocity_ned_mps"}) {
+        if (!t->contains(required)) r.Fail(path + "." + required, "is required");
+      }
       for (const auto& [key, node] : *t) {
         const std::string k(key.str());
         if (k == "callsign") {
@@ -159,7 +162,7 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
           if (!v || v->size() > 8) r.Fail(path + ".callsign", "must be a string of at most 8 characters");
           spec.callsign = *v;
         } else if (k == "address") {
-          const auto v = node.value<std::int64_t>();
+          const auto v = node.value_exact<std::int64_t>();
           if (!v || *v < 0 || *v > 0xFFFFFF) r.Fail(path + ".address", "must be a 24-bit ICAO address");
           spec.address = static_cast<std::uint32_t>(*v);
         } else if (k == "position_ned_m") {

@@ -24,6 +24,7 @@ int Count(double lo, double hi, double step, const char* field) {
                                 ": the range must be finite, positive and ordered, the step > 0");
   }
   const double n = (hi - lo) / step;
+  if (!(n <= 1e5)) throw std::invalid_argument(std::string("WcertGrid.") + field + ": more than 1e5 nodes");
   if (std::abs(n - std::round(n)) > 1e-9 * std::max(1.0, n)) {
     throw std::invalid_argument(std::string("WcertGrid.") + field + "_step must divide the range");
   }
@@ -138,7 +139,8 @@ WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
   }
   WcertTable t;
   try {
-    if (meta.at("format").get<std::string>() != "heliguard wcert table" || meta.at("version").get<int>() != 1) {
+    if (meta.at("format").get<std::string>() != "heliguard wcert table" || !meta.at("version").is_number_integer() ||
+        meta.at("version").get<int>() != 1) {
       throw WcertTableError(who + ": not a heliguard wcert table of version 1");
     }
     t.configuration = ParseConfiguration(meta.at("configuration").get<std::string>());
@@ -149,6 +151,12 @@ WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
     t.dt = meta.at("dt_s").get<double>();
     t.delay = meta.at("delay_s").get<double>();
     t.r_min = meta.at("r_min_m").get<double>();
+    if (!(std::isfinite(t.dt) && t.dt > 0.0) || !(std::isfinite(t.r_min) && t.r_min > 0.0) ||
+        !(std::isfinite(t.delay) && t.delay >= 0.0) ||
+        (t.delay != 0.0 && t.configuration != WcertConfiguration::kRotationalInertiaDragDelay)) {
+      throw WcertTableError(who + ": dt_s and r_min_m must be > 0, delay_s >= 0 (and 0 unless ri_drag_delay)");
+    }
+    if (!meta.at("rows").is_number_integer()) throw WcertTableError(who + ": rows must be an integer");
     const std::filesystem::path csv = json_path.parent_path() / meta.at("csv").get<std::string>();
     std::ifstream c(csv);
     if (!c) throw WcertTableError(who + ": its CSV " + csv.string() + " cannot be read");
@@ -166,15 +174,21 @@ WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
       for (int j = 0; j < t.grid.v_count(); ++j) {
         if (!std::getline(lines, line)) throw WcertTableError(who + ": the CSV ends before row " + std::to_string(i * t.grid.v_count() + j + 1));
         double a, v, w, m;
-        char sep1, sep2, sep3;
+        char sep1 = 0, sep2 = 0, sep3 = 0;
         std::istringstream row(line);
-        if (!(row >> a >> sep1 >> v >> sep2 >> w >> sep3 >> m) || std::abs(a - t.grid.a(i)) > 1e-9 ||
+        std::string rest;
+        const bool parsed = static_cast<bool>(row >> a >> sep1 >> v >> sep2 >> w >> sep3 >> m) &&
+                            sep1 == ',' && sep2 == ',' && sep3 == ',' && !(row >> rest);
+        if (!parsed || std::abs(a - t.grid.a(i)) > 1e-9 ||
             std::abs(v - t.grid.v(j)) > 1e-9 || !std::isfinite(w) || w < 0.0) {
           throw WcertTableError(who + ": CSV row " + std::to_string(i * t.grid.v_count() + j + 1) + " ('" + line +
                                 "') is not the expected grid node or has an invalid WCERT");
         }
         t.wcert.push_back(w);
       }
+    }
+    while (std::getline(lines, line)) {
+      if (!line.empty()) throw WcertTableError(who + ": the CSV has rows beyond the grid");
     }
   } catch (const nlohmann::json::exception& e) {
     throw WcertTableError(who + ": missing or mistyped field (" + e.what() + ")");
@@ -202,7 +216,8 @@ WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& 
                                                                        : configuration;
   const WcertSearch search(simulated, {}, {}, t.r_min);
   std::atomic<int> next{0}, done{0};
-  std::exception_ptr failure;
+  std::atomic<bool> failed{false};
+  std::exception_ptr failure;  // written under `mutex`, read after the join
   std::mutex mutex;
   auto work = [&] {
     for (int cell; (cell = next.fetch_add(1)) < total;) {
@@ -214,19 +229,35 @@ WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& 
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();
+        failed.store(true);
+        next.store(total);  // stop handing out cells
       }
       done.fetch_add(1);
     }
   };
   std::vector<std::thread> pool;
-  for (int k = 0; k < threads; ++k) pool.emplace_back(work);
-  while (done.load() < total) {
-    if (progress) progress(done.load(), total);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // Whatever happens on this thread (a throwing progress callback, a thread that cannot start),
+  // the workers are stopped and joined before it propagates.
+  auto stop_and_join = [&] {
+    next.store(total);
+    for (std::thread& th : pool) {
+      if (th.joinable()) th.join();
+    }
+  };
+  try {
+    for (int k = 0; k < threads; ++k) pool.emplace_back(work);
+    while (done.load() < total) {
+      if (failed.load()) break;
+      if (progress) progress(done.load(), total);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  } catch (...) {
+    stop_and_join();
+    throw;
   }
-  for (std::thread& th : pool) th.join();
-  if (progress) progress(total, total);
+  stop_and_join();
   if (failure) std::rethrow_exception(failure);
+  if (progress) progress(total, total);
   return t;
 }
 

@@ -39,11 +39,13 @@ class GuardedSet {
   /// (the caller rebuilds or picks another set when the speed changes). Allocation-free.
   bool Contains(const RelativeState& s) const;
 
-  /// A continuous witness of membership, m: for an encounter-frame point with lower and upper
-  /// boundaries L(x) < U(x) above and below it, -min(y - L(x), U(x) - y), i.e. negative inside
-  /// (minus the vertical depth), positive outside; beside the set it is the lateral gap plus
-  /// the vertical clearance at the set's edge. Exact for the vertically convex sets built here.
-  /// Allocation-free.
+  /// A witness of membership, m: for an encounter-frame point with lower and upper boundaries
+  /// L(x) < U(x) above and below it, -min(y - L(x), U(x) - y), i.e. negative inside (minus the
+  /// vertical depth), positive outside; beside the set it is the lateral gap plus the vertical
+  /// clearance at the set's edge. Its sign is exact for the vertically convex sets built here
+  /// and it is continuous across the upper and lower boundaries (where a closing ownship enters),
+  /// but it jumps at the set's short vertical sides (x = +-(r + rho)): from minus the local
+  /// depth to the lateral gap. Allocation-free.
   double VerticalMargin(const Eigen::Vector2d& encounter_point) const;
   /// Same for a relative state (rotated as in Contains()).
   double VerticalMargin(const RelativeState& s) const;

@@ -70,8 +70,10 @@ struct LogEntry {
 /// (relative position . relative velocity > 0) and its range exceeds the range at activation
 /// (the paper's rule, with the first condition added: with 5 m GPS noise a fix can jump the
 /// range above its activation value right after activation); the waypoint controller then
-/// restarts bumplessly. Another helicopter
-/// re-arms "conflict" at once (its guard is armed whenever the margin is positive).
+/// restarts bumplessly.
+///
+/// "retarget" (safety -> safety) when another intruder's set is reached during a maneuver: the
+/// most urgent intruder then gives a new theta*; "clear" waits while any other set is entered.
 ///
 /// Users may add modes (with their own control law) and transitions before Start(), without
 /// touching this class: see AddMode().
@@ -81,7 +83,7 @@ class HybridController {
   static constexpr Eigen::Index kMotors = 0;       // 4 held motor speeds, rad/s
   static constexpr Eigen::Index kHeading = 4;      // theta* of the maneuver, rad
   static constexpr Eigen::Index kRange = 5;        // range at activation, m
-  static constexpr Eigen::Index kIntruder = 6;     // track index driving the maneuver
+  static constexpr Eigen::Index kIntruder = 6;     // ICAO address of the intruder avoided (-1: none)
   static constexpr Eigen::Index kAltitude = 7;     // altitude held in safety mode, m (NED z)
   static constexpr Eigen::Index kGpsError = 8;     // 2: the current GPS fix error, m
   static constexpr Eigen::Index kDiscreteSize = 10;
@@ -123,6 +125,8 @@ class HybridController {
 
  private:
   void Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& discrete);
+  // The reset into safety mode (from "conflict" or "retarget"): theta*, range, intruder, altitude.
+  void BeginManeuver(double t, const automaton::Vector& x, automaton::Vector& discrete);
 
   HybridParams params_;
   Eigen::Vector3d waypoint_;

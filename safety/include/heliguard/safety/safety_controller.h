@@ -73,6 +73,9 @@ class SafetyController {
   /// The smallest guarded-set margin over all intruders, m (a large positive number without
   /// tracks): the witness of the position -> safety transition. Allocation-free.
   double Margin(double t, const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity) const;
+  /// The same over every intruder but `address` (the one a maneuver is avoiding).
+  double MarginExcept(std::uint32_t address, double t, const Eigen::Vector2d& own_position,
+                      const Eigen::Vector2d& own_velocity) const;
   /// Horizontal range to track `i` at time t, m.
   double RangeTo(int i, double t, const Eigen::Vector2d& own_position) const;
 

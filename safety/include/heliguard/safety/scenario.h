@@ -44,8 +44,8 @@ struct Scenario {
 /// The paper's Fig. 6: take-off at the origin for (500, 500, -100) m at up to 28.3 m/s, a
 /// helicopter at 70 m/s head-on along the same diagonal, a_max 14 m/s^2, wind (-10, -10, 0) m/s,
 /// 5 m GPS error on both vehicles, WCERT 0.1 s and no link delay (the paper's 21.8 m case).
-/// The helicopter starts at (550, 550) m: with it the conflict begins about 6.6 s into the
-/// flight, close to the paper's 6.7 s.
+/// The helicopter starts at (550, 550) m: the conflict then begins 6.8 s into the flight with the
+/// 0.6 s WCERT this model needs (7.3 s at the paper's 0.1 s), near the paper's 6.7 s.
 Scenario Fig6Scenario();
 
 /// What happened in a run.
