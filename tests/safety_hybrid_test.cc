@@ -16,7 +16,7 @@ namespace hd = heliguard::dynamics;
 namespace ha = heliguard::automaton;
 
 // Our 6-DOF model with the paper's drag needs this early reaction for Fig. 6 (the encounter
-// program reports 24.5 m at 0.6 s and 19.7 m at 0.5 s); the tests use a little margin.
+// program reports 24.6 m at 0.6 s and 19.7 m at 0.5 s); the tests use a little margin.
 constexpr double kWcertFig6 = 0.7;
 
 EncounterResult Fly(const Scenario& s, std::unique_ptr<HybridController>* keep = nullptr) {
