@@ -396,23 +396,30 @@ TranscribedTrajectory Unscale(const std::vector<double>& z, int N, double step, 
   return t;
 }
 
+// The checks' common set-up: validated inputs, scaled start, uniform grid over the horizon.
+Problem Setup(const char* who, Goal goal, double a_max, double r_min, const Eigen::Vector2d& x0,
+              const Eigen::Vector2d& v0, double horizon, const TranscriptionOptions& options) {
+  RequireFinitePositive(who, "a_max", a_max);
+  RequireFinitePositive(who, "r_min", r_min);
+  RequireFinitePositive(who, "horizon", horizon);
+  const Scale s(a_max, r_min);
+  Problem p;
+  p.goal = goal;
+  p.intervals = options.intervals;
+  p.step = horizon / s.time / options.intervals;
+  p.p0 = x0 / s.length;
+  p.v0 = v0 / s.speed;
+  return p;
+}
+
 }  // namespace
 
 TerminalClearanceResult MaximizeTerminalClearance(double a_max, double r_min,
                                                   const Eigen::Vector2d& x0,
                                                   const Eigen::Vector2d& v0, double horizon,
                                                   const TranscriptionOptions& options) {
-  constexpr const char* kWho = "MaximizeTerminalClearance";
-  RequireFinitePositive(kWho, "a_max", a_max);
-  RequireFinitePositive(kWho, "r_min", r_min);
-  RequireFinitePositive(kWho, "horizon", horizon);
+  Problem p = Setup("MaximizeTerminalClearance", Goal::kTerminalClearance, a_max, r_min, x0, v0, horizon, options);
   const Scale s(a_max, r_min);
-  Problem p;
-  p.goal = Goal::kTerminalClearance;
-  p.intervals = options.intervals;
-  p.step = horizon / s.time / options.intervals;
-  p.p0 = x0 / s.length;
-  p.v0 = v0 / s.speed;
   p.guess = Guess(p, Eigen::Vector2d::Zero(), -1.0);
   const Outcome out = Solve(p, options);
   TerminalClearanceResult r;
@@ -428,9 +435,6 @@ MinimalDistanceResult MinimalManeuverDistance(double a_max, double r_min, double
                                               double horizon, double y0_guess,
                                               const TranscriptionOptions& options) {
   constexpr const char* kWho = "MinimalManeuverDistance";
-  RequireFinitePositive(kWho, "a_max", a_max);
-  RequireFinitePositive(kWho, "r_min", r_min);
-  RequireFinitePositive(kWho, "horizon", horizon);
   RequireFinitePositive(kWho, "y0_guess", y0_guess);
   if (!(std::isfinite(v) && v >= 0.0) || !(std::abs(x0) < r_min)) {
     std::ostringstream msg;
@@ -438,13 +442,8 @@ MinimalDistanceResult MinimalManeuverDistance(double a_max, double r_min, double
         << " m below r_min = " << r_min << " m";
     throw std::invalid_argument(msg.str());
   }
+  Problem p = Setup(kWho, Goal::kMinimalStart, a_max, r_min, {x0, y0_guess}, {0.0, -v}, horizon, options);
   const Scale s(a_max, r_min);
-  Problem p;
-  p.goal = Goal::kMinimalStart;
-  p.intervals = options.intervals;
-  p.step = horizon / s.time / options.intervals;
-  p.p0 = Eigen::Vector2d(x0, y0_guess) / s.length;
-  p.v0 = Eigen::Vector2d(0.0, -v) / s.speed;
   // Guess: half the acceleration pushing away laterally (right for a head-on start).
   p.guess = Guess(p, Eigen::Vector2d(x0 < 0.0 ? -0.5 : 0.5, 0.0), -1.0);
   const Outcome out = Solve(p, options);
@@ -459,17 +458,8 @@ BestMinimumDistanceResult MaximizeMinimumDistance(double a_max, double r_min,
                                                   const Eigen::Vector2d& x0,
                                                   const Eigen::Vector2d& v0, double horizon,
                                                   const TranscriptionOptions& options) {
-  constexpr const char* kWho = "MaximizeMinimumDistance";
-  RequireFinitePositive(kWho, "a_max", a_max);
-  RequireFinitePositive(kWho, "r_min", r_min);
-  RequireFinitePositive(kWho, "horizon", horizon);
+  Problem p = Setup("MaximizeMinimumDistance", Goal::kBestMinimumDistance, a_max, r_min, x0, v0, horizon, options);
   const Scale s(a_max, r_min);
-  Problem p;
-  p.goal = Goal::kBestMinimumDistance;
-  p.intervals = options.intervals;
-  p.step = horizon / s.time / options.intervals;
-  p.p0 = x0 / s.length;
-  p.v0 = v0 / s.speed;
   p.guess = Guess(p, Eigen::Vector2d(x0.x() < 0.0 ? -0.5 : 0.5, 0.0), 0.0);
   // Start the slack at the guess trajectory's smallest squared range (a feasible value).
   double smallest = INFINITY;
