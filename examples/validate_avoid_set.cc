@@ -54,7 +54,10 @@ int Run(const ex::CommandLine& cli) {
 
   std::printf("%-8s %-26s %14s %14s %10s %8s  %s\n", "check", "case", "closed form", "Ipopt", "rel err",
               "time s", "status");
-  auto report = [&](Row row) {
+  // Records a case of (a, v, x0): fills in its coordinates and label, prints its table row.
+  auto report = [&](Row row, double a, double v, double x0) {
+    row.a = a, row.v = v, row.x0 = x0;
+    row.label = Label(a, v, x0);
     std::printf("%-8s %-26s %14.6f %14.6f %10.2e %8.3f  %s%s\n", row.check.c_str(), row.label.c_str(),
                 row.closed_form, row.ipopt, row.rel_error, row.solve_time, row.status.c_str(),
                 row.pass ? "" : "  <-- FAIL");
@@ -71,11 +74,10 @@ int Run(const ex::CommandLine& cli) {
         const double T = set.ManeuverTime(set.HeadingAtOffset(x0, v), v);
         const hr::MinimalDistanceResult r =
             hr::MinimalManeuverDistance(a, kR, v, x0, 1.3 * T + 0.2 * std::sqrt(kR / a), 1.3 * y_cf, options);
-        Row row{"min_y0", Label(a, v, x0), y_cf, r.y0, std::abs(r.y0 - y_cf) / y_cf, 1e-3,
+        Row row{"min_y0", "", y_cf, r.y0, std::abs(r.y0 - y_cf) / y_cf, 1e-3,
                 r.report.solve_time, r.report.status};
         row.pass = r.report.success && row.rel_error <= row.tolerance;
-        row.a = a, row.v = v, row.x0 = x0;
-        report(row);
+        report(row, a, v, x0);
       }
       // Check 1: problem (5) from 5 % above the boundary at two offsets, horizon = maneuver time.
       for (double x0 : {0.0, 12.0}) {
@@ -93,16 +95,14 @@ int Run(const ex::CommandLine& cli) {
                                    std::abs(std::remainder(std::atan2(u.y(), u.x()) - std::atan2(c.y(), c.x()),
                                                            2 * std::numbers::pi)));
         }
-        Row row{"clear", Label(a, v, x0), l_cf, r.clearance, std::abs(r.clearance - l_cf) / l_cf, 1e-3,
+        Row row{"clear", "", l_cf, r.clearance, std::abs(r.clearance - l_cf) / l_cf, 1e-3,
                 r.report.solve_time, r.report.status};
         row.pass = r.report.success && row.rel_error <= row.tolerance && worst_heading * kDeg <= 0.5;
-        row.a = a, row.v = v, row.x0 = x0;
-        report(row);
-        Row heading{"heading", Label(a, v, x0), 0.0, worst_heading * kDeg, worst_heading * kDeg, 0.5,
+        report(row, a, v, x0);
+        Row heading{"heading", "", 0.0, worst_heading * kDeg, worst_heading * kDeg, 0.5,
                     r.report.solve_time, r.report.status};
         heading.pass = r.report.success && heading.rel_error <= heading.tolerance;
-        heading.a = a, heading.v = v, heading.x0 = x0;
-        report(heading);
+        report(heading, a, v, x0);
       }
       // Check 3: tightness, 1 % inside (Ipopt's best minimum distance < r) and 1 % outside (the
       // closed-form control keeps > r). The "error" is the margin as a fraction of r.
@@ -111,16 +111,14 @@ int Run(const ex::CommandLine& cli) {
         const double T = set.ManeuverTime(set.HeadingAtOffset(x0, v), v);
         const hr::BestMinimumDistanceResult in =
             hr::MaximizeMinimumDistance(a, kR, {x0, 0.99 * y}, {0.0, -v}, 1.5 * T + 0.3 * std::sqrt(kR / a), options);
-        Row inside{"inside", Label(a, v, x0), kR, in.min_distance, (kR - in.min_distance) / kR, 0.0,
+        Row inside{"inside", "", kR, in.min_distance, (kR - in.min_distance) / kR, 0.0,
                    in.report.solve_time, in.report.status};
         inside.pass = in.report.success && in.min_distance < kR;
-        inside.a = a, inside.v = v, inside.x0 = x0;
-        report(inside);
+        report(inside, a, v, x0);
         const double d = hr::MinimumRangeUnderOptimalHeading(set, {{x0, 1.01 * y}, {0.0, -v}}, 2.0 * T + 1.0);
-        Row outside{"outside", Label(a, v, x0), kR, d, (d - kR) / kR, 0.0, 0.0, "kinematics"};
+        Row outside{"outside", "", kR, d, (d - kR) / kR, 0.0, 0.0, "kinematics"};
         outside.pass = d > kR;
-        outside.a = a, outside.v = v, outside.x0 = x0;
-        report(outside);
+        report(outside, a, v, x0);
       }
     }
   }
