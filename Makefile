@@ -8,7 +8,8 @@ CMAKE_FLAGS ?=
 
 # Debian packages the build and the demo need; `make deps` installs the missing ones.
 PACKAGES := cmake g++ make pkg-config libeigen3-dev libgtest-dev libbenchmark-dev libcgal-dev \
-            coinor-libipopt-dev libtomlplusplus-dev nlohmann-json3-dev gnuplot-nox
+            coinor-libipopt-dev libtomlplusplus-dev nlohmann-json3-dev gnuplot-nox \
+            libgeographiclib-dev clang libclang-rt-14-dev
 
 .PHONY: all deps configure build test demo bench clean
 

@@ -4,7 +4,6 @@ heliguard_library(dynamics
   SOURCES
     src/adsb_link.cc
     src/flight_controller.cc
-    src/gdl90.cc
     src/intruder.cc
     src/motor_mixer.cc
     src/position_controller.cc
@@ -16,3 +15,6 @@ heliguard_library(dynamics
     src/wind.cc
   DEPENDS
     Eigen3::Eigen)
+
+# The wire formats, in a folder of their own: they need GeographicLib, the plant does not.
+add_subdirectory(traffic)

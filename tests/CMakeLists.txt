@@ -21,7 +21,10 @@ heliguard_test(dynamics_plant_test LIBS heliguard::dynamics heliguard::automaton
 heliguard_test(dynamics_control_test LIBS heliguard::dynamics)
 heliguard_test(safety_closed_loop_test LIBS heliguard::safety heliguard_test_support)
 heliguard_test(dynamics_traffic_test LIBS heliguard::dynamics)
-heliguard_test(dynamics_gdl90_test LIBS heliguard::dynamics)
+heliguard_test(traffic_gdl90_test LIBS heliguard::traffic)
+heliguard_test(traffic_mavlink_test LIBS heliguard::traffic)
+heliguard_test(traffic_opensky_test LIBS heliguard::traffic)
+heliguard_test(traffic_log_test LIBS heliguard::traffic)
 
 # The installed package works for a consumer project (find_package(heliguard)).
 set(consumer_flags "")

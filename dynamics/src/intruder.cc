@@ -34,10 +34,14 @@ IntruderState ConstantVelocityIntruder::StateAt(double t) const {
   return {p0_ + (t - t0_) * v_, v_};
 }
 
-RecordedTrack::RecordedTrack(std::vector<TrackSample> samples) : samples_(std::move(samples)) {
+RecordedTrack::RecordedTrack(std::vector<TrackSample> samples, double max_gap)
+    : samples_(std::move(samples)), max_gap_(max_gap) {
   if (samples_.size() < 2) {
     throw std::invalid_argument("RecordedTrack: " + std::to_string(samples_.size()) +
                                 " samples given, at least 2 are needed");
+  }
+  if (!(max_gap_ > 0.0)) {
+    throw std::invalid_argument("RecordedTrack: max_gap = " + internal::Format(max_gap_) + " s must be > 0");
   }
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const TrackSample& s = samples_[i];
@@ -53,18 +57,29 @@ RecordedTrack::RecordedTrack(std::vector<TrackSample> samples) : samples_(std::m
   }
 }
 
-bool RecordedTrack::Covers(double t) const { return t >= start_time() && t <= end_time(); }
+std::vector<TrackSample>::const_iterator RecordedTrack::SegmentEnd(double t) const {
+  auto next = std::upper_bound(samples_.begin(), samples_.end(), t,
+                               [](double value, const TrackSample& s) { return value < s.t; });
+  if (next == samples_.end()) --next;
+  return next;
+}
+
+bool RecordedTrack::Covers(double t) const {
+  if (!(t >= start_time() && t <= end_time())) return false;
+  const auto next = SegmentEnd(t);
+  const TrackSample& a = *(next - 1);
+  return t == a.t || t == next->t || next->t - a.t <= max_gap_;
+}
 
 IntruderState RecordedTrack::StateAt(double t) const {
   if (!Covers(t)) {
     throw std::out_of_range("RecordedTrack: t = " + internal::Format(t) +
                             " s is outside the track [" + internal::Format(start_time()) + ", " +
-                            internal::Format(end_time()) + "] s");
+                            internal::Format(end_time()) + "] s or inside a gap longer than " +
+                            internal::Format(max_gap_) + " s");
   }
-  // First sample strictly after t, so that a sample time uses the segment that starts there.
-  auto next = std::upper_bound(samples_.begin(), samples_.end(), t,
-                               [](double value, const TrackSample& s) { return value < s.t; });
-  if (next == samples_.end()) --next;
+  // The segment that starts at or before t, so that a sample time uses the segment starting there.
+  const auto next = SegmentEnd(t);
   const TrackSample& b = *next;
   const TrackSample& a = *(next - 1);
   const double span = b.t - a.t;

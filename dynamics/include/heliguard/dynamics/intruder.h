@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <vector>
 
 namespace heliguard::dynamics {
@@ -51,21 +52,30 @@ struct TrackSample {
 
 /// A recorded track: positions linearly interpolated between samples; the velocity is the
 /// slope of the segment that contains t (the later segment at a sample time, the last segment
-/// at the final sample). Outside [start_time(), end_time()] the aircraft is not known.
+/// at the final sample). Outside [start_time(), end_time()] the aircraft is not known, nor
+/// strictly inside a gap between samples longer than max_gap (a receiver that lost the
+/// aircraft for a while: straight-line interpolation across it would invent a path).
 class RecordedTrack final : public Intruder {
  public:
   /// Throws std::invalid_argument with the offending index when there are fewer than two
-  /// samples, a time is not strictly increasing, or a value is not finite.
-  explicit RecordedTrack(std::vector<TrackSample> samples);
+  /// samples, a time is not strictly increasing, or a value is not finite, and for a max_gap
+  /// (s) that is not > 0.
+  explicit RecordedTrack(std::vector<TrackSample> samples,
+                         double max_gap = std::numeric_limits<double>::infinity());
 
   IntruderState StateAt(double t) const override;
   bool Covers(double t) const override;
   double start_time() const { return samples_.front().t; }
   double end_time() const { return samples_.back().t; }
+  double max_gap() const { return max_gap_; }
   const std::vector<TrackSample>& samples() const { return samples_; }
 
  private:
+  // The first sample strictly after t (the last sample at or after end_time()).
+  std::vector<TrackSample>::const_iterator SegmentEnd(double t) const;
+
   std::vector<TrackSample> samples_;
+  double max_gap_;
 };
 
 }  // namespace heliguard::dynamics

@@ -1,13 +1,13 @@
 // GDL90: the specification's example traffic report, round trips, byte stuffing at every
 // position, and malformed input counted and skipped.
-#include <heliguard/dynamics/gdl90.h>
+#include <heliguard/traffic/gdl90.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-namespace heliguard::dynamics::gdl90 {
+namespace heliguard::traffic::gdl90 {
 namespace {
 
 // GDL90 Rev A, §3.5.4: the example Traffic Report (message ID 0x14 and its 27 bytes).
@@ -107,10 +107,10 @@ TEST(Gdl90Test, MalformedInputIsCountedAndAValidFrameAfterGarbageIsFound) {
   Decoder d;
   d.Feed(stream);
   EXPECT_EQ(d.TakeTraffic().size(), 1u);
-  EXPECT_EQ(d.skipped(SkipReason::kBadCrc), 1);
-  EXPECT_EQ(d.skipped(SkipReason::kTruncated), 1);
-  EXPECT_EQ(d.skipped(SkipReason::kUnknownId), 1);
-  EXPECT_EQ(d.skipped(SkipReason::kBadLength), 1);
+  EXPECT_EQ(d.skipped()[SkipReason::kBadCrc], 1);
+  EXPECT_EQ(d.skipped()[SkipReason::kTruncated], 1);
+  EXPECT_EQ(d.skipped()[SkipReason::kUnknownId], 1);
+  EXPECT_EQ(d.skipped()[SkipReason::kBadLength], 1);
 }
 
 // Random bytes never crash the decoder and decode nothing with a valid CRC by accident in this
@@ -122,9 +122,59 @@ TEST(Gdl90Test, RandomBytesAreSafe) {
   Decoder d;
   d.Feed(noise);
   (void)d.TakeTraffic();
-  long skipped = 0;
-  for (int r = 0; r < static_cast<int>(SkipReason::kCount); ++r) skipped += d.skipped(static_cast<SkipReason>(r));
-  EXPECT_GT(skipped, 100);
+  EXPECT_GT(d.skipped().total(), 100);
+}
+
+// Reports take the clock of the last Heartbeat with "UTC OK"; before one they have no time;
+// a timestamp that jumps back by more than 12 h is the next day.
+TEST(Gdl90Test, HeartbeatsGiveTheClockAcrossMidnight) {
+  std::vector<std::uint8_t> stream;
+  auto add = [&stream](const std::vector<std::uint8_t>& message) {
+    const auto f = Frame(message);
+    stream.insert(stream.end(), f.begin(), f.end());
+  };
+  add(kSpecExample);
+  Heartbeat h;
+  h.status2 = 0x01;  // UTC OK
+  h.timestamp_s = 86399;  // 23:59:59, bit 16 set
+  add(EncodeHeartbeat(h));
+  add(kSpecExample);
+  h.timestamp_s = 2;
+  add(EncodeHeartbeat(h));
+  add(kSpecExample);
+  h.status2 = 0x00;  // UTC not OK: the clock is kept, not updated
+  h.timestamp_s = 500;
+  add(EncodeHeartbeat(h));
+  add(kSpecExample);
+  Decoder d;
+  d.Feed(stream);
+  const auto got = d.TakeTraffic();
+  ASSERT_EQ(got.size(), 4u);
+  EXPECT_FALSE(got[0].time_s);
+  EXPECT_EQ(got[1].time_s, 86399.0);
+  EXPECT_EQ(got[2].time_s, 86402.0);
+  EXPECT_EQ(got[3].time_s, 86402.0);
+  const auto beats = d.TakeHeartbeats();
+  ASSERT_EQ(beats.size(), 3u);
+  EXPECT_EQ(beats[0].timestamp_s, 86399u);
+  EXPECT_EQ(d.decoded(), 7);
+}
+
+TEST(Gdl90Test, RecordInCommonUnits) {
+  SkipReason reason;
+  const TrafficReport spec = *DecodeTraffic(kSpecExample, reason);
+  EXPECT_TRUE(HasPosition(spec));
+  const TrafficRecord r = ToRecord(spec);
+  EXPECT_EQ(r.address, 0xAB4549u);
+  EXPECT_DOUBLE_EQ(*r.altitude_m, 5000.0 * 0.3048);
+  EXPECT_DOUBLE_EQ(*r.ground_speed_mps, 123.0 * 1852.0 / 3600.0);
+  EXPECT_DOUBLE_EQ(*r.vertical_rate_mps, 64.0 * 0.3048 / 60.0);
+  EXPECT_EQ(r.track_deg, 45.0);
+  EXPECT_FALSE(r.on_ground);
+  TrafficReport none = spec;
+  none.latitude_deg = none.longitude_deg = 0.0;
+  none.nic = 0;
+  EXPECT_FALSE(HasPosition(none));
 }
 
 TEST(Gdl90Test, EncoderRejectsFieldsThatDoNotFit) {
@@ -137,4 +187,4 @@ TEST(Gdl90Test, EncoderRejectsFieldsThatDoNotFit) {
 }
 
 }  // namespace
-}  // namespace heliguard::dynamics::gdl90
+}  // namespace heliguard::traffic::gdl90

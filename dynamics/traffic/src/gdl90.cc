@@ -1,15 +1,18 @@
 // GDL90 framing, CRC and report codecs.
-#include <heliguard/dynamics/gdl90.h>
+#include <heliguard/traffic/gdl90.h>
 
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
-namespace heliguard::dynamics::gdl90 {
+#include "callsign.h"
+
+namespace heliguard::traffic::gdl90 {
 namespace {
 
 constexpr std::uint8_t kFlag = 0x7E;
 constexpr std::uint8_t kEscape = 0x7D;
+constexpr std::size_t kMaxFrame = 1024;  // longer than any GDL90 message with its CRC
 constexpr double kSemicircle = 180.0 / 8388608.0;  // degrees per unit of a 24-bit semicircle
 
 constexpr std::array<std::uint16_t, 256> MakeTable() {
@@ -45,18 +48,6 @@ std::uint16_t Crc(std::span<const std::uint8_t> bytes) {
   return crc;
 }
 
-const char* SkipReasonName(SkipReason r) {
-  switch (r) {
-    case SkipReason::kBadCrc: return "bad_crc";
-    case SkipReason::kTruncated: return "truncated";
-    case SkipReason::kUnknownId: return "unknown_id";
-    case SkipReason::kBadLength: return "bad_length";
-    case SkipReason::kOutOfRange: return "out_of_range";
-    case SkipReason::kCount: break;
-  }
-  return "?";
-}
-
 std::optional<TrafficReport> DecodeTraffic(std::span<const std::uint8_t> m, SkipReason& reason) {
   if (m.size() != 28) {
     reason = SkipReason::kBadLength;
@@ -84,8 +75,7 @@ std::optional<TrafficReport> DecodeTraffic(std::span<const std::uint8_t> m, Skip
   if (vv != 0x800) r.vertical_velocity_fpm = ((vv & 0x800) ? static_cast<int>(vv) - 0x1000 : static_cast<int>(vv)) * 64.0;
   r.track_deg = m[17] * (360.0 / 256.0);
   r.emitter_category = m[18];
-  for (int i = 19; i < 27; ++i) r.callsign.push_back(static_cast<char>(m[static_cast<std::size_t>(i)]));
-  while (!r.callsign.empty() && r.callsign.back() == ' ') r.callsign.pop_back();
+  r.callsign = internal::CleanCallsign(std::string_view(reinterpret_cast<const char*>(m.data() + 19), 8));
   r.emergency = m[27] >> 4;
   return r;
 }
@@ -138,6 +128,38 @@ std::vector<std::uint8_t> EncodeTraffic(const TrafficReport& r) {
   return m;
 }
 
+bool HasPosition(const TrafficReport& r) { return !(r.latitude_deg == 0.0 && r.longitude_deg == 0.0 && r.nic == 0); }
+
+TrafficRecord ToRecord(const TrafficReport& r) {
+  constexpr double kFoot = 0.3048, kKnot = 1852.0 / 3600.0;
+  TrafficRecord out;
+  out.time_s = r.time_s;
+  out.address = r.address;
+  out.callsign = r.callsign;
+  out.latitude_deg = r.latitude_deg;
+  out.longitude_deg = r.longitude_deg;
+  if (r.pressure_altitude_ft) out.altitude_m = *r.pressure_altitude_ft * kFoot;
+  if (r.horizontal_velocity_kt) out.ground_speed_mps = *r.horizontal_velocity_kt * kKnot;
+  if ((r.misc & 0x03) != 0) out.track_deg = r.track_deg;  // "tt" = 0: track not valid
+  if (r.vertical_velocity_fpm) out.vertical_rate_mps = *r.vertical_velocity_fpm * kFoot / 60.0;
+  out.on_ground = (r.misc & 0x08) == 0;  // "a" bit: 1 airborne, 0 on ground
+  out.ownship = r.ownship;
+  return out;
+}
+
+std::vector<std::uint8_t> EncodeHeartbeat(const Heartbeat& h) {
+  if (h.timestamp_s >= 86400) throw std::invalid_argument("gdl90::EncodeHeartbeat: timestamp_s >= 86400");
+  std::vector<std::uint8_t> m(7);
+  m[0] = kHeartbeat;
+  m[1] = h.status1;
+  m[2] = static_cast<std::uint8_t>((h.status2 & 0x7F) | ((h.timestamp_s >> 16) << 7));
+  m[3] = static_cast<std::uint8_t>(h.timestamp_s & 0xFF);
+  m[4] = static_cast<std::uint8_t>((h.timestamp_s >> 8) & 0xFF);
+  m[5] = static_cast<std::uint8_t>(h.message_counts >> 8);
+  m[6] = static_cast<std::uint8_t>(h.message_counts & 0xFF);
+  return m;
+}
+
 std::vector<std::uint8_t> Frame(std::span<const std::uint8_t> message) {
   std::vector<std::uint8_t> out{kFlag};
   auto put = [&out](std::uint8_t b) {
@@ -154,6 +176,23 @@ std::vector<std::uint8_t> Frame(std::span<const std::uint8_t> message) {
   put(static_cast<std::uint8_t>(crc >> 8));
   out.push_back(kFlag);
   return out;
+}
+
+Decoder::Decoder() { frame_.reserve(kMaxFrame + 1); }
+
+void Decoder::Finish() {
+  if (in_frame_ && !frame_.empty()) skipped_.Add(SkipReason::kTruncated);
+  in_frame_ = false;
+  frame_.clear();
+  escape_ = false;
+}
+
+void Decoder::Tick(const Heartbeat& h) {
+  if (!h.utc_ok()) return;
+  // A timestamp more than 12 h before the previous one: midnight has passed.
+  if (clock_ && h.timestamp_s + 43200 < last_timestamp_) ++days_;
+  last_timestamp_ = h.timestamp_s;
+  clock_ = static_cast<double>(days_) * 86400.0 + h.timestamp_s;
 }
 
 void Decoder::Feed(std::span<const std::uint8_t> bytes) {
@@ -174,8 +213,8 @@ void Decoder::Feed(std::span<const std::uint8_t> bytes) {
     } else {
       frame_.push_back(b);
     }
-    if (frame_.size() > 1024) {  // no GDL90 message is this long: resynchronise
-      ++skipped_[static_cast<std::size_t>(SkipReason::kBadLength)];
+    if (frame_.size() > kMaxFrame) {  // no GDL90 message is this long: resynchronise
+      skipped_.Add(SkipReason::kBadLength);
       in_frame_ = false;
       frame_.clear();
     }
@@ -184,13 +223,13 @@ void Decoder::Feed(std::span<const std::uint8_t> bytes) {
 
 void Decoder::EndFrame() {
   if (frame_.size() < 3 || escape_) {
-    ++skipped_[static_cast<std::size_t>(SkipReason::kTruncated)];
+    skipped_.Add(SkipReason::kTruncated);
     return;
   }
   const std::span<const std::uint8_t> message(frame_.data(), frame_.size() - 2);
   const std::uint16_t crc = static_cast<std::uint16_t>(frame_[frame_.size() - 2] | (frame_[frame_.size() - 1] << 8));
   if (Crc(message) != crc) {
-    ++skipped_[static_cast<std::size_t>(SkipReason::kBadCrc)];
+    skipped_.Add(SkipReason::kBadCrc);
     return;
   }
   SkipReason reason = SkipReason::kUnknownId;
@@ -198,6 +237,7 @@ void Decoder::EndFrame() {
     case kTrafficReport:
     case kOwnshipReport:
       if (auto r = DecodeTraffic(message, reason)) {
+        r->time_s = clock_;
         traffic_.push_back(std::move(*r));
         ++decoded_;
         return;
@@ -210,6 +250,11 @@ void Decoder::EndFrame() {
         h.status2 = message[2];
         h.timestamp_s = (std::uint32_t{message[4]} << 8 | message[3]) | (static_cast<std::uint32_t>(message[2] >> 7) << 16);
         h.message_counts = static_cast<std::uint16_t>(message[5] << 8 | message[6]);
+        if (h.timestamp_s >= 86400) {
+          reason = SkipReason::kOutOfRange;
+          break;
+        }
+        Tick(h);
         heartbeats_.push_back(h);
         ++decoded_;
         return;
@@ -219,10 +264,10 @@ void Decoder::EndFrame() {
     default:
       break;
   }
-  ++skipped_[static_cast<std::size_t>(reason)];
+  skipped_.Add(reason);
 }
 
 std::vector<TrafficReport> Decoder::TakeTraffic() { return std::exchange(traffic_, {}); }
 std::vector<Heartbeat> Decoder::TakeHeartbeats() { return std::exchange(heartbeats_, {}); }
 
-}  // namespace heliguard::dynamics::gdl90
+}  // namespace heliguard::traffic::gdl90

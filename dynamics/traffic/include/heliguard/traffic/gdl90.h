@@ -9,7 +9,10 @@
 #include <string>
 #include <vector>
 
-namespace heliguard::dynamics::gdl90 {
+#include <heliguard/traffic/record.h>
+#include <heliguard/traffic/skip.h>
+
+namespace heliguard::traffic::gdl90 {
 
 /// Message identifiers handled here.
 inline constexpr std::uint8_t kHeartbeat = 0x00;
@@ -37,42 +40,57 @@ struct TrafficReport {
   std::optional<double> vertical_velocity_fpm;   ///< 64 fpm steps, signed; 0x800: none
   double track_deg = 0.0;          ///< 360/256 deg steps
   std::uint8_t emitter_category = 0;
-  std::string callsign;            ///< trailing spaces removed
+  std::string callsign;            ///< trailing spaces removed, unprintable bytes as '?'
   std::uint8_t emergency = 0;      ///< emergency/priority code, 4 bits
+  /// Not a wire field: the stream's clock when the report arrived (Decoder: the last Heartbeat
+  /// with "UTC OK", s since 0000Z, plus 86400 s for each midnight passed); empty before one.
+  std::optional<double> time_s;
 };
+
+/// In common units. The position is flagged invalid (SkipReason::kNoPosition) where the report
+/// says so: latitude, longitude and NIC all zero (GDL90 §3.5.1.3).
+TrafficRecord ToRecord(const TrafficReport& r);
+bool HasPosition(const TrafficReport& r);
 
 /// Heartbeat (0x00).
 struct Heartbeat {
   std::uint8_t status1 = 0, status2 = 0;
   std::uint32_t timestamp_s = 0;  ///< seconds since 0000Z, 17 bits
   std::uint16_t message_counts = 0;
+  bool utc_ok() const { return (status2 & 0x01) != 0; }
 };
-
-/// Why a frame was skipped.
-enum class SkipReason { kBadCrc, kTruncated, kUnknownId, kBadLength, kOutOfRange, kCount };
-const char* SkipReasonName(SkipReason r);
 
 /// Stream decoder: feed it arbitrary bytes; it finds frames between 0x7E flags, removes the byte
 /// stuffing (0x7D, next byte xor 0x20), checks the CRC and decodes the known messages. Anything
-/// else is counted by reason and skipped; a valid frame after garbage is still found.
+/// else is counted by reason and skipped; a valid frame after garbage is still found. Bytes
+/// outside frames are not counted as skips (a receiver may interleave other protocols).
 class Decoder {
  public:
+  Decoder();
   void Feed(std::span<const std::uint8_t> bytes);
+  /// Ends the stream: a frame still open is counted as truncated.
+  void Finish();
   /// Decoded reports since the last Take...() call.
   std::vector<TrafficReport> TakeTraffic();
   std::vector<Heartbeat> TakeHeartbeats();
-  long skipped(SkipReason r) const { return skipped_[static_cast<std::size_t>(r)]; }
+  const SkipCounts& skipped() const { return skipped_; }
   long decoded() const { return decoded_; }
+  /// The stream's clock (see TrafficReport::time_s), empty before the first valid Heartbeat.
+  std::optional<double> clock() const { return clock_; }
 
  private:
   void EndFrame();
+  void Tick(const Heartbeat& h);
   std::vector<std::uint8_t> frame_;
   bool in_frame_ = false;
   bool escape_ = false;
   std::vector<TrafficReport> traffic_;
   std::vector<Heartbeat> heartbeats_;
-  std::array<long, static_cast<std::size_t>(SkipReason::kCount)> skipped_{};
+  SkipCounts skipped_;
   long decoded_ = 0;
+  std::optional<double> clock_;
+  std::uint32_t last_timestamp_ = 0;
+  long days_ = 0;
 };
 
 /// Decodes one unstuffed message (ID + data, without CRC); nullopt with `reason` if it cannot.
@@ -81,7 +99,9 @@ std::optional<TrafficReport> DecodeTraffic(std::span<const std::uint8_t> message
 /// Encodes a report's message (ID + 27 data bytes). Throws std::invalid_argument for a field
 /// that does not fit its bits (named).
 std::vector<std::uint8_t> EncodeTraffic(const TrafficReport& r);
+/// Encodes a Heartbeat's message (ID + 6 data bytes); the timestamp must be < 86400 s.
+std::vector<std::uint8_t> EncodeHeartbeat(const Heartbeat& h);
 /// Frames a message: flag, stuffed message and CRC, flag.
 std::vector<std::uint8_t> Frame(std::span<const std::uint8_t> message);
 
-}  // namespace heliguard::dynamics::gdl90
+}  // namespace heliguard::traffic::gdl90

@@ -1,0 +1,129 @@
+// MAVLink 2 framing and the ADSB_VEHICLE message (id 246) as the current common.xml defines it.
+#pragma once
+
+#include <heliguard/traffic/record.h>
+#include <heliguard/traffic/skip.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace heliguard::traffic::mavlink {
+
+inline constexpr std::uint8_t kStx = 0xFD;  ///< MAVLink 2 start-of-frame marker
+inline constexpr std::uint32_t kAdsbVehicleId = 246;
+inline constexpr std::uint8_t kAdsbVehicleCrcExtra = 184;
+inline constexpr std::size_t kAdsbVehicleLength = 38;  ///< payload bytes before truncation
+inline constexpr std::uint8_t kIncompatSigned = 0x01;  ///< a 13-byte signature follows the checksum
+
+/// ADSB_FLAGS bits: which fields are valid.
+enum AdsbFlags : std::uint16_t {
+  kValidCoords = 1,
+  kValidAltitude = 2,
+  kValidHeading = 4,
+  kValidVelocity = 8,
+  kValidCallsign = 16,
+  kValidSquawk = 32,
+  kSimulated = 64,
+  kVerticalVelocityValid = 128,
+  kBaroValid = 256,
+  kSourceUat = 32768,
+};
+
+/// CRC-16/MCRF4XX (MAVLink's X.25 "accumulate"), starting from `crc`.
+std::uint16_t Crc(std::span<const std::uint8_t> bytes, std::uint16_t crc = 0xFFFF);
+/// The CRC extra of message `id` for the messages whose frames this decoder can verify
+/// (ADSB_VEHICLE and the common ones an autopilot interleaves: HEARTBEAT, SYS_STATUS,
+/// SYSTEM_TIME, GPS_RAW_INT, ATTITUDE, ATTITUDE_QUATERNION, LOCAL_POSITION_NED,
+/// GLOBAL_POSITION_INT); empty for any other id.
+std::optional<std::uint8_t> CrcExtra(std::uint32_t id);
+
+/// ADSB_VEHICLE with its wire units, plus the frame header it came in.
+struct AdsbVehicle {
+  std::uint32_t icao_address = 0;
+  std::int32_t lat_e7 = 0;          ///< degE7
+  std::int32_t lon_e7 = 0;          ///< degE7
+  std::int32_t altitude_mm = 0;     ///< mm above mean sea level
+  std::uint16_t heading_cdeg = 0;   ///< course over ground, cdeg, < 36000
+  std::uint16_t hor_velocity_cms = 0;  ///< cm/s
+  std::int16_t ver_velocity_cms = 0;   ///< cm/s, positive up
+  std::uint16_t flags = 0;          ///< AdsbFlags
+  std::uint16_t squawk = 0;
+  std::uint8_t altitude_type = 0;   ///< ADSB_ALTITUDE_TYPE: 0 pressure (QNH), 1 geometric
+  std::string callsign;             ///< up to 8 characters (the 9th wire byte is a NUL)
+  std::uint8_t emitter_type = 0;    ///< ADSB_EMITTER_TYPE
+  std::uint8_t tslc = 0;            ///< s since the last communication
+  // The frame, not the message:
+  std::uint8_t sequence = 0, system_id = 0, component_id = 0;
+  /// From a telemetry log (.tlog), where each frame is preceded by its UNIX time in
+  /// microseconds, big-endian (the format QGroundControl, Mission Planner and MAVProxy write):
+  /// those 8 bytes in seconds, when they read as a time in 2000..2099. Empty in a raw stream.
+  std::optional<double> time_s;
+};
+
+/// In common units, with the invalid fields (by flags) left empty. The position needs
+/// kValidCoords (HasPosition).
+TrafficRecord ToRecord(const AdsbVehicle& v);
+bool HasPosition(const AdsbVehicle& v);
+
+/// Stream decoder: feed it arbitrary bytes (a raw link or a .tlog). A candidate frame is
+/// accepted only when its checksum verifies, so garbage can never hide a valid frame: after a
+/// failed candidate, the search resumes one byte after its start marker. A candidate whose id
+/// has no known CRC extra cannot be verified and is counted as unknown_id (it may be a real
+/// message of another dialect, or noise); a verified frame of a type not decoded here
+/// (HEARTBEAT, ...) is counted as unknown_id and consumed whole. Signed frames are accepted
+/// without checking the signature (no key is configured); frames with any other
+/// incompatibility flag are counted as unsupported. Payloads are zero-extended to the
+/// message's length (MAVLink 2 truncates trailing zeros); bytes beyond it (extension fields of
+/// a newer dialect) are ignored.
+///
+/// Framing: a telemetry log (8-byte time before each frame) or a raw stream. kDetect decides
+/// at the first verified frame: a log when that frame starts at byte 8 of the stream behind a
+/// valid time, raw otherwise. In a log the 8 bytes after each verified frame are taken as the
+/// next frame's time and not searched for start markers.
+enum class Framing { kDetect, kRaw, kTlog };
+
+class Decoder {
+ public:
+  explicit Decoder(Framing framing = Framing::kDetect);
+  void Feed(std::span<const std::uint8_t> bytes);
+  /// Ends the stream: an incomplete frame still pending is counted as truncated.
+  void Finish();
+  std::vector<AdsbVehicle> TakeVehicles();
+  const SkipCounts& skipped() const { return skipped_; }
+  long decoded() const { return decoded_; }
+  /// kDetect until the first verified frame, then what was detected.
+  Framing framing() const { return framing_; }
+
+ private:
+  void Parse();
+  std::vector<std::uint8_t> buffer_;  // up to 8 bytes of context (a .tlog time), then pending bytes
+  std::size_t next_ = 0;              // where the search for a start marker resumes (may be past the end)
+  std::size_t dropped_ = 0;           // stream bytes compacted away before buffer_
+  Framing framing_;
+  std::vector<AdsbVehicle> vehicles_;
+  SkipCounts skipped_;
+  long decoded_ = 0;
+};
+
+/// Decodes an ADSB_VEHICLE payload (already zero-extended or not); nullopt with `reason` for a
+/// field out of range: latitude, longitude, heading or altitude (beyond 100 km) where flagged
+/// valid, an altitude type other than 0 or 1, an ICAO address beyond 24 bits.
+std::optional<AdsbVehicle> DecodeAdsbVehicle(std::span<const std::uint8_t> payload, SkipReason& reason);
+
+/// Encodes a MAVLink 2 frame of message `id` (payload truncated of trailing zeros, as MAVLink 2
+/// senders do; at least one byte is kept). Throws std::invalid_argument for a payload longer
+/// than 255 bytes or an id beyond 24 bits.
+std::vector<std::uint8_t> EncodeFrame(std::uint32_t id, std::uint8_t crc_extra, std::span<const std::uint8_t> payload,
+                                      std::uint8_t sequence = 0, std::uint8_t system_id = 1,
+                                      std::uint8_t component_id = 1);
+/// The ADSB_VEHICLE frame of `v` (header fields from `v`). Throws std::invalid_argument for a
+/// callsign longer than 8 characters.
+std::vector<std::uint8_t> EncodeAdsbVehicle(const AdsbVehicle& v);
+/// Appends `frame` to a telemetry log: its UNIX time in microseconds, big-endian, then the frame.
+void AppendTlog(std::vector<std::uint8_t>& log, std::uint64_t time_us, std::span<const std::uint8_t> frame);
+
+}  // namespace heliguard::traffic::mavlink

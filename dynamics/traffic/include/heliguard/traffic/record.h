@@ -1,0 +1,40 @@
+// One traffic report in common units, whatever wire format it came in.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace heliguard::traffic {
+
+/// The wire formats read here.
+enum class Format { kGdl90, kMavlink, kOpenSky };
+
+/// "gdl90", "mavlink", "opensky".
+const char* FormatName(Format f);
+/// Parses a FormatName(); throws std::invalid_argument naming the text and the choices.
+Format ParseFormat(const std::string& name);
+
+/// A decoded position report of one aircraft, SI units and degrees. Optional fields are empty
+/// where the format has no value or flags it invalid.
+struct TrafficRecord {
+  /// Time of the report, s. GDL90: UTC seconds since 0000Z of the first day of the stream (from
+  /// the last Heartbeat, 1 s resolution); MAVLink telemetry log: UNIX time; OpenSky: UNIX time.
+  /// Empty where the stream carries no clock (a raw MAVLink stream, GDL90 before a Heartbeat).
+  std::optional<double> time_s;
+  std::uint32_t address = 0;  ///< 24-bit ICAO address
+  std::string callsign;       ///< trailing spaces and NULs removed
+  double latitude_deg = 0.0;  ///< WGS-84, [-90, 90]
+  double longitude_deg = 0.0; ///< WGS-84, [-180, 180)
+  /// Altitude, m, as the format gives it: GDL90 pressure altitude; MAVLink altitude (pressure
+  /// or geometric, see its altitude_type); OpenSky geometric altitude, else barometric. No
+  /// QNH or geoid correction is applied (none of the formats carries what it would need).
+  std::optional<double> altitude_m;
+  std::optional<double> ground_speed_mps;   ///< horizontal speed, m/s
+  std::optional<double> track_deg;          ///< course over ground, deg clockwise from true north
+  std::optional<double> vertical_rate_mps;  ///< positive up, m/s
+  bool on_ground = false;
+  bool ownship = false;  ///< GDL90 Ownship Report: the receiver's own aircraft, not traffic
+};
+
+}  // namespace heliguard::traffic

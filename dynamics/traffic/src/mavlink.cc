@@ -1,0 +1,243 @@
+// MAVLink 2 framing, checksum and the ADSB_VEHICLE codec.
+#include <heliguard/traffic/mavlink.h>
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <utility>
+
+#include "callsign.h"
+
+namespace heliguard::traffic::mavlink {
+namespace {
+
+constexpr std::size_t kHeader = 10;     // STX, len, incompat, compat, seq, sysid, compid, id x3
+constexpr std::size_t kChecksum = 2;
+constexpr std::size_t kSignature = 13;
+constexpr std::size_t kTlogTime = 8;
+constexpr std::size_t kCompactAfter = 1 << 16;
+// A .tlog time is accepted when it reads as 2000-01-01 .. 2099-12-31 (UNIX microseconds).
+constexpr std::uint64_t kTlogEarliest = 946684800ull * 1000000ull;
+constexpr std::uint64_t kTlogLatest = 4102444800ull * 1000000ull;
+
+template <typename T>
+T Read(const std::uint8_t* p) {  // little-endian, as MAVLink sends every field
+  std::uint64_t v = 0;
+  for (std::size_t i = 0; i < sizeof(T); ++i) v |= std::uint64_t{p[i]} << (8 * i);
+  return static_cast<T>(v);
+}
+
+template <typename T>
+void Write(std::uint8_t* p, T value) {
+  const auto v = static_cast<std::uint64_t>(static_cast<std::make_unsigned_t<T>>(value));
+  for (std::size_t i = 0; i < sizeof(T); ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+
+}  // namespace
+
+std::uint16_t Crc(std::span<const std::uint8_t> bytes, std::uint16_t crc) {
+  for (std::uint8_t b : bytes) {
+    std::uint8_t t = static_cast<std::uint8_t>(b ^ (crc & 0xFF));
+    t = static_cast<std::uint8_t>(t ^ (t << 4));
+    crc = static_cast<std::uint16_t>((crc >> 8) ^ (t << 8) ^ (t << 3) ^ (t >> 4));
+  }
+  return crc;
+}
+
+std::optional<std::uint8_t> CrcExtra(std::uint32_t id) {
+  switch (id) {
+    case 0: return 50;     // HEARTBEAT
+    case 1: return 124;    // SYS_STATUS
+    case 2: return 137;    // SYSTEM_TIME
+    case 24: return 24;    // GPS_RAW_INT
+    case 30: return 39;    // ATTITUDE
+    case 31: return 246;   // ATTITUDE_QUATERNION
+    case 32: return 185;   // LOCAL_POSITION_NED
+    case 33: return 104;   // GLOBAL_POSITION_INT
+    case kAdsbVehicleId: return kAdsbVehicleCrcExtra;
+    default: return std::nullopt;
+  }
+}
+
+bool HasPosition(const AdsbVehicle& v) { return (v.flags & kValidCoords) != 0; }
+
+TrafficRecord ToRecord(const AdsbVehicle& v) {
+  TrafficRecord r;
+  r.time_s = v.time_s;
+  r.address = v.icao_address;
+  if (v.flags & kValidCallsign) r.callsign = v.callsign;
+  r.latitude_deg = v.lat_e7 * 1e-7;
+  r.longitude_deg = v.lon_e7 * 1e-7;
+  if (v.flags & kValidAltitude) r.altitude_m = v.altitude_mm * 1e-3;
+  if (v.flags & kValidHeading) r.track_deg = v.heading_cdeg * 1e-2;
+  if (v.flags & kValidVelocity) r.ground_speed_mps = v.hor_velocity_cms * 1e-2;
+  if (v.flags & kVerticalVelocityValid) r.vertical_rate_mps = v.ver_velocity_cms * 1e-2;
+  return r;
+}
+
+std::optional<AdsbVehicle> DecodeAdsbVehicle(std::span<const std::uint8_t> payload, SkipReason& reason) {
+  std::uint8_t m[kAdsbVehicleLength] = {};
+  std::memcpy(m, payload.data(), std::min(payload.size(), kAdsbVehicleLength));
+  AdsbVehicle v;
+  v.icao_address = Read<std::uint32_t>(m + 0);
+  v.lat_e7 = Read<std::int32_t>(m + 4);
+  v.lon_e7 = Read<std::int32_t>(m + 8);
+  v.altitude_mm = Read<std::int32_t>(m + 12);
+  v.heading_cdeg = Read<std::uint16_t>(m + 16);
+  v.hor_velocity_cms = Read<std::uint16_t>(m + 18);
+  v.ver_velocity_cms = Read<std::int16_t>(m + 20);
+  v.flags = Read<std::uint16_t>(m + 22);
+  v.squawk = Read<std::uint16_t>(m + 24);
+  v.altitude_type = m[26];
+  v.callsign = internal::CleanCallsign(std::string_view(reinterpret_cast<const char*>(m + 27), 9));
+  v.emitter_type = m[36];
+  v.tslc = m[37];
+  const bool coords_ok = !(v.flags & kValidCoords) || (v.lat_e7 >= -900000000 && v.lat_e7 <= 900000000 &&
+                                                       v.lon_e7 >= -1800000000 && v.lon_e7 <= 1800000000);
+  const bool heading_ok = !(v.flags & kValidHeading) || v.heading_cdeg < 36000;
+  const bool altitude_ok = !(v.flags & kValidAltitude) || (v.altitude_mm >= -100000000 && v.altitude_mm <= 100000000);
+  if (!coords_ok || !heading_ok || !altitude_ok || v.altitude_type > 1 || v.icao_address > 0xFFFFFF) {
+    reason = SkipReason::kOutOfRange;
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::vector<std::uint8_t> EncodeFrame(std::uint32_t id, std::uint8_t crc_extra, std::span<const std::uint8_t> payload,
+                                      std::uint8_t sequence, std::uint8_t system_id, std::uint8_t component_id) {
+  if (payload.size() > 255) throw std::invalid_argument("mavlink::EncodeFrame: payload longer than 255 bytes");
+  if (id > 0xFFFFFF) throw std::invalid_argument("mavlink::EncodeFrame: message id beyond 24 bits");
+  std::size_t len = payload.size();
+  while (len > 1 && payload[len - 1] == 0) --len;  // MAVLink 2 truncation; keep one byte
+  std::vector<std::uint8_t> f(kHeader + len + kChecksum);
+  f[0] = kStx;
+  f[1] = static_cast<std::uint8_t>(len);
+  f[2] = 0;  // incompatibility flags
+  f[3] = 0;  // compatibility flags
+  f[4] = sequence;
+  f[5] = system_id;
+  f[6] = component_id;
+  f[7] = static_cast<std::uint8_t>(id), f[8] = static_cast<std::uint8_t>(id >> 8), f[9] = static_cast<std::uint8_t>(id >> 16);
+  std::copy_n(payload.begin(), len, f.begin() + kHeader);
+  std::uint16_t crc = Crc(std::span(f).subspan(1, kHeader - 1 + len));
+  crc = Crc(std::span(&crc_extra, 1), crc);
+  Write(f.data() + kHeader + len, crc);
+  return f;
+}
+
+std::vector<std::uint8_t> EncodeAdsbVehicle(const AdsbVehicle& v) {
+  if (v.callsign.size() > 8) throw std::invalid_argument("mavlink::EncodeAdsbVehicle: callsign longer than 8 characters");
+  std::uint8_t m[kAdsbVehicleLength] = {};
+  Write(m + 0, v.icao_address);
+  Write(m + 4, v.lat_e7);
+  Write(m + 8, v.lon_e7);
+  Write(m + 12, v.altitude_mm);
+  Write(m + 16, v.heading_cdeg);
+  Write(m + 18, v.hor_velocity_cms);
+  Write(m + 20, v.ver_velocity_cms);
+  Write(m + 22, v.flags);
+  Write(m + 24, v.squawk);
+  m[26] = v.altitude_type;
+  std::memcpy(m + 27, v.callsign.data(), v.callsign.size());
+  m[36] = v.emitter_type;
+  m[37] = v.tslc;
+  return EncodeFrame(kAdsbVehicleId, kAdsbVehicleCrcExtra, m, v.sequence, v.system_id, v.component_id);
+}
+
+void AppendTlog(std::vector<std::uint8_t>& log, std::uint64_t time_us, std::span<const std::uint8_t> frame) {
+  for (int i = 7; i >= 0; --i) log.push_back(static_cast<std::uint8_t>(time_us >> (8 * i)));
+  log.insert(log.end(), frame.begin(), frame.end());
+}
+
+Decoder::Decoder(Framing framing) : framing_(framing) {
+  buffer_.reserve(kCompactAfter + 4096);
+}
+
+void Decoder::Feed(std::span<const std::uint8_t> bytes) {
+  buffer_.insert(buffer_.end(), bytes.begin(), bytes.end());
+  Parse();
+}
+
+void Decoder::Finish() {
+  // A candidate waiting for bytes that will not come: count it, then look past its marker.
+  while (next_ < buffer_.size()) {
+    skipped_.Add(SkipReason::kTruncated);
+    ++next_;
+    Parse();
+  }
+  dropped_ += buffer_.size();
+  buffer_.clear();
+  next_ = 0;
+}
+
+void Decoder::Parse() {
+  const std::uint8_t* const b = buffer_.data();
+  const std::size_t n = buffer_.size();
+  while (next_ < n) {
+    const std::uint8_t* found = static_cast<const std::uint8_t*>(std::memchr(b + next_, kStx, n - next_));
+    if (found == nullptr) {
+      next_ = n;
+      break;
+    }
+    const std::size_t p = static_cast<std::size_t>(found - b);
+    next_ = p;
+    if (n - p < kHeader) break;  // wait for the header
+    const std::size_t len = b[p + 1];
+    const std::uint8_t incompat = b[p + 2];
+    const std::size_t total = kHeader + len + kChecksum + ((incompat & kIncompatSigned) ? kSignature : 0);
+    if (n - p < total) break;  // wait for the rest
+    const std::uint32_t id = std::uint32_t{b[p + 7]} | std::uint32_t{b[p + 8]} << 8 | std::uint32_t{b[p + 9]} << 16;
+    const std::optional<std::uint8_t> extra = CrcExtra(id);
+    if (!extra) {
+      skipped_.Add(SkipReason::kUnknownId);
+      next_ = p + 1;
+      continue;
+    }
+    std::uint16_t crc = Crc(std::span(b + p + 1, kHeader - 1 + len));
+    crc = Crc(std::span(&*extra, 1), crc);
+    if (crc != Read<std::uint16_t>(b + p + kHeader + len)) {
+      skipped_.Add(SkipReason::kBadCrc);
+      next_ = p + 1;
+      continue;
+    }
+    // A verified frame is consumed whole. In a telemetry log, so is the next record's time,
+    // whose bytes would otherwise be searched for start markers.
+    std::optional<double> time_s;
+    if (p >= kTlogTime) {
+      std::uint64_t us = 0;
+      for (std::size_t i = 0; i < kTlogTime; ++i) us = us << 8 | b[p - kTlogTime + i];
+      if (us >= kTlogEarliest && us < kTlogLatest) time_s = static_cast<double>(us) * 1e-6;
+    }
+    if (framing_ == Framing::kDetect) {
+      framing_ = (time_s && dropped_ + p == kTlogTime) ? Framing::kTlog : Framing::kRaw;
+    }
+    if (framing_ == Framing::kRaw) time_s.reset();
+    next_ = p + total + (framing_ == Framing::kTlog ? kTlogTime : 0);
+    SkipReason reason = SkipReason::kUnknownId;
+    if (incompat & ~kIncompatSigned) {
+      reason = SkipReason::kUnsupported;
+    } else if (id == kAdsbVehicleId) {
+      if (std::optional<AdsbVehicle> v = DecodeAdsbVehicle(std::span(b + p + kHeader, len), reason)) {
+        v->sequence = b[p + 4];
+        v->system_id = b[p + 5];
+        v->component_id = b[p + 6];
+        v->time_s = time_s;
+        vehicles_.push_back(std::move(*v));
+        ++decoded_;
+        continue;
+      }
+    }
+    skipped_.Add(reason);
+  }
+  // Drop what has been searched, keeping the bytes a .tlog time could occupy.
+  if (next_ > kCompactAfter) {
+    const std::size_t drop = next_ - kTlogTime;
+    buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(drop));
+    next_ -= drop;
+    dropped_ += drop;
+  }
+}
+
+std::vector<AdsbVehicle> Decoder::TakeVehicles() { return std::exchange(vehicles_, {}); }
+
+}  // namespace heliguard::traffic::mavlink

@@ -1,0 +1,228 @@
+// Whole traffic files: the three formats give the same tracks, tracks are built as documented
+// (sorted, duplicates dropped, gaps broken), geodesy, and a recorded track replayed through the
+// ADS-B link model at zero latency and noise is the track itself.
+#include <heliguard/dynamics/adsb_link.h>
+#include <heliguard/traffic/traffic_log.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+namespace heliguard::traffic {
+namespace {
+
+const Geodetic kReference{48.3537, 11.7861, 450.0};
+
+// A helicopter flying a 60 s, 90-degree left turn at 60 m/s, 1 Hz reports on whole UNIX seconds
+// that cross midnight UTC (GDL90 then counts its clock into the next day).
+struct Flight {
+  std::vector<TrafficRecord> records;
+  std::vector<Eigen::Vector3d> truth_ned;
+};
+
+Flight TurningHelicopter() {
+  const LocalNed frame(kReference);
+  Flight f;
+  const double start = 1700006370.0;  // 23:59:30 UTC
+  const double radius = 60.0 * 60.0 / (std::numbers::pi / 2.0);  // a quarter circle in 60 s
+  for (int k = 0; k <= 60; ++k) {
+    const double a = (std::numbers::pi / 2.0) * k / 60.0;
+    const Eigen::Vector3d ned(800.0 - radius * std::sin(a), -400.0 + radius * (1.0 - std::cos(a)), -120.0 - 0.5 * k);
+    f.truth_ned.push_back(ned);
+    const Geodetic g = frame.ToGeodetic(ned);
+    TrafficRecord r;
+    r.time_s = start + k;
+    r.address = 0xC0FFEE;
+    r.callsign = "HELI9";
+    r.latitude_deg = g.latitude_deg;
+    r.longitude_deg = g.longitude_deg;
+    r.altitude_m = g.height_m;
+    r.ground_speed_mps = 60.0;
+    r.track_deg = std::fmod(180.0 - a * 180.0 / std::numbers::pi + 360.0, 360.0);
+    r.vertical_rate_mps = 0.5;
+    f.records.push_back(r);
+  }
+  return f;
+}
+
+TEST(GeodesyTest, LocalNedAxesAndRoundTrip) {
+  const LocalNed frame(kReference);
+  EXPECT_LT(frame.ToNed(kReference).norm(), 1e-9);
+  const Eigen::Vector3d north = frame.ToNed({kReference.latitude_deg + 0.01, kReference.longitude_deg, 450.0});
+  // One hundredth of a degree of latitude at 48.35 N is 1112.3 m on WGS-84 (meridian radius
+  // of curvature 6.3735e6 m there); the frame is exact, the bound only covers that figure's digits.
+  EXPECT_NEAR(north.x(), 1112.3, 0.5);
+  EXPECT_NEAR(north.y(), 0.0, 1e-6);
+  const Eigen::Vector3d east = frame.ToNed({kReference.latitude_deg, kReference.longitude_deg + 0.01, 450.0});
+  EXPECT_GT(east.y(), 700.0);
+  EXPECT_LT(frame.ToNed({kReference.latitude_deg, kReference.longitude_deg, 500.0}).z(), -49.99);
+  const Eigen::Vector3d p(1234.5, -678.9, -150.0);
+  EXPECT_LT((frame.ToNed(frame.ToGeodetic(p)) - p).norm(), 1e-6);
+  EXPECT_THROW(LocalNed({91.0, 0.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(LocalNed({0.0, NAN, 0.0}), std::invalid_argument);
+  EXPECT_THROW(frame.ToNed({0.0, 181.0, 0.0}), std::invalid_argument);
+}
+
+// Encoded in each format, decoded and built into tracks in the same frame, the flight comes
+// back within each format's resolution: GDL90 positions are 24-bit semicircles (180/2^23 deg:
+// at most half of 2.4 m north and 1.6 m east) and altitudes 25 ft steps (half is 3.81 m);
+// MAVLink 1e-7 deg (1.1 cm) and 1 mm; OpenSky's text is exact.
+TEST(TrafficLogTest, AllThreeFormatsGiveTheSameTrack) {
+  const Flight f = TurningHelicopter();
+  const LocalNed frame(kReference);
+  struct Case {
+    Format format;
+    double horizontal, vertical;
+  };
+  for (const Case c : {Case{Format::kGdl90, 1.5, 3.82}, Case{Format::kMavlink, 0.01, 0.001}, Case{Format::kOpenSky, 1e-6, 1e-6}}) {
+    SCOPED_TRACE(FormatName(c.format));
+    const TrafficLog log = DecodeTraffic(EncodeTraffic(f.records, c.format), c.format);
+    EXPECT_EQ(log.skipped.total(), 0);
+    ASSERT_EQ(log.records.size(), f.records.size());
+    const TrackSet set = BuildTracks(log.records, frame);
+    ASSERT_EQ(set.aircraft.size(), 1u);
+    const AircraftTrack& a = set.aircraft[0];
+    EXPECT_EQ(a.address, 0xC0FFEEu);
+    EXPECT_EQ(a.callsign, "HELI9");
+    ASSERT_EQ(a.track.samples().size(), f.truth_ned.size());
+    for (std::size_t k = 0; k < f.truth_ned.size(); ++k) {
+      EXPECT_EQ(a.track.samples()[k].t, static_cast<double>(k));  // GDL90 across midnight too
+      const Eigen::Vector3d d = a.track.samples()[k].position_ned - f.truth_ned[k];
+      EXPECT_LE(d.head<2>().norm(), c.horizontal) << "sample " << k;
+      EXPECT_LE(std::abs(d.z()), c.vertical) << "sample " << k;
+    }
+    EXPECT_EQ(set.used, 61);
+  }
+}
+
+TEST(TrafficLogTest, TracksAreSortedDeduplicatedAndCounted) {
+  auto at = [](std::uint32_t address, std::optional<double> t, double north_m, bool altitude = true) {
+    const Geodetic g = LocalNed(kReference).ToGeodetic({north_m, 0.0, -100.0});
+    TrafficRecord r;
+    r.time_s = t;
+    r.address = address;
+    r.latitude_deg = g.latitude_deg;
+    r.longitude_deg = g.longitude_deg;
+    if (altitude) r.altitude_m = g.height_m;
+    return r;
+  };
+  std::vector<TrafficRecord> records = {at(1, 100.0, 0.0), at(1, 102.0, 20.0), at(1, 101.0, 10.0),
+                                        at(1, 102.0, 99.0),  // duplicate time: the first is kept
+                                        at(2, 101.0, 5.0),   // one report: too short
+                                        at(3, std::nullopt, 0.0), at(4, 103.0, 0.0, false)};
+  TrafficRecord own = at(5, 101.0, 0.0);
+  own.ownship = true;
+  records.push_back(own);
+  const TrackSet set = BuildTracks(records, LocalNed(kReference));
+  ASSERT_EQ(set.aircraft.size(), 1u);
+  EXPECT_EQ(set.start_time, 100.0);  // the earliest usable report
+  const auto& s = set.aircraft[0].track.samples();
+  ASSERT_EQ(s.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(s[static_cast<std::size_t>(k)].t, k);
+    EXPECT_NEAR(s[static_cast<std::size_t>(k)].position_ned.x(), 10.0 * k, 1e-6);
+  }
+  EXPECT_EQ(set.reordered, 1);
+  EXPECT_EQ(set.duplicates, 1);
+  EXPECT_EQ(set.short_tracks, 1);
+  EXPECT_EQ(set.no_time, 1);
+  EXPECT_EQ(set.no_altitude, 1);
+  EXPECT_EQ(set.ownship, 1);
+  EXPECT_EQ(set.used, 3);
+
+  const TrackSet shifted = BuildTracks(records, LocalNed(kReference), {30.0, 90.0});
+  EXPECT_EQ(shifted.aircraft[0].track.start_time(), 10.0);
+  EXPECT_THROW(BuildTracks(records, LocalNed(kReference), {0.0, std::nullopt}), std::invalid_argument);
+}
+
+TEST(TrafficLogTest, ASilenceLongerThanMaxGapBreaksTheTrack) {
+  const LocalNed frame(kReference);
+  std::vector<TrafficRecord> records;
+  for (double t : {0.0, 1.0, 2.0, 40.0, 41.0}) {
+    const Geodetic g = frame.ToGeodetic({10.0 * t, 0.0, -100.0});
+    TrafficRecord r;
+    r.time_s = t;
+    r.address = 7;
+    r.latitude_deg = g.latitude_deg;
+    r.longitude_deg = g.longitude_deg;
+    r.altitude_m = g.height_m;
+    records.push_back(r);
+  }
+  const dynamics::RecordedTrack& track = BuildTracks(records, frame, {30.0, std::nullopt}).aircraft.at(0).track;
+  EXPECT_TRUE(track.Covers(1.5));
+  EXPECT_TRUE(track.Covers(2.0));
+  EXPECT_FALSE(track.Covers(20.0));
+  EXPECT_THROW(track.StateAt(20.0), std::out_of_range);
+  EXPECT_TRUE(track.Covers(40.0));
+  EXPECT_TRUE(track.Covers(40.5));
+}
+
+// The link model over a recorded track, with zero latency and zero GPS error, delivers at each
+// report time exactly the track's position there; at the recorded sample times, the samples.
+TEST(TrafficLogTest, ReplayThroughTheLinkAtZeroLatencyAndNoiseIsTheTrack) {
+  const Flight f = TurningHelicopter();
+  const TrackSet set = BuildTracks(DecodeTraffic(EncodeTraffic(f.records, Format::kOpenSky), Format::kOpenSky).records,
+                                   LocalNed(kReference));
+  const dynamics::RecordedTrack& track = set.aircraft.at(0).track;
+  dynamics::AdsbLinkParams p;
+  p.report_rate = 2.0;
+  p.latency = 0.0;
+  p.position_sigma = 0.0;
+  dynamics::AdsbLink link(p, {set.aircraft[0].address, set.aircraft[0].callsign});
+  std::vector<dynamics::AdsbReport> reports;
+  link.Poll(100.0, track, reports);
+  ASSERT_EQ(reports.size(), 121u);  // t = 0, 0.5, ..., 60 s
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    const dynamics::AdsbReport& r = reports[i];
+    EXPECT_EQ(r.time_of_applicability, 0.5 * static_cast<double>(i));
+    EXPECT_EQ(r.time_of_receipt, r.time_of_applicability);
+    EXPECT_EQ(r.position_ned, track.StateAt(r.time_of_applicability).position_ned);
+    if (i % 2 == 0) {
+      EXPECT_EQ(r.position_ned, track.samples()[i / 2].position_ned);
+    }
+    EXPECT_EQ(r.address, 0xC0FFEEu);
+  }
+}
+
+TEST(TrafficLogTest, FilesAndFormats) {
+  EXPECT_EQ(FormatFromPath("a/b.GDL90"), Format::kGdl90);
+  EXPECT_EQ(FormatFromPath("x.tlog"), Format::kMavlink);
+  EXPECT_EQ(FormatFromPath("states.csv"), Format::kOpenSky);
+  EXPECT_FALSE(FormatFromPath("traffic.bin"));
+  EXPECT_EQ(ParseFormat("mavlink"), Format::kMavlink);
+  EXPECT_THROW(ParseFormat("asterix"), std::invalid_argument);
+
+  try {
+    ReadTrafficFile("no/such/file.csv", Format::kOpenSky);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no/such/file.csv"), std::string::npos);
+  }
+  const std::filesystem::path bad = std::filesystem::temp_directory_path() / "heliguard_bad_header.csv";
+  std::ofstream(bad) << "time,icao24,lon\n1,abc,2\n";
+  try {
+    ReadTrafficFile(bad.string(), Format::kOpenSky);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'lat'"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(bad);
+
+  const Flight f = TurningHelicopter();
+  const std::optional<Geodetic> first = FirstPosition(f.records);
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->latitude_deg, f.records[0].latitude_deg);
+  EXPECT_FALSE(FirstPosition({}));
+  TrafficRecord no_time = f.records[0];
+  no_time.time_s.reset();
+  EXPECT_THROW(EncodeTraffic({no_time}, Format::kGdl90), std::invalid_argument);
+  TrafficRecord early = f.records[0];
+  early.time_s = 1000.0;
+  EXPECT_THROW(EncodeTraffic({early}, Format::kMavlink), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace heliguard::traffic

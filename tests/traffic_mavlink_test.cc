@@ -1,0 +1,260 @@
+// MAVLink 2 ADSB_VEHICLE: the checksum's check value, round trips (truncated payloads, signed
+// frames, telemetry-log times), and malformed input counted and skipped.
+#include <heliguard/traffic/mavlink.h>
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+namespace heliguard::traffic::mavlink {
+namespace {
+
+AdsbVehicle Sample() {
+  AdsbVehicle v;
+  v.icao_address = 0xA1B2C3;
+  v.lat_e7 = 473977420;    // 47.397742 N
+  v.lon_e7 = 85455940;     // 8.545594 E
+  v.altitude_mm = 488000;  // 488 m
+  v.heading_cdeg = 27050;  // 270.50 deg
+  v.hor_velocity_cms = 3550;
+  v.ver_velocity_cms = -250;
+  v.flags = kValidCoords | kValidAltitude | kValidHeading | kValidVelocity | kValidCallsign | kVerticalVelocityValid;
+  v.squawk = 7000;
+  v.altitude_type = 1;
+  v.callsign = "HELI7";
+  v.emitter_type = 7;  // rotorcraft
+  v.tslc = 1;
+  v.sequence = 42;
+  v.system_id = 3;
+  v.component_id = 156;
+  return v;
+}
+
+void ExpectSame(const AdsbVehicle& a, const AdsbVehicle& b) {
+  EXPECT_EQ(a.icao_address, b.icao_address);
+  EXPECT_EQ(a.lat_e7, b.lat_e7);
+  EXPECT_EQ(a.lon_e7, b.lon_e7);
+  EXPECT_EQ(a.altitude_mm, b.altitude_mm);
+  EXPECT_EQ(a.heading_cdeg, b.heading_cdeg);
+  EXPECT_EQ(a.hor_velocity_cms, b.hor_velocity_cms);
+  EXPECT_EQ(a.ver_velocity_cms, b.ver_velocity_cms);
+  EXPECT_EQ(a.flags, b.flags);
+  EXPECT_EQ(a.squawk, b.squawk);
+  EXPECT_EQ(a.altitude_type, b.altitude_type);
+  EXPECT_EQ(a.callsign, b.callsign);
+  EXPECT_EQ(a.emitter_type, b.emitter_type);
+  EXPECT_EQ(a.tslc, b.tslc);
+  EXPECT_EQ(a.sequence, b.sequence);
+  EXPECT_EQ(a.system_id, b.system_id);
+  EXPECT_EQ(a.component_id, b.component_id);
+}
+
+std::vector<AdsbVehicle> DecodeAll(const std::vector<std::uint8_t>& bytes, Decoder& d) {
+  d.Feed(bytes);
+  d.Finish();
+  return d.TakeVehicles();
+}
+
+// CRC-16/MCRF4XX's catalogued check value: the CRC of the ASCII digits "123456789".
+TEST(MavlinkTest, ChecksumCheckValue) {
+  const std::string digits = "123456789";
+  EXPECT_EQ(Crc(std::span(reinterpret_cast<const std::uint8_t*>(digits.data()), digits.size())), 0x6F91);
+}
+
+TEST(MavlinkTest, EncodeThenDecodeRoundTrips) {
+  const AdsbVehicle v = Sample();
+  const std::vector<std::uint8_t> frame = EncodeAdsbVehicle(v);
+  ASSERT_GE(frame.size(), 12u);
+  EXPECT_EQ(frame[0], kStx);
+  EXPECT_EQ(frame[1], kAdsbVehicleLength);  // tslc = 1: nothing to truncate
+  EXPECT_EQ(frame[7] | frame[8] << 8 | frame[9] << 16, 246);
+  Decoder d;
+  const auto got = DecodeAll(frame, d);
+  ASSERT_EQ(got.size(), 1u);
+  ExpectSame(got[0], v);
+  EXPECT_FALSE(got[0].time_s);  // a raw stream has no clock
+  EXPECT_EQ(d.decoded(), 1);
+  EXPECT_EQ(d.skipped().total(), 0);
+
+  const TrafficRecord r = ToRecord(got[0]);
+  EXPECT_DOUBLE_EQ(r.latitude_deg, 47.397742);
+  EXPECT_DOUBLE_EQ(r.longitude_deg, 8.545594);
+  EXPECT_DOUBLE_EQ(*r.altitude_m, 488.0);
+  EXPECT_DOUBLE_EQ(*r.track_deg, 270.5);
+  EXPECT_DOUBLE_EQ(*r.ground_speed_mps, 35.5);
+  EXPECT_DOUBLE_EQ(*r.vertical_rate_mps, -2.5);
+  EXPECT_EQ(r.callsign, "HELI7");
+}
+
+// MAVLink 2 drops trailing zero bytes of a payload; the receiver zero-extends.
+TEST(MavlinkTest, TruncatedPayloadIsZeroExtended) {
+  AdsbVehicle v = Sample();
+  v.tslc = 0;
+  v.emitter_type = 0;
+  v.callsign = "AB";  // bytes 29..35 of the payload are zero too
+  const auto frame = EncodeAdsbVehicle(v);
+  EXPECT_EQ(frame[1], 29u);  // up to and including the callsign's 'B' at offset 28
+  Decoder d;
+  const auto got = DecodeAll(frame, d);
+  ASSERT_EQ(got.size(), 1u);
+  ExpectSame(got[0], v);
+}
+
+TEST(MavlinkTest, InvalidFieldsAreLeftOutOfTheRecord) {
+  AdsbVehicle v = Sample();
+  v.flags = kValidCoords;
+  const TrafficRecord r = ToRecord(v);
+  EXPECT_FALSE(r.altitude_m || r.track_deg || r.ground_speed_mps || r.vertical_rate_mps);
+  EXPECT_TRUE(r.callsign.empty());
+  v.flags = 0;
+  EXPECT_FALSE(HasPosition(v));
+}
+
+// The 13-byte signature (incompatibility flag 0x01) is accepted unverified; any other
+// incompatibility flag makes the frame unsupported. The flag byte is under the checksum.
+std::vector<std::uint8_t> WithIncompatFlags(std::vector<std::uint8_t> frame, std::uint8_t flags) {
+  const std::size_t len = frame[1];
+  frame[2] = flags;
+  std::uint16_t crc = Crc(std::span(frame).subspan(1, 9 + len));
+  const std::uint8_t extra = kAdsbVehicleCrcExtra;
+  crc = Crc(std::span(&extra, 1), crc);
+  frame[10 + len] = static_cast<std::uint8_t>(crc & 0xFF);
+  frame[11 + len] = static_cast<std::uint8_t>(crc >> 8);
+  if (flags & kIncompatSigned) frame.insert(frame.end(), 13, 0x5A);
+  return frame;
+}
+
+TEST(MavlinkTest, SignedFramesAreAcceptedAndUnknownFlagsAreNot) {
+  Decoder d;
+  auto got = DecodeAll(WithIncompatFlags(EncodeAdsbVehicle(Sample()), kIncompatSigned), d);
+  ASSERT_EQ(got.size(), 1u);
+  ExpectSame(got[0], Sample());
+  Decoder e;
+  got = DecodeAll(WithIncompatFlags(EncodeAdsbVehicle(Sample()), 0x02), e);
+  EXPECT_TRUE(got.empty());
+  EXPECT_EQ(e.skipped()[SkipReason::kUnsupported], 1);
+}
+
+TEST(MavlinkTest, TelemetryLogTimesAreRead) {
+  std::vector<std::uint8_t> log;
+  AppendTlog(log, 1700000000123456ull, EncodeAdsbVehicle(Sample()));
+  AppendTlog(log, 1700000001000000ull, EncodeAdsbVehicle(Sample()));
+  Decoder d;
+  const auto got = DecodeAll(log, d);
+  ASSERT_EQ(got.size(), 2u);
+  ASSERT_TRUE(got[0].time_s && got[1].time_s);
+  EXPECT_NEAR(*got[0].time_s, 1700000000.123456, 1e-6);
+  EXPECT_NEAR(*got[1].time_s, 1700000001.0, 1e-6);
+  // Read as a raw stream, the same bytes give the frames without times.
+  Decoder raw(Framing::kRaw);
+  const auto untimed = DecodeAll(log, raw);
+  ASSERT_EQ(untimed.size(), 2u);
+  EXPECT_FALSE(untimed[0].time_s || untimed[1].time_s);
+  // A log that does not start with a record is not detected as one, but can be declared.
+  std::vector<std::uint8_t> late = {0x55, 0x55};
+  late.insert(late.end(), log.begin(), log.end());
+  Decoder detect, declared(Framing::kTlog);
+  EXPECT_FALSE(DecodeAll(late, detect).at(0).time_s);
+  EXPECT_EQ(detect.framing(), Framing::kRaw);
+  EXPECT_NEAR(*DecodeAll(late, declared).at(1).time_s, 1700000001.0, 1e-6);
+}
+
+// Bytes fed one at a time decode exactly as the whole stream at once.
+TEST(MavlinkTest, StreamingByteByByteEqualsWhole) {
+  std::vector<std::uint8_t> log;
+  for (int i = 0; i < 5; ++i) {
+    AdsbVehicle v = Sample();
+    v.sequence = static_cast<std::uint8_t>(i);
+    v.lat_e7 += i * 1000;
+    AppendTlog(log, 1700000000000000ull + static_cast<std::uint64_t>(i) * 500000ull, EncodeAdsbVehicle(v));
+  }
+  Decoder whole, bytes;
+  const auto a = DecodeAll(log, whole);
+  for (std::uint8_t b : log) bytes.Feed(std::span(&b, 1));
+  bytes.Finish();
+  const auto b = bytes.TakeVehicles();
+  ASSERT_EQ(a.size(), 5u);
+  ASSERT_EQ(b.size(), 5u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ExpectSame(a[i], b[i]);
+    EXPECT_EQ(a[i].time_s, b[i].time_s);
+  }
+}
+
+TEST(MavlinkTest, MalformedInputIsCountedAndAValidFrameAfterGarbageIsFound) {
+  std::vector<std::uint8_t> stream = {0x00, 0xFD, 0xFD, 0x01};  // garbage with start markers
+  auto bad_crc = EncodeAdsbVehicle(Sample());
+  bad_crc[bad_crc.size() - 1] ^= 0x40;
+  stream.insert(stream.end(), bad_crc.begin(), bad_crc.end());
+  // A verifiable, undecoded message; its last 8 bytes happen to read as a 2023 .tlog time, which
+  // must not turn this raw stream into a log.
+  const std::uint8_t heartbeat[9] = {0, 0, 0, 0, 6, 8, 0x51, 4, 3};
+  const auto hb = EncodeFrame(0, 50, heartbeat);
+  stream.insert(stream.end(), hb.begin(), hb.end());
+  AdsbVehicle far = Sample();
+  far.lat_e7 = 910000000;  // 91 deg
+  const auto out_of_range = EncodeAdsbVehicle(far);
+  stream.insert(stream.end(), out_of_range.begin(), out_of_range.end());
+  const auto good = EncodeAdsbVehicle(Sample());
+  stream.insert(stream.end(), good.begin(), good.end());
+  stream.insert(stream.end(), good.begin(), good.begin() + 20);  // cut off by the end of the stream
+  Decoder d;
+  const auto got = DecodeAll(stream, d);
+  ASSERT_EQ(got.size(), 1u);
+  ExpectSame(got[0], Sample());
+  EXPECT_EQ(d.skipped()[SkipReason::kBadCrc], 1);
+  EXPECT_EQ(d.skipped()[SkipReason::kOutOfRange], 1);
+  EXPECT_GE(d.skipped()[SkipReason::kUnknownId], 1);  // the heartbeat, and garbage candidates
+  EXPECT_GE(d.skipped()[SkipReason::kTruncated], 1);
+}
+
+TEST(MavlinkTest, UnverifiableIdsAreCountedAndSkipped) {
+  const std::uint8_t payload[4] = {1, 2, 3, 4};
+  auto stream = EncodeFrame(12345, 0x77, payload);  // not a message whose CRC extra is known here
+  const auto good = EncodeAdsbVehicle(Sample());
+  stream.insert(stream.end(), good.begin(), good.end());
+  Decoder d;
+  EXPECT_EQ(DecodeAll(stream, d).size(), 1u);
+  EXPECT_EQ(d.skipped()[SkipReason::kUnknownId], 1);
+}
+
+TEST(MavlinkTest, HeadingAndAltitudeTypeOutOfRangeAreSkipped) {
+  for (int which = 0; which < 3; ++which) {
+    AdsbVehicle v = Sample();
+    if (which == 0) v.heading_cdeg = 36000;
+    if (which == 1) v.altitude_type = 2;
+    if (which == 2) v.altitude_mm = 200000000;  // 200 km
+    Decoder d;
+    EXPECT_TRUE(DecodeAll(EncodeAdsbVehicle(v), d).empty()) << which;
+    EXPECT_EQ(d.skipped()[SkipReason::kOutOfRange], 1) << which;
+  }
+}
+
+// 300 kB of seeded noise, then a valid frame: nothing crashes, the frame is found past the
+// decoder's internal compaction (every 64 KiB), and noise decodes nothing here (a candidate
+// must carry a known id and pass a 16-bit checksum).
+TEST(MavlinkTest, RandomBytesAreSafe) {
+  std::mt19937_64 rng(11);
+  std::vector<std::uint8_t> noise(300000);
+  for (auto& b : noise) b = static_cast<std::uint8_t>(rng());
+  const auto good = EncodeAdsbVehicle(Sample());
+  noise.insert(noise.end(), good.begin(), good.end());
+  Decoder d;
+  const auto got = DecodeAll(noise, d);
+  ASSERT_EQ(got.size(), 1u);
+  ExpectSame(got[0], Sample());
+  EXPECT_GT(d.skipped().total(), 100);
+}
+
+TEST(MavlinkTest, EncoderRejectsWhatDoesNotFit) {
+  AdsbVehicle v = Sample();
+  v.callsign = "NINECHARS";
+  EXPECT_THROW(EncodeAdsbVehicle(v), std::invalid_argument);
+  const std::vector<std::uint8_t> big(256, 1);
+  EXPECT_THROW(EncodeFrame(1, 0, big), std::invalid_argument);
+  EXPECT_THROW(EncodeFrame(1 << 24, 0, std::vector<std::uint8_t>{1}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace heliguard::traffic::mavlink
