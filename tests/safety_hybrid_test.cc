@@ -183,6 +183,45 @@ TEST(HybridControllerTest, FixedSeedSameSummary) {
   }
 }
 
+// The Fig. 6 helicopter as a recorded track (two samples on its straight line) flies the same
+// encounter as the constant-velocity one: the link samples the same positions (to rounding)
+// and draws the same noise, so the runs agree to far below a metre.
+TEST(HybridControllerTest, RecordedTrackFliesLikeTheConstantVelocityIntruder) {
+  Scenario s = Fig6Scenario();
+  s.hybrid.safety.reaction_time = kWcertFig6;
+  const EncounterResult constant = Fly(s);
+  const IntruderSpec heli = s.intruders.at(0);
+  s.intruders.clear();
+  const std::vector<hd::TrackSample> samples = {{0.0, heli.position_ned},
+                                                {s.duration, heli.position_ned + s.duration * heli.velocity_ned}};
+  s.recorded_intruders.push_back({heli.callsign, heli.address, std::make_shared<hd::RecordedTrack>(samples)});
+  EXPECT_NEAR(s.WorstClosingSpeed(), Fig6Scenario().WorstClosingSpeed(), 1e-9);
+  const EncounterResult recorded = Fly(s);
+  EXPECT_NEAR(recorded.min_separation, constant.min_separation, 1e-6);
+  ASSERT_EQ(recorded.activations.size(), constant.activations.size());
+  EXPECT_NEAR(recorded.activations[0].on, constant.activations[0].on, 1e-9);
+}
+
+// A recorded aircraft is only an intruder while its track covers the time: one that lands
+// (its track ends) before the quadrotor gets near is never a conflict, and the separation is
+// measured only while it is known.
+TEST(HybridControllerTest, RecordedIntruderOnlyWhileItsTrackCovers) {
+  Scenario s = Fig6Scenario();
+  s.intruders.clear();
+  const std::vector<hd::TrackSample> samples = {{0.0, {550.0, 550.0, -100.0}}, {5.0, {520.0, 520.0, -100.0}}};
+  s.recorded_intruders.push_back({"GONE", 0xA00009, std::make_shared<hd::RecordedTrack>(samples)});
+  const EncounterResult r = Fly(s);
+  EXPECT_TRUE(r.activations.empty());
+  EXPECT_EQ(r.reports_delivered, 11);  // 2 Hz from t = 0 to 5 s
+  EXPECT_GT(r.min_separation, 500.0);   // measured over the first 5 s only
+
+  s.recorded_intruders.push_back({"GONE2", 0xA00009, std::make_shared<hd::RecordedTrack>(samples)});
+  EXPECT_THROW(s.Validate(), std::invalid_argument);  // the same address twice
+  s.recorded_intruders.pop_back();
+  s.recorded_intruders.push_back({"NULL", 0xA0000A, nullptr});
+  EXPECT_THROW(s.Validate(), std::invalid_argument);
+}
+
 TEST(HybridControllerTest, BadScenarioFieldsNameThemselves) {
   Scenario s = Fig6Scenario();
   s.duration = -1.0;

@@ -45,6 +45,33 @@ TEST(ScenarioFileTest, WcertTablePathIsRelativeToTheScenarioFile) {
   EXPECT_NEAR(s.WorstClosingSpeed(), 28.3 + 70.0, 1e-9);  // cruise + the Fig. 6 helicopter
 }
 
+TEST(ScenarioFileTest, TrafficTable) {
+  const Scenario s = ParseScenario(
+      "[traffic]\nfile = \"rec/heli.tlog\"\nformat = \"mavlink\"\nreference_latitude_deg = 48.5\n"
+      "reference_longitude_deg = 11.25\nreference_height_m = 450.0\nstart_time_s = 1700000010.0\nmax_gap_s = 12.0\n",
+      "cases/s.toml");
+  EXPECT_EQ(s.traffic.file, "cases/rec/heli.tlog");  // relative to the scenario file
+  EXPECT_EQ(s.traffic.format, "mavlink");
+  ASSERT_TRUE(s.traffic.reference);
+  EXPECT_EQ(*s.traffic.reference, Eigen::Vector3d(48.5, 11.25, 450.0));
+  EXPECT_EQ(s.traffic.start_time, 1700000010.0);
+  EXPECT_EQ(s.traffic.max_gap, 12.0);
+  const Scenario none = ParseScenario("", "s.toml");
+  EXPECT_TRUE(none.traffic.file.empty());
+  EXPECT_FALSE(none.traffic.reference || none.traffic.start_time);
+  ExpectError("[traffic]\nformat = \"asterix\"\n", "traffic.format");
+  ExpectError("[traffic]\nreference_latitude_deg = 48.0\n", "all three");
+  ExpectError("[traffic]\nreference_latitude_deg = 91.0\n", "traffic.reference_latitude_deg");
+  ExpectError("[traffic]\nmax_gap_s = 0.0\n", "traffic.max_gap_s");
+  ExpectError("[traffic]\nfiles = \"x\"\n", "traffic.files");
+}
+
+TEST(ScenarioFileTest, ShippedRecordedHelicopterScenario) {
+  const Scenario s = LoadScenario(std::string(HELIGUARD_SCENARIO_DIR) + "/recorded_helicopter.toml");
+  EXPECT_NE(s.traffic.file.find("heli_turn.tlog"), std::string::npos);
+  EXPECT_TRUE(s.traffic.reference);
+}
+
 TEST(ScenarioFileTest, BadInputNamesTheKey) {
   ExpectError("[safety]\nwcert_s = -1\n", "key 'safety.wcert_s' = -1 is out of range: must be in [0, 60]");
   ExpectError("[safety]\nwcert = 1\n", "key 'safety.wcert' is not a known scenario key");

@@ -1,6 +1,7 @@
 // Command-line flags for the example programs: every flag known, typed, range-checked.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -38,7 +39,11 @@ class CommandLine {
     for (int i = 1; i < argc; ++i) {
       std::string arg = argv[i];
       if (arg == "--help" || arg == "-h") throw UsageError("");
-      if (arg.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + arg + "'");
+      if (arg.rfind("--", 0) != 0) {
+        if (positional_name_.empty() || !positional_.empty()) throw UsageError("unexpected argument '" + arg + "'");
+        positional_ = arg;
+        continue;
+      }
       std::string name = arg.substr(2), value;
       const auto eq = name.find('=');
       const bool inline_value = eq != std::string::npos;
@@ -56,6 +61,17 @@ class CommandLine {
       }
       it->second.value = value;
     }
+  }
+
+  /// Takes one argument that is not a flag (a file name, say), shown as `name` in the usage.
+  void AddPositional(const std::string& name, const std::string& help) {
+    positional_name_ = name;
+    positional_help_ = help;
+  }
+  /// The positional argument; throws UsageError if it was not given.
+  const std::string& Positional() const {
+    if (positional_.empty()) throw UsageError("no " + positional_name_ + " given");
+    return positional_;
   }
 
   std::string String(const std::string& name) const { return flags_.at(name).value; }
@@ -82,9 +98,32 @@ class CommandLine {
     return static_cast<int>(v);
   }
 
+  /// The flag as `count` comma-separated finite numbers ("48.35,11.78,450").
+  std::vector<double> Numbers(const std::string& name, std::size_t count) const {
+    const std::string& text = flags_.at(name).value;
+    std::vector<double> out;
+    std::size_t start = 0;
+    while (out.size() <= count) {
+      const std::size_t comma = std::min(text.find(',', start), text.size());
+      const std::string item = text.substr(start, comma - start);
+      char* end = nullptr;
+      const double v = std::strtod(item.c_str(), &end);
+      if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(v)) break;
+      out.push_back(v);
+      if (comma == text.size()) break;
+      start = comma + 1;
+    }
+    if (out.size() != count || text.empty() || text.back() == ',') {
+      throw UsageError("--" + name + " = '" + text + "' must be " + std::to_string(count) +
+                       " finite numbers separated by commas");
+    }
+    return out;
+  }
+
   std::string Usage() const {
     std::ostringstream out;
-    out << "usage: " << program_ << " [flags]\n";
+    out << "usage: " << program_ << (positional_name_.empty() ? "" : " " + positional_name_) << " [flags]\n";
+    if (!positional_name_.empty()) out << "  " << positional_name_ << "  " << positional_help_ << '\n';
     for (const std::string& name : order_) {
       const Flag& f = flags_.at(name);
       out << "  --" << name << (f.is_switch ? "" : " VALUE") << "  " << f.help;
@@ -100,6 +139,7 @@ class CommandLine {
     bool is_switch = false;
   };
   std::string program_;
+  std::string positional_name_, positional_help_, positional_;
   std::map<std::string, Flag> flags_;
   std::vector<std::string> order_;
 };

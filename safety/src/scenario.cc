@@ -46,6 +46,13 @@ void Scenario::Validate() const {
                                     std::to_string(j) + "'s: each aircraft needs its own ICAO address");
       }
     }
+    for (std::size_t j = 0; j < recorded_intruders.size(); ++j) {
+      if (recorded_intruders[j].address == intruders[i].address) {
+        throw std::invalid_argument("Scenario.intruders[" + std::to_string(i) +
+                                    "].address is the same as recorded intruder " + std::to_string(j) +
+                                    "'s: each aircraft needs its own ICAO address");
+      }
+    }
     RequireFinite("intruders.position_ned", intruders[i].position_ned);
     RequireFinite("intruders.velocity_ned", intruders[i].velocity_ned);
     if (intruders[i].address > 0xFFFFFF || intruders[i].callsign.size() > 8) {
@@ -53,12 +60,46 @@ void Scenario::Validate() const {
                                   "]: address must be 24-bit and callsign at most 8 characters");
     }
   }
+  for (std::size_t i = 0; i < recorded_intruders.size(); ++i) {
+    const RecordedIntruderSpec& r = recorded_intruders[i];
+    const std::string where = "Scenario.recorded_intruders[" + std::to_string(i) + "]";
+    if (!r.track) throw std::invalid_argument(where + ".track is empty");
+    if (r.address > 0xFFFFFF || r.callsign.size() > 8) {
+      throw std::invalid_argument(where + ": address must be 24-bit and callsign at most 8 characters");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (recorded_intruders[j].address == r.address) {
+        throw std::invalid_argument(where + ".address is the same as recorded intruder " + std::to_string(j) +
+                                    "'s: each aircraft needs its own ICAO address");
+      }
+    }
+  }
+  if (!(traffic.max_gap > 0.0)) {
+    throw std::invalid_argument("Scenario.traffic.max_gap = " + std::to_string(traffic.max_gap) + " s must be > 0");
+  }
 }
 
 double Scenario::WorstClosingSpeed() const {
   double fastest = 0.0;
   for (const IntruderSpec& i : intruders) fastest = std::max(fastest, i.velocity_ned.head<2>().norm());
+  for (const RecordedIntruderSpec& r : recorded_intruders) {
+    const auto& s = r.track->samples();
+    for (std::size_t k = 1; k < s.size(); ++k) {
+      const double dt = s[k].t - s[k - 1].t;
+      if (dt > r.track->max_gap()) continue;  // not flown: the track is broken there
+      fastest = std::max(fastest, (s[k].position_ned - s[k - 1].position_ned).head<2>().norm() / dt);
+    }
+  }
   return hybrid.control.position.cruise_speed + fastest;
+}
+
+std::vector<IntruderTruth> Scenario::Intruders() const {
+  std::vector<IntruderTruth> all;
+  for (const IntruderSpec& i : intruders) {
+    all.push_back({i.address, i.callsign, std::make_shared<dynamics::ConstantVelocityIntruder>(i.position_ned, i.velocity_ned)});
+  }
+  for (const RecordedIntruderSpec& r : recorded_intruders) all.push_back({r.address, r.callsign, r.track});
+  return all;
 }
 
 Scenario Fig6Scenario() {
@@ -108,15 +149,13 @@ EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridCont
 
   controller = std::make_unique<HybridController>(scenario.hybrid, scenario.waypoint_ned, wind);
   controller->Start(dynamics::RestState(scenario.start_ned));
-  std::vector<dynamics::ConstantVelocityIntruder> truth;
-  for (std::size_t i = 0; i < scenario.intruders.size(); ++i) {
-    const IntruderSpec& spec = scenario.intruders[i];
-    truth.emplace_back(spec.position_ned, spec.velocity_ned);
+  const std::vector<IntruderTruth> truth = scenario.Intruders();
+  for (std::size_t i = 0; i < truth.size(); ++i) {
     dynamics::AdsbLinkParams link = scenario.link;
     link.seed = scenario.link.seed + 7919 * i;  // independent noise per aircraft
-    dynamics::AdsbLink adsb(link, {spec.address, spec.callsign});
+    dynamics::AdsbLink adsb(link, {truth[i].address, truth[i].callsign});
     std::vector<dynamics::AdsbReport> reports;
-    adsb.Poll(scenario.duration, truth.back(), reports);
+    adsb.Poll(scenario.duration, *truth[i].motion, reports);
     for (const dynamics::AdsbReport& r : reports) controller->Deliver(r);
     result.reports_delivered += static_cast<long>(reports.size());
   }
@@ -126,8 +165,9 @@ EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridCont
   result.min_separation = result.min_separation_3d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < tr.size(); ++i) {
     const auto x = tr.state(i);
-    for (const auto& heli : truth) {
-      const Eigen::Vector3d d = x.head<3>() - heli.StateAt(tr.time(i)).position_ned;
+    for (const IntruderTruth& heli : truth) {
+      if (!heli.motion->Covers(tr.time(i))) continue;  // a recorded aircraft not in the air then
+      const Eigen::Vector3d d = x.head<3>() - heli.motion->StateAt(tr.time(i)).position_ned;
       if (d.head<2>().norm() < result.min_separation) {
         result.min_separation = d.head<2>().norm();
         result.min_separation_time = tr.time(i);

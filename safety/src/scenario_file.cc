@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -142,6 +143,32 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   if (!s.wcert_table.empty() && std::filesystem::path(s.wcert_table).is_relative()) {
     // Relative to the scenario file.
     s.wcert_table = (std::filesystem::path(source).parent_path() / s.wcert_table).string();
+  }
+  r.String("traffic", "file", s.traffic.file);
+  if (!s.traffic.file.empty() && std::filesystem::path(s.traffic.file).is_relative()) {
+    s.traffic.file = (std::filesystem::path(source).parent_path() / s.traffic.file).string();
+  }
+  r.String("traffic", "format", s.traffic.format);
+  if (!s.traffic.format.empty() && s.traffic.format != "gdl90" && s.traffic.format != "mavlink" &&
+      s.traffic.format != "opensky") {
+    r.Fail("traffic.format", "= \"" + s.traffic.format + "\" is out of range: must be \"gdl90\", \"mavlink\" or \"opensky\"");
+  }
+  {
+    constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+    Eigen::Vector3d ref(kUnset, kUnset, kUnset);
+    r.Number("traffic", "reference_latitude_deg", ref.x(), -90.0, 90.0);
+    r.Number("traffic", "reference_longitude_deg", ref.y(), -180.0, 180.0);
+    r.Number("traffic", "reference_height_m", ref.z(), -1e4, 1e5);
+    const int given = std::isfinite(ref.x()) + std::isfinite(ref.y()) + std::isfinite(ref.z());
+    if (given == 3) {
+      s.traffic.reference = ref;
+    } else if (given != 0) {
+      r.Fail("traffic.reference_*", "must be given all three (latitude, longitude, height) or none");
+    }
+    double start = kUnset;
+    r.Number("traffic", "start_time_s", start, 0.0, 1e11);
+    if (std::isfinite(start)) s.traffic.start_time = start;
+    r.Number("traffic", "max_gap_s", s.traffic.max_gap, 0.0, 3600.0, true);
   }
   if (const toml::node* list = root.get("intruder")) {
     const toml::array* a = list->as_array();

@@ -3,9 +3,13 @@
 #pragma once
 
 #include <heliguard/dynamics/adsb_link.h>
+#include <heliguard/dynamics/intruder.h>
 #include <heliguard/safety/hybrid_controller.h>
 
 #include <Eigen/Core>
+
+#include <memory>
+#include <optional>
 
 #include <string>
 #include <vector>
@@ -20,6 +24,32 @@ struct IntruderSpec {
   Eigen::Vector3d velocity_ned = Eigen::Vector3d::Zero();  ///< m/s
 };
 
+/// An intruder flying a recorded track (from a traffic file: see heliguard::traffic and
+/// examples/encounter --traffic). Shared, so that copies of a scenario do not copy the track.
+struct RecordedIntruderSpec {
+  std::string callsign;
+  std::uint32_t address = 0;
+  std::shared_ptr<const dynamics::RecordedTrack> track;
+};
+
+/// Recorded traffic a scenario names; the scenario itself does not read it (the encounter
+/// program does, with heliguard::traffic, into Scenario::recorded_intruders).
+struct TrafficSource {
+  std::string file;    ///< empty: none; relative paths are relative to the scenario file
+  std::string format;  ///< "gdl90", "mavlink" or "opensky"; empty: from the file name
+  /// NED origin: latitude (deg), longitude (deg), height (m); empty: the first report.
+  std::optional<Eigen::Vector3d> reference;
+  std::optional<double> start_time;  ///< file time (s) that becomes t = 0; empty: the earliest report
+  double max_gap = 30.0;             ///< s; a longer silence breaks a track
+};
+
+/// One intruder's true motion, whichever kind it is.
+struct IntruderTruth {
+  std::uint32_t address = 0;
+  std::string callsign;
+  std::shared_ptr<const dynamics::Intruder> motion;
+};
+
 /// A whole encounter, SI units. Fig6Scenario() gives the paper's Fig. 6.
 struct Scenario {
   std::string name = "custom";
@@ -30,12 +60,18 @@ struct Scenario {
   HybridParams hybrid;     ///< vehicle, controllers, safety (a_max, r_min, WCERT, ...), GPS
   dynamics::AdsbLinkParams link;
   std::vector<IntruderSpec> intruders;
+  std::vector<RecordedIntruderSpec> recorded_intruders;
+  TrafficSource traffic;
   /// Optional WCERT table (its .json file, from wcert_table): the reaction time is then looked
   /// up at (a_max, worst head-on closing speed = cruise speed + fastest intruder).
   std::string wcert_table;
 
-  /// The closing speed the table is looked up at, m/s.
+  /// The closing speed the table is looked up at, m/s: cruise speed plus the fastest
+  /// intruder's horizontal speed (for a recorded one, its fastest segment).
   double WorstClosingSpeed() const;
+
+  /// Every intruder: the constant-velocity ones, then the recorded ones.
+  std::vector<IntruderTruth> Intruders() const;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;
@@ -50,7 +86,9 @@ Scenario Fig6Scenario();
 
 /// What happened in a run.
 struct EncounterResult {
-  double min_separation = 0.0;       ///< smallest horizontal distance to any intruder, m
+  /// Smallest horizontal distance to any intruder while its motion is known, m (infinite if
+  /// no intruder was ever in the air during the run).
+  double min_separation = 0.0;
   double min_separation_time = 0.0;  ///< s
   double min_separation_3d = 0.0;    ///< smallest 3-D distance, m
   struct Activation {

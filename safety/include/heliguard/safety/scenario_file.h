@@ -28,6 +28,10 @@ class ScenarioError : public std::invalid_argument {
 ///   [safety]   max_acceleration_mps2 = 14.0   min_separation_m = 20.0   wcert_s = 0.1
 ///              max_latency_s = 2.0   inflation_m = 5.0   stale_after_s = 5.0
 ///              wcert_table = "wcert_ri_drag.json"   (relative to this file; overrides wcert_s)
+///   [traffic]  file = "recorded.tlog"   (relative to this file)   format = "gdl90" | "mavlink" | "opensky"
+///              reference_latitude_deg = 48.35   reference_longitude_deg = 11.78   reference_height_m = 450
+///              (all three or none: the NED origin)   start_time_s = 1.7e9   max_gap_s = 30
+///              (see TrafficSource; examples/encounter reads the file)
 ///   [[intruder]]  callsign = "HELI1"   address = 0xA00001   position_ned_m = [...]
 ///                 velocity_ned_mps = [...]      (any number; if present they replace Fig. 6's)
 Scenario ParseScenario(std::string_view toml_text, const std::string& source_name);
