@@ -21,6 +21,21 @@ include(cmake/HeliguardTargets.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+option(HELIGUARD_FUZZ "Build only the decoders' libFuzzer targets (clang; see fuzz/)" OFF)
+
+if(HELIGUARD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HELIGUARD_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Instrument everything built here for coverage and both sanitizers; the fuzz programs add
+  # libFuzzer's main. Only the libraries the decoders need are built.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(dynamics)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 if(HELIGUARD_SANITIZE)
   # Applied to everything built here (tests and third-party test mains included), so that
   # the sanitizer runtime sees every allocation and every call.

@@ -5,13 +5,17 @@ BUILD    ?= build
 SANITIZE ?= OFF
 JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
+# `make fuzz`: the decoders' libFuzzer targets, built with clang under ASan + UBSan, each run
+# for a fixed number of inputs from a fixed seed (examples/traffic/ is the seed corpus).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_RUNS  ?= 500000
 
 # Debian packages the build and the demo need; `make deps` installs the missing ones.
 PACKAGES := cmake g++ make pkg-config libeigen3-dev libgtest-dev libbenchmark-dev libcgal-dev \
             coinor-libipopt-dev libtomlplusplus-dev nlohmann-json3-dev gnuplot-nox \
             libgeographiclib-dev clang libclang-rt-14-dev
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench fuzz clean
 
 all: build
 
@@ -48,5 +52,15 @@ bench: build
 	./$(BUILD)/bench/safety_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 	./$(BUILD)/bench/wcert_bench
 
+fuzz: deps
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DHELIGUARD_FUZZ=ON
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+	@for t in gdl90 mavlink opensky; do \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$t || exit 1; \
+	  echo "== fuzz_$$t: $(FUZZ_RUNS) inputs"; \
+	  ./$(FUZZ_BUILD)/fuzz/fuzz_$$t -seed=1 -runs=$(FUZZ_RUNS) -max_len=1024 -print_final_stats=1 \
+	    -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus/$$t examples/traffic || exit 1; \
+	done
+
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) $(FUZZ_BUILD) out

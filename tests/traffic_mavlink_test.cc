@@ -101,6 +101,19 @@ TEST(MavlinkTest, TruncatedPayloadIsZeroExtended) {
   ExpectSame(got[0], v);
 }
 
+// Found by the fuzzer: a sender that fills all nine callsign bytes. The ninth is the
+// terminator; the callsign keeps eight characters (and re-encodes).
+TEST(MavlinkTest, NineCallsignBytesGiveEightCharacters) {
+  const std::vector<std::uint8_t> frame = EncodeAdsbVehicle(Sample());
+  std::vector<std::uint8_t> payload(frame.begin() + 10, frame.end() - 2);
+  for (std::size_t i = 27; i < 36; ++i) payload[i] = 'A';
+  Decoder d;
+  const auto got = DecodeAll(EncodeFrame(kAdsbVehicleId, kAdsbVehicleCrcExtra, payload), d);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].callsign, "AAAAAAAA");
+  EXPECT_NO_THROW(EncodeAdsbVehicle(got[0]));
+}
+
 TEST(MavlinkTest, InvalidFieldsAreLeftOutOfTheRecord) {
   AdsbVehicle v = Sample();
   v.flags = kValidCoords;

@@ -89,7 +89,8 @@ std::optional<AdsbVehicle> DecodeAdsbVehicle(std::span<const std::uint8_t> paylo
   v.flags = Read<std::uint16_t>(m + 22);
   v.squawk = Read<std::uint16_t>(m + 24);
   v.altitude_type = m[26];
-  v.callsign = internal::CleanCallsign(std::string_view(reinterpret_cast<const char*>(m + 27), 9));
+  // char[9] is "8+null": the ninth byte is the terminator, whatever a sender put there.
+  v.callsign = internal::CleanCallsign(std::string_view(reinterpret_cast<const char*>(m + 27), 8));
   v.emitter_type = m[36];
   v.tslc = m[37];
   const bool coords_ok = !(v.flags & kValidCoords) || (v.lat_e7 >= -900000000 && v.lat_e7 <= 900000000 &&

@@ -106,19 +106,23 @@ TrafficRecord ToRecord(const StateVector& s) {
 }
 
 void Reader::Feed(std::string_view text) {
-  for (char c : text) {
-    if (c == '\n') {
-      if (!discarding_) Line(line_);
-      line_.clear();
-      discarding_ = false;
-    } else if (!discarding_) {
-      line_.push_back(c);
-      if (line_.size() > kMaxLine) {
+  while (!text.empty()) {
+    const std::size_t end = text.find('\n');
+    const std::string_view piece = text.substr(0, end);  // up to the newline, or all that is left
+    if (!discarding_) {
+      if (line_.size() + piece.size() > kMaxLine) {
         skipped_.Add(SkipReason::kBadSyntax);
         discarding_ = true;
         line_.clear();
+      } else {
+        line_.append(piece);
       }
     }
+    if (end == std::string_view::npos) break;
+    if (!discarding_) Line(line_);
+    line_.clear();
+    discarding_ = false;
+    text.remove_prefix(end + 1);
   }
 }
 

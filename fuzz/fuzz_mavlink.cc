@@ -1,0 +1,57 @@
+// MAVLink 2 under libFuzzer: arbitrary bytes (raw or .tlog) never crash the decoder; fed in
+// two pieces they decode as fed whole; the input as an ADSB_VEHICLE payload with a valid
+// checksum reaches the message decoder; a decoded message re-encodes to itself.
+#include <heliguard/traffic/mavlink.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace mavlink = heliguard::traffic::mavlink;
+
+namespace {
+
+void Require(bool ok) {
+  if (!ok) __builtin_trap();
+}
+
+struct Outcome {
+  std::size_t vehicles = 0;
+  long skipped = 0;
+};
+
+Outcome Decode(std::span<const std::uint8_t> a, std::span<const std::uint8_t> b) {
+  mavlink::Decoder d;
+  d.Feed(a);
+  d.Feed(b);
+  d.Finish();
+  return {d.TakeVehicles().size(), d.skipped().total()};
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::span<const std::uint8_t> bytes(data, size);
+  const Outcome whole = Decode(bytes, {});
+  const std::size_t cut = size == 0 ? 0 : data[0] % (size + 1);
+  const Outcome split = Decode(bytes.first(cut), bytes.subspan(cut));
+  Require(whole.vehicles == split.vehicles && whole.skipped == split.skipped);
+
+  // Past the checksum: the input as a payload, framed correctly (at most 255 bytes).
+  const auto payload = bytes.first(std::min<std::size_t>(size, 255));
+  mavlink::Decoder d;
+  d.Feed(mavlink::EncodeFrame(mavlink::kAdsbVehicleId, mavlink::kAdsbVehicleCrcExtra, payload));
+  d.Finish();
+  const std::vector<mavlink::AdsbVehicle> got = d.TakeVehicles();
+  Require(got.size() + static_cast<std::size_t>(d.skipped().total()) == 1);
+  if (!got.empty()) {
+    const std::vector<std::uint8_t> once = mavlink::EncodeAdsbVehicle(got[0]);
+    mavlink::Decoder again;
+    again.Feed(once);
+    again.Finish();
+    const std::vector<mavlink::AdsbVehicle> back = again.TakeVehicles();
+    Require(back.size() == 1 && mavlink::EncodeAdsbVehicle(back[0]) == once);
+  }
+  return 0;
+}
