@@ -11,3 +11,5 @@ heliguard_program(safety_bench safety_bench.cc
   LIBS heliguard::safety benchmark::benchmark)
 heliguard_program(wcert_bench wcert_bench.cc
   LIBS heliguard::safety benchmark::benchmark)
+heliguard_program(traffic_bench traffic_bench.cc
+  LIBS heliguard::traffic benchmark::benchmark)

@@ -17,6 +17,7 @@ namespace {
 
 template <typename Message>
 void Collect(TrafficLog& log, std::vector<Message>&& messages) {
+  log.records.reserve(log.records.size() + messages.size());
   for (const Message& m : messages) {
     if (!HasPosition(m)) {
       log.skipped.Add(SkipReason::kNoPosition);
