@@ -279,7 +279,11 @@ int Run(const ex::CommandLine& cli) {
                                                                                          : "reports propagated by age",
               sc.hybrid.gps_sigma);
   for (const auto& a : r.activations) {
-    std::printf("  safety mode from t = %.2f s to %.2f s (%.2f s)\n", a.on, a.off, a.off >= 0 ? a.off - a.on : -1.0);
+    if (a.off >= 0.0) {
+      std::printf("  safety mode from t = %.2f s to %.2f s (%.2f s)\n", a.on, a.off, a.off - a.on);
+    } else {
+      std::printf("  safety mode from t = %.2f s, still on at the end\n", a.on);
+    }
   }
   if (std::isfinite(r.min_separation)) {
     std::printf("  minimum horizontal separation %.1f m at t = %.2f s: %s\n", r.min_separation, r.min_separation_time,
@@ -287,7 +291,14 @@ int Run(const ex::CommandLine& cli) {
   } else {
     std::printf("  no intruder was in the air during the %.0f s flown\n", sc.duration);
   }
-  std::printf("  flight time %.1f s, %.1f s without the helicopter\n", r.flight_time, r.baseline_flight_time);
+  auto arrival = [](double t) {
+    char text[32];
+    if (t < 0.0) return std::string("no arrival");
+    std::snprintf(text, sizeof text, "%.1f s", t);
+    return std::string(text);
+  };
+  std::printf("  flight time %s, %s without the helicopter\n", arrival(r.flight_time).c_str(),
+              arrival(r.baseline_flight_time).c_str());
   if (r.separation_violated && sc.recorded_intruders.empty()) {
     std::printf("  note: this 6-DOF model with the paper's drag needs a larger WCERT than the paper's 0.1 s\n"
                 "        for this encounter (try --wcert 0.6); see README, 'The paper's encounters'.\n");

@@ -49,3 +49,39 @@ target_compile_definitions(safety_scenario_file_test PRIVATE
   HELIGUARD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 heliguard_test(safety_wcert_test LIBS heliguard::safety)
 heliguard_test(safety_wcert_table_test LIBS heliguard::safety)
+
+# The traffic programs end to end, on the shipped example files and on bad input.
+if(HELIGUARD_BUILD_EXAMPLES)
+  set(traffic_dir ${PROJECT_SOURCE_DIR}/examples/traffic)
+  function(heliguard_program_test name program code regex)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND}
+      -DPROGRAM=$<TARGET_FILE:${program}> "-DARGS=${ARGN}" -DEXPECT_CODE=${code} "-DEXPECT_OUTPUT=${regex}"
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/program-tests/${name}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_program.cmake)
+  endfunction()
+  foreach(file heli_turn.gdl90 heli_turn.tlog heli_turn.csv)
+    heliguard_program_test(adsb_dump_${file} adsb_dump 0 "# skipped bad_crc 0" ${traffic_dir}/${file})
+  endforeach()
+  heliguard_program_test(adsb_dump_counts adsb_dump 0 "# decoded 180 \\(position reports 120\\)"
+    ${traffic_dir}/heli_turn.gdl90)
+  heliguard_program_test(adsb_dump_missing_file adsb_dump 1 "no/such/file.csv: cannot open" no/such/file.csv)
+  heliguard_program_test(adsb_dump_unknown_format adsb_dump 2 "give --format" ${traffic_dir}/../scenarios/fig6.toml)
+  heliguard_program_test(adsb_dump_bad_format adsb_dump 2 "'asterix' is not known" ${traffic_dir}/heli_turn.csv
+    --format asterix)
+  heliguard_program_test(encounter_replay encounter 0 "safety mode from t = 1[45]\\.[0-9]+ s to .*: kept"
+    --scenario ${PROJECT_SOURCE_DIR}/examples/scenarios/recorded_helicopter.toml --out replay)
+  heliguard_program_test(encounter_replay_bad_reference encounter 2 "3 finite numbers"
+    --traffic ${traffic_dir}/heli_turn.csv --reference 48.3,11.7 --out replay)
+  heliguard_program_test(encounter_replay_not_csv encounter 2 "fig6.toml: the header has no 'time' column"
+    --traffic ${PROJECT_SOURCE_DIR}/examples/scenarios/fig6.toml --format opensky --out replay)
+  heliguard_program_test(encounter_replay_no_reports encounter 2 "fig6.toml: no report with a time and an altitude"
+    --traffic ${PROJECT_SOURCE_DIR}/examples/scenarios/fig6.toml --format gdl90 --out replay)
+  # The shipped example files are what traffic_synth writes.
+  foreach(file heli_turn.gdl90 heli_turn.tlog heli_turn.csv)
+    add_test(NAME traffic_synth_${file} COMMAND ${CMAKE_COMMAND}
+      -DPROGRAM=$<TARGET_FILE:traffic_synth> "-DARGS=--out;${file}" -DEXPECT_CODE=0
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/program-tests/synth
+      "-DCOMPARE=${PROJECT_BINARY_DIR}/program-tests/synth/${file};${traffic_dir}/${file}"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_program.cmake)
+  endforeach()
+endif()

@@ -146,7 +146,7 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   }
   r.String("traffic", "file", s.traffic.file);
   if (!s.traffic.file.empty() && std::filesystem::path(s.traffic.file).is_relative()) {
-    s.traffic.file = (std::filesystem::path(source).parent_path() / s.traffic.file).string();
+    s.traffic.file = (std::filesystem::path(source).parent_path() / s.traffic.file).lexically_normal().string();
   }
   r.String("traffic", "format", s.traffic.format);
   if (!s.traffic.format.empty() && s.traffic.format != "gdl90" && s.traffic.format != "mavlink" &&
