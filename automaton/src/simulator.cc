@@ -49,6 +49,14 @@ void Trajectory::Append(double t, ModeId mode, PointKind kind, const Vector& x) 
   offset_.push_back(values_.size());
 }
 
+void Trajectory::Reserve(std::size_t points, std::size_t dimension) {
+  time_.reserve(points);
+  mode_.reserve(points);
+  kind_.reserve(points);
+  offset_.reserve(points + 1);
+  values_.reserve(points * dimension);
+}
+
 void Trajectory::Clear() {
   time_.clear();
   mode_.clear();

@@ -234,6 +234,14 @@ void HybridController::Deliver(const dynamics::AdsbReport& report) {
                       });
 }
 
+void HybridController::ReserveUntil(double t) {
+  if (!sim_) throw std::logic_error("HybridController::ReserveUntil: call Start() first");
+  const double span = std::max(0.0, t - sim_->state().time);
+  // One point per step, plus jumps and event points (a few per second).
+  const auto points = static_cast<std::size_t>(span / params_.step) + 16 * static_cast<std::size_t>(span + 1.0);
+  sim_->ReserveTrajectory(points, 12);
+}
+
 void HybridController::AdvanceTo(double t) {
   if (!sim_) throw std::logic_error("HybridController::AdvanceTo: call Start() first");
   sim_->AdvanceTo(t);

@@ -48,9 +48,17 @@ void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen:
   const double q = params_.speed_quantum;
   const double rounded = std::ceil(speed / q) * q;
   if (entry->set && entry->set_speed == rounded) return;
-  entry->set = std::make_unique<reach::GuardedSet>(avoid_, rounded, params_.EffectiveReactionTime(),
-                                                   params_.inflation);
+  entry->set = SetFor(rounded);
   entry->set_speed = rounded;
+}
+
+std::shared_ptr<const reach::GuardedSet> SafetyController::SetFor(double rounded_speed) {
+  if (auto it = cache_.find(rounded_speed); it != cache_.end()) return it->second;
+  if (cache_.size() >= kCacheSize) cache_.clear();  // tracks keep theirs alive
+  auto set = std::make_shared<const reach::GuardedSet>(avoid_, rounded_speed, params_.EffectiveReactionTime(),
+                                                       params_.inflation);
+  cache_.emplace(rounded_speed, set);
+  return set;
 }
 
 void SafetyController::DropStale(double t, std::vector<std::uint32_t>& dropped) {

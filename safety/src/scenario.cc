@@ -143,12 +143,14 @@ EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridCont
   if (with_baseline) {
     HybridController baseline(scenario.hybrid, scenario.waypoint_ned, wind);
     baseline.Start(dynamics::RestState(scenario.start_ned));
+    baseline.ReserveUntil(scenario.duration);
     baseline.AdvanceTo(scenario.duration);
     result.baseline_flight_time = ArrivalTime(baseline.simulator().trajectory(), scenario.waypoint_ned);
   }
 
   controller = std::make_unique<HybridController>(scenario.hybrid, scenario.waypoint_ned, wind);
   controller->Start(dynamics::RestState(scenario.start_ned));
+  controller->ReserveUntil(scenario.duration);
   const std::vector<IntruderTruth> truth = scenario.Intruders();
   for (std::size_t i = 0; i < truth.size(); ++i) {
     dynamics::AdsbLinkParams link = scenario.link;

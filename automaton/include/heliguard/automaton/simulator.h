@@ -71,6 +71,9 @@ class Trajectory {
 
   void Append(double t, ModeId mode, PointKind kind, const Vector& x);
   void Clear();
+  /// Makes room for `points` points of `dimension` values, so that a run of known length
+  /// appends without reallocating.
+  void Reserve(std::size_t points, std::size_t dimension);
 
  private:
   std::vector<double> time_;
@@ -156,6 +159,8 @@ class Simulator {
   const HybridAutomaton& automaton() const { return automaton_; }
   const SimulatorOptions& options() const { return options_; }
   const Trajectory& trajectory() const { return trajectory_; }
+  /// Trajectory::Reserve on the run's trajectory.
+  void ReserveTrajectory(std::size_t points, std::size_t dimension) { trajectory_.Reserve(points, dimension); }
   const EventLog& events() const { return events_; }
   long accepted_steps() const { return accepted_steps_; }
   long rejected_steps() const { return rejected_steps_; }

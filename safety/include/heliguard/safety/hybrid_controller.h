@@ -110,6 +110,9 @@ class HybridController {
   /// Delivers an ADS-B report at its time of receipt (after Start(), not in the past).
   void Deliver(const dynamics::AdsbReport& report);
   void AdvanceTo(double t);
+  /// Makes room in the trajectory for a run up to time `t` (s), so that AdvanceTo(t) does not
+  /// reallocate as it records (after Start()).
+  void ReserveUntil(double t);
 
   const automaton::Simulator& simulator() const { return *sim_; }
   const SafetyController& safety() const { return safety_; }

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <map>
 #include <vector>
 
 namespace heliguard::safety {
@@ -97,15 +98,20 @@ class SafetyController {
  private:
   struct Entry {
     IntruderTrack track;
-    std::unique_ptr<reach::GuardedSet> set;
+    std::shared_ptr<const reach::GuardedSet> set;
     double set_speed = -1.0;  // the rounded speed the set was built for, m/s
   };
+  // The set for a rounded speed, built once per controller: a track whose speed estimate
+  // wanders across a quantum boundary and back reuses what it had (at most kCacheSize sets).
+  std::shared_ptr<const reach::GuardedSet> SetFor(double rounded_speed);
+  static constexpr std::size_t kCacheSize = 64;
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
 
   SafetyParams params_;
   reach::AvoidSet avoid_;
   std::vector<Entry> tracks_;
+  std::map<double, std::shared_ptr<const reach::GuardedSet>> cache_;
 };
 
 }  // namespace heliguard::safety
