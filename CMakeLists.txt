@@ -47,6 +47,7 @@ add_subdirectory(automaton)
 add_subdirectory(dynamics)
 add_subdirectory(reach)
 add_subdirectory(safety)
+add_subdirectory(campaign)
 
 if(HELIGUARD_BUILD_EXAMPLES)
   add_subdirectory(examples)

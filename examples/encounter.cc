@@ -20,6 +20,7 @@
 #include <heliguard/safety/wcert_table.h>
 #include <heliguard/traffic/traffic_log.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -174,7 +175,16 @@ std::string LoadTraffic(hs::Scenario& sc) {
   sc.name += ", traffic from " + std::filesystem::path(src.file).filename().string();
   sc.intruders.clear();
   sc.recorded_intruders.clear();
+  long clashes = 0;
   for (const ht::AircraftTrack& a : set.aircraft) {
+    // The safety controller keys tracks by the 24 bits: a self-assigned address that equals
+    // an ICAO one (sorted first) cannot be told apart and is left out.
+    const bool taken = std::any_of(sc.recorded_intruders.begin(), sc.recorded_intruders.end(),
+                                   [&a](const hs::RecordedIntruderSpec& r) { return r.address == a.address; });
+    if (taken) {
+      ++clashes;
+      continue;
+    }
     sc.recorded_intruders.push_back({a.callsign.substr(0, 8), a.address,
                                      std::make_shared<const hd::RecordedTrack>(a.track)});
   }
@@ -198,8 +208,13 @@ std::string LoadTraffic(hs::Scenario& sc) {
                 set.duplicates, set.short_tracks, set.reordered);
   text += line;
   for (const ht::AircraftTrack& a : set.aircraft) {
-    std::snprintf(line, sizeof line, "    %06X %-8s t = %.1f .. %.1f s, %zu reports\n", a.address, a.callsign.c_str(),
-                  a.track.start_time(), a.track.end_time(), a.track.samples().size());
+    std::snprintf(line, sizeof line, "    %06X%s %-8s t = %.1f .. %.1f s, %zu reports\n", a.address,
+                  a.self_assigned ? " (self-assigned)" : "", a.callsign.c_str(), a.track.start_time(), a.track.end_time(),
+                  a.track.samples().size());
+    text += line;
+  }
+  if (clashes > 0) {
+    std::snprintf(line, sizeof line, "    %ld self-assigned address(es) equal to an ICAO one left out\n", clashes);
     text += line;
   }
   return text;
@@ -208,16 +223,28 @@ std::string LoadTraffic(hs::Scenario& sc) {
 int Run(const ex::CommandLine& cli) {
   hs::Scenario sc = cli.String("scenario").empty() ? hs::Fig6Scenario() : hs::LoadScenario(cli.String("scenario"));
   if (!cli.String("traffic").empty()) {
+    // Another file: the scenario's format and start time were its file's; its reference
+    // point is its mission's origin and stays.
     sc.traffic.file = cli.String("traffic");
     sc.traffic.format.clear();
+    sc.traffic.start_time.reset();
+  }
+  for (const char* flag : {"format", "reference", "traffic-start", "max-gap"}) {
+    if (!cli.String(flag).empty() && sc.traffic.file.empty()) {
+      throw ex::UsageError(std::string("--") + flag + " needs --traffic (or a scenario with a [traffic] file)");
+    }
   }
   if (!cli.String("format").empty()) {
-    if (sc.traffic.file.empty()) throw ex::UsageError("--format needs --traffic (or a scenario with [traffic])");
     sc.traffic.format = cli.String("format");
     (void)ht::ParseFormat(sc.traffic.format);  // a clear error now, before anything is read
   }
   if (!cli.String("reference").empty()) {
     const std::vector<double> ref = cli.Numbers("reference", 3);
+    try {
+      ht::ValidateGeodetic({ref[0], ref[1], ref[2]}, "--reference");
+    } catch (const std::invalid_argument& e) {
+      throw ex::UsageError(e.what());
+    }
     sc.traffic.reference = Eigen::Vector3d(ref[0], ref[1], ref[2]);
   }
   if (!cli.String("traffic-start").empty()) sc.traffic.start_time = cli.Number("traffic-start", 0.0, 1e11);

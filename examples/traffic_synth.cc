@@ -87,6 +87,10 @@ int Run(const ex::CommandLine& cli) {
   const ht::LocalNed frame({ref[0], ref[1], ref[2]});
   const double start = cli.Number("start-time", 946684800.0, 4102444800.0);
   const double rate = cli.Number("rate", 0.0, 20.0, true);
+  if (format == ht::Format::kGdl90 && rate > 1.0) {
+    // GDL90 reports carry no time of their own: the 1 Hz Heartbeat is the clock.
+    throw ex::UsageError("--rate above 1 Hz cannot be written as GDL90 (its clock is the 1 Hz Heartbeat)");
+  }
 
   // The helicopter comes from the north-east at 55 m/s, 100 m above the origin, turns left
   // and crosses the delivery route (origin to (500, 500) m) near (300, 300) m at t = 16 s, when

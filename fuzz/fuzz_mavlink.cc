@@ -1,12 +1,14 @@
-// MAVLink 2 under libFuzzer: arbitrary bytes (raw or .tlog) never crash the decoder; fed in
-// two pieces they decode as fed whole; the input as an ADSB_VEHICLE payload with a valid
-// checksum reaches the message decoder; a decoded message re-encodes to itself.
+// MAVLink under libFuzzer: arbitrary bytes (raw or .tlog) never crash the decoder; fed in two
+// pieces, or in chunks through a decoder that compacts its buffer often, they decode as fed whole;
+// the input as an ADSB_VEHICLE payload with a valid checksum reaches the message decoder; a
+// decoded message re-encodes to itself.
 #include <heliguard/traffic/mavlink.h>
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 namespace mavlink = heliguard::traffic::mavlink;
 
@@ -37,6 +39,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t cut = size == 0 ? 0 : data[0] % (size + 1);
   const Outcome split = Decode(bytes.first(cut), bytes.subspan(cut));
   Require(whole.vehicles == split.vehicles && whole.skipped == split.skipped);
+
+  // The same bytes through a decoder that compacts its buffer after 16 bytes, fed in chunks of
+  // the input's choosing (1 to 64 bytes): the same as fed whole.
+  if (size > 1) {
+    mavlink::Decoder d(mavlink::Framing::kDetect, 16);
+    const std::size_t chunk = 1 + data[1] % 64;
+    for (std::size_t at = 0; at < size; at += chunk) d.Feed(bytes.subspan(at, std::min(chunk, size - at)));
+    d.Finish();
+    Require(d.TakeVehicles().size() == whole.vehicles && d.skipped().total() == whole.skipped);
+  }
 
   // Past the checksum: the input as a payload, framed correctly (at most 255 bytes).
   const auto payload = bytes.first(std::min<std::size_t>(size, 255));

@@ -59,11 +59,14 @@ if(HELIGUARD_BUILD_EXAMPLES)
       -DWORK_DIR=${PROJECT_BINARY_DIR}/program-tests/${name}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_program.cmake)
   endfunction()
-  foreach(file heli_turn.gdl90 heli_turn.tlog heli_turn.csv)
-    heliguard_program_test(adsb_dump_${file} adsb_dump 0 "# skipped bad_crc 0" ${traffic_dir}/${file})
-  endforeach()
-  heliguard_program_test(adsb_dump_counts adsb_dump 0 "# decoded 180 \\(position reports 120\\)"
+  # Every file holds 120 position reports (GDL90 adds 60 Heartbeats) and nothing to skip.
+  set(no_skips "# skipped bad_crc 0\n# skipped truncated 0\n# skipped unknown_id 0\n# skipped bad_length 0\n# skipped unsupported 0\n# skipped out_of_range 0\n# skipped non_finite 0\n# skipped no_position 0\n# skipped bad_syntax 0")
+  heliguard_program_test(adsb_dump_heli_turn.gdl90 adsb_dump 0 "# decoded 180 \\(position reports 120\\)\n${no_skips}"
     ${traffic_dir}/heli_turn.gdl90)
+  foreach(file heli_turn.tlog heli_turn.csv)
+    heliguard_program_test(adsb_dump_${file} adsb_dump 0 "# decoded 120 \\(position reports 120\\)\n${no_skips}"
+      ${traffic_dir}/${file})
+  endforeach()
   heliguard_program_test(adsb_dump_missing_file adsb_dump 1 "no/such/file.csv: cannot open" no/such/file.csv)
   heliguard_program_test(adsb_dump_unknown_format adsb_dump 2 "give --format" ${traffic_dir}/../scenarios/fig6.toml)
   heliguard_program_test(adsb_dump_bad_format adsb_dump 2 "'asterix' is not known" ${traffic_dir}/heli_turn.csv
@@ -72,6 +75,12 @@ if(HELIGUARD_BUILD_EXAMPLES)
     --scenario ${PROJECT_SOURCE_DIR}/examples/scenarios/recorded_helicopter.toml --out replay)
   heliguard_program_test(encounter_replay_bad_reference encounter 2 "3 finite numbers"
     --traffic ${traffic_dir}/heli_turn.csv --reference 48.3,11.7 --out replay)
+  heliguard_program_test(encounter_replay_reference_out_of_range encounter 2 "--reference.latitude_deg = 91"
+    --traffic ${traffic_dir}/heli_turn.csv --reference 91,11.7,400 --out replay)
+  heliguard_program_test(encounter_reference_without_traffic encounter 2 "--reference needs --traffic"
+    --reference 48.3,11.7,400 --out replay)
+  heliguard_program_test(traffic_synth_gdl90_rate traffic_synth 2 "cannot be written as GDL90"
+    --out x.gdl90 --rate 2)
   heliguard_program_test(encounter_replay_not_csv encounter 2 "fig6.toml: the header has no 'time' column"
     --traffic ${PROJECT_SOURCE_DIR}/examples/scenarios/fig6.toml --format opensky --out replay)
   heliguard_program_test(encounter_replay_no_reports encounter 2 "fig6.toml: no report with a time and an altitude"

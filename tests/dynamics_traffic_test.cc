@@ -23,6 +23,18 @@ TEST(IntruderTest, ConstantHeadingAndSpeed) {
   EXPECT_THROW(ConstantVelocityIntruder::FromHeading({0, 0, 0}, 0.0, -1.0), std::invalid_argument);
 }
 
+TEST(IntruderTest, RecordedTrackGaps) {
+  // 0-1 s, a 9 s gap, an isolated sample at 10 s, another gap, 20-21 s.
+  const RecordedTrack track({{0.0, {0, 0, 0}}, {1.0, {5, 0, 0}}, {10.0, {0, 90, 0}}, {20.0, {0, 0, 0}}, {21.0, {0, 7, 0}}},
+                            5.0);
+  EXPECT_FALSE(track.Covers(5.0));
+  EXPECT_EQ(track.StateAt(1.0).velocity_ned, Eigen::Vector3d(5, 0, 0));    // before the gap
+  EXPECT_EQ(track.StateAt(10.0).velocity_ned, Eigen::Vector3d::Zero());     // isolated
+  EXPECT_EQ(track.StateAt(10.0).position_ned, Eigen::Vector3d(0, 90, 0));
+  EXPECT_EQ(track.StateAt(20.0).velocity_ned, Eigen::Vector3d(0, 7, 0));    // after the gap
+  EXPECT_THROW(RecordedTrack({{0.0, {0, 0, 0}}, {1.0, {1, 0, 0}}}, 0.0), std::invalid_argument);
+}
+
 TEST(IntruderTest, RecordedTrackInterpolatesLinearly) {
   const RecordedTrack track({{0.0, {0, 0, -100}}, {2.0, {100, 0, -100}}, {4.0, {100, 50, -110}}});
   const IntruderState mid = track.StateAt(1.0);

@@ -40,6 +40,21 @@ TEST(Gdl90Test, SpecificationExampleTrafficReport) {
   EXPECT_EQ(d.decoded(), 1);
 }
 
+// GDL90 Rev A, §2.2.4: the example Heartbeat frame, flags, CRC and all.
+TEST(Gdl90Test, SpecificationExampleHeartbeatFrame) {
+  const std::vector<std::uint8_t> frame = {0x7E, 0x00, 0x81, 0x41, 0xDB, 0xD0, 0x08, 0x02, 0xB3, 0x8B, 0x7E};
+  Decoder d;
+  d.Feed(frame);
+  const auto beats = d.TakeHeartbeats();
+  ASSERT_EQ(beats.size(), 1u);
+  EXPECT_EQ(beats[0].status1, 0x81);
+  EXPECT_TRUE(beats[0].utc_ok());
+  EXPECT_EQ(beats[0].timestamp_s, 0xD0DBu);  // 14:51:07 UTC
+  EXPECT_EQ(beats[0].message_counts, 0x0802);
+  EXPECT_EQ(Frame(EncodeHeartbeat(beats[0])), frame);
+  EXPECT_EQ(d.clock(), 53467.0);
+}
+
 TEST(Gdl90Test, EncodeThenDecodeRoundTrips) {
   SkipReason reason;
   const TrafficReport spec = *DecodeTraffic(kSpecExample, reason);
@@ -69,7 +84,7 @@ TEST(Gdl90Test, EncodeThenDecodeRoundTrips) {
 }
 
 // Every byte of the message in turn set to 0x7E and to 0x7D (with the CRC recomputed): the
-// stuffing round-trips wherever the special byte falls, CRC bytes included.
+// stuffing round-trips wherever the special byte falls in the message (the CRC bytes: below).
 TEST(Gdl90Test, ByteStuffingAtEveryPosition) {
   for (std::size_t pos = 1; pos < kSpecExample.size(); ++pos) {
     for (std::uint8_t special : {std::uint8_t{0x7E}, std::uint8_t{0x7D}}) {
@@ -88,6 +103,36 @@ TEST(Gdl90Test, ByteStuffingAtEveryPosition) {
       EXPECT_EQ(EncodeTraffic(got[0]), EncodeTraffic(*expected)) << "position " << pos;
     }
   }
+}
+
+// The CRC bytes need stuffing too: a callsign found by search makes each CRC byte in turn a
+// flag or an escape byte.
+TEST(Gdl90Test, ByteStuffingOfTheCrc) {
+  int found = 0;
+  for (int crc_byte = 0; crc_byte < 2; ++crc_byte) {
+    for (std::uint8_t special : {std::uint8_t{0x7E}, std::uint8_t{0x7D}}) {
+      std::vector<std::uint8_t> m = kSpecExample;
+      bool hit = false;
+      for (int a = 0x20; a < 0x7F && !hit; ++a) {
+        for (int b = 0x20; b < 0x7F && !hit; ++b) {
+          m[25] = static_cast<std::uint8_t>(a);
+          m[26] = static_cast<std::uint8_t>(b);
+          const std::uint16_t crc = Crc(m);
+          hit = (crc_byte == 0 ? (crc & 0xFF) : (crc >> 8)) == special;
+        }
+      }
+      ASSERT_TRUE(hit) << "no callsign puts " << int{special} << " in CRC byte " << crc_byte;
+      ++found;
+      const std::vector<std::uint8_t> f = Frame(m);
+      EXPECT_EQ(f.size(), 1 + 28 + 2 + 1 + 1u);  // one byte stuffed, none in the message (printable callsign)
+      Decoder d;
+      d.Feed(f);
+      const auto got = d.TakeTraffic();
+      ASSERT_EQ(got.size(), 1u);
+      EXPECT_EQ(EncodeTraffic(got[0]), m);
+    }
+  }
+  EXPECT_EQ(found, 4);
 }
 
 TEST(Gdl90Test, MalformedInputIsCountedAndAValidFrameAfterGarbageIsFound) {
@@ -177,7 +222,29 @@ TEST(Gdl90Test, RecordInCommonUnits) {
   EXPECT_FALSE(HasPosition(none));
 }
 
+TEST(Gdl90Test, HeadingIsNotACourse) {
+  SkipReason reason;
+  TrafficReport r = *DecodeTraffic(kSpecExample, reason);
+  for (std::uint8_t tt : {0, 2, 3}) {
+    r.misc = static_cast<std::uint8_t>((r.misc & 0x0C) | tt);
+    EXPECT_FALSE(ToRecord(r).track_deg) << int{tt};
+  }
+  r.address_type = 1;
+  EXPECT_TRUE(ToRecord(r).self_assigned);
+}
+
 TEST(Gdl90Test, EncoderRejectsFieldsThatDoNotFit) {
+  {
+    TrafficReport edge;
+    edge.longitude_deg = 180.0;  // the same as -180
+    SkipReason reason;
+    EXPECT_EQ(DecodeTraffic(EncodeTraffic(edge), reason)->longitude_deg, -180.0);
+    edge.track_deg = NAN;
+    EXPECT_THROW(EncodeTraffic(edge), std::invalid_argument);
+    edge.track_deg = 0.0;
+    edge.horizontal_velocity_kt = 4094.6;  // rounds to 0xFFF, which means "no data"
+    EXPECT_THROW(EncodeTraffic(edge), std::invalid_argument);
+  }
   TrafficReport r;
   r.address = 0x1000000;
   EXPECT_THROW(EncodeTraffic(r), std::invalid_argument);

@@ -142,7 +142,8 @@ TEST(TrafficLogTest, ASilenceLongerThanMaxGapBreaksTheTrack) {
   const LocalNed frame(kReference);
   std::vector<TrafficRecord> records;
   for (double t : {0.0, 1.0, 2.0, 40.0, 41.0}) {
-    const Geodetic g = frame.ToGeodetic({10.0 * t, 0.0, -100.0});
+    const double north = t <= 2.0 ? 10.0 * t : 100.0 + 10.0 * (t - 40.0);  // 10 m/s, but 80 m in the 38 s gap
+    const Geodetic g = frame.ToGeodetic({north, 0.0, -100.0});
     TrafficRecord r;
     r.time_s = t;
     r.address = 7;
@@ -151,7 +152,12 @@ TEST(TrafficLogTest, ASilenceLongerThanMaxGapBreaksTheTrack) {
     r.altitude_m = g.height_m;
     records.push_back(r);
   }
-  const dynamics::RecordedTrack& track = BuildTracks(records, frame, {30.0, std::nullopt}).aircraft.at(0).track;
+  const TrackSet set = BuildTracks(records, frame, {30.0, std::nullopt});
+  const dynamics::RecordedTrack& track = set.aircraft.at(0).track;
+  // 10 m/s north on both sides, and 80 m across the 38 s gap: that chord (2.1 m/s) is no velocity.
+  EXPECT_NEAR(track.StateAt(2.0).velocity_ned.x(), 10.0, 1e-6);   // the segment before the gap
+  EXPECT_NEAR(track.StateAt(40.0).velocity_ned.x(), 10.0, 1e-6);  // the segment after it
+  EXPECT_NEAR(track.StateAt(2.0).position_ned.x(), 20.0, 1e-6);
   EXPECT_TRUE(track.Covers(1.5));
   EXPECT_TRUE(track.Covers(2.0));
   EXPECT_FALSE(track.Covers(20.0));

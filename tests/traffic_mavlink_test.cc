@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -182,7 +183,7 @@ TEST(MavlinkTest, StreamingByteByByteEqualsWhole) {
     v.lat_e7 += i * 1000;
     AppendTlog(log, 1700000000000000ull + static_cast<std::uint64_t>(i) * 500000ull, EncodeAdsbVehicle(v));
   }
-  Decoder whole, bytes;
+  Decoder whole, bytes(Framing::kDetect, 16);  // compacting its buffer every 16 bytes
   const auto a = DecodeAll(log, whole);
   for (std::uint8_t b : log) bytes.Feed(std::span(&b, 1));
   bytes.Finish();
@@ -218,8 +219,84 @@ TEST(MavlinkTest, MalformedInputIsCountedAndAValidFrameAfterGarbageIsFound) {
   ExpectSame(got[0], Sample());
   EXPECT_EQ(d.skipped()[SkipReason::kBadCrc], 1);
   EXPECT_EQ(d.skipped()[SkipReason::kOutOfRange], 1);
-  EXPECT_GE(d.skipped()[SkipReason::kUnknownId], 1);  // the heartbeat, and garbage candidates
-  EXPECT_GE(d.skipped()[SkipReason::kTruncated], 1);
+  EXPECT_EQ(d.skipped()[SkipReason::kTruncated], 1);
+  // The heartbeat is one unknown_id; the garbage's start markers add what they add, the same
+  // with or without the heartbeat.
+  std::vector<std::uint8_t> without = stream;
+  const auto at = std::search(without.begin(), without.end(), hb.begin(), hb.end());
+  ASSERT_NE(at, without.end());
+  without.erase(at, at + static_cast<std::ptrdiff_t>(hb.size()));
+  Decoder e;
+  DecodeAll(without, e);
+  EXPECT_EQ(d.skipped()[SkipReason::kUnknownId], e.skipped()[SkipReason::kUnknownId] + 1);
+}
+
+// A MAVLink 1 frame, built by hand: 0xFE, len, seq, sysid, compid, id, payload, checksum.
+std::vector<std::uint8_t> Frame1(std::uint8_t id, std::uint8_t extra, const std::vector<std::uint8_t>& payload) {
+  std::vector<std::uint8_t> f(6 + payload.size());
+  f[0] = kStx1, f[1] = static_cast<std::uint8_t>(payload.size()), f[2] = 7, f[3] = 3, f[4] = 156, f[5] = id;
+  std::copy(payload.begin(), payload.end(), f.begin() + 6);
+  std::uint16_t crc = Crc(std::span(f).subspan(1));
+  crc = Crc(std::span(&extra, 1), crc);
+  f.push_back(static_cast<std::uint8_t>(crc & 0xFF));
+  f.push_back(static_cast<std::uint8_t>(crc >> 8));
+  return f;
+}
+
+std::vector<std::uint8_t> Payload(const AdsbVehicle& v) {
+  const auto frame = EncodeAdsbVehicle(v);
+  std::vector<std::uint8_t> p(frame.begin() + 10, frame.end() - 2);
+  p.resize(kAdsbVehicleLength, 0);
+  return p;
+}
+
+TEST(MavlinkTest, MavlinkOneFramesAreDecodedToo) {
+  Decoder d;
+  auto stream = Frame1(246, kAdsbVehicleCrcExtra, Payload(Sample()));
+  auto short_payload = Payload(Sample());
+  short_payload.resize(30);  // MAVLink 1 sends whole payloads
+  const auto bad = Frame1(246, kAdsbVehicleCrcExtra, short_payload);
+  stream.insert(stream.end(), bad.begin(), bad.end());
+  const auto got = DecodeAll(stream, d);
+  ASSERT_EQ(got.size(), 1u);
+  AdsbVehicle want = Sample();
+  want.sequence = 7;
+  want.system_id = 3;
+  want.component_id = 156;
+  ExpectSame(got[0], want);
+  EXPECT_EQ(d.skipped()[SkipReason::kBadLength], 1);
+}
+
+// A log whose first record is a message this decoder cannot verify (VFR_HUD, id 74) is still
+// read as a log, and that record is skipped whole, once.
+TEST(MavlinkTest, LogStartingWithAnUnverifiableMessage) {
+  std::vector<std::uint8_t> log;
+  const std::vector<std::uint8_t> vfr_hud(20, 0xFD);  // start markers inside, to be skipped with it
+  AppendTlog(log, 1700000000000000ull, EncodeFrame(74, 20, vfr_hud));
+  AppendTlog(log, 1700000000500000ull, EncodeAdsbVehicle(Sample()));
+  AppendTlog(log, 1700000001000000ull, Frame1(30, 39, std::vector<std::uint8_t>(28, 1)));  // MAVLink 1 ATTITUDE
+  AppendTlog(log, 1700000001500000ull, EncodeAdsbVehicle(Sample()));
+  Decoder d;
+  const auto got = DecodeAll(log, d);
+  EXPECT_EQ(d.framing(), Framing::kTlog);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_NEAR(*got[0].time_s, 1700000000.5, 1e-6);
+  EXPECT_NEAR(*got[1].time_s, 1700000001.5, 1e-6);
+  EXPECT_EQ(d.skipped()[SkipReason::kUnknownId], 2);  // VFR_HUD and ATTITUDE, once each
+  EXPECT_EQ(d.skipped().total(), 2);
+}
+
+// A frame cut off by the end of the stream is one truncated frame, whatever start markers its
+// bytes contain.
+TEST(MavlinkTest, ATruncatedFrameIsCountedOnce) {
+  AdsbVehicle v = Sample();
+  v.icao_address = 0xFDFDFD;
+  v.lat_e7 = static_cast<std::int32_t>(0x00FDFDFD);
+  const auto frame = EncodeAdsbVehicle(v);
+  const std::vector<std::uint8_t> cut(frame.begin(), frame.end() - 3);
+  Decoder d;
+  EXPECT_TRUE(DecodeAll(cut, d).empty());
+  EXPECT_EQ(d.skipped()[SkipReason::kTruncated], 1);
 }
 
 TEST(MavlinkTest, UnverifiableIdsAreCountedAndSkipped) {
@@ -258,6 +335,14 @@ TEST(MavlinkTest, RandomBytesAreSafe) {
   ASSERT_EQ(got.size(), 1u);
   ExpectSame(got[0], Sample());
   EXPECT_GT(d.skipped().total(), 100);
+}
+
+TEST(MavlinkTest, AnEmptyPayloadDecodesAsZeros) {
+  SkipReason reason{};
+  const auto v = DecodeAdsbVehicle({}, reason);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->flags, 0);
+  EXPECT_FALSE(HasPosition(*v));
 }
 
 TEST(MavlinkTest, EncoderRejectsWhatDoesNotFit) {

@@ -78,12 +78,23 @@ IntruderState RecordedTrack::StateAt(double t) const {
                             internal::Format(end_time()) + "] s or inside a gap longer than " +
                             internal::Format(max_gap_) + " s");
   }
-  // The segment that starts at or before t, so that a sample time uses the segment starting there.
-  const auto next = SegmentEnd(t);
+  // The segment that starts at or before t, so that a sample time uses the segment starting
+  // there; a segment across a gap has no velocity to give: at a sample bordering one, the
+  // other segment's is used, and an isolated sample has none (zero).
+  auto next = SegmentEnd(t);
+  auto usable = [this](auto end) { return end->t - (end - 1)->t <= max_gap_; };
+  if (!usable(next)) {
+    if (t == next->t && next + 1 != samples_.end() && usable(next + 1)) {
+      ++next;
+    } else if (t == (next - 1)->t && next - 1 != samples_.begin() && usable(next - 1)) {
+      --next;
+    } else {
+      return {t == next->t ? next->position_ned : (next - 1)->position_ned, Eigen::Vector3d::Zero()};
+    }
+  }
   const TrackSample& b = *next;
   const TrackSample& a = *(next - 1);
-  const double span = b.t - a.t;
-  const Eigen::Vector3d velocity = (b.position_ned - a.position_ned) / span;
+  const Eigen::Vector3d velocity = (b.position_ned - a.position_ned) / (b.t - a.t);
   return {a.position_ned + (t - a.t) * velocity, velocity};
 }
 

@@ -22,10 +22,17 @@ void RequireFinite(const char* field, const Eigen::Vector3d& v) {
   }
 }
 
+dynamics::QuadrotorState StartState(const Scenario& s) {
+  dynamics::QuadrotorState x = dynamics::RestState(s.start_ned);
+  dynamics::Velocity(x) = s.start_velocity_ned;
+  return x;
+}
+
 }  // namespace
 
 void Scenario::Validate() const {
   RequireFinite("start_ned", start_ned);
+  RequireFinite("start_velocity_ned", start_velocity_ned);
   RequireFinite("waypoint_ned", waypoint_ned);
   RequireFinite("wind_ned", wind_ned);
   if (!(std::isfinite(duration) && duration > 0.0)) {
@@ -87,6 +94,7 @@ double Scenario::WorstClosingSpeed() const {
     for (std::size_t k = 1; k < s.size(); ++k) {
       const double dt = s[k].t - s[k - 1].t;
       if (dt > r.track->max_gap()) continue;  // not flown: the track is broken there
+      if (s[k].t < 0.0 || s[k - 1].t > duration) continue;  // outside the run
       fastest = std::max(fastest, (s[k].position_ned - s[k - 1].position_ned).head<2>().norm() / dt);
     }
   }
@@ -142,14 +150,14 @@ EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridCont
   // Baseline: the same mission and noise with nobody else in the sky.
   if (with_baseline) {
     HybridController baseline(scenario.hybrid, scenario.waypoint_ned, wind);
-    baseline.Start(dynamics::RestState(scenario.start_ned));
+    baseline.Start(StartState(scenario));
     baseline.ReserveUntil(scenario.duration);
     baseline.AdvanceTo(scenario.duration);
     result.baseline_flight_time = ArrivalTime(baseline.simulator().trajectory(), scenario.waypoint_ned);
   }
 
   controller = std::make_unique<HybridController>(scenario.hybrid, scenario.waypoint_ned, wind);
-  controller->Start(dynamics::RestState(scenario.start_ned));
+  controller->Start(StartState(scenario));
   controller->ReserveUntil(scenario.duration);
   const std::vector<IntruderTruth> truth = scenario.Intruders();
   for (std::size_t i = 0; i < truth.size(); ++i) {

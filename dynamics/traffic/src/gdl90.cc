@@ -29,7 +29,8 @@ constexpr std::array<std::uint16_t, 256> kTable = MakeTable();
 std::int32_t Signed24(std::uint32_t v) { return (v & 0x800000) ? static_cast<std::int32_t>(v) - 0x1000000 : static_cast<std::int32_t>(v); }
 
 std::uint32_t Unsigned24(double degrees, const char* field) {
-  const double units = std::round(degrees / kSemicircle);
+  double units = std::round(degrees / kSemicircle);
+  if (units == 8388608.0) units = -8388608.0;  // +180 deg is -180 deg (the 24-bit range is [-180, 180))
   if (!(std::isfinite(units) && units >= -8388608.0 && units <= 8388607.0)) {
     throw std::invalid_argument(std::string("gdl90::EncodeTraffic: ") + field + " out of range");
   }
@@ -106,8 +107,9 @@ std::vector<std::uint8_t> EncodeTraffic(const TrafficReport& r) {
   m[13] = static_cast<std::uint8_t>((r.nic << 4) | r.nacp);
   std::uint32_t hv = 0xFFF;
   if (r.horizontal_velocity_kt) {
-    Require(*r.horizontal_velocity_kt >= 0.0 && *r.horizontal_velocity_kt < 0xFFF, "horizontal_velocity_kt");
-    hv = static_cast<std::uint32_t>(std::round(*r.horizontal_velocity_kt));
+    const double kt = std::round(*r.horizontal_velocity_kt);
+    Require(kt >= 0.0 && kt < 0xFFF, "horizontal_velocity_kt");  // 0xFFF means "no data"
+    hv = static_cast<std::uint32_t>(kt);
   }
   std::uint32_t vv = 0x800;
   if (r.vertical_velocity_fpm) {
@@ -118,6 +120,7 @@ std::vector<std::uint8_t> EncodeTraffic(const TrafficReport& r) {
   m[14] = static_cast<std::uint8_t>(hv >> 4);
   m[15] = static_cast<std::uint8_t>(((hv & 0x0F) << 4) | (vv >> 8));
   m[16] = static_cast<std::uint8_t>(vv);
+  Require(std::isfinite(r.track_deg) && std::abs(r.track_deg) <= 720.0, "track_deg");
   m[17] = static_cast<std::uint8_t>(static_cast<int>(std::round(r.track_deg / (360.0 / 256.0))) & 0xFF);
   m[18] = r.emitter_category;
   for (int i = 0; i < 8; ++i) {
@@ -140,10 +143,13 @@ TrafficRecord ToRecord(const TrafficReport& r) {
   out.longitude_deg = r.longitude_deg;
   if (r.pressure_altitude_ft) out.altitude_m = *r.pressure_altitude_ft * kFoot;
   if (r.horizontal_velocity_kt) out.ground_speed_mps = *r.horizontal_velocity_kt * kKnot;
-  if ((r.misc & 0x03) != 0) out.track_deg = r.track_deg;  // "tt" = 0: track not valid
+  // "tt": 1 is the true track angle, a course over ground; 2 and 3 are headings (magnetic,
+  // true), which are not, and 0 is no data.
+  if ((r.misc & 0x03) == 1) out.track_deg = r.track_deg;
   if (r.vertical_velocity_fpm) out.vertical_rate_mps = *r.vertical_velocity_fpm * kFoot / 60.0;
   out.on_ground = (r.misc & 0x08) == 0;  // "a" bit: 1 airborne, 0 on ground
   out.ownship = r.ownship;
+  out.self_assigned = r.address_type == 1 || r.address_type == 3;  // self-assigned, TIS-B track file
   return out;
 }
 

@@ -12,10 +12,10 @@ namespace heliguard::traffic::mavlink {
 namespace {
 
 constexpr std::size_t kHeader = 10;     // STX, len, incompat, compat, seq, sysid, compid, id x3
+constexpr std::size_t kHeader1 = 6;     // MAVLink 1: STX, len, seq, sysid, compid, id
 constexpr std::size_t kChecksum = 2;
 constexpr std::size_t kSignature = 13;
 constexpr std::size_t kTlogTime = 8;
-constexpr std::size_t kCompactAfter = 1 << 16;
 // A .tlog time is accepted when it reads as 2000-01-01 .. 2099-12-31 (UNIX microseconds).
 constexpr std::uint64_t kTlogEarliest = 946684800ull * 1000000ull;
 constexpr std::uint64_t kTlogLatest = 4102444800ull * 1000000ull;
@@ -77,7 +77,7 @@ TrafficRecord ToRecord(const AdsbVehicle& v) {
 
 std::optional<AdsbVehicle> DecodeAdsbVehicle(std::span<const std::uint8_t> payload, SkipReason& reason) {
   std::uint8_t m[kAdsbVehicleLength] = {};
-  std::memcpy(m, payload.data(), std::min(payload.size(), kAdsbVehicleLength));
+  if (!payload.empty()) std::memcpy(m, payload.data(), std::min(payload.size(), kAdsbVehicleLength));
   AdsbVehicle v;
   v.icao_address = Read<std::uint32_t>(m + 0);
   v.lat_e7 = Read<std::int32_t>(m + 4);
@@ -150,8 +150,9 @@ void AppendTlog(std::vector<std::uint8_t>& log, std::uint64_t time_us, std::span
   log.insert(log.end(), frame.begin(), frame.end());
 }
 
-Decoder::Decoder(Framing framing) : framing_(framing) {
-  buffer_.reserve(kCompactAfter + 4096);
+Decoder::Decoder(Framing framing, std::size_t compact_after)
+    : framing_(framing), compact_after_(std::max(compact_after, kTlogTime + 1)) {
+  buffer_.reserve(compact_after_ + 4096);
 }
 
 void Decoder::Feed(std::span<const std::uint8_t> bytes) {
@@ -160,68 +161,102 @@ void Decoder::Feed(std::span<const std::uint8_t> bytes) {
 }
 
 void Decoder::Finish() {
-  // A candidate waiting for bytes that will not come: count it, then look past its marker.
+  finishing_ = true;
+  Parse();
+  // Candidates still waiting for bytes that will not come: the first is counted as truncated,
+  // and the search goes on one byte after each (markers inside it are not counted again).
+  std::size_t counted_until = 0;
   while (next_ < buffer_.size()) {
-    skipped_.Add(SkipReason::kTruncated);
+    if (next_ >= counted_until) {
+      skipped_.Add(SkipReason::kTruncated);
+      counted_until = next_ + ClaimedLength(next_);
+    }
     ++next_;
     Parse();
   }
+  finishing_ = false;
   dropped_ += buffer_.size();
   buffer_.clear();
   next_ = 0;
 }
 
+std::size_t Decoder::ClaimedLength(std::size_t p) const {
+  const std::size_t n = buffer_.size();
+  if (n - p < 3) return n - p;
+  if (buffer_[p] == kStx1) return kHeader1 + buffer_[p + 1] + kChecksum;
+  return kHeader + buffer_[p + 1] + kChecksum + ((buffer_[p + 2] & kIncompatSigned) ? kSignature : 0);
+}
+
+std::optional<double> Decoder::TimeBefore(std::size_t p) const {
+  if (p < kTlogTime) return std::nullopt;
+  std::uint64_t us = 0;
+  for (std::size_t i = 0; i < kTlogTime; ++i) us = us << 8 | buffer_[p - kTlogTime + i];
+  if (us >= kTlogEarliest && us < kTlogLatest) return static_cast<double>(us) * 1e-6;
+  return std::nullopt;
+}
+
 void Decoder::Parse() {
   const std::uint8_t* const b = buffer_.data();
   const std::size_t n = buffer_.size();
+  if (framing_ == Framing::kDetect) {
+    // A log starts with a record: a time, then a start marker.
+    if (n < kTlogTime + 1 && !finishing_) return;
+    framing_ = (n > kTlogTime && dropped_ == 0 && TimeBefore(kTlogTime) && (b[kTlogTime] == kStx || b[kTlogTime] == kStx1))
+                   ? Framing::kTlog
+                   : Framing::kRaw;
+  }
+  const bool log = framing_ == Framing::kTlog;
   while (next_ < n) {
-    const std::uint8_t* found = static_cast<const std::uint8_t*>(std::memchr(b + next_, kStx, n - next_));
-    if (found == nullptr) {
-      next_ = n;
-      break;
-    }
-    const std::size_t p = static_cast<std::size_t>(found - b);
+    std::size_t p = next_;
+    while (p < n && b[p] != kStx && b[p] != kStx1) ++p;
     next_ = p;
-    if (n - p < kHeader) break;  // wait for the header
+    if (p == n) break;
+    const bool v1 = b[p] == kStx1;
+    const std::size_t header = v1 ? kHeader1 : kHeader;
+    if (n - p < header) break;  // wait for the header
     const std::size_t len = b[p + 1];
-    const std::uint8_t incompat = b[p + 2];
-    const std::size_t total = kHeader + len + kChecksum + ((incompat & kIncompatSigned) ? kSignature : 0);
+    const std::uint8_t incompat = v1 ? 0 : b[p + 2];
+    const std::size_t total = header + len + kChecksum + ((incompat & kIncompatSigned) ? kSignature : 0);
     if (n - p < total) break;  // wait for the rest
-    const std::uint32_t id = std::uint32_t{b[p + 7]} | std::uint32_t{b[p + 8]} << 8 | std::uint32_t{b[p + 9]} << 16;
+    const std::uint32_t id =
+        v1 ? b[p + 5] : (std::uint32_t{b[p + 7]} | std::uint32_t{b[p + 8]} << 8 | std::uint32_t{b[p + 9]} << 16);
+    const std::optional<double> time_s = log ? TimeBefore(p) : std::nullopt;
     const std::optional<std::uint8_t> extra = CrcExtra(id);
     if (!extra) {
+      // Not verifiable here. In a log, a record whose time is valid and is followed by another
+      // record's valid time is a real message of another type: skipped whole.
+      if (log && time_s) {
+        if (n - p < total + kTlogTime && !finishing_) break;  // wait to see the next record's time
+        if (n - p < total + kTlogTime || TimeBefore(p + total + kTlogTime)) {
+          skipped_.Add(SkipReason::kUnknownId);
+          next_ = p + total + kTlogTime;
+          continue;
+        }
+      }
       skipped_.Add(SkipReason::kUnknownId);
       next_ = p + 1;
       continue;
     }
-    std::uint16_t crc = Crc(std::span(b + p + 1, kHeader - 1 + len));
+    std::uint16_t crc = Crc(std::span(b + p + 1, header - 1 + len));
     crc = Crc(std::span(&*extra, 1), crc);
-    if (crc != Read<std::uint16_t>(b + p + kHeader + len)) {
+    if (crc != Read<std::uint16_t>(b + p + header + len)) {
       skipped_.Add(SkipReason::kBadCrc);
       next_ = p + 1;
       continue;
     }
-    // A verified frame is consumed whole. In a telemetry log, so is the next record's time,
-    // whose bytes would otherwise be searched for start markers.
-    std::optional<double> time_s;
-    if (p >= kTlogTime) {
-      std::uint64_t us = 0;
-      for (std::size_t i = 0; i < kTlogTime; ++i) us = us << 8 | b[p - kTlogTime + i];
-      if (us >= kTlogEarliest && us < kTlogLatest) time_s = static_cast<double>(us) * 1e-6;
-    }
-    if (framing_ == Framing::kDetect) {
-      framing_ = (time_s && dropped_ + p == kTlogTime) ? Framing::kTlog : Framing::kRaw;
-    }
-    if (framing_ == Framing::kRaw) time_s.reset();
-    next_ = p + total + (framing_ == Framing::kTlog ? kTlogTime : 0);
+    // A verified frame is consumed whole; in a log, so is the next record's time, whose bytes
+    // would otherwise be searched for start markers.
+    next_ = p + total + (log ? kTlogTime : 0);
     SkipReason reason = SkipReason::kUnknownId;
     if (incompat & ~kIncompatSigned) {
       reason = SkipReason::kUnsupported;
     } else if (id == kAdsbVehicleId) {
-      if (std::optional<AdsbVehicle> v = DecodeAdsbVehicle(std::span(b + p + kHeader, len), reason)) {
-        v->sequence = b[p + 4];
-        v->system_id = b[p + 5];
-        v->component_id = b[p + 6];
+      if (v1 && len != kAdsbVehicleLength) {
+        reason = SkipReason::kBadLength;  // MAVLink 1 does not truncate payloads
+      } else if (std::optional<AdsbVehicle> v = DecodeAdsbVehicle(std::span(b + p + header, len), reason)) {
+        v->sequence = b[p + (v1 ? 2 : 4)];
+        v->system_id = b[p + (v1 ? 3 : 5)];
+        v->component_id = b[p + (v1 ? 4 : 6)];
         v->time_s = time_s;
         vehicles_.push_back(std::move(*v));
         ++decoded_;
@@ -231,7 +266,7 @@ void Decoder::Parse() {
     skipped_.Add(reason);
   }
   // Drop what has been searched, keeping the bytes a .tlog time could occupy.
-  if (next_ > kCompactAfter) {
+  if (next_ > compact_after_ && next_ <= n) {
     const std::size_t drop = next_ - kTlogTime;
     buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(drop));
     next_ -= drop;

@@ -71,7 +71,10 @@ struct Number {
 Number ParseNumber(std::string_view text) {
   text = Trim(text);
   if (text.empty()) return {};
-  if (text.front() == '+') text.remove_prefix(1);  // from_chars takes no plus sign
+  if (text.front() == '+') {  // from_chars takes no plus sign
+    text.remove_prefix(1);
+    if (text.empty() || text.front() == '-' || text.front() == '+') return {std::nullopt, SkipReason::kBadSyntax};
+  }
   double v = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (ec != std::errc() || end != text.data() + text.size()) return {std::nullopt, SkipReason::kBadSyntax};

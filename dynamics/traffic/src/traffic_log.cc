@@ -96,6 +96,7 @@ void EncodeGdl90(const TrafficRecord& r, EncoderState& state, std::vector<std::u
   }
   gdl90::TrafficReport g;
   g.ownship = r.ownship;
+  g.address_type = r.self_assigned ? 1 : 0;
   g.address = r.address;
   g.latitude_deg = r.latitude_deg;
   g.longitude_deg = r.longitude_deg;
@@ -236,7 +237,7 @@ TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& 
     throw std::invalid_argument("TrackOptions.start_time must be finite");
   }
   TrackSet set;
-  std::map<std::uint32_t, std::vector<const TrafficRecord*>> by_address;
+  std::map<std::pair<bool, std::uint32_t>, std::vector<const TrafficRecord*>> by_address;
   std::optional<double> earliest;
   for (const TrafficRecord& r : records) {
     if (r.ownship) {
@@ -246,12 +247,12 @@ TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& 
     } else if (!r.altitude_m) {
       ++set.no_altitude;
     } else {
-      by_address[r.address].push_back(&r);
+      by_address[{r.self_assigned, r.address}].push_back(&r);
       earliest = earliest ? std::min(*earliest, *r.time_s) : *r.time_s;
     }
   }
   set.start_time = options.start_time ? *options.start_time : earliest.value_or(0.0);
-  for (auto& [address, reports] : by_address) {
+  for (auto& [key, reports] : by_address) {
     double latest = -std::numeric_limits<double>::infinity();
     for (const TrafficRecord* r : reports) {
       if (*r->time_s < latest) ++set.reordered;
@@ -275,7 +276,7 @@ TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& 
       continue;
     }
     set.used += static_cast<long>(samples.size());
-    set.aircraft.push_back({address, callsign, dynamics::RecordedTrack(std::move(samples), options.max_gap)});
+    set.aircraft.push_back({key.second, key.first, callsign, dynamics::RecordedTrack(std::move(samples), options.max_gap)});
   }
   return set;
 }

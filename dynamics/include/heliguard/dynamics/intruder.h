@@ -54,7 +54,9 @@ struct TrackSample {
 /// slope of the segment that contains t (the later segment at a sample time, the last segment
 /// at the final sample). Outside [start_time(), end_time()] the aircraft is not known, nor
 /// strictly inside a gap between samples longer than max_gap (a receiver that lost the
-/// aircraft for a while: straight-line interpolation across it would invent a path).
+/// aircraft for a while: straight-line interpolation across it would invent a path). At a
+/// sample that borders a gap the velocity is the other segment's, and zero at a sample with
+/// gaps on both sides.
 class RecordedTrack final : public Intruder {
  public:
   /// Throws std::invalid_argument with the offending index when there are fewer than two

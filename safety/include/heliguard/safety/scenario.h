@@ -54,6 +54,9 @@ struct IntruderTruth {
 struct Scenario {
   std::string name = "custom";
   Eigen::Vector3d start_ned = Eigen::Vector3d::Zero();     ///< m
+  /// Ground velocity at t = 0 (level attitude), m/s: zero is a start from rest (Fig. 6); a
+  /// campaign starts its quadrotor already on its delivery leg.
+  Eigen::Vector3d start_velocity_ned = Eigen::Vector3d::Zero();
   Eigen::Vector3d waypoint_ned = Eigen::Vector3d::Zero();  ///< m
   Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();      ///< m/s
   double duration = 60.0;  ///< simulated time, s, > 0
@@ -67,7 +70,7 @@ struct Scenario {
   std::string wcert_table;
 
   /// The closing speed the table is looked up at, m/s: cruise speed plus the fastest
-  /// intruder's horizontal speed (for a recorded one, its fastest segment).
+  /// intruder's horizontal speed (for a recorded one, its fastest segment within the run).
   double WorstClosingSpeed() const;
 
   /// Every intruder: the constant-velocity ones, then the recorded ones.

@@ -48,7 +48,8 @@ struct TrafficReport {
 };
 
 /// In common units. The position is flagged invalid (SkipReason::kNoPosition) where the report
-/// says so: latitude, longitude and NIC all zero (GDL90 §3.5.1.3).
+/// says so: latitude, longitude and NIC all zero (GDL90 §3.5.1.3). The track angle is kept only
+/// when the report marks it a true track (a heading is not a course over ground).
 TrafficRecord ToRecord(const TrafficReport& r);
 bool HasPosition(const TrafficReport& r);
 
@@ -63,7 +64,10 @@ struct Heartbeat {
 /// Stream decoder: feed it arbitrary bytes; it finds frames between 0x7E flags, removes the byte
 /// stuffing (0x7D, next byte xor 0x20), checks the CRC and decodes the known messages. Anything
 /// else is counted by reason and skipped; a valid frame after garbage is still found. Bytes
-/// outside frames are not counted as skips (a receiver may interleave other protocols).
+/// before the first flag are not counted; bytes between two flags are a frame to GDL90, so
+/// other text there (a receiver interleaving NMEA, say) is counted, mostly as bad_crc. Time
+/// has the Heartbeat's 1 s resolution: two reports of one aircraft within a second have the
+/// same time (BuildTracks keeps the first).
 class Decoder {
  public:
   Decoder();

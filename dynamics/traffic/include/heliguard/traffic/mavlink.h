@@ -13,7 +13,8 @@
 
 namespace heliguard::traffic::mavlink {
 
-inline constexpr std::uint8_t kStx = 0xFD;  ///< MAVLink 2 start-of-frame marker
+inline constexpr std::uint8_t kStx = 0xFD;   ///< MAVLink 2 start-of-frame marker
+inline constexpr std::uint8_t kStx1 = 0xFE;  ///< MAVLink 1 start-of-frame marker
 inline constexpr std::uint32_t kAdsbVehicleId = 246;
 inline constexpr std::uint8_t kAdsbVehicleCrcExtra = 184;
 inline constexpr std::size_t kAdsbVehicleLength = 38;  ///< payload bytes before truncation
@@ -69,41 +70,49 @@ struct AdsbVehicle {
 TrafficRecord ToRecord(const AdsbVehicle& v);
 bool HasPosition(const AdsbVehicle& v);
 
-/// Stream decoder: feed it arbitrary bytes (a raw link or a .tlog). A candidate frame is
-/// accepted only when its checksum verifies, so garbage can never hide a valid frame: after a
-/// failed candidate, the search resumes one byte after its start marker. A candidate whose id
-/// has no known CRC extra cannot be verified and is counted as unknown_id (it may be a real
-/// message of another dialect, or noise); a verified frame of a type not decoded here
-/// (HEARTBEAT, ...) is counted as unknown_id and consumed whole. Signed frames are accepted
-/// without checking the signature (no key is configured); frames with any other
+/// Stream decoder: feed it arbitrary bytes (a raw link or a .tlog). MAVLink 2 frames, and
+/// MAVLink 1 frames (0xFE, no truncation, no signature), are decoded. A candidate frame is
+/// accepted only when its checksum verifies; after a failed candidate, the search resumes one
+/// byte after its start marker, so garbage does not hide a later frame (only a random
+/// candidate that passes the 16-bit checksum by chance, about 1 in 65536, would consume bytes).
+/// A candidate whose id has no known CRC extra cannot be verified and is counted as
+/// unknown_id (a real message of another type, or noise); a verified frame of a type not
+/// decoded here (HEARTBEAT, ...) is counted as unknown_id and consumed whole. Signed frames are
+/// accepted without checking the signature (no key is configured); frames with any other
 /// incompatibility flag are counted as unsupported. Payloads are zero-extended to the
 /// message's length (MAVLink 2 truncates trailing zeros); bytes beyond it (extension fields of
 /// a newer dialect) are ignored.
 ///
 /// Framing: a telemetry log (8-byte time before each frame) or a raw stream. kDetect decides
-/// at the first verified frame: a log when that frame starts at byte 8 of the stream behind a
-/// valid time, raw otherwise. In a log the 8 bytes after each verified frame are taken as the
-/// next frame's time and not searched for start markers.
+/// from the first 9 bytes: a log starts with a valid time followed by a start marker. In a log
+/// the 8 bytes after each verified frame are taken as the next frame's time and not searched,
+/// and a frame that cannot be verified is skipped whole when valid times surround it.
 enum class Framing { kDetect, kRaw, kTlog };
 
 class Decoder {
  public:
-  explicit Decoder(Framing framing = Framing::kDetect);
+  /// `compact_after`: searched bytes are dropped from the buffer once there are more than
+  /// this many (> 8; tests and the fuzzer use small values to exercise it).
+  explicit Decoder(Framing framing = Framing::kDetect, std::size_t compact_after = std::size_t{1} << 16);
   void Feed(std::span<const std::uint8_t> bytes);
   /// Ends the stream: an incomplete frame still pending is counted as truncated.
   void Finish();
   std::vector<AdsbVehicle> TakeVehicles();
   const SkipCounts& skipped() const { return skipped_; }
   long decoded() const { return decoded_; }
-  /// kDetect until the first verified frame, then what was detected.
+  /// kDetect until the first 9 bytes (or the end of a shorter stream), then what was detected.
   Framing framing() const { return framing_; }
 
  private:
   void Parse();
+  std::size_t ClaimedLength(std::size_t p) const;      // what the candidate at p says its frame takes
+  std::optional<double> TimeBefore(std::size_t p) const;  // a valid .tlog time in the 8 bytes before p
   std::vector<std::uint8_t> buffer_;  // up to 8 bytes of context (a .tlog time), then pending bytes
   std::size_t next_ = 0;              // where the search for a start marker resumes (may be past the end)
   std::size_t dropped_ = 0;           // stream bytes compacted away before buffer_
   Framing framing_;
+  std::size_t compact_after_;
+  bool finishing_ = false;
   std::vector<AdsbVehicle> vehicles_;
   SkipCounts skipped_;
   long decoded_ = 0;

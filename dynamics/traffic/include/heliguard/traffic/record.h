@@ -25,9 +25,9 @@ struct TrafficRecord {
   std::uint32_t address = 0;  ///< 24-bit ICAO address
   std::string callsign;       ///< trailing spaces and NULs removed
   double latitude_deg = 0.0;  ///< WGS-84, [-90, 90]
-  double longitude_deg = 0.0; ///< WGS-84, [-180, 180)
+  double longitude_deg = 0.0; ///< WGS-84, [-180, 180]
   /// Altitude, m, as the format gives it: GDL90 pressure altitude; MAVLink altitude (pressure
-  /// or geometric, see its altitude_type); OpenSky geometric altitude, else barometric. No
+  /// or geometric, as its altitude_type says); OpenSky geometric altitude, else barometric. No
   /// QNH or geoid correction is applied (none of the formats carries what it would need).
   std::optional<double> altitude_m;
   std::optional<double> ground_speed_mps;   ///< horizontal speed, m/s
@@ -35,6 +35,9 @@ struct TrafficRecord {
   std::optional<double> vertical_rate_mps;  ///< positive up, m/s
   bool on_ground = false;
   bool ownship = false;  ///< GDL90 Ownship Report: the receiver's own aircraft, not traffic
+  /// The address is not an ICAO one (GDL90 address types 1, self-assigned, and 3, TIS-B track
+  /// file): it names another aircraft than the ICAO address with the same 24 bits.
+  bool self_assigned = false;
 };
 
 }  // namespace heliguard::traffic

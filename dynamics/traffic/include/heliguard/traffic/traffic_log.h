@@ -60,13 +60,14 @@ struct TrackOptions {
 /// One aircraft of a file.
 struct AircraftTrack {
   std::uint32_t address = 0;
+  bool self_assigned = false;  ///< see TrafficRecord::self_assigned
   std::string callsign;  ///< the last non-empty one reported
   dynamics::RecordedTrack track;
 };
 
 /// The aircraft of a file, with what was left out and why.
 struct TrackSet {
-  std::vector<AircraftTrack> aircraft;  ///< by address, ascending
+  std::vector<AircraftTrack> aircraft;  ///< ICAO addresses ascending, then self-assigned ones
   double start_time = 0.0;  ///< file time of t = 0, s
   long used = 0;            ///< reports that became track samples
   long ownship = 0;         ///< GDL90 Ownship Reports (the receiver's aircraft): not traffic
@@ -77,7 +78,8 @@ struct TrackSet {
   long short_tracks = 0;    ///< aircraft with fewer than two usable reports (left out)
 };
 
-/// Groups `records` by address, sorts each aircraft's reports by time (so out-of-order reports
+/// Groups `records` by address (an ICAO address apart from the same bits self-assigned), sorts
+/// each aircraft's reports by time (so out-of-order reports
 /// are used in their place), drops duplicates, and converts positions to `frame`. Throws
 /// std::invalid_argument for options out of range.
 TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& frame,

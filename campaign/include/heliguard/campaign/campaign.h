@@ -1,0 +1,129 @@
+// Monte Carlo safety campaigns: encounter i is a pure function of (campaign seed, i); each is
+// flown with the full 6-DOF hybrid controller and reduced to one result row.
+#pragma once
+
+#include <heliguard/campaign/encounter_model.h>
+#include <heliguard/safety/scenario.h>
+#include <heliguard/safety/wcert_table.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace heliguard::campaign {
+
+/// Where the helicopters come from.
+enum class ModelKind {
+  kAssumption,  ///< the paper's: constant heading and speed
+  kRotorcraft,  ///< tracks sampled from the MIT LL rotorcraft encounter model (they turn, climb, change speed)
+};
+const char* ModelName(ModelKind m);
+ModelKind ParseModel(const std::string& name);  ///< "assumption" or "rotorcraft"; std::invalid_argument otherwise
+
+/// Rotorcraft samples are kept below this speed (165 kt, the model repository's rotorcraft
+/// limit), m/s.
+inline constexpr double kRotorcraftMaxSpeed = 165.0 * 1852.0 / 3600.0;
+
+/// A uniform range [lo, hi].
+struct Range {
+  double lo = 0.0, hi = 0.0;
+};
+
+/// What a campaign draws, and how it flies. Every range is sampled uniformly, independently
+/// per encounter. Defaults in the comments.
+struct CampaignParams {
+  ModelKind model = ModelKind::kAssumption;
+  std::uint64_t seed = 1;
+  Range helicopter_speed{10.0, 70.0};   ///< m/s (assumption model; rotorcraft speeds come from the model)
+  Range relative_course{-180.0, 180.0}; ///< deg, helicopter course minus the quadrotor's
+  Range miss_distance{-100.0, 100.0};   ///< m, signed lateral distance at the closest point of the undisturbed paths
+  Range cpa_time{15.0, 25.0};           ///< s after the start, when the undisturbed paths are closest
+  Range quad_speed{5.0, 28.3};          ///< m/s, the delivery leg's cruise speed (28.3: the paper's)
+  Range latency{0.0, 2.0};              ///< s, ADS-B latency
+  Range position_sigma{0.0, 5.0};       ///< m, GPS error of both aircraft's positions
+  Range wind_speed{0.0, 10.0};          ///< m/s, from a uniform direction
+  Range max_acceleration{5.0, 15.0};    ///< a_max, m/s^2
+  double altitude = 100.0;              ///< m above the origin, the quadrotor's leg (and the helicopter's)
+  double after_cpa = 15.0;              ///< s of leg left after the closest approach at the nominal speed
+  double margin = 40.0;                 ///< s simulated beyond the nominal arrival (detour and final approach)
+  safety::LatencyMode latency_mode = safety::LatencyMode::kPropagateByAge;
+  /// The reaction time: looked up in this table at (a_max, worst closing speed) unless
+  /// `kinematic` (the closed-form boundary alone: WCERT 0, no inflation).
+  std::shared_ptr<const safety::WcertTable> wcert_table;
+  bool kinematic = false;
+  double inflation = 5.0;  ///< m, the guarded sets' position-uncertainty radius (0 when kinematic)
+  std::shared_ptr<const EncounterModel> rotorcraft;  ///< required for kRotorcraft
+
+  /// Throws std::invalid_argument naming a range that is empty, reversed or out of bounds, a
+  /// missing table or model, or a range the table does not cover.
+  void Validate() const;
+};
+
+/// The geometry and settings drawn for one encounter.
+struct EncounterDraw {
+  long index = 0;
+  std::uint64_t seed = 0;          ///< the encounter's own seed (from the campaign seed and i)
+  double max_acceleration = 0.0;   ///< m/s^2
+  double quad_speed = 0.0;         ///< m/s
+  double quad_course = 0.0;        ///< deg
+  double helicopter_speed = 0.0;   ///< m/s, at the closest approach
+  double relative_course = 0.0;    ///< deg, at the closest approach
+  double miss_distance = 0.0;      ///< m
+  double cpa_time = 0.0;           ///< s
+  double closing_speed = 0.0;      ///< m/s, |relative velocity| of the undisturbed paths at the closest approach
+  double latency = 0.0;            ///< s
+  double position_sigma = 0.0;     ///< m
+  double wind_speed = 0.0;         ///< m/s
+  double wcert = 0.0;              ///< s, the reaction time flown
+  double max_turn_rate = 0.0;      ///< deg/s, the helicopter's largest |turn rate| (0 in-assumption)
+};
+
+/// Encounter i of a campaign: what was drawn, and the scenario to fly.
+struct Encounter {
+  EncounterDraw draw;
+  safety::Scenario scenario;
+};
+/// Pure in (params, i): the same encounter on every machine, rank and thread.
+Encounter MakeEncounter(const CampaignParams& params, long index);
+
+/// One encounter's result.
+struct EncounterRow {
+  EncounterDraw draw;
+  double min_separation = 0.0;       ///< m, horizontal
+  double min_separation_time = 0.0;  ///< s
+  bool violation = false;            ///< min_separation < r_min
+  int activations = 0;
+  double flight_time = -1.0;         ///< s to the waypoint (-1: not reached within the run)
+  double baseline_flight_time = -1.0;  ///< s, the same leg without the helicopter (flown only after an activation)
+  double navigation_delay = 0.0;     ///< s, flight_time - baseline_flight_time; 0 without activation (the route was never left)
+};
+
+/// Flies encounter `e` (the baseline only when the safety mode was used).
+EncounterRow Fly(const Encounter& e);
+
+/// The result file: a header line, then one line per encounter (any order), each ending in
+/// '\n'. FormatRow writes fixed decimals, so that the same row is the same text everywhere.
+std::string RowHeader();
+std::string FormatRow(const EncounterRow& r);
+/// Parses one line (without its newline); nullopt if it is not a complete row.
+std::optional<EncounterRow> ParseRow(const std::string& line);
+
+/// The campaign's figures.
+struct Summary {
+  long encounters = 0;
+  long violations = 0;
+  double violation_rate = 0.0;
+  double rate_lower = 0.0, rate_upper = 1.0;  ///< 95 % Clopper-Pearson
+  long with_activation = 0;
+  double min_separation_min = 0.0;
+  std::vector<std::pair<double, double>> min_separation_quantiles;  ///< (q, m) at 0.001, 0.01, 0.05, 0.5
+  double mean_navigation_delay = 0.0;       ///< s, over all encounters
+  double mean_navigation_delay_active = 0.0;  ///< s, over those with an activation
+  long not_arrived = 0;  ///< encounters whose quadrotor did not reach its waypoint within the run
+};
+/// Throws std::invalid_argument for no rows.
+Summary Summarize(const std::vector<EncounterRow>& rows);
+
+}  // namespace heliguard::campaign

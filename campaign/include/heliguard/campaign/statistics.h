@@ -1,0 +1,25 @@
+// Statistics for campaign summaries: exact binomial intervals and quantiles.
+#pragma once
+
+#include <vector>
+
+namespace heliguard::campaign {
+
+/// The regularized incomplete beta function I_x(a, b), a, b > 0, x in [0, 1] (continued
+/// fraction, relative accuracy ~1e-14). Throws std::invalid_argument out of the domain.
+double RegularizedIncompleteBeta(double x, double a, double b);
+
+/// The Clopper-Pearson ("exact") interval for a binomial proportion: `k` successes in `n`
+/// trials, two-sided confidence `confidence` (0.95 by default). Lower bound 0 for k = 0,
+/// upper bound 1 for k = n. Throws std::invalid_argument for n < 1, k outside [0, n] or a
+/// confidence outside (0, 1).
+struct Interval {
+  double lower = 0.0, upper = 1.0;
+};
+Interval ClopperPearson(long k, long n, double confidence = 0.95);
+
+/// The q-quantile (q in [0, 1]) of `values` by linear interpolation between order statistics
+/// (type 7, the common default); sorts a copy. Throws std::invalid_argument if empty.
+double Quantile(std::vector<double> values, double q);
+
+}  // namespace heliguard::campaign

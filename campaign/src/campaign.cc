@@ -1,0 +1,263 @@
+// Encounter generation (both models), flying one encounter, the result rows and the summary.
+#include <heliguard/campaign/campaign.h>
+
+#include <heliguard/campaign/statistics.h>
+#include <heliguard/dynamics/intruder.h>
+#include <heliguard/dynamics/random.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace heliguard::campaign {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// SplitMix64's finalizer: a well-mixed 64-bit function of its input.
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+double Draw(const Range& r, dynamics::GaussianNoise& rng) { return r.lo + (r.hi - r.lo) * rng.Uniform(); }
+
+Eigen::Vector2d Unit(double course_deg) { return {std::cos(course_deg * kDeg), std::sin(course_deg * kDeg)}; }
+
+// A unit vector perpendicular to v (to its left), or to `fallback` when v is too short.
+Eigen::Vector2d Normal(const Eigen::Vector2d& v, const Eigen::Vector2d& fallback) {
+  const Eigen::Vector2d u = v.norm() > 1e-6 ? v.normalized() : fallback.normalized();
+  return {-u.y(), u.x()};
+}
+
+void CheckRange(const char* name, const Range& r, double lo, double hi) {
+  if (!(std::isfinite(r.lo) && std::isfinite(r.hi) && r.lo <= r.hi && r.lo >= lo && r.hi <= hi)) {
+    std::ostringstream msg;
+    msg << "CampaignParams." << name << " = [" << r.lo << ", " << r.hi << "] is out of range: must be a range within ["
+        << lo << ", " << hi << "]";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+}  // namespace
+
+const char* ModelName(ModelKind m) { return m == ModelKind::kAssumption ? "assumption" : "rotorcraft"; }
+
+ModelKind ParseModel(const std::string& name) {
+  if (name == "assumption") return ModelKind::kAssumption;
+  if (name == "rotorcraft") return ModelKind::kRotorcraft;
+  throw std::invalid_argument("model '" + name + "' is not known: must be assumption or rotorcraft");
+}
+
+void CampaignParams::Validate() const {
+  CheckRange("helicopter_speed", helicopter_speed, 0.0, 150.0);
+  CheckRange("relative_course", relative_course, -360.0, 360.0);
+  CheckRange("miss_distance", miss_distance, -1e4, 1e4);
+  CheckRange("cpa_time", cpa_time, 1.0, 600.0);
+  CheckRange("quad_speed", quad_speed, 0.5, 50.0);
+  CheckRange("latency", latency, 0.0, 10.0);
+  CheckRange("position_sigma", position_sigma, 0.0, 100.0);
+  CheckRange("wind_speed", wind_speed, 0.0, 30.0);
+  CheckRange("max_acceleration", max_acceleration, 0.1, 50.0);
+  if (!(std::isfinite(altitude) && altitude > 0.0 && after_cpa >= 0.0 && margin > 0.0 && inflation >= 0.0)) {
+    throw std::invalid_argument("CampaignParams: altitude and margin must be > 0, after_cpa and inflation >= 0");
+  }
+  if (model == ModelKind::kRotorcraft && !rotorcraft) {
+    throw std::invalid_argument("CampaignParams: the rotorcraft model needs its parameter file (rotorcraft)");
+  }
+  if (!kinematic) {
+    if (!wcert_table) throw std::invalid_argument("CampaignParams: a WCERT table is needed unless kinematic");
+    const safety::WcertGrid& g = wcert_table->grid;
+    const double fastest = quad_speed.hi + (model == ModelKind::kAssumption ? helicopter_speed.hi : kRotorcraftMaxSpeed);
+    if (max_acceleration.lo < g.a_min || max_acceleration.hi > g.a_max || quad_speed.lo < g.v_min || fastest > g.v_max) {
+      std::ostringstream msg;
+      msg << "CampaignParams: the WCERT table covers a_max [" << g.a_min << ", " << g.a_max << "] and v [" << g.v_min
+          << ", " << g.v_max << "], the campaign needs a_max [" << max_acceleration.lo << ", " << max_acceleration.hi
+          << "] and closing speeds [" << quad_speed.lo << ", " << fastest << "] m/s";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+}
+
+Encounter MakeEncounter(const CampaignParams& params, long index) {
+  Encounter e;
+  EncounterDraw& d = e.draw;
+  d.index = index;
+  d.seed = Mix(Mix(params.seed) ^ static_cast<std::uint64_t>(index));
+  dynamics::GaussianNoise rng(d.seed);
+  // The draws, always in this order.
+  d.max_acceleration = Draw(params.max_acceleration, rng);
+  d.quad_speed = Draw(params.quad_speed, rng);
+  d.quad_course = 360.0 * rng.Uniform();
+  d.relative_course = Draw(params.relative_course, rng);
+  const double heli_speed = Draw(params.helicopter_speed, rng);
+  d.miss_distance = Draw(params.miss_distance, rng);
+  d.cpa_time = Draw(params.cpa_time, rng);
+  d.latency = Draw(params.latency, rng);
+  d.position_sigma = Draw(params.position_sigma, rng);
+  d.wind_speed = Draw(params.wind_speed, rng);
+  const double wind_course = 360.0 * rng.Uniform();
+  const std::uint64_t noise_seed = Mix(d.seed ^ 0x5EEDull);
+
+  safety::Scenario& sc = e.scenario;
+  sc.name = std::string(ModelName(params.model)) + " encounter " + std::to_string(index);
+  const Eigen::Vector2d own = d.quad_speed * Unit(d.quad_course);
+  const double leg_time = d.cpa_time + params.after_cpa;
+  sc.start_ned = {0.0, 0.0, -params.altitude};
+  sc.start_velocity_ned = {own.x(), own.y(), 0.0};
+  sc.waypoint_ned = {own.x() * leg_time, own.y() * leg_time, -params.altitude};
+  sc.wind_ned = {d.wind_speed * std::cos(wind_course * kDeg), d.wind_speed * std::sin(wind_course * kDeg), 0.0};
+  sc.duration = leg_time + params.margin;
+  sc.hybrid.control.position.cruise_speed = d.quad_speed;
+  sc.hybrid.safety.max_acceleration = d.max_acceleration;
+  sc.hybrid.safety.track.latency_mode = params.latency_mode;
+  sc.hybrid.safety.max_latency = params.latency.hi;
+  sc.hybrid.safety.inflation = params.kinematic ? 0.0 : params.inflation;
+  sc.hybrid.gps_sigma = d.position_sigma;
+  sc.hybrid.seed = Mix(noise_seed + 1);
+  sc.link.latency = d.latency;
+  sc.link.position_sigma = d.position_sigma;
+  sc.link.seed = Mix(noise_seed + 2);
+  sc.intruders.clear();
+  const Eigen::Vector2d own_at_cpa = own * d.cpa_time;
+
+  if (params.model == ModelKind::kAssumption) {
+    const Eigen::Vector2d heli = heli_speed * Unit(d.quad_course + d.relative_course);
+    const Eigen::Vector2d relative = own - heli;
+    const Eigen::Vector2d at_cpa = own_at_cpa + d.miss_distance * Normal(relative, own);
+    const Eigen::Vector2d at_start = at_cpa - heli * d.cpa_time;
+    sc.intruders.push_back({"HELI", 0xA00001, {at_start.x(), at_start.y(), -params.altitude}, {heli.x(), heli.y(), 0.0}});
+    d.helicopter_speed = heli_speed;
+    d.closing_speed = relative.norm();
+  } else {
+    // A sampled rotorcraft flight, turned and moved so that at cpa_time it flies the drawn
+    // relative course past the quadrotor's undisturbed position at the drawn miss distance.
+    const SampledTrack t = params.rotorcraft->SampleTrack(sc.duration + 1.0, rng, kRotorcraftMaxSpeed * 3600.0 / 1852.0);
+    const auto k = static_cast<std::size_t>(std::floor(d.cpa_time));
+    const double f = d.cpa_time - static_cast<double>(k);
+    const Eigen::Vector2d p0(t.north_m[k], t.east_m[k]), p1(t.north_m[k + 1], t.east_m[k + 1]);
+    const Eigen::Vector2d v_model = p1 - p0;  // the segment's velocity over its 1 s
+    const double turn = (d.quad_course + d.relative_course) * kDeg - std::atan2(v_model.y(), v_model.x());
+    const Eigen::Matrix2d rot = Eigen::Rotation2D<double>(turn).toRotationMatrix();
+    const Eigen::Vector2d heli = rot * v_model;
+    const Eigen::Vector2d relative = own - heli;
+    const Eigen::Vector2d at_cpa = own_at_cpa + d.miss_distance * Normal(relative, own);
+    const Eigen::Vector2d shift = at_cpa - rot * (p0 + f * v_model);
+    std::vector<dynamics::TrackSample> samples;
+    for (std::size_t i = 0; i < t.north_m.size(); ++i) {
+      const Eigen::Vector2d p = rot * Eigen::Vector2d(t.north_m[i], t.east_m[i]) + shift;
+      // Horizontal avoidance only: the helicopter is placed at the quadrotor's altitude.
+      samples.push_back({static_cast<double>(i), {p.x(), p.y(), -params.altitude}});
+      d.max_turn_rate = std::max(d.max_turn_rate, std::abs(t.turn_rate_dps[i]));
+    }
+    sc.recorded_intruders.push_back({"HELI", 0xA00001, std::make_shared<dynamics::RecordedTrack>(std::move(samples))});
+    d.helicopter_speed = heli.norm();
+    d.closing_speed = relative.norm();
+  }
+  if (params.kinematic) {
+    d.wcert = 0.0;
+  } else {
+    d.wcert = params.wcert_table->Lookup(d.max_acceleration, sc.WorstClosingSpeed());
+  }
+  sc.hybrid.safety.reaction_time = d.wcert;
+  return e;
+}
+
+EncounterRow Fly(const Encounter& e) {
+  EncounterRow row;
+  row.draw = e.draw;
+  std::unique_ptr<safety::HybridController> hc;
+  const safety::EncounterResult r = safety::RunScenario(e.scenario, hc, false);
+  row.min_separation = r.min_separation;
+  row.min_separation_time = r.min_separation_time;
+  row.violation = r.separation_violated;
+  row.activations = static_cast<int>(r.activations.size());
+  row.flight_time = r.flight_time;
+  if (row.activations > 0) {
+    safety::Scenario alone = e.scenario;
+    alone.intruders.clear();
+    alone.recorded_intruders.clear();
+    std::unique_ptr<safety::HybridController> hb;
+    row.baseline_flight_time = safety::RunScenario(alone, hb, false).flight_time;
+    row.navigation_delay = (row.flight_time >= 0.0 && row.baseline_flight_time >= 0.0)
+                               ? row.flight_time - row.baseline_flight_time
+                               : 0.0;
+  } else {
+    row.baseline_flight_time = row.flight_time;
+  }
+  return row;
+}
+
+std::string RowHeader() {
+  return "index,seed,a_max_mps2,quad_speed_mps,quad_course_deg,heli_speed_mps,relative_course_deg,miss_m,cpa_time_s,"
+         "closing_speed_mps,latency_s,sigma_m,wind_mps,wcert_s,max_turn_dps,min_separation_m,min_separation_time_s,"
+         "violation,activations,flight_time_s,baseline_flight_time_s,navigation_delay_s";
+}
+
+std::string FormatRow(const EncounterRow& r) {
+  const EncounterDraw& d = r.draw;
+  char text[640];
+  std::snprintf(text, sizeof text,
+                "%ld,%llu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f",
+                d.index, static_cast<unsigned long long>(d.seed), d.max_acceleration, d.quad_speed, d.quad_course,
+                d.helicopter_speed, d.relative_course, d.miss_distance, d.cpa_time, d.closing_speed, d.latency,
+                d.position_sigma, d.wind_speed, d.wcert, d.max_turn_rate, r.min_separation, r.min_separation_time,
+                r.violation ? 1 : 0, r.activations, r.flight_time, r.baseline_flight_time, r.navigation_delay);
+  return text;
+}
+
+std::optional<EncounterRow> ParseRow(const std::string& line) {
+  EncounterRow r;
+  EncounterDraw& d = r.draw;
+  unsigned long long seed = 0;
+  int violation = 0, consumed = 0;
+  const int n = std::sscanf(line.c_str(),
+                            "%ld,%llu,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d,%d,%lf,%lf,%lf%n", &d.index,
+                            &seed, &d.max_acceleration, &d.quad_speed, &d.quad_course, &d.helicopter_speed,
+                            &d.relative_course, &d.miss_distance, &d.cpa_time, &d.closing_speed, &d.latency,
+                            &d.position_sigma, &d.wind_speed, &d.wcert, &d.max_turn_rate, &r.min_separation,
+                            &r.min_separation_time, &violation, &r.activations, &r.flight_time, &r.baseline_flight_time,
+                            &r.navigation_delay, &consumed);
+  if (n != 22 || consumed != static_cast<int>(line.size()) || d.index < 0 || (violation != 0 && violation != 1)) {
+    return std::nullopt;
+  }
+  d.seed = seed;
+  r.violation = violation == 1;
+  return r;
+}
+
+Summary Summarize(const std::vector<EncounterRow>& rows) {
+  if (rows.empty()) throw std::invalid_argument("Summarize: no encounters");
+  Summary s;
+  s.encounters = static_cast<long>(rows.size());
+  std::vector<double> separations;
+  double delay = 0.0, delay_active = 0.0;
+  for (const EncounterRow& r : rows) {
+    s.violations += r.violation ? 1 : 0;
+    separations.push_back(r.min_separation);
+    delay += r.navigation_delay;
+    if (r.activations > 0) {
+      ++s.with_activation;
+      delay_active += r.navigation_delay;
+    }
+    if (r.flight_time < 0.0) ++s.not_arrived;
+  }
+  s.violation_rate = static_cast<double>(s.violations) / static_cast<double>(s.encounters);
+  const Interval ci = ClopperPearson(s.violations, s.encounters);
+  s.rate_lower = ci.lower;
+  s.rate_upper = ci.upper;
+  s.min_separation_min = *std::min_element(separations.begin(), separations.end());
+  for (double q : {0.001, 0.01, 0.05, 0.5}) s.min_separation_quantiles.emplace_back(q, Quantile(separations, q));
+  s.mean_navigation_delay = delay / static_cast<double>(s.encounters);
+  s.mean_navigation_delay_active = s.with_activation > 0 ? delay_active / static_cast<double>(s.with_activation) : 0.0;
+  return s;
+}
+
+}  // namespace heliguard::campaign
