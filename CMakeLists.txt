@@ -50,6 +50,8 @@ add_subdirectory(safety)
 add_subdirectory(campaign)
 
 if(HELIGUARD_BUILD_EXAMPLES)
+  # The campaign program runs on MPI ranks when OpenMPI is there (make deps installs it).
+  find_package(MPI COMPONENTS CXX)
   add_subdirectory(examples)
 endif()
 

@@ -8,3 +8,19 @@ heliguard_program(safety_response safety_response.cc LIBS heliguard::safety)
 heliguard_program(wcert_table wcert_table.cc LIBS heliguard::safety)
 heliguard_program(adsb_dump adsb_dump.cc LIBS heliguard::traffic)
 heliguard_program(traffic_synth traffic_synth.cc LIBS heliguard::traffic)
+
+# The campaign runner: threads always, MPI ranks when OpenMPI is installed (make deps does).
+# Ipopt's sequential MUMPS defines stand-in MPI functions (every rank would be rank 0): MPI is
+# linked first, and --as-needed keeps Ipopt, which the campaign does not call, out of it.
+find_package(Threads REQUIRED)
+set(campaign_mpi "")
+if(MPI_CXX_FOUND)
+  set(campaign_mpi MPI::MPI_CXX)
+endif()
+heliguard_program(campaign campaign.cc LIBS ${campaign_mpi} heliguard::campaign Threads::Threads)
+target_link_options(campaign PRIVATE -Wl,--as-needed)
+target_compile_definitions(campaign PRIVATE
+  HELIGUARD_DEFAULT_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt")
+if(MPI_CXX_FOUND)
+  target_compile_definitions(campaign PRIVATE HELIGUARD_HAVE_MPI)
+endif()

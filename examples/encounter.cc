@@ -28,6 +28,7 @@
 #include <numbers>
 
 #include "support/cli.h"
+#include "support/encounter_outputs.h"
 #include "support/output.h"
 
 namespace {
@@ -36,109 +37,6 @@ namespace hs = heliguard::safety;
 namespace hd = heliguard::dynamics;
 namespace ht = heliguard::traffic;
 namespace ex = heliguard::examples;
-constexpr double kDeg = 180.0 / std::numbers::pi;
-
-void WriteOutputs(ex::OutputDir& out, const hs::Scenario& sc, const hs::EncounterResult& r,
-                  const hs::HybridController& hc) {
-  const auto& sim = hc.simulator();
-  const auto& tr = sim.trajectory();
-  const std::vector<hs::IntruderTruth> truth = sc.Intruders();
-
-  // The plot shows the mission with a margin, and the intruders within 1 km of the quadrotor.
-  Eigen::Vector2d lo = sc.start_ned.head<2>().cwiseMin(sc.waypoint_ned.head<2>()).array() - 150.0;
-  Eigen::Vector2d hi = sc.start_ned.head<2>().cwiseMax(sc.waypoint_ned.head<2>()).array() + 150.0;
-  std::ofstream& csv = out.Open("trajectory.csv");
-  csv << "t_s,mode,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,vx_mps,vy_mps,vz_mps";
-  for (std::size_t i = 0; i < truth.size(); ++i) csv << ",heli" << i + 1 << "_x_m,heli" << i + 1 << "_y_m";
-  csv << '\n';
-  for (std::size_t p = 0; p < tr.size(); ++p) {
-    const bool jump = tr.kind(p) != heliguard::automaton::PointKind::kStep;
-    if (!jump && p % 20 != 0) continue;  // 50 Hz, plus every jump
-    const auto x = tr.state(p);
-    csv << tr.time(p) << ',' << sim.automaton().mode(tr.mode(p)).name();
-    for (int k = 0; k < 9; ++k) csv << ',' << x[k];
-    for (const auto& h : truth) {
-      if (!h.motion->Covers(tr.time(p))) {  // a recorded aircraft not known then: empty fields
-        csv << ",,";
-        continue;
-      }
-      const Eigen::Vector3d q = h.motion->StateAt(tr.time(p)).position_ned;
-      csv << ',' << q.x() << ',' << q.y();
-      if ((q - x.head<3>()).head<2>().norm() < 1000.0) {  // far traffic would only shrink the picture
-        lo = lo.cwiseMin(q.head<2>());
-        hi = hi.cwiseMax(q.head<2>());
-      }
-    }
-    csv << '\n';
-  }
-  std::ofstream& tel = out.Open("telemetry.csv");
-  tel << "t_s,mode,roll_cmd_rad,pitch_cmd_rad,yaw_cmd_rad,u1_n\n";
-  for (const auto& s : hc.telemetry()) {
-    tel << s.time << ',' << sim.automaton().mode(s.mode).name() << ',' << s.attitude_command.x() << ','
-        << s.attitude_command.y() << ',' << s.attitude_command.z() << ',' << s.thrust << '\n';
-  }
-  sim.WriteEventsCsv(out.Open("events.csv"));
-  std::ofstream& log = out.Open("log.txt");
-  for (const auto& l : hc.log()) log << l.time << " s: " << l.text << '\n';
-  std::ofstream& sets = out.Open("guarded_sets.csv");
-  sets << "activation,x_m,y_m\n";
-  for (std::size_t a = 0; a < hc.activations().size(); ++a) {
-    const auto& ring = hc.activations()[a].guarded_set;
-    for (const auto& p : ring) sets << a << ',' << p.x() << ',' << p.y() << '\n';
-    if (!ring.empty()) sets << a << ',' << ring.front().x() << ',' << ring.front().y() << "\n\n\n";
-  }
-  std::ofstream& js = out.Open("summary.json");
-  auto number = [](double v) { return std::isfinite(v) ? std::to_string(v) : std::string("null"); };
-  js << "{\n  \"scenario\": \"" << ex::JsonEscape(sc.name) << "\",\n  \"min_separation_m\": " << number(r.min_separation)
-     << ",\n  \"min_separation_time_s\": " << r.min_separation_time << ",\n  \"min_separation_3d_m\": "
-     << number(r.min_separation_3d) << ",\n  \"activations\": [";
-  for (std::size_t a = 0; a < r.activations.size(); ++a) {
-    js << (a ? ", " : "") << "{\"t_on_s\": " << r.activations[a].on << ", \"t_off_s\": ";
-    if (r.activations[a].off >= 0) js << r.activations[a].off; else js << "null";
-    js << "}";
-  }
-  js << "],\n  \"flight_time_s\": " << r.flight_time << ",\n  \"baseline_flight_time_s\": " << r.baseline_flight_time
-     << ",\n  \"separation_violated\": " << (r.separation_violated ? "true" : "false")
-     << ",\n  \"r_min_m\": " << sc.hybrid.safety.min_separation << ",\n  \"wcert_s\": " << sc.hybrid.safety.reaction_time
-     << ",\n  \"effective_reaction_time_s\": " << sc.hybrid.safety.EffectiveReactionTime()
-     << ",\n  \"adsb_latency_s\": " << sc.link.latency << ",\n  \"reports_delivered\": " << r.reports_delivered
-     << "\n}\n";
-  out.Commit();
-
-  std::ofstream& gp = out.Open("plots.gp");
-  gp << "set datafile separator ','\nset terminal pngcairo size 1000,900\n"
-     << "set output '" << out.External("paths.png").string() << "'\n"
-     << "set size ratio -1\nset key top left\nset xlabel 'east Y (m)'\nset ylabel 'north X (m)'\n"
-     << "set xrange [" << lo.y() << ":" << hi.y() << "]\nset yrange [" << lo.x() << ":" << hi.x() << "]\n"
-     << "set title 'Horizontal paths (" << ex::GnuplotEscape(sc.name) << "), guarded set at activation' noenhanced\n"
-     << "plot '" << out.Final("guarded_sets.csv").string() << "' skip 1 u 3:2 w l lc rgb '#1f77b4' t 'guarded set at activation', \\\n"
-     << "     '" << out.Final("trajectory.csv").string() << "' skip 1 u 4:3 w l lw 2 lc rgb 'black' t 'quadrotor'";
-  const char* colours[] = {"#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2"};
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    gp << ", \\\n     '' skip 1 u " << 13 + 2 * i << ":" << 12 + 2 * i << " w l lw 2 dt 2 lc rgb '" << colours[i % 6] << "' t '"
-       << ex::GnuplotEscape(truth[i].callsign.empty() ? "helicopter " + std::to_string(i + 1) : truth[i].callsign)
-       << "' noenhanced";
-  }
-  gp << "\nunset xrange\nunset yrange\nset output '" << out.External("history.png").string() << "'\n"
-     << "set terminal pngcairo size 1200,1000\nset size noratio\nunset title\nset multiplot layout 3,2\nset key top left\n"
-     << "set xlabel 't (s)'\n"
-     << "set ylabel 'X (m)'\nplot '" << out.Final("trajectory.csv").string() << "' skip 1 u 1:3 w l lc rgb 'black' t 'X', "
-     << sc.waypoint_ned.x() << " w l dt 2 lc rgb 'red' t 'X_d'\n"
-     << "set ylabel 'Y (m)'\nplot '' skip 1 u 1:4 w l lc rgb 'black' t 'Y', " << sc.waypoint_ned.y() << " w l dt 2 lc rgb 'red' t 'Y_d'\n"
-     << "set ylabel 'altitude -Z (m)'\nplot '' skip 1 u 1:(-$5) w l lc rgb 'black' t '-Z', " << -sc.waypoint_ned.z()
-     << " w l dt 2 lc rgb 'red' t '-Z_d'\n"
-     << "set ylabel 'roll (deg)'\nplot '" << out.Final("telemetry.csv").string() << "' skip 1 u 1:($3*" << kDeg
-     << ") w l dt 2 lc rgb 'blue' t 'commanded', '" << out.Final("trajectory.csv").string() << "' skip 1 u 1:($6*" << kDeg
-     << ") w l lc rgb 'black' t 'actual'\n"
-     << "set ylabel 'pitch (deg)'\nplot '" << out.Final("telemetry.csv").string() << "' skip 1 u 1:($4*" << kDeg
-     << ") w l dt 2 lc rgb 'blue' t 'commanded', '" << out.Final("trajectory.csv").string() << "' skip 1 u 1:($7*" << kDeg
-     << ") w l lc rgb 'black' t 'actual'\n"
-     << "set ylabel 'U1 (N)'\nplot '" << out.Final("telemetry.csv").string() << "' skip 1 u 1:6 w l lc rgb 'black' t 'U1'\n"
-     << "unset multiplot\n";
-  gp.flush();
-  ex::RunGnuplot(out.Pending("plots.gp"));
-  out.Commit();
-}
 
 // Reads the scenario's recorded traffic (after the command line's overrides) into its
 // recorded intruders, which replace the constant-velocity ones. Returns what it found, for
@@ -294,7 +192,7 @@ int Run(const ex::CommandLine& cli) {
   std::unique_ptr<hs::HybridController> hc;
   const hs::EncounterResult r = hs::RunScenario(sc, hc);
   ex::OutputDir out(cli.String("out"));
-  WriteOutputs(out, sc, r, *hc);
+  ex::WriteEncounterOutputs(out, sc, r, *hc);
 
   std::printf("heliguard encounter: %s\n", sc.name.c_str());
   std::printf("  WCERT from %s\n", wcert_source.c_str());

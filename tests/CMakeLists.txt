@@ -94,3 +94,27 @@ if(HELIGUARD_BUILD_EXAMPLES)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_program.cmake)
   endforeach()
 endif()
+
+heliguard_test(campaign_statistics_test LIBS heliguard::campaign)
+heliguard_test(campaign_model_test LIBS heliguard::campaign)
+target_compile_definitions(campaign_model_test PRIVATE
+  HELIGUARD_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt")
+heliguard_test(campaign_runner_test LIBS heliguard::campaign)
+target_compile_definitions(campaign_runner_test PRIVATE
+  HELIGUARD_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt")
+
+# The campaign program end to end: resume after a kill, MPI ranks, replay.
+if(HELIGUARD_BUILD_EXAMPLES)
+  foreach(mode resume replay)
+    add_test(NAME campaign_${mode} COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DCAMPAIGN=$<TARGET_FILE:campaign>
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/program-tests/campaign-${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/campaign_check.cmake)
+    set_tests_properties(campaign_${mode} PROPERTIES TIMEOUT 600)
+  endforeach()
+  if(MPI_CXX_FOUND)
+    add_test(NAME campaign_mpi COMMAND ${CMAKE_COMMAND} -DMODE=mpi -DCAMPAIGN=$<TARGET_FILE:campaign>
+      -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DMPI_NP_FLAG=${MPIEXEC_NUMPROC_FLAG}
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/program-tests/campaign-mpi -P ${CMAKE_CURRENT_SOURCE_DIR}/campaign_check.cmake)
+    # OpenMPI's own allocations are not ours to leak-check.
+    set_tests_properties(campaign_mpi PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+endif()

@@ -4,12 +4,14 @@
 #include <heliguard/campaign/statistics.h>
 #include <heliguard/dynamics/intruder.h>
 #include <heliguard/dynamics/random.h>
+#include <heliguard/dynamics/wind.h>
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -120,6 +122,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.hybrid.safety.track.latency_mode = params.latency_mode;
   sc.hybrid.safety.max_latency = params.latency.hi;
   sc.hybrid.safety.inflation = params.kinematic ? 0.0 : params.inflation;
+  sc.hybrid.safety.speed_quantum = params.speed_quantum;
   sc.hybrid.gps_sigma = d.position_sigma;
   sc.hybrid.seed = Mix(noise_seed + 1);
   sc.link.latency = d.latency;
@@ -170,27 +173,93 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   return e;
 }
 
+namespace {
+
+// One run of a campaign scenario, sampled every kSample s instead of recorded step by step:
+// the smallest horizontal separation to any intruder while its motion is known, the first
+// arrival at the waypoint (within 1 m, below 0.5 m/s, as safety::ArrivalTime), the activations.
+// It stops at the arrival, or, while the safety mode has never been used, once every intruder
+// is past its closest approach by 10 s and more than 300 m away and opening (the encounter is
+// over; the route was never left).
+constexpr double kSample = 0.01;
+
+struct Run {
+  double min_separation = std::numeric_limits<double>::infinity();
+  double min_separation_time = 0.0;
+  double arrival = -1.0;
+  int activations = 0;
+};
+
+Run FlyScenario(const safety::Scenario& sc, double cpa_time, bool stop_when_clear) {
+  sc.Validate();
+  safety::HybridParams hp = sc.hybrid;
+  hp.record_steps = false;
+  const auto wind = std::make_shared<dynamics::ConstantWind>(sc.wind_ned);
+  safety::HybridController hc(hp, sc.waypoint_ned, wind);
+  dynamics::QuadrotorState x0 = dynamics::RestState(sc.start_ned);
+  dynamics::Velocity(x0) = sc.start_velocity_ned;
+  hc.Start(x0);
+  const std::vector<safety::IntruderTruth> truth = sc.Intruders();
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    dynamics::AdsbLinkParams link = sc.link;
+    link.seed = sc.link.seed + 7919 * i;  // as RunScenario: independent noise per aircraft
+    dynamics::AdsbLink adsb(link, {truth[i].address, truth[i].callsign});
+    std::vector<dynamics::AdsbReport> reports;
+    adsb.Poll(sc.duration, *truth[i].motion, reports);
+    for (const dynamics::AdsbReport& r : reports) hc.Deliver(r);
+  }
+  const automaton::ModeId safety_mode = hc.simulator().automaton().FindMode("safety");
+  Run run;
+  bool ever_safety = false;
+  std::vector<double> last_range(truth.size(), std::numeric_limits<double>::infinity());
+  const long steps = static_cast<long>(std::ceil(sc.duration / kSample));
+  for (long k = 0; k <= steps; ++k) {
+    const double t = std::min(sc.duration, k * kSample);
+    hc.AdvanceTo(t);
+    const automaton::HybridState& st = hc.simulator().state();
+    const Eigen::Vector3d p = st.x.head<3>();
+    ever_safety = ever_safety || st.mode == safety_mode;
+    bool all_clear = t > cpa_time + 10.0;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      if (!truth[i].motion->Covers(t)) continue;
+      const double range = (p - truth[i].motion->StateAt(t).position_ned).head<2>().norm();
+      if (range < run.min_separation) {
+        run.min_separation = range;
+        run.min_separation_time = t;
+      }
+      all_clear = all_clear && range > 300.0 && range > last_range[i];
+      last_range[i] = range;
+    }
+    if (run.arrival < 0.0 && (p - sc.waypoint_ned).norm() < 1.0 && st.x.segment<3>(dynamics::kVelocityIndex).norm() < 0.5) {
+      run.arrival = t;
+      break;
+    }
+    if (stop_when_clear && !ever_safety && all_clear) break;
+  }
+  const automaton::EventLog& ev = hc.simulator().events();
+  for (std::size_t i = 0; i < ev.size(); ++i) run.activations += ev.to(i) == safety_mode ? 1 : 0;
+  return run;
+}
+
+}  // namespace
+
 EncounterRow Fly(const Encounter& e) {
   EncounterRow row;
   row.draw = e.draw;
-  std::unique_ptr<safety::HybridController> hc;
-  const safety::EncounterResult r = safety::RunScenario(e.scenario, hc, false);
-  row.min_separation = r.min_separation;
-  row.min_separation_time = r.min_separation_time;
-  row.violation = r.separation_violated;
-  row.activations = static_cast<int>(r.activations.size());
-  row.flight_time = r.flight_time;
+  const Run run = FlyScenario(e.scenario, e.draw.cpa_time, true);
+  row.min_separation = run.min_separation;
+  row.min_separation_time = run.min_separation_time;
+  row.violation = run.min_separation < e.scenario.hybrid.safety.min_separation;
+  row.activations = run.activations;
   if (row.activations > 0) {
+    row.flight_time = run.arrival;
     safety::Scenario alone = e.scenario;
     alone.intruders.clear();
     alone.recorded_intruders.clear();
-    std::unique_ptr<safety::HybridController> hb;
-    row.baseline_flight_time = safety::RunScenario(alone, hb, false).flight_time;
+    row.baseline_flight_time = FlyScenario(alone, e.draw.cpa_time, false).arrival;
     row.navigation_delay = (row.flight_time >= 0.0 && row.baseline_flight_time >= 0.0)
                                ? row.flight_time - row.baseline_flight_time
                                : 0.0;
-  } else {
-    row.baseline_flight_time = row.flight_time;
   }
   return row;
 }
@@ -247,7 +316,7 @@ Summary Summarize(const std::vector<EncounterRow>& rows) {
       ++s.with_activation;
       delay_active += r.navigation_delay;
     }
-    if (r.flight_time < 0.0) ++s.not_arrived;
+    if (r.activations > 0 && r.flight_time < 0.0) ++s.not_arrived;
   }
   s.violation_rate = static_cast<double>(s.violations) / static_cast<double>(s.encounters);
   const Interval ci = ClopperPearson(s.violations, s.encounters);

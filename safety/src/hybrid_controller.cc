@@ -200,6 +200,7 @@ void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
   ha::SimulatorOptions options;
   options.integrator = ha::SimulatorOptions::Integrator::kRk4;
   options.rk4_step = params_.step;
+  options.record_steps = params_.record_steps;
   sim_ = std::make_unique<ha::Simulator>(automaton_, options);
   controller_.Reset(x0);
   ha::Vector d = ha::Vector::Zero(kDiscreteSize);

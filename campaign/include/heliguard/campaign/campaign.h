@@ -54,6 +54,10 @@ struct CampaignParams {
   std::shared_ptr<const safety::WcertTable> wcert_table;
   bool kinematic = false;
   double inflation = 5.0;  ///< m, the guarded sets' position-uncertainty radius (0 when kinematic)
+  /// m/s: guarded sets are built for the relative speed rounded up to this (conservative: the
+  /// boundary rises with speed); coarser than a single encounter's 0.5 m/s, because a
+  /// maneuvering quadrotor sweeps its relative speed and every new value is a CGAL build.
+  double speed_quantum = 2.0;
   std::shared_ptr<const EncounterModel> rotorcraft;  ///< required for kRotorcraft
 
   /// Throws std::invalid_argument naming a range that is empty, reversed or out of bounds, a
@@ -91,16 +95,22 @@ Encounter MakeEncounter(const CampaignParams& params, long index);
 /// One encounter's result.
 struct EncounterRow {
   EncounterDraw draw;
-  double min_separation = 0.0;       ///< m, horizontal
+  double min_separation = 0.0;       ///< m, horizontal, sampled every 10 ms
   double min_separation_time = 0.0;  ///< s
   bool violation = false;            ///< min_separation < r_min
   int activations = 0;
-  double flight_time = -1.0;         ///< s to the waypoint (-1: not reached within the run)
-  double baseline_flight_time = -1.0;  ///< s, the same leg without the helicopter (flown only after an activation)
+  /// s to the waypoint, and the same leg without the helicopter; measured only for an
+  /// encounter that used the safety mode (-1 otherwise, and -1 if not reached within the run).
+  double flight_time = -1.0;
+  double baseline_flight_time = -1.0;
   double navigation_delay = 0.0;     ///< s, flight_time - baseline_flight_time; 0 without activation (the route was never left)
 };
 
-/// Flies encounter `e` (the baseline only when the safety mode was used).
+/// Flies encounter `e`, sampled every 10 ms (the separation's error is below 1 cm at the
+/// campaign's closing speeds: half a sample spacing of at most 1.2 m, squared, over 2 r_min).
+/// A run without activation stops once the helicopter is past, 300 m away and opening; a run
+/// with one goes on to the arrival, and the baseline (the same leg alone) is flown for the
+/// navigation delay.
 EncounterRow Fly(const Encounter& e);
 
 /// The result file: a header line, then one line per encounter (any order), each ending in
@@ -121,7 +131,7 @@ struct Summary {
   std::vector<std::pair<double, double>> min_separation_quantiles;  ///< (q, m) at 0.001, 0.01, 0.05, 0.5
   double mean_navigation_delay = 0.0;       ///< s, over all encounters
   double mean_navigation_delay_active = 0.0;  ///< s, over those with an activation
-  long not_arrived = 0;  ///< encounters whose quadrotor did not reach its waypoint within the run
+  long not_arrived = 0;  ///< encounters with an activation whose quadrotor did not reach its waypoint within the run
 };
 /// Throws std::invalid_argument for no rows.
 Summary Summarize(const std::vector<EncounterRow>& rows);

@@ -29,6 +29,9 @@ struct HybridParams {
   double track_check_period = 0.5;  ///< how often stale tracks are dropped, s, > 0
   double telemetry_period = 0.02;   ///< commanded attitude and thrust log, s, > 0
   std::uint64_t seed = 1;          ///< GPS noise
+  /// A trajectory point per integration step (the plots' and RunScenario's separation source);
+  /// off, only jumps are recorded and the caller samples the state itself (a campaign).
+  bool record_steps = true;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;

@@ -1,0 +1,171 @@
+// Campaign encounters: pure in (seed, index), the drawn geometry flown as drawn, rows that read
+// back, the kinematic boundary's violations, and parameter checks.
+#include <heliguard/campaign/campaign.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace heliguard::campaign {
+namespace {
+
+// A coarse RI + drag table over the campaign's range (a 5..15 by 2.5, v 5..115 by 10): enough
+// for the lookups, cheap to compute in a test.
+std::shared_ptr<const safety::WcertTable> Table() {
+  static const std::shared_ptr<const safety::WcertTable> table = [] {
+    safety::WcertGrid g;
+    g.a_step = 2.5;
+    g.v_min = 5.0;
+    g.v_max = 115.0;
+    g.v_step = 10.0;
+    return std::make_shared<const safety::WcertTable>(
+        safety::ComputeWcertTable(safety::WcertConfiguration::kRotationalInertiaDrag, g, 0.05, 0.0, 2));
+  }();
+  return table;
+}
+
+CampaignParams Params(ModelKind model = ModelKind::kAssumption) {
+  CampaignParams p;
+  p.model = model;
+  p.seed = 42;
+  p.wcert_table = Table();
+  if (model == ModelKind::kRotorcraft) {
+    p.rotorcraft = std::make_shared<const EncounterModel>(EncounterModel::Load(HELIGUARD_MODEL_FILE));
+  }
+  return p;
+}
+
+TEST(CampaignTest, AnEncounterIsAPureFunctionOfSeedAndIndex) {
+  const CampaignParams p = Params();
+  const std::string first = FormatRow(Fly(MakeEncounter(p, 7)));
+  (void)Fly(MakeEncounter(p, 3));  // another encounter in between changes nothing
+  EXPECT_EQ(FormatRow(Fly(MakeEncounter(p, 7))), first);
+  CampaignParams other = p;
+  other.seed = 43;
+  EXPECT_NE(MakeEncounter(other, 7).draw.seed, MakeEncounter(p, 7).draw.seed);
+  EXPECT_NE(MakeEncounter(p, 8).draw.seed, MakeEncounter(p, 7).draw.seed);
+}
+
+// The undisturbed paths (the quadrotor's leg, the helicopter's straight line) are closest at
+// the drawn time, at the drawn miss distance, with the drawn relative course.
+TEST(CampaignTest, TheAssumptionGeometryIsAsDrawn) {
+  const CampaignParams p = Params();
+  for (long i = 0; i < 20; ++i) {
+    const Encounter e = MakeEncounter(p, i);
+    const EncounterDraw& d = e.draw;
+    ASSERT_EQ(e.scenario.intruders.size(), 1u);
+    const safety::IntruderSpec& h = e.scenario.intruders[0];
+    const Eigen::Vector2d own = e.scenario.start_velocity_ned.head<2>();
+    const Eigen::Vector2d rel_p = e.scenario.start_ned.head<2>() - h.position_ned.head<2>();
+    const Eigen::Vector2d rel_v = own - h.velocity_ned.head<2>();
+    const double t_cpa = -rel_p.dot(rel_v) / rel_v.squaredNorm();
+    EXPECT_NEAR(t_cpa, d.cpa_time, 1e-9);
+    EXPECT_NEAR((rel_p + t_cpa * rel_v).norm(), std::abs(d.miss_distance), 1e-9);
+    EXPECT_NEAR(rel_v.norm(), d.closing_speed, 1e-9);
+    EXPECT_NEAR(own.norm(), d.quad_speed, 1e-9);
+    EXPECT_NEAR(h.velocity_ned.head<2>().norm(), d.helicopter_speed, 1e-9);
+    const double course = std::atan2(h.velocity_ned.y(), h.velocity_ned.x()) - std::atan2(own.y(), own.x());
+    EXPECT_NEAR(std::remainder(course * 180.0 / std::numbers::pi - d.relative_course, 360.0), 0.0, 1e-9);
+    EXPECT_EQ(e.scenario.hybrid.safety.reaction_time,
+              Table()->Lookup(d.max_acceleration, d.quad_speed + d.helicopter_speed));
+    EXPECT_EQ(e.scenario.hybrid.safety.max_acceleration, d.max_acceleration);
+    EXPECT_EQ(e.scenario.link.latency, d.latency);
+  }
+}
+
+// A sampled rotorcraft passes the quadrotor's undisturbed position at cpa_time at the miss
+// distance, on the drawn relative course; and it turns.
+TEST(CampaignTest, TheRotorcraftGeometryIsAsDrawn) {
+  const CampaignParams p = Params(ModelKind::kRotorcraft);
+  int turning = 0;
+  for (long i = 0; i < 20; ++i) {
+    const Encounter e = MakeEncounter(p, i);
+    const EncounterDraw& d = e.draw;
+    ASSERT_EQ(e.scenario.recorded_intruders.size(), 1u);
+    const dynamics::IntruderState h = e.scenario.recorded_intruders[0].track->StateAt(d.cpa_time);
+    const Eigen::Vector2d own_at_cpa = e.scenario.start_velocity_ned.head<2>() * d.cpa_time;
+    EXPECT_NEAR((h.position_ned.head<2>() - own_at_cpa).norm(), std::abs(d.miss_distance), 1e-6);
+    const Eigen::Vector2d rel_v = e.scenario.start_velocity_ned.head<2>() - h.velocity_ned.head<2>();
+    EXPECT_NEAR(std::abs((h.position_ned.head<2>() - own_at_cpa).dot(rel_v)), 0.0, 1e-6 * rel_v.norm() + 1e-9);
+    EXPECT_NEAR(h.velocity_ned.head<2>().norm(), d.helicopter_speed, 1e-9);
+    EXPECT_EQ(h.position_ned.z(), -p.altitude);
+    turning += d.max_turn_rate > 0.0;
+  }
+  EXPECT_GT(turning, 5);
+}
+
+TEST(CampaignTest, RowsReadBack) {
+  const EncounterRow r = Fly(MakeEncounter(Params(), 2));
+  const std::string text = FormatRow(r);
+  const std::optional<EncounterRow> back = ParseRow(text);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(FormatRow(*back), text);
+  EXPECT_FALSE(ParseRow(text.substr(0, text.size() - 3) + ",x"));
+  EXPECT_FALSE(ParseRow(text.substr(0, text.rfind(','))));  // a row cut short
+  EXPECT_FALSE(ParseRow(text + ",1"));
+  EXPECT_FALSE(ParseRow(""));
+}
+
+// The purely kinematic boundary (WCERT 0, no inflation) is only right for the kinematic
+// vehicle: the 6-DOF quadrotor, slowed by inertia and drag, violates r_min in some encounters,
+// and the reaction times of the table remove most of those.
+TEST(CampaignTest, TheKinematicBoundaryHasViolations) {
+  CampaignParams kinematic = Params();
+  kinematic.kinematic = true;
+  kinematic.wcert_table.reset();
+  const CampaignParams table = Params();
+  long with_kinematic = 0, with_table = 0;
+  for (long i = 0; i < 60; ++i) {
+    with_kinematic += Fly(MakeEncounter(kinematic, i)).violation;
+    with_table += Fly(MakeEncounter(table, i)).violation;
+  }
+  EXPECT_GT(with_kinematic, 0);
+  EXPECT_LT(with_table, with_kinematic);
+}
+
+TEST(CampaignTest, SummaryFigures) {
+  std::vector<EncounterRow> rows(4);
+  for (int i = 0; i < 4; ++i) {
+    rows[static_cast<std::size_t>(i)].draw.index = i;
+    rows[static_cast<std::size_t>(i)].min_separation = 10.0 * (i + 1);
+  }
+  rows[0].violation = true;
+  rows[1].activations = 1;
+  rows[1].navigation_delay = 4.0;
+  rows[1].flight_time = -1.0;
+  const Summary s = Summarize(rows);
+  EXPECT_EQ(s.encounters, 4);
+  EXPECT_EQ(s.violations, 1);
+  EXPECT_DOUBLE_EQ(s.violation_rate, 0.25);
+  EXPECT_EQ(s.with_activation, 1);
+  EXPECT_DOUBLE_EQ(s.mean_navigation_delay, 1.0);
+  EXPECT_DOUBLE_EQ(s.mean_navigation_delay_active, 4.0);
+  EXPECT_EQ(s.not_arrived, 1);
+  EXPECT_DOUBLE_EQ(s.min_separation_min, 10.0);
+  EXPECT_THROW(Summarize({}), std::invalid_argument);
+}
+
+TEST(CampaignTest, ParametersAreChecked) {
+  CampaignParams p = Params();
+  p.quad_speed = {10.0, 5.0};
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  p = Params();
+  p.helicopter_speed = {10.0, 140.0};  // beyond the table's 115 m/s of closing speed
+  try {
+    p.Validate();
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the WCERT table covers"), std::string::npos) << e.what();
+  }
+  p = Params();
+  p.wcert_table.reset();
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  p = Params(ModelKind::kRotorcraft);
+  p.rotorcraft.reset();
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  EXPECT_THROW(ParseModel("glider"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace heliguard::campaign
