@@ -52,6 +52,7 @@ bench: build
 	./$(BUILD)/bench/safety_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 	./$(BUILD)/bench/wcert_bench
 	./$(BUILD)/bench/traffic_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	./$(BUILD)/bench/campaign_bench
 
 fuzz: deps
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DHELIGUARD_FUZZ=ON

@@ -13,3 +13,9 @@ heliguard_program(wcert_bench wcert_bench.cc
   LIBS heliguard::safety benchmark::benchmark)
 heliguard_program(traffic_bench traffic_bench.cc
   LIBS heliguard::traffic benchmark::benchmark)
+heliguard_program(campaign_bench campaign_bench.cc
+  LIBS heliguard::campaign benchmark::benchmark)
+target_compile_definitions(campaign_bench PRIVATE
+  HELIGUARD_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt"
+  HELIGUARD_CAMPAIGN="$<TARGET_FILE:campaign>"
+  HELIGUARD_MPIEXEC="${MPIEXEC_EXECUTABLE}")
