@@ -2,7 +2,7 @@
 // with the full 6-DOF hybrid controller, on threads and (when started by mpirun) MPI ranks.
 //
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
-//            [--wcert-table FILE.json | --kinematic] [--model-file FILE]
+//            [--wcert-table FILE.json | --kinematic] [--model-file FILE] [--ranges "name=lo,hi;..."]
 //   campaign --replay I [--out DIR] ...   (the same flags: reruns encounter I with full outputs)
 //
 // DIR (out/campaign) gets results.csv (one row per encounter, appended as they finish, in any
@@ -20,6 +20,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -62,6 +63,11 @@ class World {
 #else
     (void)argc;
     (void)argv;
+    if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK")) {
+      // Every process would be a whole campaign of its own, writing the same files.
+      std::fprintf(stderr, "campaign: started by an MPI launcher, but built without MPI (install libopenmpi-dev and rebuild)\n");
+      std::exit(2);
+    }
 #endif
   }
   ~World() {
@@ -141,12 +147,72 @@ struct Setup {
   std::string wcert_source;
 };
 
+// FNV-1a of a file's bytes, in hex: what a campaign depends on, by content, not by name.
+std::string ContentHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot be read");
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::istreambuf_iterator<char> c(in), end; c != end; ++c) {
+    h = (h ^ static_cast<unsigned char>(*c)) * 0x100000001b3ull;
+  }
+  char text[20];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+// --ranges "name=lo,hi;name=lo,hi": overrides of CampaignParams' ranges. Returns every range
+// as it then is, for the campaign's identity.
+std::string ApplyRanges(const std::string& text, hc::CampaignParams& p) {
+  const std::vector<std::pair<const char*, hc::Range*>> known = {
+      {"helicopter_speed", &p.helicopter_speed}, {"relative_course", &p.relative_course},
+      {"miss_distance", &p.miss_distance},       {"cpa_time", &p.cpa_time},
+      {"quad_speed", &p.quad_speed},             {"latency", &p.latency},
+      {"position_sigma", &p.position_sigma},     {"wind_speed", &p.wind_speed},
+      {"max_acceleration", &p.max_acceleration}};
+  std::vector<hc::Range*> seen;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = std::min(text.find(';', at), text.size());
+    const std::string item = text.substr(at, end - at);
+    at = end + 1;
+    if (item.empty()) continue;
+    const std::size_t eq = item.find('='), comma = item.find(',');
+    hc::Range* target = nullptr;
+    for (const auto& [name, range] : known) {
+      if (eq != std::string::npos && item.compare(0, eq, name) == 0 && eq == std::strlen(name)) target = range;
+    }
+    char* stop = nullptr;
+    const bool shaped = eq != std::string::npos && comma != std::string::npos && comma > eq + 1 && comma + 1 < item.size();
+    const double lo = shaped ? std::strtod(item.c_str() + eq + 1, &stop) : NAN;
+    const bool lo_ok = shaped && stop == item.c_str() + comma;
+    const double hi = lo_ok ? std::strtod(item.c_str() + comma + 1, &stop) : NAN;
+    if (target != nullptr && std::find(seen.begin(), seen.end(), target) != seen.end()) {
+      throw ex::UsageError("--ranges: '" + item.substr(0, eq) + "' is given twice");
+    }
+    seen.push_back(target);
+    if (target == nullptr || !lo_ok || stop != item.c_str() + item.size() || !std::isfinite(lo) || !std::isfinite(hi)) {
+      std::string names;
+      for (const auto& [name, range] : known) names += std::string(names.empty() ? "" : ", ") + name;
+      throw ex::UsageError("--ranges: '" + item + "' must be NAME=LO,HI with NAME one of " + names);
+    }
+    *target = {lo, hi};
+  }
+  std::string all;
+  char number[64];
+  for (const auto& [name, range] : known) {
+    std::snprintf(number, sizeof number, "=%.17g,%.17g ", range->lo, range->hi);
+    all += name + std::string(number);
+  }
+  return all;
+}
+
 Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& world) {
   Setup s;
   hc::CampaignParams& p = s.params;
   p.model = hc::ParseModel(cli.String("model"));
   p.seed = static_cast<std::uint64_t>(cli.Integer("seed", 0, 1 << 30));
   p.kinematic = cli.Switch("kinematic");
+  const std::string ranges = ApplyRanges(cli.String("ranges"), p);
   std::string model_file;
   if (p.model == hc::ModelKind::kRotorcraft) {
     model_file = cli.String("model-file");
@@ -179,8 +245,9 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   }
   p.Validate();
   std::ostringstream id;
-  id << "heliguard campaign v1; model " << hc::ModelName(p.model) << (model_file.empty() ? "" : " (" + model_file + ")")
-     << "; seed " << p.seed << "; " << (p.kinematic ? "kinematic" : "wcert table " + s.wcert_source);
+  id << "heliguard campaign v2; model " << hc::ModelName(p.model)
+     << (model_file.empty() ? "" : " (file content " + ContentHash(model_file) + ")") << "; seed " << p.seed << "; "
+     << (p.kinematic ? "kinematic" : "wcert table content " + ContentHash(s.wcert_source)) << "; ranges " << ranges;
   s.identity = id.str();
   return s;
 }
@@ -221,6 +288,11 @@ std::map<long, hc::EncounterRow> ReadResults(const fs::path& file, bool repair) 
     const std::string line = text.substr(at, (complete ? end : text.size()) - at);
     const std::string where = file.string() + ":" + std::to_string(line_number);
     if (line_number == 1) {
+      if (!complete && hc::RowHeader().compare(0, line.size(), line) == 0) {
+        // Killed while writing the header: start the file again.
+        if (repair) std::ofstream(file, std::ios::trunc | std::ios::binary) << hc::RowHeader() << '\n';
+        break;
+      }
       if (!complete || line != hc::RowHeader()) throw std::invalid_argument(where + ": not a campaign result header");
     } else if (const auto row = complete ? hc::ParseRow(line) : std::nullopt) {
       if (!rows.emplace(row->draw.index, *row).second) {
@@ -313,6 +385,17 @@ void FlyAll(const hc::CampaignParams& params, const std::vector<long>& mine, int
       ready.notify_one();
     });
   }
+  // A failing sink (a full disk) stops the workers before the error leaves.
+  struct Joiner {
+    std::vector<std::thread>& pool;
+    std::atomic<bool>& stop;
+    ~Joiner() {
+      stop = true;
+      for (std::thread& t : pool) {
+        if (t.joinable()) t.join();
+      }
+    }
+  } joiner{pool, stop};
   int remote_done = 0;
   for (;;) {
     std::deque<std::string> batch;
@@ -332,6 +415,7 @@ void FlyAll(const hc::CampaignParams& params, const std::vector<long>& mine, int
     if (local_done && remote_done == remote_ranks) break;
   }
   for (std::thread& t : pool) t.join();
+  std::lock_guard<std::mutex> lock(mutex);
   if (!failure.empty()) throw std::runtime_error(failure);
 }
 
@@ -437,13 +521,23 @@ int Run(const ex::CommandLine& cli, const World& world) {
   std::vector<long> todo;
   long already = 0;
   if (world.rank() == 0) {
+    if (fs::exists(results) && !fs::exists(out / "campaign.json")) {
+      throw std::invalid_argument(results.string() + " exists without campaign.json: not known to be this campaign's rows;"
+                                  " use another --out");
+    }
     CheckIdentity(out, setup.identity);
     const std::map<long, hc::EncounterRow> done = ReadResults(results, true);
+    for (const auto& [i, row] : done) {
+      if (row.draw.seed != hc::EncounterSeed(setup.params, i)) {
+        throw std::invalid_argument(results.string() + ": the row of encounter " + std::to_string(i) +
+                                    " has another seed than this campaign gives it");
+      }
+    }
     for (long i = 0; i < n; ++i) {
       if (!done.count(i)) todo.push_back(i);
     }
     already = n - static_cast<long>(todo.size());
-    if (!fs::exists(results)) std::ofstream(results) << hc::RowHeader() << '\n';
+    if (!fs::exists(results) || fs::file_size(results) == 0) std::ofstream(results) << hc::RowHeader() << '\n';
     if (already > 0) std::fprintf(stderr, "campaign: resuming: %ld of %ld encounters already flown\n", already, n);
   }
   world.Broadcast(todo);
@@ -487,6 +581,10 @@ int main(int argc, char** argv) {
   cli.AddValue("threads", "", "worker threads per rank; empty: all cores (1 per rank under MPI)");
   cli.AddValue("wcert-table", "", "WCERT table (.json from wcert_table); empty: computed for the campaign's grid");
   cli.AddSwitch("kinematic", "the purely kinematic boundary: WCERT 0 and no inflation");
+  cli.AddValue("ranges", "",
+               "overrides of the drawn ranges, \"name=lo,hi;...\": helicopter_speed (10,70 m/s), relative_course "
+               "(-180,180 deg), miss_distance (-100,100 m), cpa_time (15,25 s), quad_speed (5,28.3 m/s), latency "
+               "(0,2 s), position_sigma (0,5 m), wind_speed (0,10 m/s), max_acceleration (5,15 m/s^2)");
   cli.AddValue("model-file", HELIGUARD_DEFAULT_MODEL_FILE, "the rotorcraft encounter model's parameter file");
   cli.AddValue("replay", "", "rerun encounter I alone with the encounter program's full outputs");
   const int code = ex::RunProgram("campaign", cli, argc, argv, [&world](const ex::CommandLine& c) { return Run(c, world); });

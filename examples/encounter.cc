@@ -245,7 +245,7 @@ int main(int argc, char** argv) {
   cli.AddValue("traffic", "", "recorded traffic to fly against (GDL90 capture, MAVLink .tlog or OpenSky CSV)");
   cli.AddValue("format", "", "gdl90, mavlink or opensky; empty: from the file name");
   cli.AddValue("reference", "", "NED origin LAT,LON,H (deg, deg, m); empty: the scenario's, else the first report");
-  cli.AddValue("traffic-start", "", "file time (s) that becomes t = 0; empty: the earliest report");
+  cli.AddValue("traffic-start", "", "file time (s) that becomes t = 0; empty: the scenario's, else the earliest report");
   cli.AddValue("max-gap", "", "s without reports that breaks a recorded track; empty: the scenario's (30 s)");
   cli.AddValue("out", "out/encounter", "output directory");
   return ex::RunProgram("encounter", cli, argc, argv, Run);

@@ -105,6 +105,32 @@ TEST(CampaignTest, RowsReadBack) {
   EXPECT_FALSE(ParseRow(text.substr(0, text.rfind(','))));  // a row cut short
   EXPECT_FALSE(ParseRow(text + ",1"));
   EXPECT_FALSE(ParseRow(""));
+  for (std::size_t cut = 1; cut < 8; ++cut) EXPECT_FALSE(ParseRow(text.substr(0, text.size() - cut))) << cut;
+}
+
+// Fly samples every 10 ms and stops early once nothing can come near: it must tell the same
+// story as the full recorded run to the scenario's end (RunScenario, 1 ms): the same violation
+// verdict and activations, and the separation within what 10 ms of closing (<= 1.2 m) can hide
+// at a closest approach (<= 0.1 m here, with the separation above 5 m).
+TEST(CampaignTest, FlyAgreesWithTheFullRun) {
+  for (ModelKind model : {ModelKind::kAssumption, ModelKind::kRotorcraft}) {
+    CampaignParams p = Params(model);
+    p.kinematic = true;  // violations happen: the verdicts are compared on both sides
+    p.wcert_table.reset();
+    for (long i = 0; i < 12; ++i) {
+      const Encounter e = MakeEncounter(p, i);
+      const EncounterRow row = Fly(e);
+      std::unique_ptr<safety::HybridController> hc;
+      const safety::EncounterResult full = safety::RunScenario(e.scenario, hc, false);
+      SCOPED_TRACE(std::string(ModelName(model)) + " encounter " + std::to_string(i));
+      EXPECT_EQ(row.violation, full.separation_violated);
+      EXPECT_EQ(row.activations, static_cast<int>(full.activations.size()));
+      EXPECT_NEAR(row.min_separation, full.min_separation, 0.1);
+      if (row.activations > 0) {
+        EXPECT_NEAR(row.flight_time, full.flight_time, 0.011);
+      }
+    }
+  }
 }
 
 // The purely kinematic boundary (WCERT 0, no inflation) is only right for the kinematic
@@ -131,15 +157,19 @@ TEST(CampaignTest, SummaryFigures) {
     rows[static_cast<std::size_t>(i)].min_separation = 10.0 * (i + 1);
   }
   rows[0].violation = true;
-  rows[1].activations = 1;
+  rows[1].activations = 1;  // used the safety mode, arrived 4 s late
+  rows[1].flight_time = 30.0;
+  rows[1].baseline_flight_time = 26.0;
   rows[1].navigation_delay = 4.0;
-  rows[1].flight_time = -1.0;
+  rows[2].activations = 2;  // used it and did not arrive within the run: no delay to count
+  rows[2].flight_time = -1.0;
+  rows[2].baseline_flight_time = 26.0;
   const Summary s = Summarize(rows);
   EXPECT_EQ(s.encounters, 4);
   EXPECT_EQ(s.violations, 1);
   EXPECT_DOUBLE_EQ(s.violation_rate, 0.25);
-  EXPECT_EQ(s.with_activation, 1);
-  EXPECT_DOUBLE_EQ(s.mean_navigation_delay, 1.0);
+  EXPECT_EQ(s.with_activation, 2);
+  EXPECT_DOUBLE_EQ(s.mean_navigation_delay, 4.0 / 3.0);  // rows 0, 1, 3
   EXPECT_DOUBLE_EQ(s.mean_navigation_delay_active, 4.0);
   EXPECT_EQ(s.not_arrived, 1);
   EXPECT_DOUBLE_EQ(s.min_separation_min, 10.0);

@@ -88,20 +88,20 @@ void CampaignParams::Validate() const {
   }
 }
 
+std::uint64_t EncounterSeed(const CampaignParams& params, long index) {
+  return Mix(Mix(params.seed) ^ static_cast<std::uint64_t>(index));
+}
+
 Encounter MakeEncounter(const CampaignParams& params, long index) {
   Encounter e;
   EncounterDraw& d = e.draw;
   d.index = index;
-  d.seed = Mix(Mix(params.seed) ^ static_cast<std::uint64_t>(index));
+  d.seed = EncounterSeed(params, index);
   dynamics::GaussianNoise rng(d.seed);
-  // The draws, always in this order.
+  // The draws, always in this order: the settings, then the geometry.
   d.max_acceleration = Draw(params.max_acceleration, rng);
   d.quad_speed = Draw(params.quad_speed, rng);
   d.quad_course = 360.0 * rng.Uniform();
-  d.relative_course = Draw(params.relative_course, rng);
-  const double heli_speed = Draw(params.helicopter_speed, rng);
-  d.miss_distance = Draw(params.miss_distance, rng);
-  d.cpa_time = Draw(params.cpa_time, rng);
   d.latency = Draw(params.latency, rng);
   d.position_sigma = Draw(params.position_sigma, rng);
   d.wind_speed = Draw(params.wind_speed, rng);
@@ -111,12 +111,9 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   safety::Scenario& sc = e.scenario;
   sc.name = std::string(ModelName(params.model)) + " encounter " + std::to_string(index);
   const Eigen::Vector2d own = d.quad_speed * Unit(d.quad_course);
-  const double leg_time = d.cpa_time + params.after_cpa;
   sc.start_ned = {0.0, 0.0, -params.altitude};
   sc.start_velocity_ned = {own.x(), own.y(), 0.0};
-  sc.waypoint_ned = {own.x() * leg_time, own.y() * leg_time, -params.altitude};
   sc.wind_ned = {d.wind_speed * std::cos(wind_course * kDeg), d.wind_speed * std::sin(wind_course * kDeg), 0.0};
-  sc.duration = leg_time + params.margin;
   sc.hybrid.control.position.cruise_speed = d.quad_speed;
   sc.hybrid.safety.max_acceleration = d.max_acceleration;
   sc.hybrid.safety.track.latency_mode = params.latency_mode;
@@ -128,41 +125,63 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.link.latency = d.latency;
   sc.link.position_sigma = d.position_sigma;
   sc.link.seed = Mix(noise_seed + 2);
-  sc.intruders.clear();
-  const Eigen::Vector2d own_at_cpa = own * d.cpa_time;
 
-  if (params.model == ModelKind::kAssumption) {
-    const Eigen::Vector2d heli = heli_speed * Unit(d.quad_course + d.relative_course);
-    const Eigen::Vector2d relative = own - heli;
-    const Eigen::Vector2d at_cpa = own_at_cpa + d.miss_distance * Normal(relative, own);
-    const Eigen::Vector2d at_start = at_cpa - heli * d.cpa_time;
-    sc.intruders.push_back({"HELI", 0xA00001, {at_start.x(), at_start.y(), -params.altitude}, {heli.x(), heli.y(), 0.0}});
-    d.helicopter_speed = heli_speed;
-    d.closing_speed = relative.norm();
-  } else {
-    // A sampled rotorcraft flight, turned and moved so that at cpa_time it flies the drawn
-    // relative course past the quadrotor's undisturbed position at the drawn miss distance.
-    const SampledTrack t = params.rotorcraft->SampleTrack(sc.duration + 1.0, rng, kRotorcraftMaxSpeed * 3600.0 / 1852.0);
-    const auto k = static_cast<std::size_t>(std::floor(d.cpa_time));
-    const double f = d.cpa_time - static_cast<double>(k);
-    const Eigen::Vector2d p0(t.north_m[k], t.east_m[k]), p1(t.north_m[k + 1], t.east_m[k + 1]);
-    const Eigen::Vector2d v_model = p1 - p0;  // the segment's velocity over its 1 s
-    const double turn = (d.quad_course + d.relative_course) * kDeg - std::atan2(v_model.y(), v_model.x());
-    const Eigen::Matrix2d rot = Eigen::Rotation2D<double>(turn).toRotationMatrix();
-    const Eigen::Vector2d heli = rot * v_model;
-    const Eigen::Vector2d relative = own - heli;
-    const Eigen::Vector2d at_cpa = own_at_cpa + d.miss_distance * Normal(relative, own);
-    const Eigen::Vector2d shift = at_cpa - rot * (p0 + f * v_model);
-    std::vector<dynamics::TrackSample> samples;
-    for (std::size_t i = 0; i < t.north_m.size(); ++i) {
-      const Eigen::Vector2d p = rot * Eigen::Vector2d(t.north_m[i], t.east_m[i]) + shift;
-      // Horizontal avoidance only: the helicopter is placed at the quadrotor's altitude.
-      samples.push_back({static_cast<double>(i), {p.x(), p.y(), -params.altitude}});
-      d.max_turn_rate = std::max(d.max_turn_rate, std::abs(t.turn_rate_dps[i]));
+  // The geometry, drawn again (from the same stream) until the aircraft start at least
+  // kMinStartRange apart: a slow overtake drawn to pass at cpa_time may otherwise start in
+  // formation, inside r_min, which no avoidance can help.
+  for (int attempt = 1;; ++attempt) {
+    if (attempt > 1000) {
+      throw std::runtime_error("MakeEncounter " + std::to_string(index) + ": no geometry starting " +
+                               std::to_string(kMinStartRange) + " m apart in 1000 draws");
     }
-    sc.recorded_intruders.push_back({"HELI", 0xA00001, std::make_shared<dynamics::RecordedTrack>(std::move(samples))});
-    d.helicopter_speed = heli.norm();
-    d.closing_speed = relative.norm();
+    d.relative_course = Draw(params.relative_course, rng);
+    const double heli_speed = Draw(params.helicopter_speed, rng);
+    d.miss_distance = Draw(params.miss_distance, rng);
+    d.cpa_time = Draw(params.cpa_time, rng);
+    const double leg_time = d.cpa_time + params.after_cpa;
+    sc.waypoint_ned = {own.x() * leg_time, own.y() * leg_time, -params.altitude};
+    sc.duration = leg_time + params.margin;
+    sc.intruders.clear();
+    sc.recorded_intruders.clear();
+    d.max_turn_rate = 0.0;
+    const Eigen::Vector2d own_at_cpa = own * d.cpa_time;
+    Eigen::Vector2d heli_at_start;
+    if (params.model == ModelKind::kAssumption) {
+      const Eigen::Vector2d heli = heli_speed * Unit(d.quad_course + d.relative_course);
+      const Eigen::Vector2d relative = own - heli;
+      const Eigen::Vector2d at_cpa = own_at_cpa + d.miss_distance * Normal(relative, own);
+      heli_at_start = at_cpa - heli * d.cpa_time;
+      sc.intruders.push_back(
+          {"HELI", 0xA00001, {heli_at_start.x(), heli_at_start.y(), -params.altitude}, {heli.x(), heli.y(), 0.0}});
+      d.helicopter_speed = heli_speed;
+      d.closing_speed = relative.norm();
+    } else {
+      // A sampled rotorcraft flight, turned and moved so that at cpa_time it flies the drawn
+      // relative course past the quadrotor's undisturbed position at the drawn miss distance.
+      const SampledTrack t = params.rotorcraft->SampleTrack(sc.duration + 1.0, rng, kRotorcraftMaxSpeed * 3600.0 / 1852.0);
+      const auto k = static_cast<std::size_t>(std::floor(d.cpa_time));
+      const double f = d.cpa_time - static_cast<double>(k);
+      const Eigen::Vector2d p0(t.north_m[k], t.east_m[k]), p1(t.north_m[k + 1], t.east_m[k + 1]);
+      const Eigen::Vector2d v_model = p1 - p0;  // the segment's velocity over its 1 s
+      const double turn = (d.quad_course + d.relative_course) * kDeg - std::atan2(v_model.y(), v_model.x());
+      const Eigen::Matrix2d rot = Eigen::Rotation2D<double>(turn).toRotationMatrix();
+      const Eigen::Vector2d heli = rot * v_model;
+      const Eigen::Vector2d relative = own - heli;
+      const Eigen::Vector2d at_cpa = own_at_cpa + d.miss_distance * Normal(relative, own);
+      const Eigen::Vector2d shift = at_cpa - rot * (p0 + f * v_model);
+      std::vector<dynamics::TrackSample> samples;
+      for (std::size_t i = 0; i < t.north_m.size(); ++i) {
+        const Eigen::Vector2d p = rot * Eigen::Vector2d(t.north_m[i], t.east_m[i]) + shift;
+        // Horizontal avoidance only: the helicopter is placed at the quadrotor's altitude.
+        samples.push_back({static_cast<double>(i), {p.x(), p.y(), -params.altitude}});
+        d.max_turn_rate = std::max(d.max_turn_rate, std::abs(t.turn_rate_dps[i]));
+      }
+      heli_at_start = samples.front().position_ned.head<2>();
+      sc.recorded_intruders.push_back({"HELI", 0xA00001, std::make_shared<dynamics::RecordedTrack>(std::move(samples))});
+      d.helicopter_speed = heli.norm();
+      d.closing_speed = relative.norm();
+    }
+    if (heli_at_start.norm() >= kMinStartRange) break;
   }
   if (params.kinematic) {
     d.wcert = 0.0;
@@ -178,9 +197,14 @@ namespace {
 // One run of a campaign scenario, sampled every kSample s instead of recorded step by step:
 // the smallest horizontal separation to any intruder while its motion is known, the first
 // arrival at the waypoint (within 1 m, below 0.5 m/s, as safety::ArrivalTime), the activations.
-// It stops at the arrival, or, while the safety mode has never been used, once every intruder
-// is past its closest approach by 10 s and more than 300 m away and opening (the encounter is
-// over; the route was never left).
+//
+// It stops before the scenario's end only when nothing can happen any more: outside the safety
+// mode, the quadrotor stays on the straight line from where it is to its waypoint (and hovers
+// there), and it can only leave it through an activation, which needs an intruder inside a
+// guarded set. So the run stops once, for the rest of the scenario, every intruder's known
+// motion stays farther from that line than FarRange(): twice the largest extent a guarded set
+// of the encounter can have, plus the tracking errors. With `need_arrival`, it also stops at
+// the arrival (the baseline: only its flight time is wanted).
 constexpr double kSample = 0.01;
 
 struct Run {
@@ -188,9 +212,29 @@ struct Run {
   double min_separation_time = 0.0;
   double arrival = -1.0;
   int activations = 0;
+  double stopped = 0.0;  // s, when the run ended
 };
 
-Run FlyScenario(const safety::Scenario& sc, double cpa_time, bool stop_when_clear) {
+double FarRange(const safety::Scenario& sc) {
+  const safety::SafetyParams& s = sc.hybrid.safety;
+  const double v = sc.WorstClosingSpeed();
+  // The guarded set's extent: the avoid set (v sqrt(2 r / a) along the relative velocity, r
+  // across), lifted by v (WCERT + latency), inflated; the tracks' errors are a few sigma, and a
+  // report up to `latency` old is a further v latency away.
+  const double reach = v * (std::sqrt(2.0 * s.min_separation / s.max_acceleration) + s.EffectiveReactionTime() +
+                            2.0 * sc.link.latency + 1.0) +
+                       s.min_separation + s.inflation + 10.0 * sc.link.position_sigma;
+  return 2.0 * reach + 200.0;
+}
+
+double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + u * ab)).norm();
+}
+
+Run FlyScenario(const safety::Scenario& sc, bool need_arrival) {
   sc.Validate();
   safety::HybridParams hp = sc.hybrid;
   hp.record_steps = false;
@@ -209,32 +253,44 @@ Run FlyScenario(const safety::Scenario& sc, double cpa_time, bool stop_when_clea
     for (const dynamics::AdsbReport& r : reports) hc.Deliver(r);
   }
   const automaton::ModeId safety_mode = hc.simulator().automaton().FindMode("safety");
+  const double far = FarRange(sc);
   Run run;
-  bool ever_safety = false;
-  std::vector<double> last_range(truth.size(), std::numeric_limits<double>::infinity());
   const long steps = static_cast<long>(std::ceil(sc.duration / kSample));
   for (long k = 0; k <= steps; ++k) {
-    const double t = std::min(sc.duration, k * kSample);
+    const double t = std::min(sc.duration, static_cast<double>(k) * kSample);
     hc.AdvanceTo(t);
+    run.stopped = t;
     const automaton::HybridState& st = hc.simulator().state();
     const Eigen::Vector3d p = st.x.head<3>();
-    ever_safety = ever_safety || st.mode == safety_mode;
-    bool all_clear = t > cpa_time + 10.0;
-    for (std::size_t i = 0; i < truth.size(); ++i) {
-      if (!truth[i].motion->Covers(t)) continue;
-      const double range = (p - truth[i].motion->StateAt(t).position_ned).head<2>().norm();
+    for (const safety::IntruderTruth& h : truth) {
+      if (!h.motion->Covers(t)) continue;
+      const double range = (p - h.motion->StateAt(t).position_ned).head<2>().norm();
       if (range < run.min_separation) {
         run.min_separation = range;
         run.min_separation_time = t;
       }
-      all_clear = all_clear && range > 300.0 && range > last_range[i];
-      last_range[i] = range;
     }
     if (run.arrival < 0.0 && (p - sc.waypoint_ned).norm() < 1.0 && st.x.segment<3>(dynamics::kVelocityIndex).norm() < 0.5) {
       run.arrival = t;
-      break;
+      if (need_arrival) break;
     }
-    if (stop_when_clear && !ever_safety && all_clear) break;
+    if (k % 100 != 0 || st.mode == safety_mode || truth.empty()) continue;  // check once a second, outside a maneuver
+    bool clear = true;
+    for (const safety::IntruderTruth& h : truth) {
+      // The intruder's rest of the run, every 0.5 s (it moves at most ~43 m between samples,
+      // inside the +200 m of FarRange).
+      for (double tau = t; clear && tau <= sc.duration + 0.25; tau += 0.5) {
+        const double at = std::min(tau, sc.duration);
+        if (!h.motion->Covers(at)) continue;
+        clear = DistanceToSegment(h.motion->StateAt(at).position_ned.head<2>(), p.head<2>(), sc.waypoint_ned.head<2>()) > far;
+      }
+    }
+    if (!clear) continue;
+    // A run that used the safety mode goes on to its arrival (the navigation delay needs it).
+    bool activated = false;
+    const automaton::EventLog& so_far = hc.simulator().events();
+    for (std::size_t i = 0; i < so_far.size() && !activated; ++i) activated = so_far.to(i) == safety_mode;
+    if (!activated || run.arrival >= 0.0) break;
   }
   const automaton::EventLog& ev = hc.simulator().events();
   for (std::size_t i = 0; i < ev.size(); ++i) run.activations += ev.to(i) == safety_mode ? 1 : 0;
@@ -246,7 +302,7 @@ Run FlyScenario(const safety::Scenario& sc, double cpa_time, bool stop_when_clea
 EncounterRow Fly(const Encounter& e) {
   EncounterRow row;
   row.draw = e.draw;
-  const Run run = FlyScenario(e.scenario, e.draw.cpa_time, true);
+  const Run run = FlyScenario(e.scenario, false);
   row.min_separation = run.min_separation;
   row.min_separation_time = run.min_separation_time;
   row.violation = run.min_separation < e.scenario.hybrid.safety.min_separation;
@@ -256,7 +312,7 @@ EncounterRow Fly(const Encounter& e) {
     safety::Scenario alone = e.scenario;
     alone.intruders.clear();
     alone.recorded_intruders.clear();
-    row.baseline_flight_time = FlyScenario(alone, e.draw.cpa_time, false).arrival;
+    row.baseline_flight_time = FlyScenario(alone, true).arrival;
     row.navigation_delay = (row.flight_time >= 0.0 && row.baseline_flight_time >= 0.0)
                                ? row.flight_time - row.baseline_flight_time
                                : 0.0;
@@ -299,6 +355,8 @@ std::optional<EncounterRow> ParseRow(const std::string& line) {
   }
   d.seed = seed;
   r.violation = violation == 1;
+  // Only FormatRow's own text: a row cut inside its last number ("-2.") parses, but is not it.
+  if (FormatRow(r) != line) return std::nullopt;
   return r;
 }
 
@@ -311,12 +369,13 @@ Summary Summarize(const std::vector<EncounterRow>& rows) {
   for (const EncounterRow& r : rows) {
     s.violations += r.violation ? 1 : 0;
     separations.push_back(r.min_separation);
-    delay += r.navigation_delay;
+    if (r.activations == 0 || (r.flight_time >= 0.0 && r.baseline_flight_time >= 0.0)) delay += r.navigation_delay;
+    const bool arrived = r.flight_time >= 0.0 && r.baseline_flight_time >= 0.0;
     if (r.activations > 0) {
       ++s.with_activation;
-      delay_active += r.navigation_delay;
+      if (arrived) delay_active += r.navigation_delay;
+      if (!arrived) ++s.not_arrived;
     }
-    if (r.activations > 0 && r.flight_time < 0.0) ++s.not_arrived;
   }
   s.violation_rate = static_cast<double>(s.violations) / static_cast<double>(s.encounters);
   const Interval ci = ClopperPearson(s.violations, s.encounters);
@@ -324,8 +383,11 @@ Summary Summarize(const std::vector<EncounterRow>& rows) {
   s.rate_upper = ci.upper;
   s.min_separation_min = *std::min_element(separations.begin(), separations.end());
   for (double q : {0.001, 0.01, 0.05, 0.5}) s.min_separation_quantiles.emplace_back(q, Quantile(separations, q));
-  s.mean_navigation_delay = delay / static_cast<double>(s.encounters);
-  s.mean_navigation_delay_active = s.with_activation > 0 ? delay_active / static_cast<double>(s.with_activation) : 0.0;
+  // Encounters without activation never left their route (delay 0); those with one count when
+  // both flights arrived.
+  const long timed = s.with_activation - s.not_arrived;
+  s.mean_navigation_delay = delay / static_cast<double>(s.encounters - s.not_arrived);
+  s.mean_navigation_delay_active = timed > 0 ? delay_active / static_cast<double>(timed) : 0.0;
   return s;
 }
 

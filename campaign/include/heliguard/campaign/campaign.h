@@ -26,6 +26,10 @@ ModelKind ParseModel(const std::string& name);  ///< "assumption" or "rotorcraft
 /// limit), m/s.
 inline constexpr double kRotorcraftMaxSpeed = 165.0 * 1852.0 / 3600.0;
 
+/// Encounters start with the aircraft at least this far apart, m (the geometry is drawn again
+/// otherwise: a slow overtake drawn to pass at cpa_time could start inside r_min).
+inline constexpr double kMinStartRange = 200.0;
+
 /// A uniform range [lo, hi].
 struct Range {
   double lo = 0.0, hi = 0.0;
@@ -91,6 +95,8 @@ struct Encounter {
 };
 /// Pure in (params, i): the same encounter on every machine, rank and thread.
 Encounter MakeEncounter(const CampaignParams& params, long index);
+/// The seed of encounter i (EncounterDraw::seed), without drawing it.
+std::uint64_t EncounterSeed(const CampaignParams& params, long index);
 
 /// One encounter's result.
 struct EncounterRow {
@@ -108,9 +114,11 @@ struct EncounterRow {
 
 /// Flies encounter `e`, sampled every 10 ms (the separation's error is below 1 cm at the
 /// campaign's closing speeds: half a sample spacing of at most 1.2 m, squared, over 2 r_min).
-/// A run without activation stops once the helicopter is past, 300 m away and opening; a run
-/// with one goes on to the arrival, and the baseline (the same leg alone) is flown for the
-/// navigation delay.
+/// The run ends at the scenario's end, or earlier once no intruder can come near again:
+/// outside a maneuver, when the rest of every intruder's known motion stays farther from the
+/// quadrotor's remaining straight leg than twice the largest guarded set it could trigger (and,
+/// after an activation, once the quadrotor has arrived). After an activation the same leg is
+/// flown alone, to its arrival, for the navigation delay.
 EncounterRow Fly(const Encounter& e);
 
 /// The result file: a header line, then one line per encounter (any order), each ending in
@@ -129,8 +137,8 @@ struct Summary {
   long with_activation = 0;
   double min_separation_min = 0.0;
   std::vector<std::pair<double, double>> min_separation_quantiles;  ///< (q, m) at 0.001, 0.01, 0.05, 0.5
-  double mean_navigation_delay = 0.0;       ///< s, over all encounters
-  double mean_navigation_delay_active = 0.0;  ///< s, over those with an activation
+  double mean_navigation_delay = 0.0;       ///< s, over all encounters but those not arrived
+  double mean_navigation_delay_active = 0.0;  ///< s, over those with an activation that arrived
   long not_arrived = 0;  ///< encounters with an activation whose quadrotor did not reach its waypoint within the run
 };
 /// Throws std::invalid_argument for no rows.
