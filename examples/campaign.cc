@@ -454,11 +454,11 @@ void WriteOutputs(const fs::path& dir, const Setup& setup, const std::vector<hc:
      << " model)'\nset xlabel 'minimum separation (m)'\nset ylabel 'encounters'\nbinwidth = 5\n"
      << "bin(x) = binwidth * floor(x / binwidth) + binwidth / 2.0\nset boxwidth binwidth\nset style fill solid 0.5\n"
      << "set arrow 1 from " << r_min << ", graph 0 to " << r_min << ", graph 1 nohead lw 2 lc rgb 'red'\n"
-     << "set label 1 'r_min' at " << r_min + 2 << ", graph 0.95 tc rgb 'red'\n"
+     << "set label 1 'r_min' at " << r_min + 2 << ", graph 0.95 tc rgb 'red' noenhanced\n"
      << "plot '" << data << "' skip 1 u (bin($16)):(1.0) smooth freq w boxes lc rgb '#1f77b4' notitle\n"
      << "unset arrow 1\nunset label 1\n"
      << "set output '" << out.External("violations.png").string() << "'\n"
-     << "set title 'Encounters by relative course and closing speed (red: separation below r_min)'\n"
+     << "set title 'Encounters by relative course and closing speed (red: separation below r_min)' noenhanced\n"
      << "set xlabel 'relative course, helicopter minus quadrotor (deg)'\nset ylabel 'closing speed (m/s)'\n"
      << "set key outside right\n"
      << "plot '" << data << "' skip 1 u 7:10 w p pt 7 ps 0.3 lc rgb '#9fb7d0' t 'encounters'";
@@ -466,9 +466,11 @@ void WriteOutputs(const fs::path& dir, const Setup& setup, const std::vector<hc:
   if (s.violations > 0) gp << ", \\\n     '' skip 1 u 7:($18 > 0 ? $10 : 1/0) w p pt 7 ps 1.0 lc rgb 'red' t 'violations'";
   gp << "\nset output '" << out.External("navigation_delay.png").string() << "'\n"
      << "set title 'Navigation delay of the encounters with an activation (" << s.with_activation << ")'\n"
-     << "set xlabel 'extra flight time to the waypoint (s)'\nset ylabel 'encounters'\nunset key\nbinwidth = 1\n";
+     << "set xlabel 'extra flight time to the waypoint (s)'\nset ylabel 'encounters'\nunset key\nbinwidth = 1\n"
+     << "set boxwidth binwidth\n";
   if (s.with_activation > 0) {
-    gp << "plot '" << data << "' skip 1 u ($19 > 0 ? bin($22) : 1/0):(1.0) smooth freq w boxes lc rgb '#2ca02c' notitle\n";
+    // Every row is binned (smooth freq needs defined x); only those with an activation count.
+    gp << "plot '" << data << "' skip 1 u (bin($22)):($19 > 0 ? 1.0 : 0.0) smooth freq w boxes lc rgb '#2ca02c' notitle\n";
   } else {
     gp << "set label 1 'no encounter used the safety mode' at graph 0.3, graph 0.5\nplot [0:1] [0:1] -1 notitle\n";
   }

@@ -249,6 +249,11 @@ EncounterModel EncounterModel::Parse(std::string_view text, const std::string& s
     }
     m.steps_.push_back({j, current, current});
   }
+  // Sampled in the network's topological order, in case a "(t+1)" variable has another as a parent.
+  std::stable_sort(m.steps_.begin(), m.steps_.end(), [&t](const Step& a, const Step& b) {
+    const auto pos = [&t](int v) { return std::find(t.order.begin(), t.order.end(), v) - t.order.begin(); };
+    return pos(a.next) < pos(b.next);
+  });
   const Section& b = p.Get("boundaries");
   if (static_cast<int>(b.lines.size()) != n) {
     p.Fail(b.header_line, "boundaries has " + std::to_string(b.lines.size()) + " lines, expected one per initial variable (" +

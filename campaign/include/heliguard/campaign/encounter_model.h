@@ -35,7 +35,9 @@ struct BayesianNetwork {
   /// (lowest-index) parent varies fastest.
   long Configuration(int j, const std::vector<int>& values) const;
   /// Draws a bin of j given its parents' bins: categorical on the counts (no prior); a
-  /// configuration never seen (all counts zero) draws uniformly.
+  /// configuration never seen (all counts zero) draws uniformly (the model's MATLAB code adds a
+  /// Dirichlet(1) prior in em_sample, or takes the first bin with none: a choice either way, for
+  /// configurations the data never saw).
   int Sample(int j, const std::vector<int>& values, dynamics::GaussianNoise& rng) const;
 };
 
@@ -76,7 +78,9 @@ class EncounterModel {
   /// network once, then each second the transition network for the rates (a bin that changes
   /// gets a new value in it; one that stays is redrawn within the bin with the variable's
   /// resample rate, else kept); speed, heading and altitude integrate the rates (explicit
-  /// Euler, 1 s). A sample whose speed leaves (0, max_speed_kt) is redrawn whole (the model's
+  /// Euler, 1 s; the altitude is integrated but not checked against the ground, as the
+  /// campaign flies helicopters at the quadrotor's altitude). A sample whose speed leaves
+  /// (0, max_speed_kt) is redrawn whole (the model's
   /// sampler uses 300 kt; its repository keeps rotorcraft below 165 kt), at most 1000 times
   /// (then std::runtime_error). Deterministic in `rng`.
   SampledTrack SampleTrack(double duration, dynamics::GaussianNoise& rng, double max_speed_kt = 300.0) const;

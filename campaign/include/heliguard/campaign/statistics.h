@@ -6,7 +6,8 @@
 namespace heliguard::campaign {
 
 /// The regularized incomplete beta function I_x(a, b), a, b > 0, x in [0, 1] (continued
-/// fraction, relative accuracy ~1e-14). Throws std::invalid_argument out of the domain.
+/// fraction; relative accuracy ~1e-13 for a, b below 1e3, ~1e-10 near 1e5, 1e-7 near 1e9, from
+/// the lgamma differences). Throws std::invalid_argument out of the domain.
 double RegularizedIncompleteBeta(double x, double a, double b);
 
 /// The Clopper-Pearson ("exact") interval for a binomial proportion: `k` successes in `n`
