@@ -212,6 +212,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   p.model = hc::ParseModel(cli.String("model"));
   p.seed = static_cast<std::uint64_t>(cli.Integer("seed", 0, 1 << 30));
   p.kinematic = cli.Switch("kinematic");
+  p.compensate_drag = cli.Switch("compensate-drag");
   const std::string ranges = ApplyRanges(cli.String("ranges"), p);
   std::string model_file;
   if (p.model == hc::ModelKind::kRotorcraft) {
@@ -247,7 +248,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   std::ostringstream id;
   id << "heliguard campaign v2; model " << hc::ModelName(p.model)
      << (model_file.empty() ? "" : " (file content " + ContentHash(model_file) + ")") << "; seed " << p.seed << "; "
-     << (p.kinematic ? "kinematic" : "wcert table content " + ContentHash(s.wcert_source)) << "; ranges " << ranges;
+     << (p.kinematic ? "kinematic" : "wcert table content " + ContentHash(s.wcert_source)) << (p.compensate_drag ? "; maneuver compensates drag" : "") << "; ranges " << ranges;
   s.identity = id.str();
   return s;
 }
@@ -583,6 +584,7 @@ int main(int argc, char** argv) {
   cli.AddValue("threads", "", "worker threads per rank; empty: all cores (1 per rank under MPI)");
   cli.AddValue("wcert-table", "", "WCERT table (.json from wcert_table); empty: computed for the campaign's grid");
   cli.AddSwitch("kinematic", "the purely kinematic boundary: WCERT 0 and no inflation");
+  cli.AddSwitch("compensate-drag", "experimental: the maneuver also cancels the drag of the ground velocity");
   cli.AddValue("ranges", "",
                "overrides of the drawn ranges, \"name=lo,hi;...\": helicopter_speed (10,70 m/s), relative_course "
                "(-180,180 deg), miss_distance (-100,100 m), cpa_time (15,25 s), quad_speed (5,28.3 m/s), latency "

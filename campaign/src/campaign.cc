@@ -120,6 +120,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.hybrid.safety.max_latency = params.latency.hi;
   sc.hybrid.safety.inflation = params.kinematic ? 0.0 : params.inflation;
   sc.hybrid.safety.speed_quantum = params.speed_quantum;
+  sc.hybrid.safety.compensate_drag = params.compensate_drag;
   sc.hybrid.gps_sigma = d.position_sigma;
   sc.hybrid.seed = Mix(noise_seed + 1);
   sc.link.latency = d.latency;

@@ -78,8 +78,16 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   });
   automaton_.AddMode(std::make_shared<PlantMode>("safety", plant_, wind_.get()));
   laws_.push_back([this](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
-    const hd::AttitudeReference ref = safety_.AttitudeFor(
-        d[kHeading], params_.safety.max_acceleration, x[hd::kAttitudeIndex + 2], fc.target_yaw());
+    double heading = d[kHeading], acceleration = params_.safety.max_acceleration;
+    if (params_.safety.compensate_drag) {
+      const Eigen::Vector2d f = acceleration * Eigen::Vector2d(std::cos(heading), std::sin(heading)) +
+                                (params_.quad.translational_drag / params_.quad.mass) *
+                                    Eigen::Vector2d(x.segment<2>(hd::kVelocityIndex));
+      const double limit = std::sqrt(3.0) * hd::kGravity;  // tilt of 60 deg at 2 m g of thrust
+      heading = std::atan2(f.y(), f.x());
+      acceleration = std::min(f.norm(), limit);
+    }
+    const hd::AttitudeReference ref = safety_.AttitudeFor(heading, acceleration, x[hd::kAttitudeIndex + 2], fc.target_yaw());
     SetMotors(fc.TrackAttitudeHoldingAltitude(x, ref, d[kAltitude]).motors, d);
   });
 

@@ -62,6 +62,7 @@ struct CampaignParams {
   /// boundary rises with speed); coarser than a single encounter's 0.5 m/s, because a
   /// maneuvering quadrotor sweeps its relative speed and every new value is a CGAL build.
   double speed_quantum = 2.0;
+  bool compensate_drag = false;  ///< safety::SafetyParams::compensate_drag (experimental)
   std::shared_ptr<const EncounterModel> rotorcraft;  ///< required for kRotorcraft
 
   /// Throws std::invalid_argument naming a range that is empty, reversed or out of bounds, a

@@ -31,6 +31,11 @@ struct SafetyParams {
   /// speed, so the rounding is conservative, and a steady encounter rebuilds (CGAL, ~2.4 ms)
   /// only when the speed really changes.
   double speed_quantum = 0.5;
+  /// Experimental (off: the paper's maneuver). The maneuver also cancels the translational drag
+  /// of the ownship's ground velocity (the wind is not known to it), within a horizontal specific
+  /// force of sqrt(3) g, so that the closed form's constant-velocity-plus-a_max holds better in
+  /// cruise. The WCERT tables are computed without it.
+  bool compensate_drag = false;
   TrackParams track;
 
   /// Throws std::invalid_argument naming the first field out of range.
