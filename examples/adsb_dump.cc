@@ -14,6 +14,7 @@
 #include <string>
 
 #include "support/cli.h"
+#include "support/traffic_format.h"
 
 namespace {
 
@@ -26,14 +27,7 @@ void Field(const std::optional<double>& v, const char* format) {
 }
 
 int Run(const ex::CommandLine& cli, const std::string& path) {
-  ht::Format format;
-  if (!cli.String("format").empty()) {
-    format = ht::ParseFormat(cli.String("format"));
-  } else if (const auto guessed = ht::FormatFromPath(path)) {
-    format = *guessed;
-  } else {
-    throw ex::UsageError("cannot tell the format of " + path + " from its name (.gdl90, .tlog or .csv): give --format");
-  }
+  const ht::Format format = ex::ChooseFormat(cli.String("format"), path);
   const ht::TrafficLog log = ht::ReadTrafficFile(path, format);
   std::printf("time_s,address,callsign,latitude_deg,longitude_deg,altitude_m,ground_speed_mps,track_deg,"
               "vertical_rate_mps,on_ground,ownship\n");

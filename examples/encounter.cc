@@ -30,6 +30,7 @@
 #include "support/cli.h"
 #include "support/encounter_outputs.h"
 #include "support/output.h"
+#include "support/traffic_format.h"
 
 namespace {
 
@@ -43,15 +44,7 @@ namespace ex = heliguard::examples;
 // the console.
 std::string LoadTraffic(hs::Scenario& sc) {
   const hs::TrafficSource& src = sc.traffic;
-  ht::Format format;
-  if (!src.format.empty()) {
-    format = ht::ParseFormat(src.format);
-  } else if (const auto guessed = ht::FormatFromPath(src.file)) {
-    format = *guessed;
-  } else {
-    throw ex::UsageError("cannot tell the format of " + src.file +
-                         " from its name (.gdl90, .tlog or .csv): give --format gdl90|mavlink|opensky");
-  }
+  const ht::Format format = ex::ChooseFormat(src.format, src.file);
   const ht::TrafficLog log = ht::ReadTrafficFile(src.file, format);
   std::optional<ht::Geodetic> reference;
   std::string reference_source = "given";

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "support/cli.h"
+#include "support/traffic_format.h"
 
 namespace {
 
@@ -75,14 +76,7 @@ void Fly(const Aircraft& a, const ht::LocalNed& frame, double start_time, double
 int Run(const ex::CommandLine& cli) {
   const std::string path = cli.String("out");
   if (path.empty()) throw ex::UsageError("--out FILE is required");
-  ht::Format format;
-  if (!cli.String("format").empty()) {
-    format = ht::ParseFormat(cli.String("format"));
-  } else if (const auto guessed = ht::FormatFromPath(path)) {
-    format = *guessed;
-  } else {
-    throw ex::UsageError("cannot tell the format from " + path + " (.gdl90, .tlog or .csv): give --format");
-  }
+  const ht::Format format = ex::ChooseFormat(cli.String("format"), path);
   const std::vector<double> ref = cli.Numbers("reference", 3);
   const ht::LocalNed frame({ref[0], ref[1], ref[2]});
   const double start = cli.Number("start-time", 946684800.0, 4102444800.0);

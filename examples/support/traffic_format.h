@@ -1,0 +1,22 @@
+// The wire format of a traffic file, for the programs that read or write one.
+#pragma once
+
+#include <heliguard/traffic/record.h>
+#include <heliguard/traffic/traffic_log.h>
+
+#include <string>
+
+#include "cli.h"
+
+namespace heliguard::examples {
+
+/// `name` (a --format value or a scenario's) when given, else what `path`'s extension says;
+/// a UsageError naming the file when neither tells.
+inline traffic::Format ChooseFormat(const std::string& name, const std::string& path) {
+  if (!name.empty()) return traffic::ParseFormat(name);
+  if (const auto guessed = traffic::FormatFromPath(path)) return *guessed;
+  throw UsageError("cannot tell the format of " + path +
+                   " from its name (.gdl90, .tlog or .csv): give --format gdl90|mavlink|opensky");
+}
+
+}  // namespace heliguard::examples
