@@ -15,16 +15,23 @@
 namespace heliguard::traffic {
 namespace {
 
-template <typename Message>
-void Collect(TrafficLog& log, std::vector<Message>&& messages) {
+// Runs a decoder over the whole stream and keeps what it decoded (`take` is its Take...()),
+// counting reports without a valid position as no_position.
+template <typename Decoder, typename Take>
+void Drain(TrafficLog& log, Decoder& d, std::span<const std::uint8_t> bytes, Take take) {
+  d.Feed(bytes);
+  d.Finish();
+  const auto messages = (d.*take)();
   log.records.reserve(log.records.size() + messages.size());
-  for (const Message& m : messages) {
+  for (const auto& m : messages) {
     if (!HasPosition(m)) {
       log.skipped.Add(SkipReason::kNoPosition);
       continue;
     }
     log.records.push_back(ToRecord(m));
   }
+  log.decoded = d.decoded();
+  log.skipped += d.skipped();
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
@@ -43,29 +50,18 @@ TrafficLog DecodeTraffic(std::span<const std::uint8_t> bytes, Format format) {
   switch (format) {
     case Format::kGdl90: {
       gdl90::Decoder d;
-      d.Feed(bytes);
-      d.Finish();
-      Collect(log, d.TakeTraffic());
-      log.decoded = d.decoded();
-      log.skipped += d.skipped();
+      Drain(log, d, bytes, &gdl90::Decoder::TakeTraffic);
       break;
     }
     case Format::kMavlink: {
       mavlink::Decoder d;
-      d.Feed(bytes);
-      d.Finish();
-      Collect(log, d.TakeVehicles());
-      log.decoded = d.decoded();
-      log.skipped += d.skipped();
+      Drain(log, d, bytes, &mavlink::Decoder::TakeVehicles);
       break;
     }
     case Format::kOpenSky: {
       opensky::Reader r;
-      r.Feed(bytes);
-      r.Finish();
-      Collect(log, r.TakeStates());
-      log.decoded = r.decoded();
-      log.skipped += r.skipped();
+      Drain(log, r, bytes, &opensky::Reader::TakeStates);
+      log.header_error = r.header_error();
       break;
     }
   }
@@ -212,13 +208,9 @@ TrafficLog ReadTrafficFile(const std::string& path, Format format) {
   if (!in) throw std::runtime_error(path + ": cannot open for reading");
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw std::runtime_error(path + ": read error");
-  if (format == Format::kOpenSky) {
-    opensky::Reader probe;  // the header decides whether the file is usable at all
-    probe.Feed(bytes);
-    probe.Finish();
-    if (!probe.header_error().empty()) throw std::invalid_argument(path + ": " + probe.header_error());
-  }
-  return DecodeTraffic(bytes, format);
+  TrafficLog log = DecodeTraffic(bytes, format);
+  if (!log.header_error.empty()) throw std::invalid_argument(path + ": " + log.header_error);
+  return log;
 }
 
 std::optional<Geodetic> FirstPosition(const std::vector<TrafficRecord>& records) {

@@ -22,6 +22,8 @@ struct TrafficLog {
   long decoded = 0;   ///< messages or rows decoded (GDL90 Heartbeats included)
   long bytes = 0;     ///< input size
   SkipCounts skipped;
+  /// OpenSky: why the header cannot be used (opensky::Reader::header_error), else empty.
+  std::string header_error;
 };
 
 /// Decodes a whole stream. Never throws for its content: what cannot be used is in `skipped`
