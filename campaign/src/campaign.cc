@@ -197,7 +197,7 @@ namespace {
 
 // One run of a campaign scenario, sampled every kSample s instead of recorded step by step:
 // the smallest horizontal separation to any intruder while its motion is known, the first
-// arrival at the waypoint (within 1 m, below 0.5 m/s, as safety::ArrivalTime), the activations.
+// arrival at the waypoint (safety::Arrived, as safety::ArrivalTime uses), the activations.
 //
 // It stops before the scenario's end only when nothing can happen any more: outside the safety
 // mode, the quadrotor stays on the straight line from where it is to its waypoint (and hovers
@@ -241,18 +241,9 @@ Run FlyScenario(const safety::Scenario& sc, bool need_arrival) {
   hp.record_steps = false;
   const auto wind = std::make_shared<dynamics::ConstantWind>(sc.wind_ned);
   safety::HybridController hc(hp, sc.waypoint_ned, wind);
-  dynamics::QuadrotorState x0 = dynamics::RestState(sc.start_ned);
-  dynamics::Velocity(x0) = sc.start_velocity_ned;
-  hc.Start(x0);
+  hc.Start(safety::StartState(sc));
   const std::vector<safety::IntruderTruth> truth = sc.Intruders();
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    dynamics::AdsbLinkParams link = sc.link;
-    link.seed = sc.link.seed + 7919 * i;  // as RunScenario: independent noise per aircraft
-    dynamics::AdsbLink adsb(link, {truth[i].address, truth[i].callsign});
-    std::vector<dynamics::AdsbReport> reports;
-    adsb.Poll(sc.duration, *truth[i].motion, reports);
-    for (const dynamics::AdsbReport& r : reports) hc.Deliver(r);
-  }
+  safety::DeliverReports(sc, truth, hc);
   const automaton::ModeId safety_mode = hc.simulator().automaton().FindMode("safety");
   const double far = FarRange(sc);
   Run run;
@@ -271,7 +262,7 @@ Run FlyScenario(const safety::Scenario& sc, bool need_arrival) {
         run.min_separation_time = t;
       }
     }
-    if (run.arrival < 0.0 && (p - sc.waypoint_ned).norm() < 1.0 && st.x.segment<3>(dynamics::kVelocityIndex).norm() < 0.5) {
+    if (run.arrival < 0.0 && safety::Arrived(p, st.x.segment<3>(dynamics::kVelocityIndex), sc.waypoint_ned)) {
       run.arrival = t;
       if (need_arrival) break;
     }

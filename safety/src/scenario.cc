@@ -22,13 +22,33 @@ void RequireFinite(const char* field, const Eigen::Vector3d& v) {
   }
 }
 
+}  // namespace
+
 dynamics::QuadrotorState StartState(const Scenario& s) {
   dynamics::QuadrotorState x = dynamics::RestState(s.start_ned);
   dynamics::Velocity(x) = s.start_velocity_ned;
   return x;
 }
 
-}  // namespace
+long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& truth, HybridController& controller) {
+  long delivered = 0;
+  std::vector<dynamics::AdsbReport> reports;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    dynamics::AdsbLinkParams link = scenario.link;
+    link.seed = scenario.link.seed + 7919 * i;  // independent noise per aircraft
+    dynamics::AdsbLink adsb(link, {truth[i].address, truth[i].callsign});
+    reports.clear();
+    adsb.Poll(scenario.duration, *truth[i].motion, reports);
+    for (const dynamics::AdsbReport& r : reports) controller.Deliver(r);
+    delivered += static_cast<long>(reports.size());
+  }
+  return delivered;
+}
+
+bool Arrived(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, const Eigen::Vector3d& waypoint,
+             double radius, double speed) {
+  return (position - waypoint).norm() < radius && velocity.norm() < speed;
+}
 
 void Scenario::Validate() const {
   RequireFinite("start_ned", start_ned);
@@ -134,7 +154,7 @@ double ArrivalTime(const automaton::Trajectory& tr, const Eigen::Vector3d& waypo
                    double speed) {
   for (std::size_t i = 0; i < tr.size(); ++i) {
     const auto x = tr.state(i);
-    if ((x.head<3>() - waypoint).norm() < radius && x.segment<3>(dynamics::kVelocityIndex).norm() < speed) {
+    if (Arrived(x.head<3>(), x.segment<3>(dynamics::kVelocityIndex), waypoint, radius, speed)) {
       return tr.time(i);
     }
   }
@@ -160,15 +180,7 @@ EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridCont
   controller->Start(StartState(scenario));
   controller->ReserveUntil(scenario.duration);
   const std::vector<IntruderTruth> truth = scenario.Intruders();
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    dynamics::AdsbLinkParams link = scenario.link;
-    link.seed = scenario.link.seed + 7919 * i;  // independent noise per aircraft
-    dynamics::AdsbLink adsb(link, {truth[i].address, truth[i].callsign});
-    std::vector<dynamics::AdsbReport> reports;
-    adsb.Poll(scenario.duration, *truth[i].motion, reports);
-    for (const dynamics::AdsbReport& r : reports) controller->Deliver(r);
-    result.reports_delivered += static_cast<long>(reports.size());
-  }
+  result.reports_delivered = DeliverReports(scenario, truth, *controller);
   controller->AdvanceTo(scenario.duration);
 
   const automaton::Trajectory& tr = controller->simulator().trajectory();

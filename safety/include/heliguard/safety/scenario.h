@@ -109,6 +109,18 @@ struct EncounterResult {
 EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller,
                             bool with_baseline = true);
 
+/// The quadrotor's state at t = 0: at start_ned, level, moving at start_velocity_ned.
+dynamics::QuadrotorState StartState(const Scenario& scenario);
+
+/// Hears every intruder of `truth` through the scenario's ADS-B link (independent noise per
+/// aircraft) for the whole run and delivers the reports to `controller` (after Start()).
+/// Returns how many were delivered.
+long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& truth, HybridController& controller);
+
+/// Whether the quadrotor is arrived: within `radius` m of `waypoint` and slower than `speed` m/s.
+bool Arrived(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, const Eigen::Vector3d& waypoint,
+             double radius = 1.0, double speed = 0.5);
+
 /// The time at which a trajectory first arrives (within `radius` m of `waypoint`, slower than
 /// `speed` m/s), or -1.
 double ArrivalTime(const automaton::Trajectory& trajectory, const Eigen::Vector3d& waypoint,
