@@ -7,13 +7,13 @@
 #include <cstdint>
 #include <span>
 
+#include "require.h"
+
 namespace gdl90 = heliguard::traffic::gdl90;
 
 namespace {
 
-void Require(bool ok) {
-  if (!ok) __builtin_trap();
-}
+using heliguard::fuzz::Require;
 
 struct Outcome {
   std::size_t traffic = 0, heartbeats = 0;

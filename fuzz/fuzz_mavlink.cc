@@ -8,15 +8,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+
+#include "require.h"
 #include <vector>
 
 namespace mavlink = heliguard::traffic::mavlink;
 
 namespace {
 
-void Require(bool ok) {
-  if (!ok) __builtin_trap();
-}
+using heliguard::fuzz::Require;
 
 struct Outcome {
   std::size_t vehicles = 0;

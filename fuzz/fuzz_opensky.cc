@@ -8,13 +8,13 @@
 #include <span>
 #include <string>
 
+#include "require.h"
+
 namespace opensky = heliguard::traffic::opensky;
 
 namespace {
 
-void Require(bool ok) {
-  if (!ok) __builtin_trap();
-}
+using heliguard::fuzz::Require;
 
 struct Outcome {
   std::vector<opensky::StateVector> states;
