@@ -12,14 +12,10 @@ namespace {
 
 namespace hc = heliguard::campaign;
 
+// The campaign's default: the flight-condition table shipped in campaign/data/wcert.
 std::shared_ptr<const heliguard::safety::WcertTable> Table() {
-  static const auto table = [] {
-    heliguard::safety::WcertGrid g;
-    g.v_min = 5.0;
-    g.v_max = 115.0;
-    return std::make_shared<const heliguard::safety::WcertTable>(heliguard::safety::ComputeWcertTable(
-        heliguard::safety::WcertConfiguration::kRotationalInertiaDrag, g, 0.05, 0.0, 2));
-  }();
+  static const auto table =
+      std::make_shared<const heliguard::safety::WcertTable>(heliguard::safety::WcertTable::Read(HELIGUARD_WCERT_TABLE));
   return table;
 }
 

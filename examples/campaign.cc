@@ -212,7 +212,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   p.model = hc::ParseModel(cli.String("model"));
   p.seed = static_cast<std::uint64_t>(cli.Integer("seed", 0, 1 << 30));
   p.kinematic = cli.Switch("kinematic");
-  p.compensate_drag = cli.Switch("compensate-drag");
+  p.compensate_drag = !cli.Switch("paper-maneuver");
   const std::string ranges = ApplyRanges(cli.String("ranges"), p);
   std::string model_file;
   if (p.model == hc::ModelKind::kRotorcraft) {
@@ -222,11 +222,16 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   if (p.kinematic) {
     if (!cli.String("wcert-table").empty()) throw ex::UsageError("--kinematic and --wcert-table exclude each other");
     s.wcert_source = "none: the purely kinematic boundary (WCERT 0, no inflation)";
-  } else if (!cli.String("wcert-table").empty()) {
-    p.wcert_table = std::make_shared<const hs::WcertTable>(hs::WcertTable::Read(cli.String("wcert-table")));
-    s.wcert_source = cli.String("wcert-table");
+  } else if (!cli.String("wcert-table").empty() || p.compensate_drag) {
+    // The drag-compensating maneuver: the flight-condition table shipped in campaign/data/wcert
+    // (or the one named).
+    const std::string table = cli.String("wcert-table").empty() ? HELIGUARD_DEFAULT_WCERT_TABLE : cli.String("wcert-table");
+    p.wcert_table = std::make_shared<const hs::WcertTable>(hs::WcertTable::Read(table));
+    s.wcert_source = table;
   } else {
-    // The RI + drag table over the campaign's whole range, computed once into DIR.
+    // The paper's maneuver and its table (RI + drag, at rest, head-on) over the campaign's
+    // range of a_max and closing speeds, computed once into DIR. It says nothing of cruise: the
+    // campaign flies it at the air speed 0 it covers.
     const fs::path json = out / "wcert_table.json";
     if (world.rank() == 0 && !fs::exists(json)) {
       hs::WcertGrid grid;
@@ -584,7 +589,8 @@ int main(int argc, char** argv) {
   cli.AddValue("threads", "", "worker threads per rank; empty: all cores (1 per rank under MPI)");
   cli.AddValue("wcert-table", "", "WCERT table (.json from wcert_table); empty: computed for the campaign's grid");
   cli.AddSwitch("kinematic", "the purely kinematic boundary: WCERT 0 and no inflation");
-  cli.AddSwitch("compensate-drag", "experimental: the maneuver also cancels the drag of the ground velocity");
+  cli.AddSwitch("paper-maneuver",
+                "fly the paper's maneuver (no drag compensation) with its at-rest table, computed into DIR unless --wcert-table");
   cli.AddValue("ranges", "",
                "overrides of the drawn ranges, \"name=lo,hi;...\": helicopter_speed (10,70 m/s), relative_course "
                "(-180,180 deg), miss_distance (-100,100 m), cpa_time (15,25 s), quad_speed (5,28.3 m/s), latency "

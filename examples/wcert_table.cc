@@ -2,6 +2,12 @@
 //
 //   wcert_table --config {kinematic,ri,ri_drag,ri_drag_delay,all} [--out DIR] [--delay S]
 //               [--a-min .. --a-max .. --a-step ..] [--v-min .. --v-max .. --v-step ..] [--threads N]
+//               [--airspeed-max S --airspeed-step S --directions N --boundary-points N --compensate-drag]
+//
+// The defaults are the paper's case (quadrotor at rest, head-on, boundary apex). With
+// --airspeed-max above 0 the tables also cover flight at air speeds 0..S (the worst of N
+// air-velocity headings and of the boundary points per node), for the paper's maneuver or the
+// drag-compensating one; the maps then show the worst over the air speeds.
 //
 // Writes DIR/wcert_<config>.csv and .json (the table encounter --wcert-table loads),
 // DIR/summary.json (per configuration: min and max WCERT, WCMMD at the four grid corners, wall
@@ -32,12 +38,15 @@ void Progress(const char* name, int done, int total, double elapsed) {
   if (done == total) std::fprintf(stderr, "\n");
 }
 
-// The table as gnuplot grid data: one block per a_max, blank lines between (v, a, WCERT, WCMMD).
+// The table as gnuplot grid data: one block per a_max, blank lines between (v, a, WCERT, WCMMD),
+// the worst over the air speeds.
 void WriteGrid(std::ofstream& out, const hs::WcertTable& t) {
   out << "# v_mps a_max_mps2 wcert_s wcmmd_m\n";
   for (int i = 0; i < t.grid.a_count(); ++i) {
     for (int j = 0; j < t.grid.v_count(); ++j) {
-      out << t.grid.v(j) << ' ' << t.grid.a(i) << ' ' << t.At(i, j) << ' ' << t.Wcmmd(i, j) << '\n';
+      int worst = 0;
+      for (int k = 1; k < t.grid.s_count(); ++k) worst = t.At(i, j, k) > t.At(i, j, worst) ? k : worst;
+      out << t.grid.v(j) << ' ' << t.grid.a(i) << ' ' << t.At(i, j, worst) << ' ' << t.Wcmmd(i, j, worst) << '\n';
     }
     out << '\n';
   }
@@ -58,8 +67,12 @@ void WriteMap(std::ofstream& gp, ex::OutputDir& out, const std::string& data, co
 int Run(const ex::CommandLine& cli) {
   hs::WcertGrid grid{cli.Number("a-min", 0.0, 100.0, true), cli.Number("a-max", 0.0, 100.0, true),
                      cli.Number("a-step", 0.0, 100.0, true), cli.Number("v-min", 0.0, 1000.0, true),
-                     cli.Number("v-max", 0.0, 1000.0, true), cli.Number("v-step", 0.0, 1000.0, true)};
+                     cli.Number("v-max", 0.0, 1000.0, true), cli.Number("v-step", 0.0, 1000.0, true),
+                     0.0, cli.Number("airspeed-max", 0.0, 200.0), cli.Number("airspeed-step", 0.0, 200.0, true)};
   grid.Validate();
+  const hs::WcertCoverage coverage{grid.s_max > 0.0 ? cli.Integer("directions", 2, 360) : 1,
+                                   cli.Integer("boundary-points", 1, 1000), cli.Switch("compensate-drag"),
+                                   cli.Number("max-wcert", 0.0, 60.0, true)};
   const double delay = cli.Number("delay", 0.0, 60.0);
   const int threads = cli.Integer("threads", 1, 256);
   std::vector<hs::WcertConfiguration> configs;
@@ -85,9 +98,9 @@ int Run(const ex::CommandLine& cli) {
     const double dt = (c == hs::WcertConfiguration::kRotationalInertia || c == hs::WcertConfiguration::kKinematic) ? 0.02 : 0.05;
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-    const hs::WcertTable table = hs::ComputeWcertTable(c, grid, dt, delay, threads, [&](int done, int total) {
-      Progress(name, done, total, elapsed());
-    });
+    const hs::WcertTable table = hs::ComputeWcertTable(
+        c, grid, dt, delay, threads, [&](int done, int total) { Progress(name, done, total, elapsed()); },
+        hs::WcertMethod::kFast, coverage);
     const double wall = elapsed();
     total_wall += wall;
     const std::string stem = std::string("wcert_") + name;
@@ -159,6 +172,12 @@ int main(int argc, char** argv) {
   cli.AddValue("v-min", "50", "smallest relative speed, m/s");
   cli.AddValue("v-max", "100", "largest relative speed, m/s");
   cli.AddValue("v-step", "2.5", "relative speed step, m/s");
+  cli.AddValue("airspeed-max", "0", "largest air speed of the ownship when the maneuver starts, m/s (0: at rest only)");
+  cli.AddValue("airspeed-step", "5", "air speed step, m/s");
+  cli.AddValue("directions", "12", "air-velocity headings per node (with --airspeed-max above 0)");
+  cli.AddValue("boundary-points", "1", "boundary points per node, th from 0 to th_c (1: th_c alone, the paper's)");
+  cli.AddValue("max-wcert", "5", "largest WCERT searched, s (a node that needs more fails the table)");
+  cli.AddSwitch("compensate-drag", "the drag-compensating maneuver (SafetyParams::compensate_drag)");
   cli.AddValue("threads", std::to_string(std::max(1u, std::thread::hardware_concurrency())), "worker threads");
   return ex::RunProgram("wcert_table", cli, argc, argv, Run);
 }

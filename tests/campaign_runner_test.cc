@@ -4,15 +4,24 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 namespace heliguard::campaign {
 namespace {
 
-// A coarse RI + drag table over the campaign's range (a 5..15 by 2.5, v 5..115 by 10): enough
-// for the lookups, cheap to compute in a test.
+// The campaign's default: the flight-condition table for the drag-compensating maneuver shipped
+// in campaign/data/wcert (TheShippedTableIsWhatTheCodeComputes checks it).
 std::shared_ptr<const safety::WcertTable> Table() {
+  static const auto table = std::make_shared<const safety::WcertTable>(safety::WcertTable::Read(HELIGUARD_WCERT_TABLE));
+  return table;
+}
+
+// The paper's table (RI + drag, at rest, head-on, boundary apex), coarse (a 5..15 by 2.5, v
+// 5..115 by 10): enough for the lookups, cheap to compute in a test.
+std::shared_ptr<const safety::WcertTable> PaperTable() {
   static const std::shared_ptr<const safety::WcertTable> table = [] {
     safety::WcertGrid g;
     g.a_step = 2.5;
@@ -23,6 +32,18 @@ std::shared_ptr<const safety::WcertTable> Table() {
         safety::ComputeWcertTable(safety::WcertConfiguration::kRotationalInertiaDrag, g, 0.05, 0.0, 2));
   }();
   return table;
+}
+
+// Flies encounters 0 .. n-1 on two threads; returns how many violated r_min.
+long Violations(const CampaignParams& p, long n) {
+  std::atomic<long> next{0}, violations{0};
+  auto work = [&] {
+    for (long i; (i = next.fetch_add(1)) < n;) violations += Fly(MakeEncounter(p, i)).violation ? 1 : 0;
+  };
+  std::thread other(work);
+  work();
+  other.join();
+  return violations.load();
 }
 
 CampaignParams Params(ModelKind model = ModelKind::kAssumption) {
@@ -68,7 +89,9 @@ TEST(CampaignTest, TheAssumptionGeometryIsAsDrawn) {
     const double course = std::atan2(h.velocity_ned.y(), h.velocity_ned.x()) - std::atan2(own.y(), own.x());
     EXPECT_NEAR(std::remainder(course * 180.0 / std::numbers::pi - d.relative_course, 360.0), 0.0, 1e-9);
     EXPECT_EQ(e.scenario.hybrid.safety.reaction_time,
-              Table()->Lookup(d.max_acceleration, d.quad_speed + d.helicopter_speed));
+              Table()->Lookup(d.max_acceleration, d.quad_speed + d.helicopter_speed, d.quad_speed + d.wind_speed));
+    EXPECT_EQ(e.scenario.hybrid.safety.inflation, std::max(5.0, 3.0 * d.position_sigma));
+    EXPECT_TRUE(e.scenario.hybrid.safety.compensate_drag);
     EXPECT_EQ(e.scenario.hybrid.safety.max_acceleration, d.max_acceleration);
     EXPECT_EQ(e.scenario.link.latency, d.latency);
   }
@@ -125,7 +148,10 @@ TEST(CampaignTest, FlyAgreesWithTheFullRun) {
       SCOPED_TRACE(std::string(ModelName(model)) + " encounter " + std::to_string(i));
       EXPECT_EQ(row.violation, full.separation_violated);
       EXPECT_EQ(row.activations, static_cast<int>(full.activations.size()));
-      EXPECT_NEAR(row.min_separation, full.min_separation, 0.1);
+      // A closest approach at d sampled every 10 ms at up to 120 m/s of closing misses it by at
+      // most sqrt(d^2 + 0.6^2) - d (half a sample spacing of 1.2 m, across).
+      const double d = full.min_separation;
+      EXPECT_NEAR(row.min_separation, d, std::sqrt(d * d + 0.36) - d + 1e-6);
       if (row.activations > 0) {
         EXPECT_NEAR(row.flight_time, full.flight_time, 0.011);
       }
@@ -133,37 +159,55 @@ TEST(CampaignTest, FlyAgreesWithTheFullRun) {
   }
 }
 
-// The purely kinematic boundary (WCERT 0, no inflation) is only right for the kinematic
-// vehicle: the 6-DOF quadrotor, slowed by inertia and drag, violates r_min in some encounters,
-// and the reaction times of the table remove most of those.
-TEST(CampaignTest, TheKinematicBoundaryHasViolations) {
-  CampaignParams kinematic = Params();
-  kinematic.kinematic = true;
-  kinematic.wcert_table.reset();
-  const CampaignParams table = Params();
-  long with_kinematic = 0, with_table = 0;
-  for (long i = 0; i < 60; ++i) {
-    with_kinematic += Fly(MakeEncounter(kinematic, i)).violation;
-    with_table += Fly(MakeEncounter(table, i)).violation;
-  }
-  EXPECT_GT(with_kinematic, 0);
-  EXPECT_LT(with_table, with_kinematic);
+// The in-assumption campaign as the program runs it by default (seed 1, every default range,
+// the drag-compensating maneuver with the shipped flight-condition table): no encounter of the
+// first 1,000 comes closer than r_min. The same campaign with the purely kinematic boundary
+// (WCERT 0, no inflation), right only for the kinematic vehicle, has violations: the 6-DOF
+// quadrotor's attitude lag is what the table's reaction times cover.
+TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
+  CampaignParams p;
+  p.wcert_table = Table();
+  p.Validate();
+  EXPECT_EQ(Violations(p, 1000), 0);
+  p.kinematic = true;
+  p.wcert_table.reset();
+  p.Validate();
+  EXPECT_GT(Violations(p, 1000), 0);
 }
 
-// The experimental drag-compensating maneuver (SafetyParams::compensate_drag) on the same
-// encounters: the violations of the paper's maneuver are crossing and overtaking encounters in
-// which the uncompensated cruise drag (9 m/s^2 at 28 m/s) eats a maneuver with a forward
-// component; cancelling it removes most of them (3.1 % -> 0.17 % over 3,000 encounters).
-TEST(CampaignTest, DragCompensationRemovesMostViolations) {
-  const CampaignParams plain = Params();
-  CampaignParams compensated = Params();
-  compensated.compensate_drag = true;
-  long with_plain = 0, with_compensation = 0;
-  for (long i = 0; i < 100; ++i) {
-    with_plain += Fly(MakeEncounter(plain, i)).violation;
-    with_compensation += Fly(MakeEncounter(compensated, i)).violation;
+// The paper's maneuver with the paper's table (at rest) on the same encounters: the violations
+// are crossing and overtaking encounters in which the uncompensated cruise drag (9 m/s^2 at
+// 28 m/s) eats a maneuver with a forward component, beyond what an at-rest WCERT covers.
+TEST(CampaignTest, ThePapersManeuverAndTableDoNotCoverCruise) {
+  CampaignParams paper = Params();
+  paper.compensate_drag = false;
+  paper.wcert_table = PaperTable();
+  paper.Validate();
+  const CampaignParams ours = Params();
+  const long with_paper = Violations(paper, 100), with_ours = Violations(ours, 100);
+  EXPECT_GT(with_paper, 0);
+  EXPECT_EQ(with_ours, 0);
+}
+
+// The shipped table is what this code computes: two (a_max, v) columns over every air speed,
+// recomputed. A different build may differ in the last bits of a distance on r_min and so move
+// a node by one search step (dt), no more.
+TEST(CampaignTest, TheShippedTableIsWhatTheCodeComputes) {
+  const safety::WcertTable& shipped = *Table();
+  ASSERT_TRUE(shipped.compensate_drag);
+  ASSERT_GE(shipped.grid.s_max, 38.3);  // 28.3 m/s of cruise and 10 m/s of wind
+  for (const auto& [i, j] : {std::pair<int, int>{0, 5}, std::pair<int, int>{shipped.grid.a_count() - 1, 9}}) {
+    safety::WcertGrid g = shipped.grid;
+    g.a_min = g.a_max = shipped.grid.a(i);
+    g.v_min = g.v_max = shipped.grid.v(j);
+    const safety::WcertTable t =
+        safety::ComputeWcertTable(shipped.configuration, g, shipped.dt, shipped.delay, 2, {}, safety::WcertMethod::kFast,
+                                  {shipped.directions, shipped.boundary_points, shipped.compensate_drag, shipped.max_wcert});
+    for (int k = 0; k < g.s_count(); ++k) {
+      EXPECT_NEAR(t.At(0, 0, k), shipped.At(i, j, k), shipped.dt + 1e-9)
+          << "a " << g.a_min << " v " << g.v_min << " air speed " << g.s(k);
+    }
   }
-  EXPECT_GT(with_plain, with_compensation) << with_plain << " vs " << with_compensation;
 }
 
 TEST(CampaignTest, SummaryFigures) {

@@ -42,6 +42,45 @@ WcertTable Synthetic() {
   return t;
 }
 
+// A flight-condition table: the air speed is a third axis of the conservative lookup, and the
+// file round-trips with what the nodes are the worst of.
+TEST(WcertTableTest, TheAirSpeedAxisIsLookedUpConservativelyAndRoundTrips) {
+  WcertTable t;
+  t.grid = {5.0, 15.0, 10.0, 50.0, 100.0, 50.0, 0.0, 20.0, 10.0};  // 2 x 2 x 3 nodes
+  t.directions = 12;
+  t.boundary_points = 3;
+  t.compensate_drag = true;
+  t.wcert = {0.1, 0.2, 0.9, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0, 1.1, 1.2};
+  EXPECT_EQ(t.At(0, 1, 2), 0.5);
+  EXPECT_EQ(t.Lookup(5.0, 50.0, 0.0), 0.1);
+  EXPECT_EQ(t.Lookup(5.0, 50.0, 5.0), 0.2);   // between air-speed nodes: the larger
+  EXPECT_EQ(t.Lookup(5.0, 50.0, 15.0), 0.9);
+  EXPECT_EQ(t.Lookup(10.0, 75.0, 5.0), 1.1);  // the largest of the eight around it
+  EXPECT_THROW(t.Lookup(5.0, 50.0, 20.5), std::out_of_range);
+  EXPECT_THROW(t.Lookup(5.0, 50.0, -0.1), std::out_of_range);
+  EXPECT_NE(t.Case().find("drag-compensating"), std::string::npos);
+
+  const fs::path dir = fs::temp_directory_path() / ("heliguard_wcert_axis_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  fs::create_directories(dir);
+  t.Write(dir / "t.csv", dir / "t.json");
+  const WcertTable back = WcertTable::Read(dir / "t.json");
+  EXPECT_EQ(back.wcert, t.wcert);
+  EXPECT_EQ(back.grid.s_count(), 3);
+  EXPECT_EQ(back.directions, 12);
+  EXPECT_EQ(back.boundary_points, 3);
+  EXPECT_TRUE(back.compensate_drag);
+  fs::remove_all(dir);
+}
+
+// Air speeds above 0 with one heading would not cover the air velocity's direction.
+TEST(WcertTableTest, ACruiseGridNeedsHeadings) {
+  WcertGrid g = Coarse();
+  g.s_max = 10.0;
+  EXPECT_THROW(ComputeWcertTable(WcertConfiguration::kRotationalInertiaDrag, g, 0.05, 0.0, 1), std::invalid_argument);
+  g.s_min = -5.0;
+  EXPECT_THROW(g.Validate(), std::invalid_argument);
+}
+
 TEST(WcertTableTest, AThrowingProgressCallbackStopsTheWorkersAndPropagates) {
   EXPECT_THROW(ComputeWcertTable(WcertConfiguration::kRotationalInertia, Coarse(), 0.02, 0.0, 2,
                                  [](int, int) { throw std::runtime_error("stop"); }),

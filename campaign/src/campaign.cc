@@ -68,8 +68,12 @@ void CampaignParams::Validate() const {
   CheckRange("position_sigma", position_sigma, 0.0, 100.0);
   CheckRange("wind_speed", wind_speed, 0.0, 30.0);
   CheckRange("max_acceleration", max_acceleration, 0.1, 50.0);
-  if (!(std::isfinite(altitude) && altitude > 0.0 && after_cpa >= 0.0 && margin > 0.0 && inflation >= 0.0)) {
-    throw std::invalid_argument("CampaignParams: altitude and margin must be > 0, after_cpa and inflation >= 0");
+  if (!(std::isfinite(altitude) && altitude > 0.0 && after_cpa >= 0.0 && margin > 0.0 && inflation >= 0.0 &&
+        inflation_sigmas >= 0.0 && std::isfinite(inflation) && std::isfinite(inflation_sigmas) &&
+        std::isfinite(gps_correlation_time) && gps_correlation_time >= 0.0)) {
+    throw std::invalid_argument(
+        "CampaignParams: altitude and margin must be > 0, after_cpa, inflation, inflation_sigmas and "
+        "gps_correlation_time finite and >= 0");
   }
   if (model == ModelKind::kRotorcraft && !rotorcraft) {
     throw std::invalid_argument("CampaignParams: the rotorcraft model needs its parameter file (rotorcraft)");
@@ -78,12 +82,21 @@ void CampaignParams::Validate() const {
     if (!wcert_table) throw std::invalid_argument("CampaignParams: a WCERT table is needed unless kinematic");
     const safety::WcertGrid& g = wcert_table->grid;
     const double fastest = quad_speed.hi + (model == ModelKind::kAssumption ? helicopter_speed.hi : kRotorcraftMaxSpeed);
-    if (max_acceleration.lo < g.a_min || max_acceleration.hi > g.a_max || quad_speed.lo < g.v_min || fastest > g.v_max) {
+    const double airspeed = quad_speed.hi + wind_speed.hi;
+    if (max_acceleration.lo < g.a_min || max_acceleration.hi > g.a_max || quad_speed.lo < g.v_min || fastest > g.v_max ||
+        (g.s_max > 0.0 && airspeed > g.s_max)) {
       std::ostringstream msg;
-      msg << "CampaignParams: the WCERT table covers a_max [" << g.a_min << ", " << g.a_max << "] and v [" << g.v_min
-          << ", " << g.v_max << "], the campaign needs a_max [" << max_acceleration.lo << ", " << max_acceleration.hi
-          << "] and closing speeds [" << quad_speed.lo << ", " << fastest << "] m/s";
+      msg << "CampaignParams: the WCERT table covers a_max [" << g.a_min << ", " << g.a_max << "], v [" << g.v_min
+          << ", " << g.v_max << "] and air speeds [" << g.s_min << ", " << g.s_max << "] m/s, the campaign needs a_max ["
+          << max_acceleration.lo << ", " << max_acceleration.hi << "], closing speeds [" << quad_speed.lo << ", "
+          << fastest << "] and air speeds up to " << airspeed << " m/s (cruise plus wind)";
       throw std::invalid_argument(msg.str());
+    }
+    if (wcert_table->compensate_drag != compensate_drag) {
+      throw std::invalid_argument(std::string("CampaignParams: the WCERT table was computed for the ") +
+                                  (wcert_table->compensate_drag ? "drag-compensating" : "paper's") +
+                                  " maneuver, the campaign flies the " +
+                                  (compensate_drag ? "drag-compensating" : "paper's") + " one");
     }
   }
 }
@@ -118,10 +131,12 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.hybrid.safety.max_acceleration = d.max_acceleration;
   sc.hybrid.safety.track.latency_mode = params.latency_mode;
   sc.hybrid.safety.max_latency = params.latency.hi;
-  sc.hybrid.safety.inflation = params.kinematic ? 0.0 : params.inflation;
+  sc.hybrid.safety.inflation =
+      params.kinematic ? 0.0 : std::max(params.inflation, params.inflation_sigmas * d.position_sigma);
   sc.hybrid.safety.speed_quantum = params.speed_quantum;
   sc.hybrid.safety.compensate_drag = params.compensate_drag;
   sc.hybrid.gps_sigma = d.position_sigma;
+  sc.hybrid.gps_correlation_time = params.gps_correlation_time;
   sc.hybrid.seed = Mix(noise_seed + 1);
   sc.link.latency = d.latency;
   sc.link.position_sigma = d.position_sigma;
@@ -187,7 +202,10 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   if (params.kinematic) {
     d.wcert = 0.0;
   } else {
-    d.wcert = params.wcert_table->Lookup(d.max_acceleration, sc.WorstClosingSpeed());
+    // The air speed is at most the cruise speed plus the wind's; a table of the paper's case (at
+    // rest alone) is used as the paper uses it, whatever the cruise.
+    const safety::WcertTable& t = *params.wcert_table;
+    d.wcert = t.Lookup(d.max_acceleration, sc.WorstClosingSpeed(), t.grid.s_max > 0.0 ? d.quad_speed + d.wind_speed : 0.0);
   }
   sc.hybrid.safety.reaction_time = d.wcert;
   return e;

@@ -23,8 +23,8 @@ FlightController::FlightController(const QuadrotorParams& quad,
       attitude_(quad, params.attitude),
       altitude_(quad, params.altitude) {}
 
-void FlightController::Reset(const QuadrotorState& x) {
-  position_.Reset(x);
+void FlightController::Reset(const QuadrotorState& x, const Eigen::Vector2d& disturbance) {
+  position_.Reset(x, disturbance);
   rotor_speed_sum_ = 0.0;
 }
 

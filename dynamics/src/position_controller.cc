@@ -48,9 +48,15 @@ DscPositionController::DscPositionController(const QuadrotorParams& quad,
   }
 }
 
-void DscPositionController::Reset(const QuadrotorState& x) {
+void DscPositionController::Reset(const QuadrotorState& x, const Eigen::Vector2d& disturbance) {
   velocity_filter_ = Velocity(x).head<2>();
   velocity_integral_.setZero();
+  if (params_.velocity_integral_gain > 0.0) {
+    velocity_integral_ = -disturbance / params_.velocity_integral_gain;
+    const double bound = params_.integral_limit / params_.velocity_integral_gain;
+    const double n = velocity_integral_.norm();
+    if (n > bound) velocity_integral_ *= bound / n;
+  }
   angle_filter_ = Attitude(x);
   z_ref_ = x[kPositionIndex + 2];
   z_rate_ref_ = x[kVelocityIndex + 2];

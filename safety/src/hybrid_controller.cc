@@ -54,6 +54,8 @@ void HybridParams::Validate() const {
   Require(std::isfinite(step) && step > 0.0, "step", step, "finite and > 0 s");
   Require(std::isfinite(gps_rate) && gps_rate > 0.0, "gps_rate", gps_rate, "finite and > 0 Hz");
   Require(std::isfinite(gps_sigma) && gps_sigma >= 0.0, "gps_sigma", gps_sigma, "finite and >= 0 m");
+  Require(std::isfinite(gps_correlation_time) && gps_correlation_time >= 0.0, "gps_correlation_time",
+          gps_correlation_time, "finite and >= 0 s");
   Require(std::isfinite(track_check_period) && track_check_period > 0.0, "track_check_period",
           track_check_period, "finite and > 0 s");
   Require(std::isfinite(telemetry_period) && telemetry_period > 0.0, "telemetry_period", telemetry_period,
@@ -78,16 +80,14 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   });
   automaton_.AddMode(std::make_shared<PlantMode>("safety", plant_, wind_.get()));
   laws_.push_back([this](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
-    double heading = d[kHeading], acceleration = params_.safety.max_acceleration;
-    if (params_.safety.compensate_drag) {
-      const Eigen::Vector2d f = acceleration * Eigen::Vector2d(std::cos(heading), std::sin(heading)) +
-                                (params_.quad.translational_drag / params_.quad.mass) *
-                                    Eigen::Vector2d(x.segment<2>(hd::kVelocityIndex));
-      const double limit = std::sqrt(3.0) * hd::kGravity;  // tilt of 60 deg at 2 m g of thrust
-      heading = std::atan2(f.y(), f.x());
-      acceleration = std::min(f.norm(), limit);
-    }
-    const hd::AttitudeReference ref = safety_.AttitudeFor(heading, acceleration, x[hd::kAttitudeIndex + 2], fc.target_yaw());
+    // With compensate_drag, the drag of the air velocity: (ct/m) v of the ground velocity,
+    // plus the wind's share that the waypoint controller had learned when the maneuver began.
+    const ManeuverForce f = ManeuverForceFor(d[kHeading], params_.safety.max_acceleration,
+                                             params_.safety.compensate_drag,
+                                             params_.quad.translational_drag / params_.quad.mass,
+                                             x.segment<2>(hd::kVelocityIndex), d.segment<2>(kWindDrag));
+    const hd::AttitudeReference ref = safety_.AttitudeFor(f.heading, f.acceleration, x[hd::kAttitudeIndex + 2],
+                                                          fc.target_yaw(), params_.safety.compensate_drag);
     SetMotors(fc.TrackAttitudeHoldingAltitude(x, ref, d[kAltitude]).motors, d);
   });
 
@@ -101,6 +101,7 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   conflict.guard.direction = ha::TriggerDirection::kPositiveToNonPositive;
   conflict.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
     post = pre;
+    d.segment<2>(kWindDrag) = controller_.disturbance_estimate();
     BeginManeuver(t, pre, d);
   };
   automaton_.AddTransition(conflict);
@@ -115,7 +116,12 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
                                 Velocity2(x));
   };
   retarget.guard.direction = ha::TriggerDirection::kPositiveToNonPositive;
-  retarget.reset = conflict.reset;
+  // The maneuver goes on: the wind drag learned before it is kept (the waypoint controller's
+  // integral has since been fed the maneuver's velocity errors).
+  retarget.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
+    post = pre;
+    BeginManeuver(t, pre, d);
+  };
   automaton_.AddTransition(retarget);
 
   ha::Transition clear;
@@ -139,7 +145,8 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   clear.guard.direction = ha::TriggerDirection::kNonPositiveToPositive;
   clear.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
     post = pre;
-    controller_.Reset(hd::QuadrotorState(pre));
+    // The waypoint controller takes over with the wind drag it had learned before the maneuver.
+    controller_.Reset(hd::QuadrotorState(pre), d.segment<2>(kWindDrag));
     const bool gone = safety_.FindTrack(static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0))) < 0;
     log_.push_back({t, gone ? "safety off: the intruder's track was dropped"
                             : "safety off: past the closest approach, range above its value at activation"});
@@ -224,9 +231,17 @@ void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
                               log_.push_back({t, text});
                             }
                           });
-  sim_->AddPeriodicUpdate("gps", 1.0 / params_.gps_rate, t0, [this](double, const ha::Vector&, ha::Vector& dv) {
-    dv[kGpsError] = params_.gps_sigma * gps_noise_.Next();
-    dv[kGpsError + 1] = params_.gps_sigma * gps_noise_.Next();
+  // e_k = phi e_{k-1} + sigma sqrt(1 - phi^2) n_k keeps the variance sigma^2 at every fix.
+  const double phi = params_.gps_correlation_time > 0.0
+                         ? std::exp(-1.0 / (params_.gps_rate * params_.gps_correlation_time))
+                         : 0.0;
+  gps_started_ = false;
+  sim_->AddPeriodicUpdate("gps", 1.0 / params_.gps_rate, t0, [this, phi](double, const ha::Vector&, ha::Vector& dv) {
+    const double keep = gps_started_ ? phi : 0.0;
+    const double fresh = params_.gps_sigma * std::sqrt(1.0 - keep * keep);
+    dv[kGpsError] = keep * dv[kGpsError] + fresh * gps_noise_.Next();
+    dv[kGpsError + 1] = keep * dv[kGpsError + 1] + fresh * gps_noise_.Next();
+    gps_started_ = true;
   });
   sim_->AddPeriodicUpdate("controller", controller_.period(), t0,
                           [this](double t, ha::ModeId mode, const ha::Vector& x, ha::Vector& dv) {

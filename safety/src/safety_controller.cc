@@ -130,13 +130,26 @@ double SafetyController::RangeTo(int i, double t, const Eigen::Vector2d& own_pos
   return (own_position - tracks_.at(static_cast<std::size_t>(i)).track.PositionAt(t)).norm();
 }
 
+ManeuverForce ManeuverForceFor(double heading, double acceleration, bool compensate_drag, double drag_per_mass,
+                               const Eigen::Vector2d& ground_velocity, const Eigen::Vector2d& wind_drag) {
+  if (!compensate_drag) return {heading, acceleration};
+  const Eigen::Vector2d f =
+      acceleration * Eigen::Vector2d(std::cos(heading), std::sin(heading)) + drag_per_mass * ground_velocity + wind_drag;
+  return {std::atan2(f.y(), f.x()), std::min(f.norm(), kMaxManeuverForce)};
+}
+
 dynamics::AttitudeReference SafetyController::AttitudeFor(double heading, double acceleration, double yaw,
-                                                          double yaw_reference) const {
+                                                          double yaw_reference, bool exact) const {
   constexpr double g = dynamics::kGravity;
   const double ax = acceleration * std::cos(heading - yaw);
   const double ay = acceleration * std::sin(heading - yaw);
   dynamics::AttitudeReference ref;
-  ref.angles << std::atan2(ay, g), -std::atan2(ax, g), yaw_reference;
+  if (exact) {
+    const double theta = std::atan2(-ax, g);
+    ref.angles << std::atan2(ay * std::cos(theta), g), theta, yaw_reference;
+  } else {
+    ref.angles << std::atan2(ay, g), -std::atan2(ax, g), yaw_reference;
+  }
   return ref;
 }
 

@@ -5,6 +5,7 @@
 #include <heliguard/safety/closed_loop.h>
 #include <heliguard/safety/safety_controller.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -53,30 +54,81 @@ double WcertSearch::Duration(double a, double v, double theta, double max_wcert)
   return (avoid.BoundaryPoint(theta, v).y() + v * max_wcert) / std::max(v, 1e-6) + 2.0;
 }
 
-ManeuverResponse WcertSearch::Respond(double a, double heading, double duration) const {
-  ManeuverResponse r;
-  r.step = step_;
-  const long n = static_cast<long>(std::ceil(duration / step_));
-  r.displacement.reserve(static_cast<std::size_t>(n) + 1);
-  if (configuration_ == WcertConfiguration::kKinematic) {
-    const Eigen::Vector2d u(std::cos(heading), std::sin(heading));
-    for (long k = 0; k <= n; ++k) {
-      const double t = k * step_;
-      r.displacement.push_back(0.5 * a * t * t * u);
+// One maneuver, simulated as far as it is asked for: a search extends it candidate by candidate
+// instead of simulating the longest encounter up front.
+class WcertSearch::Responder {
+ public:
+  Responder(const WcertSearch& search, double a, double heading, const WcertCondition& c)
+      : kinematic_(search.configuration_ == WcertConfiguration::kKinematic),
+        a_(a),
+        heading_(heading),
+        condition_(c),
+        drag_per_mass_(search.quad_.translational_drag / search.quad_.mass),
+        velocity_(c.airspeed * Eigen::Vector2d(std::cos(c.direction), std::sin(c.direction))),
+        conversion_([a] {
+          SafetyParams sp;
+          sp.max_acceleration = a;
+          return sp;
+        }()),
+        sim_(search.quad_, search.control_, search.step_),
+        step_(search.step_) {
+    if (!(std::isfinite(c.airspeed) && c.airspeed >= 0.0 && std::isfinite(c.direction))) {
+      throw std::invalid_argument("WcertCondition: airspeed = " + std::to_string(c.airspeed) +
+                                  " m/s must be finite and >= 0, the direction finite");
     }
-    return r;
+    if (kinematic_) return;
+    // Level flight in trim: the tilt whose horizontal specific force cancels the drag.
+    dynamics::QuadrotorState x = dynamics::RestState({0.0, 0.0, kAltitude});
+    dynamics::Velocity(x) << velocity_, 0.0;
+    dynamics::Attitude(x) =
+        conversion_.AttitudeFor(c.direction, drag_per_mass_ * c.airspeed, 0.0, 0.0, /*exact=*/true).angles;
+    sim_.Reset(x);
+    if (!c.compensate_drag) Hold(heading_, a_);
   }
-  SafetyParams sp;
-  sp.max_acceleration = a;
-  const SafetyController conversion(sp);
-  ClosedLoopQuadrotor sim(quad_, control_, step_);
-  sim.Reset(dynamics::RestState({0.0, 0.0, kAltitude}));
-  sim.HoldAttitude(conversion.AttitudeFor(heading, a, 0.0, 0.0), {kAltitude, 0.0, 0.0});
-  r.displacement.push_back(Eigen::Vector2d::Zero());
-  for (long k = 1; k <= n; ++k) {
-    sim.Step();
-    r.displacement.push_back(sim.state().head<2>());
+
+  // Appends samples until `r` holds ceil(duration / step) + 1 of them.
+  void ExtendTo(double duration, ManeuverResponse& r) {
+    r.step = step_;
+    const auto n = static_cast<std::size_t>(std::ceil(duration / step_)) + 1;
+    if (r.displacement.capacity() < n) r.displacement.reserve(std::max(n, 2 * r.displacement.capacity()));
+    const Eigen::Vector2d u(std::cos(heading_), std::sin(heading_));
+    while (r.displacement.size() < n) {
+      const double t = static_cast<double>(r.displacement.size()) * step_;
+      if (kinematic_) {
+        r.displacement.push_back(0.5 * a_ * t * t * u);
+        continue;
+      }
+      if (!r.displacement.empty()) {
+        if (condition_.compensate_drag) {
+          const ManeuverForce f = ManeuverForceFor(heading_, a_, true, drag_per_mass_,
+                                                   sim_.state().segment<2>(dynamics::kVelocityIndex),
+                                                   Eigen::Vector2d::Zero());
+          Hold(f.heading, f.acceleration);
+        }
+        sim_.Step();
+      }
+      r.displacement.push_back(sim_.state().head<2>() - velocity_ * t);
+    }
   }
+
+ private:
+  void Hold(double heading, double a) {
+    sim_.HoldAttitude(conversion_.AttitudeFor(heading, a, 0.0, 0.0, condition_.compensate_drag), {kAltitude, 0.0, 0.0});
+  }
+
+  bool kinematic_;
+  double a_, heading_;
+  WcertCondition condition_;
+  double drag_per_mass_;
+  Eigen::Vector2d velocity_;  // the constant-velocity path the displacement is measured from
+  SafetyController conversion_;
+  ClosedLoopQuadrotor sim_;
+  double step_;
+};
+
+ManeuverResponse WcertSearch::Respond(double a, double heading, double duration, const WcertCondition& condition) const {
+  ManeuverResponse r;
+  Responder(*this, a, heading, condition).ExtendTo(duration, r);
   return r;
 }
 
@@ -97,28 +149,34 @@ double WcertSearch::MinDistance(const ManeuverResponse& response, double a, doub
   return best;
 }
 
-double WcertSearch::WorstCase(double a, double v, double theta, double wcert) const {
-  const ManeuverResponse response = Respond(a, Heading(a, v, theta), Duration(a, v, theta, wcert));
+double WcertSearch::WorstCase(double a, double v, double theta, double wcert, const WcertCondition& condition) const {
+  const ManeuverResponse response = Respond(a, Heading(a, v, theta), Duration(a, v, theta, wcert), condition);
   return MinDistance(response, a, v, theta, wcert);
 }
 
-double WcertSearch::LinearSearch(double a, double v, double theta, double dt, double max_wcert) const {
+double WcertSearch::LinearSearch(double a, double v, double theta, double dt, double max_wcert,
+                                 const WcertCondition& condition) const {
   double wcert = 0.0;
-  for (int i = 0; Intrudes(WorstCase(a, v, theta, wcert), r_); ++i) {
+  for (int i = 0; Intrudes(WorstCase(a, v, theta, wcert, condition), r_); ++i) {
     wcert = (i + 1) * dt;
     if (wcert > max_wcert) throw std::runtime_error("WcertSearch: no WCERT up to " + std::to_string(max_wcert) + " s");
   }
   return wcert;
 }
 
-double WcertSearch::FastSearch(double a, double v, double theta, double dt, double max_wcert) const {
-  const ManeuverResponse response = Respond(a, Heading(a, v, theta), Duration(a, v, theta, max_wcert));
+double WcertSearch::FastSearch(double a, double v, double theta, double dt, double max_wcert,
+                               const WcertCondition& condition) const {
+  // Each candidate sees the same samples LinearSearch's fresh simulation of it would: the
+  // prefix, to Duration(candidate), of one simulation.
+  Responder responder(*this, a, Heading(a, v, theta), condition);
+  ManeuverResponse response;
   double wcert = 0.0;
-  for (int i = 0; Intrudes(MinDistance(response, a, v, theta, wcert), r_); ++i) {
+  for (int i = 0;; ++i) {
+    responder.ExtendTo(Duration(a, v, theta, wcert), response);
+    if (!Intrudes(MinDistance(response, a, v, theta, wcert), r_)) return wcert;
     wcert = (i + 1) * dt;
     if (wcert > max_wcert) throw std::runtime_error("WcertSearch: no WCERT up to " + std::to_string(max_wcert) + " s");
   }
-  return wcert;
 }
 
 }  // namespace heliguard::safety

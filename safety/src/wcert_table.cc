@@ -12,16 +12,18 @@
 #include <condition_variable>
 #include <fstream>
 #include <mutex>
+#include <numbers>
 #include <sstream>
 #include <thread>
 
 namespace heliguard::safety {
 namespace {
 
-int Count(double lo, double hi, double step, const char* field) {
-  if (!(std::isfinite(lo) && std::isfinite(hi) && std::isfinite(step) && step > 0.0 && hi >= lo && lo > 0.0)) {
-    throw std::invalid_argument(std::string("WcertGrid.") + field +
-                                ": the range must be finite, positive and ordered, the step > 0");
+int Count(double lo, double hi, double step, const char* field, bool zero_allowed = false) {
+  if (!(std::isfinite(lo) && std::isfinite(hi) && std::isfinite(step) && step > 0.0 && hi >= lo &&
+        (lo > 0.0 || (zero_allowed && lo == 0.0)))) {
+    throw std::invalid_argument(std::string("WcertGrid.") + field + ": the range must be finite, " +
+                                (zero_allowed ? "non-negative" : "positive") + " and ordered, the step > 0");
   }
   const double n = (hi - lo) / step;
   if (!(n <= 1e5)) throw std::invalid_argument(std::string("WcertGrid.") + field + ": more than 1e5 nodes");
@@ -40,10 +42,13 @@ std::uint64_t Fnv1a(const std::string& text) {
 std::string CsvText(const WcertTable& t) {
   std::ostringstream out;
   out.precision(17);
-  out << "a_max_mps2,v_mps,wcert_s,wcmmd_m\n";
+  out << "a_max_mps2,v_mps,airspeed_mps,wcert_s,wcmmd_m\n";
   for (int i = 0; i < t.grid.a_count(); ++i) {
     for (int j = 0; j < t.grid.v_count(); ++j) {
-      out << t.grid.a(i) << ',' << t.grid.v(j) << ',' << t.At(i, j) << ',' << t.Wcmmd(i, j) << '\n';
+      for (int k = 0; k < t.grid.s_count(); ++k) {
+        out << t.grid.a(i) << ',' << t.grid.v(j) << ',' << t.grid.s(k) << ',' << t.At(i, j, k) << ','
+            << t.Wcmmd(i, j, k) << '\n';
+      }
     }
   }
   return out.str();
@@ -53,9 +58,12 @@ std::string CsvText(const WcertTable& t) {
 
 int WcertGrid::a_count() const { return Count(a_min, a_max, a_step, "a"); }
 int WcertGrid::v_count() const { return Count(v_min, v_max, v_step, "v"); }
+int WcertGrid::s_count() const { return Count(s_min, s_max, s_step, "s", true); }
+
 void WcertGrid::Validate() const {
   (void)a_count();
   (void)v_count();
+  (void)s_count();
 }
 
 const char* ConfigurationName(WcertConfiguration c) {
@@ -77,12 +85,23 @@ WcertConfiguration ParseConfiguration(const std::string& name) {
   throw std::invalid_argument("configuration '" + name + "' is not one of kinematic, ri, ri_drag, ri_drag_delay");
 }
 
-double WcertTable::Wcmmd(int i, int j) const {
+double WcertTable::Wcmmd(int i, int j, int k) const {
   const double a = grid.a(i), v = grid.v(j);
-  return v * std::sqrt(2.0 * r_min / a) + v * (At(i, j) + delay);
+  return v * std::sqrt(2.0 * r_min / a) + v * (At(i, j, k) + delay);
 }
 
-double WcertTable::Lookup(double a, double v) const {
+std::string WcertTable::Case() const {
+  if (grid.s_max == 0.0 && directions == 1 && boundary_points == 1 && !compensate_drag) {
+    return "head-on, quadrotor at rest, boundary apex";
+  }
+  std::ostringstream text;
+  text << "worst of " << directions << " air-velocity heading(s) and " << boundary_points
+       << " boundary point(s) per node, from level flight in trim, "
+       << (compensate_drag ? "drag-compensating maneuver" : "the paper's maneuver");
+  return text.str();
+}
+
+double WcertTable::Lookup(double a, double v, double airspeed) const {
   auto index = [](double x, double lo, double step, int count, const char* what) {
     const double f = (x - lo) / step;
     if (!(std::isfinite(x) && f >= -1e-9 && f <= count - 1 + 1e-9)) {
@@ -95,10 +114,21 @@ double WcertTable::Lookup(double a, double v) const {
   };
   const double fi = index(a, grid.a_min, grid.a_step, grid.a_count(), "a_max");
   const double fj = index(v, grid.v_min, grid.v_step, grid.v_count(), "v");
-  const int i0 = static_cast<int>(std::floor(fi + 1e-9)), j0 = static_cast<int>(std::floor(fj + 1e-9));
-  const int i1 = std::min(i0 + (fi - i0 > 1e-9 ? 1 : 0), grid.a_count() - 1);
-  const int j1 = std::min(j0 + (fj - j0 > 1e-9 ? 1 : 0), grid.v_count() - 1);
-  return std::max({At(i0, j0), At(i0, j1), At(i1, j0), At(i1, j1)});
+  const double fk = index(airspeed, grid.s_min, grid.s_step, grid.s_count(), "airspeed");
+  auto bracket = [](double f, int count) {
+    const int lo = static_cast<int>(std::floor(f + 1e-9));
+    return std::pair<int, int>{lo, std::min(lo + (f - lo > 1e-9 ? 1 : 0), count - 1)};
+  };
+  const auto [i0, i1] = bracket(fi, grid.a_count());
+  const auto [j0, j1] = bracket(fj, grid.v_count());
+  const auto [k0, k1] = bracket(fk, grid.s_count());
+  double worst = 0.0;
+  for (int i : {i0, i1}) {
+    for (int j : {j0, j1}) {
+      for (int k : {k0, k1}) worst = std::max(worst, At(i, j, k));
+    }
+  }
+  return worst;
 }
 
 void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::path& json,
@@ -111,14 +141,20 @@ void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::
   }
   nlohmann::json meta;
   meta["format"] = "heliguard wcert table";
-  meta["version"] = 1;
+  meta["version"] = 2;
   meta["configuration"] = ConfigurationName(configuration);
   meta["grid"] = {{"a_min_mps2", grid.a_min}, {"a_max_mps2", grid.a_max}, {"a_step_mps2", grid.a_step},
-                  {"v_min_mps", grid.v_min},  {"v_max_mps", grid.v_max},  {"v_step_mps", grid.v_step}};
+                  {"v_min_mps", grid.v_min},  {"v_max_mps", grid.v_max},  {"v_step_mps", grid.v_step},
+                  {"airspeed_min_mps", grid.s_min}, {"airspeed_max_mps", grid.s_max},
+                  {"airspeed_step_mps", grid.s_step}};
+  meta["directions"] = directions;
+  meta["boundary_points"] = boundary_points;
+  meta["compensate_drag"] = compensate_drag;
+  meta["max_wcert_s"] = max_wcert;
   meta["dt_s"] = dt;
   meta["delay_s"] = delay;
   meta["r_min_m"] = r_min;
-  meta["case"] = "head-on, quadrotor at rest, boundary apex";
+  meta["case"] = Case();
   meta["csv"] = csv_name.empty() ? csv.filename().string() : csv_name;
   meta["rows"] = static_cast<int>(wcert.size());
   meta["fnv1a64"] = std::to_string(Fnv1a(text));
@@ -140,14 +176,27 @@ WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
   WcertTable t;
   try {
     if (meta.at("format").get<std::string>() != "heliguard wcert table" || !meta.at("version").is_number_integer() ||
-        meta.at("version").get<int>() != 1) {
-      throw WcertTableError(who + ": not a heliguard wcert table of version 1");
+        meta.at("version").get<int>() != 2) {
+      throw WcertTableError(who + ": not a heliguard wcert table of version 2 (version 1 tables: compute them again)");
     }
     t.configuration = ParseConfiguration(meta.at("configuration").get<std::string>());
     const auto& g = meta.at("grid");
     t.grid = {g.at("a_min_mps2").get<double>(), g.at("a_max_mps2").get<double>(), g.at("a_step_mps2").get<double>(),
-              g.at("v_min_mps").get<double>(),  g.at("v_max_mps").get<double>(),  g.at("v_step_mps").get<double>()};
+              g.at("v_min_mps").get<double>(),  g.at("v_max_mps").get<double>(),  g.at("v_step_mps").get<double>(),
+              g.at("airspeed_min_mps").get<double>(), g.at("airspeed_max_mps").get<double>(),
+              g.at("airspeed_step_mps").get<double>()};
     t.grid.Validate();
+    if (!meta.at("directions").is_number_integer() || !meta.at("boundary_points").is_number_integer() ||
+        !meta.at("compensate_drag").is_boolean()) {
+      throw WcertTableError(who + ": directions and boundary_points must be integers, compensate_drag a boolean");
+    }
+    t.directions = meta.at("directions").get<int>();
+    t.boundary_points = meta.at("boundary_points").get<int>();
+    t.compensate_drag = meta.at("compensate_drag").get<bool>();
+    t.max_wcert = meta.at("max_wcert_s").get<double>();
+    if (t.directions < 1 || t.boundary_points < 1 || !(t.max_wcert > 0.0 && t.max_wcert <= 60.0)) {
+      throw WcertTableError(who + ": directions and boundary_points must be >= 1, max_wcert_s in (0, 60]");
+    }
     t.dt = meta.at("dt_s").get<double>();
     t.delay = meta.at("delay_s").get<double>();
     t.r_min = meta.at("r_min_m").get<double>();
@@ -168,23 +217,27 @@ WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
     std::istringstream lines(text.str());
     std::string line;
     std::getline(lines, line);
-    const int rows = t.grid.a_count() * t.grid.v_count();
+    const int nv = t.grid.v_count(), ns = t.grid.s_count();
+    const int rows = t.grid.a_count() * nv * ns;
     if (meta.at("rows").get<int>() != rows) throw WcertTableError(who + ": row count does not match the grid");
     for (int i = 0; i < t.grid.a_count(); ++i) {
-      for (int j = 0; j < t.grid.v_count(); ++j) {
-        if (!std::getline(lines, line)) throw WcertTableError(who + ": the CSV ends before row " + std::to_string(i * t.grid.v_count() + j + 1));
-        double a, v, w, m;
-        char sep1 = 0, sep2 = 0, sep3 = 0;
-        std::istringstream row(line);
-        std::string rest;
-        const bool parsed = static_cast<bool>(row >> a >> sep1 >> v >> sep2 >> w >> sep3 >> m) &&
-                            sep1 == ',' && sep2 == ',' && sep3 == ',' && !(row >> rest);
-        if (!parsed || std::abs(a - t.grid.a(i)) > 1e-9 ||
-            std::abs(v - t.grid.v(j)) > 1e-9 || !std::isfinite(w) || w < 0.0) {
-          throw WcertTableError(who + ": CSV row " + std::to_string(i * t.grid.v_count() + j + 1) + " ('" + line +
-                                "') is not the expected grid node or has an invalid WCERT");
+      for (int j = 0; j < nv; ++j) {
+        for (int k = 0; k < ns; ++k) {
+          const std::string number = std::to_string((i * nv + j) * ns + k + 1);
+          if (!std::getline(lines, line)) throw WcertTableError(who + ": the CSV ends before row " + number);
+          double a, v, s, w, m;
+          char sep[4] = {0, 0, 0, 0};
+          std::istringstream row(line);
+          std::string rest;
+          const bool parsed = static_cast<bool>(row >> a >> sep[0] >> v >> sep[1] >> s >> sep[2] >> w >> sep[3] >> m) &&
+                              sep[0] == ',' && sep[1] == ',' && sep[2] == ',' && sep[3] == ',' && !(row >> rest);
+          if (!parsed || std::abs(a - t.grid.a(i)) > 1e-9 || std::abs(v - t.grid.v(j)) > 1e-9 ||
+              std::abs(s - t.grid.s(k)) > 1e-9 || !std::isfinite(w) || w < 0.0) {
+            throw WcertTableError(who + ": CSV row " + number + " ('" + line +
+                                  "') is not the expected grid node or has an invalid WCERT");
+          }
+          t.wcert.push_back(w);
         }
-        t.wcert.push_back(w);
       }
     }
     while (std::getline(lines, line)) {
@@ -199,17 +252,28 @@ WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
 }
 
 WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& grid, double dt, double delay,
-                             int threads, const std::function<void(int, int)>& progress, WcertMethod method) {
+                             int threads, const std::function<void(int, int)>& progress, WcertMethod method,
+                             const WcertCoverage& coverage) {
   grid.Validate();
   if (!(dt > 0.0) || !(delay >= 0.0) || threads < 1) {
     throw std::invalid_argument("ComputeWcertTable: dt must be > 0, delay >= 0 and threads >= 1");
+  }
+  if (coverage.directions < 1 || coverage.boundary_points < 1 || (grid.s_max > 0.0 && coverage.directions < 2) ||
+      !(coverage.max_wcert > 0.0 && coverage.max_wcert <= 60.0)) {
+    throw std::invalid_argument(
+        "ComputeWcertTable: directions and boundary_points must be >= 1, directions >= 2 when the grid has air "
+        "speeds above 0 (the air velocity's heading must be covered), max_wcert in (0, 60] s");
   }
   WcertTable t;
   t.configuration = configuration;
   t.grid = grid;
   t.dt = dt;
   t.delay = configuration == WcertConfiguration::kRotationalInertiaDragDelay ? delay : 0.0;
-  const int na = grid.a_count(), nv = grid.v_count(), total = na * nv;
+  t.directions = coverage.directions;
+  t.boundary_points = coverage.boundary_points;
+  t.compensate_drag = coverage.compensate_drag;
+  t.max_wcert = coverage.max_wcert;
+  const int na = grid.a_count(), nv = grid.v_count(), ns = grid.s_count(), total = na * nv * ns;
   t.wcert.assign(static_cast<std::size_t>(total), 0.0);
   const WcertConfiguration simulated =
       configuration == WcertConfiguration::kRotationalInertiaDragDelay ? WcertConfiguration::kRotationalInertiaDrag
@@ -222,10 +286,29 @@ WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& 
   auto work = [&] {
     for (int cell; (cell = next.fetch_add(1)) < total;) {
       try {
-        const double a = grid.a(cell / nv), v = grid.v(cell % nv);
+        const double a = grid.a(cell / (nv * ns)), v = grid.v(cell / ns % nv), s = grid.s(cell % ns);
         const double th_c = reach::AvoidSet(a, t.r_min).CriticalAngle(v);
-        t.wcert[static_cast<std::size_t>(cell)] =
-            method == WcertMethod::kFast ? search.FastSearch(a, v, th_c, dt) : search.LinearSearch(a, v, th_c, dt);
+        // At rest the air velocity has no heading: one direction covers it.
+        const int directions = s > 0.0 ? coverage.directions : 1;
+        double worst = 0.0;
+        for (int d = 0; d < directions; ++d) {
+          const WcertCondition condition{s, 2.0 * std::numbers::pi * d / directions, coverage.compensate_drag};
+          for (int b = 0; b < coverage.boundary_points; ++b) {
+            const double theta =
+                coverage.boundary_points == 1 ? th_c : th_c * b / (coverage.boundary_points - 1);
+            try {
+              worst = std::max(worst, method == WcertMethod::kFast
+                                          ? search.FastSearch(a, v, theta, dt, coverage.max_wcert, condition)
+                                          : search.LinearSearch(a, v, theta, dt, coverage.max_wcert, condition));
+            } catch (const std::runtime_error& e) {
+              std::ostringstream msg;
+              msg << e.what() << " at a_max " << a << " m/s^2, v " << v << " m/s, air speed " << s << " m/s heading "
+                  << condition.direction * 180.0 / std::numbers::pi << " deg, th/th_c " << theta / th_c;
+              throw std::runtime_error(msg.str());
+            }
+          }
+        }
+        t.wcert[static_cast<std::size_t>(cell)] = worst;
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();

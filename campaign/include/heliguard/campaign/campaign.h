@@ -53,16 +53,28 @@ struct CampaignParams {
   double after_cpa = 15.0;              ///< s of leg left after the closest approach at the nominal speed
   double margin = 40.0;                 ///< s simulated beyond the nominal arrival (detour and final approach)
   safety::LatencyMode latency_mode = safety::LatencyMode::kPropagateByAge;
-  /// The reaction time: looked up in this table at (a_max, worst closing speed) unless
-  /// `kinematic` (the closed-form boundary alone: WCERT 0, no inflation).
+  /// The reaction time: looked up in this table at (a_max, worst closing speed, cruise plus wind
+  /// speed) unless `kinematic` (the closed-form boundary alone: WCERT 0, no inflation). A table
+  /// of the paper's case (at rest alone, WcertGrid::s_max = 0) is looked up at rest whatever the
+  /// cruise, as the paper does; a flight-condition table must cover the air speeds.
   std::shared_ptr<const safety::WcertTable> wcert_table;
   bool kinematic = false;
-  double inflation = 5.0;  ///< m, the guarded sets' position-uncertainty radius (0 when kinematic)
+  /// The guarded sets' position-uncertainty radius, m: the larger of `inflation` and
+  /// `inflation_sigmas` times the encounter's drawn position sigma (0 when kinematic). The noise
+  /// is Gaussian, not bounded: a fixed 5 m covers one sigma at the top of the default range.
+  double inflation = 5.0;
+  double inflation_sigmas = 3.0;
+  /// s: the ownship's GPS error is a Gauss-Markov process of this correlation time
+  /// (safety::HybridParams::gps_correlation_time; 0: white, a new error each fix).
+  double gps_correlation_time = 60.0;
   /// m/s: guarded sets are built for the relative speed rounded up to this (conservative: the
   /// boundary rises with speed); coarser than a single encounter's 0.5 m/s, because a
   /// maneuvering quadrotor sweeps its relative speed and every new value is a CGAL build.
   double speed_quantum = 2.0;
-  bool compensate_drag = false;  ///< safety::SafetyParams::compensate_drag (experimental)
+  /// safety::SafetyParams::compensate_drag: on by default (the closed form's "cruise velocity
+  /// plus a_max" then holds in cruise and wind); off flies the paper's maneuver. The WCERT table
+  /// must have been computed for the same maneuver.
+  bool compensate_drag = true;
   std::shared_ptr<const EncounterModel> rotorcraft;  ///< required for kRotorcraft
 
   /// Throws std::invalid_argument naming a range that is empty, reversed or out of bounds, a

@@ -37,8 +37,12 @@ class FlightController {
  public:
   explicit FlightController(const QuadrotorParams& quad, const FlightControllerParams& params = {});
 
-  /// Re-initialises the filters at `x` (bumpless take-over) and forgets the last Omega.
-  void Reset(const QuadrotorState& x);
+  /// Re-initialises the filters at `x` (bumpless take-over) and forgets the last Omega; the
+  /// waypoint controller's integral starts at `disturbance` (DscPositionController::Reset).
+  void Reset(const QuadrotorState& x, const Eigen::Vector2d& disturbance = Eigen::Vector2d::Zero());
+  /// The wind drag the waypoint controller has learned, m/s^2 NE
+  /// (DscPositionController::disturbance_estimate).
+  Eigen::Vector2d disturbance_estimate() const { return position_.disturbance_estimate(); }
   /// Waypoint in NED (m) and yaw (rad).
   void SetWaypoint(const Eigen::Vector3d& waypoint_ned, double yaw = 0.0);
 

@@ -69,9 +69,14 @@ class DscPositionController {
   DscPositionController(const QuadrotorParams& quad, const PositionControllerParams& params,
                         double dt);
 
-  /// Starts the filters at the current state (velocity, attitude, altitude) and clears the
-  /// integral, so that taking over from another controller is bumpless.
-  void Reset(const QuadrotorState& x);
+  /// Starts the filters at the current state (velocity, attitude, altitude), so that taking
+  /// over from another controller is bumpless, and sets the integral to give `disturbance`
+  /// (m/s^2, NE; see disturbance_estimate(); zero: forget it; ignored when Ki = 0).
+  void Reset(const QuadrotorState& x, const Eigen::Vector2d& disturbance = Eigen::Vector2d::Zero());
+
+  /// The horizontal acceleration the integral adds, -Ki int(e2), m/s^2 NE: in steady flight the
+  /// drag of the wind, which the (ct/m) v feed-forward of the ground velocity does not know.
+  Eigen::Vector2d disturbance_estimate() const { return -params_.velocity_integral_gain * velocity_integral_; }
 
   /// Waypoint in NED (m) and yaw to hold (rad).
   void SetTarget(const Eigen::Vector3d& waypoint_ned, double yaw = 0.0);

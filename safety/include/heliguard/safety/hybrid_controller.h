@@ -26,6 +26,11 @@ struct HybridParams {
   double step = 1e-3;             ///< RK4 step, s, > 0, dividing the controller period
   double gps_rate = 5.0;          ///< ownship GPS fixes used by the safety logic, Hz, > 0
   double gps_sigma = 5.0;         ///< their horizontal error, m, >= 0
+  /// The error's correlation time, s, >= 0: 0, a new independent error each fix (white); above
+  /// 0, a first-order Gauss-Markov process of standard deviation gps_sigma (GNSS errors from the
+  /// atmosphere and multipath drift over tens of seconds: the ownship is "about 5 m off" for a
+  /// whole encounter rather than jumping 5 m five times a second).
+  double gps_correlation_time = 0.0;
   double track_check_period = 0.5;  ///< how often stale tracks are dropped, s, > 0
   double telemetry_period = 0.02;   ///< commanded attitude and thrust log, s, > 0
   std::uint64_t seed = 1;          ///< GPS noise
@@ -89,7 +94,8 @@ class HybridController {
   static constexpr Eigen::Index kIntruder = 6;     // ICAO address of the intruder avoided (-1: none)
   static constexpr Eigen::Index kAltitude = 7;     // altitude held in safety mode, m (NED z)
   static constexpr Eigen::Index kGpsError = 8;     // 2: the current GPS fix error, m
-  static constexpr Eigen::Index kDiscreteSize = 10;
+  static constexpr Eigen::Index kWindDrag = 10;    // 2: the wind drag the waypoint controller had learned at activation, m/s^2 NE
+  static constexpr Eigen::Index kDiscreteSize = 12;
 
   /// A mode's control law: at each controller tick it writes the held motor speeds into
   /// discrete[kMotors..kMotors+3] (SetMotors() helps).
@@ -149,6 +155,7 @@ class HybridController {
   std::vector<ActivationRecord> activations_;
   std::vector<std::uint32_t> dropped_;
   long ticks_ = 0;
+  bool gps_started_ = false;  // the first fix draws the error from its stationary distribution
   long telemetry_every_ = 1;
 };
 

@@ -31,10 +31,11 @@ struct SafetyParams {
   /// speed, so the rounding is conservative, and a steady encounter rebuilds (CGAL, ~2.4 ms)
   /// only when the speed really changes.
   double speed_quantum = 0.5;
-  /// Experimental (off: the paper's maneuver). The maneuver also cancels the translational drag
-  /// of the ownship's ground velocity (the wind is not known to it), within a horizontal specific
-  /// force of sqrt(3) g, so that the closed form's constant-velocity-plus-a_max holds better in
-  /// cruise. The WCERT tables are computed without it.
+  /// Off: the paper's maneuver (a_max along theta*, nothing else). On: the maneuver also cancels
+  /// the translational drag of the air velocity, (ct/m) v of the ground velocity plus the wind's
+  /// share the waypoint controller had learned before it (ManeuverForce), so that the closed
+  /// form's "cruise velocity plus a_max" holds in cruise and in wind. A WCERT table says which
+  /// maneuver it was computed for (WcertTable::compensate_drag).
   bool compensate_drag = false;
   TrackParams track;
 
@@ -56,6 +57,25 @@ struct SafetyDecision {
   double acceleration = 0.0;  ///< a*, m/s^2 (a_max when inside, else 0)
   double range = std::numeric_limits<double>::infinity();  ///< horizontal range to it, m
 };
+
+/// The horizontal specific force a maneuver asks of the thrust: its heading (rad from north)
+/// and magnitude (m/s^2).
+struct ManeuverForce {
+  double heading = 0.0;
+  double acceleration = 0.0;
+};
+
+/// The largest horizontal specific force a maneuver asks for, m/s^2: sqrt(3) g, a tilt of 60 deg
+/// (full thrust is 2 m g).
+inline constexpr double kMaxManeuverForce = 1.7320508075688772 * dynamics::kGravity;
+
+/// The maneuver's force: `acceleration` along `heading`; with `compensate_drag` also the drag of
+/// the air velocity, drag_per_mass (ct/m, 1/s) times the ground velocity (m/s, NE) plus
+/// `wind_drag` (m/s^2, NE: what the waypoint controller learned of the wind's drag), its
+/// magnitude cut to kMaxManeuverForce (the direction kept). The hybrid controller's safety mode
+/// and the WCERT search both fly this.
+ManeuverForce ManeuverForceFor(double heading, double acceleration, bool compensate_drag, double drag_per_mass,
+                               const Eigen::Vector2d& ground_velocity, const Eigen::Vector2d& wind_drag);
 
 /// Keeps one track and one guarded set per intruder address. The guarded set of a track is
 /// brought up to date at each of its reports, for the track's current relative speed with the
@@ -89,8 +109,12 @@ class SafetyController {
   /// the current yaw psi: a_x = a cos(theta* - psi), a_y = a sin(theta* - psi),
   /// theta_d = -atan2(a_x, g), phi_d = atan2(a_y, g); yaw held at `yaw_reference`; rates and
   /// accelerations zero (a step the attitude controller tracks).
+  /// With `exact`, the exact inverse of the ZYX thrust direction for vertical equilibrium instead
+  /// (as the waypoint controller does): theta_d = atan2(-a_x, g), phi_d = atan2(a_y cos(theta_d), g).
+  /// Eq. 9 treats the axes separately, so its force is off in heading and size when both angles
+  /// are large (about 4 deg and 11 % at 45 deg of heading and 14 m/s^2).
   dynamics::AttitudeReference AttitudeFor(double heading, double acceleration, double yaw,
-                                          double yaw_reference) const;
+                                          double yaw_reference, bool exact = false) const;
 
   /// Index of the track of `address`, -1 if there is none.
   int FindTrack(std::uint32_t address) const;

@@ -19,9 +19,21 @@ enum class WcertConfiguration {
   kRotationalInertiaDragDelay,  ///< same WCERT as with drag; the ADS-B delay adds to the WCMMD
 };
 
-/// The ownship's horizontal displacement (m, N and E) from rest, sampled every `step` s, while it
-/// flies the maneuver: full a_max along a fixed heading, through eq. 9 and the attitude
-/// controller (altitude held), or ideally (kinematic).
+/// How the ownship flies when the maneuver starts, and which maneuver it flies. The default is
+/// the paper's case: at rest, the plain maneuver.
+struct WcertCondition {
+  /// Level flight in trim (its tilt cancelling the drag) at this air speed, m/s, >= 0 ...
+  double airspeed = 0.0;
+  /// ... along this heading, rad from north (the encounter's relative velocity points north).
+  double direction = 0.0;
+  /// The maneuver cancels the drag of its air velocity (SafetyParams::compensate_drag).
+  bool compensate_drag = false;
+};
+
+/// The ownship's horizontal displacement (m, N and E) from its constant-velocity path (from
+/// rest, in the paper's case), sampled every `step` s, while it flies the maneuver: full a_max
+/// along a fixed heading, through eq. 9 and the attitude controller (altitude held), or ideally
+/// (kinematic: a t^2 / 2 along the heading, whatever the condition).
 struct ManeuverResponse {
   double step = 0.0;
   std::vector<Eigen::Vector2d> displacement;
@@ -42,20 +54,22 @@ class WcertSearch {
               double step = 1e-3);
 
   /// The response to full acceleration `a` (m/s^2) along `heading` (rad from north) for
-  /// `duration` s.
-  ManeuverResponse Respond(double a, double heading, double duration) const;
+  /// `duration` s, from `condition`.
+  ManeuverResponse Respond(double a, double heading, double duration, const WcertCondition& condition = {}) const;
 
   /// min_t |x(t)| (m) for a maneuver started wcert s before the boundary point of heading th
   /// (encounter frame, th in [0, th_c]) at relative speed v, using `response` (which must cover
   /// the encounter: see Duration()).
   double MinDistance(const ManeuverResponse& response, double a, double v, double theta, double wcert) const;
   /// worst_case(wcert) of Algorithm 1: simulates afresh and returns min_t |x(t)|.
-  double WorstCase(double a, double v, double theta, double wcert) const;
+  double WorstCase(double a, double v, double theta, double wcert, const WcertCondition& condition = {}) const;
 
   /// Algorithm 1: wcert = 0, dt, 2 dt, ... until the minimum distance reaches r_min.
-  double LinearSearch(double a, double v, double theta, double dt, double max_wcert = 5.0) const;
-  /// The same grid value from one simulation.
-  double FastSearch(double a, double v, double theta, double dt, double max_wcert = 5.0) const;
+  double LinearSearch(double a, double v, double theta, double dt, double max_wcert = 5.0,
+                      const WcertCondition& condition = {}) const;
+  /// The same grid value from one simulation (extended as the candidates need it).
+  double FastSearch(double a, double v, double theta, double dt, double max_wcert = 5.0,
+                    const WcertCondition& condition = {}) const;
 
   /// Simulated time that covers the closest approach for any wcert up to max_wcert, s.
   double Duration(double a, double v, double theta, double max_wcert) const;
@@ -63,9 +77,11 @@ class WcertSearch {
   double Heading(double a, double v, double theta) const;
 
   WcertConfiguration configuration() const { return configuration_; }
+  const dynamics::QuadrotorParams& quad() const { return quad_; }
   double min_separation() const { return r_; }
 
  private:
+  class Responder;
   WcertConfiguration configuration_;
   dynamics::QuadrotorParams quad_;
   dynamics::FlightControllerParams control_;

@@ -12,14 +12,18 @@
 
 namespace heliguard::safety {
 
-/// The table's grid. Defaults: a_max 5..15 m/s^2 step 0.5, v 50..100 m/s step 2.5 (the paper's).
+/// The table's grid. Defaults: a_max 5..15 m/s^2 step 0.5, v 50..100 m/s step 2.5 (the paper's),
+/// the ownship at rest (air speed 0 only).
 struct WcertGrid {
   double a_min = 5.0, a_max = 15.0, a_step = 0.5;    ///< m/s^2
   double v_min = 50.0, v_max = 100.0, v_step = 2.5;  ///< m/s
+  double s_min = 0.0, s_max = 0.0, s_step = 5.0;     ///< the ownship's air speed, m/s (s_min >= 0)
   int a_count() const;
   int v_count() const;
+  int s_count() const;
   double a(int i) const { return a_min + i * a_step; }
   double v(int j) const { return v_min + j * v_step; }
+  double s(int k) const { return s_min + k * s_step; }
   /// Throws std::invalid_argument naming the field (steps must divide the ranges).
   void Validate() const;
 };
@@ -34,7 +38,11 @@ const char* ConfigurationName(WcertConfiguration c);
 /// Parses "kinematic", "ri", "ri_drag", "ri_drag_delay"; throws std::invalid_argument.
 WcertConfiguration ParseConfiguration(const std::string& name);
 
-/// WCERT (s) on every grid node for one configuration, head-on, quadrotor at rest.
+/// WCERT (s) on every grid node (a_max, v, air speed) for one configuration. The paper's table
+/// (the defaults) is the head-on encounter, quadrotor at rest, maneuver from the boundary apex.
+/// A flight-condition table also flies from cruise: each node is the largest WCERT over
+/// `directions` air-velocity headings (evenly spaced, the first along the relative velocity)
+/// and `boundary_points` boundary points (evenly spaced in th from 0 to th_c; 1: th_c alone).
 class WcertTable {
  public:
   WcertConfiguration configuration = WcertConfiguration::kRotationalInertiaDrag;
@@ -42,14 +50,22 @@ class WcertTable {
   double dt = 0.05;      ///< search step, s
   double delay = 0.0;    ///< ADS-B delay added to the WCMMD (kRotationalInertiaDragDelay), s
   double r_min = 20.0;   ///< m
-  std::vector<double> wcert;  ///< a-major: wcert[i * v_count + j], s
+  int directions = 1;       ///< air-velocity headings per node, >= 1
+  int boundary_points = 1;  ///< boundary points per node, >= 1
+  bool compensate_drag = false;  ///< the maneuver flown (SafetyParams::compensate_drag)
+  double max_wcert = 5.0;        ///< the largest WCERT the search would have accepted, s
+  std::vector<double> wcert;  ///< a-major, then v, then air speed: wcert[(i * v_count + j) * s_count + k], s
 
-  double At(int i, int j) const { return wcert[static_cast<std::size_t>(i * grid.v_count() + j)]; }
+  double At(int i, int j, int k = 0) const {
+    return wcert[static_cast<std::size_t>((i * grid.v_count() + j) * grid.s_count() + k)];
+  }
   /// Recomputed worst-case minimum maneuver distance v sqrt(2 r / a) + v (WCERT + delay), m.
-  double Wcmmd(int i, int j) const;
-  /// Conservative lookup: the largest of the grid values around (a, v) (never below any of
-  /// them). Outside the grid: std::out_of_range naming the value and the grid's range.
-  double Lookup(double a, double v) const;
+  double Wcmmd(int i, int j, int k = 0) const;
+  /// Conservative lookup: the largest of the grid values around (a, v, air speed) (never below
+  /// any of them). Outside the grid: std::out_of_range naming the value and the grid's range.
+  double Lookup(double a, double v, double airspeed = 0.0) const;
+  /// What the table's nodes are the worst of, in words (for its metadata and the programs).
+  std::string Case() const;
 
   /// Writes the CSV (a_max_mps2, v_mps, wcert_s, wcmmd_m) and the JSON metadata (with the CSV's
   /// row count and FNV-1a checksum). The JSON names the CSV `csv_name` (default: the CSV path's
@@ -66,11 +82,21 @@ class WcertTable {
 /// (a simulation per candidate; the benchmark's baseline). Both give the same table.
 enum class WcertMethod { kFast, kLinear };
 
+/// What a flight-condition table takes the worst of (see WcertTable); the defaults are the
+/// paper's case.
+struct WcertCoverage {
+  int directions = 1;
+  int boundary_points = 1;
+  bool compensate_drag = false;
+  double max_wcert = 5.0;  ///< s: a node that needs more fails the computation
+};
+
 /// Computes a table on `threads` threads (>= 1). `progress(done, total)` is called from the
-/// calling thread as cells finish (may be empty).
+/// calling thread as cells finish (may be empty). Throws std::invalid_argument for a grid with
+/// air speeds above 0 and one direction (the heading would not be covered).
 WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& grid, double dt,
                              double delay, int threads,
                              const std::function<void(int, int)>& progress = {},
-                             WcertMethod method = WcertMethod::kFast);
+                             WcertMethod method = WcertMethod::kFast, const WcertCoverage& coverage = {});
 
 }  // namespace heliguard::safety
