@@ -147,6 +147,8 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
     post = pre;
     // The waypoint controller takes over with the wind drag it had learned before the maneuver.
     controller_.Reset(hd::QuadrotorState(pre), d.segment<2>(kWindDrag));
+    safety_.Freeze(-1);
+    safety_.Refresh(Velocity2(pre));  // the conflict guard reads every set again
     const bool gone = safety_.FindTrack(static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0))) < 0;
     log_.push_back({t, gone ? "safety off: the intruder's track was dropped"
                             : "safety off: past the closest approach, range above its value at activation"});
@@ -155,6 +157,7 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
 }
 
 void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector& d) {
+  safety_.Refresh(Velocity2(pre));  // a re-target: the avoided intruder's set was frozen
   const SafetyDecision decision = safety_.Decide(t, OwnFix(pre, d), Velocity2(pre));
   d[kHeading] = decision.heading;
   d[kRange] = decision.range;
@@ -181,6 +184,7 @@ void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector
     }
   }
   activations_.push_back(std::move(record));
+  safety_.Freeze(static_cast<std::int64_t>(d[kIntruder]));
 }
 
 void HybridController::AddMode(const std::string& name, ControlLaw law) {
@@ -221,9 +225,10 @@ void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
   ha::Vector d = ha::Vector::Zero(kDiscreteSize);
   d[kIntruder] = -1.0;
   sim_->AddPeriodicUpdate("tracks", params_.track_check_period, t0,
-                          [this](double t, const ha::Vector&, ha::Vector&) {
+                          [this](double t, const ha::Vector& x, ha::Vector& dv) {
                             dropped_.clear();
                             safety_.DropStale(t, dropped_);
+                            safety_.Maintain(t, OwnFix(x, dv), Velocity2(x), params_.track_check_period);
                             for (std::uint32_t a : dropped_) {
                               char text[96];
                               std::snprintf(text, sizeof text, "track %06X dropped: no report for %.1f s", a,
@@ -253,8 +258,8 @@ void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
 void HybridController::Deliver(const dynamics::AdsbReport& report) {
   if (!sim_) throw std::logic_error("HybridController::Deliver: call Start() first");
   sim_->ScheduleEvent("adsb", report.time_of_receipt,
-                      [this, report](double, const ha::Vector& x, ha::Vector&) {
-                        safety_.OnReport(report, Velocity2(x));
+                      [this, report](double, const ha::Vector& x, ha::Vector& dv) {
+                        safety_.OnReport(report, OwnFix(x, dv), Velocity2(x), params_.track_check_period);
                       });
 }
 

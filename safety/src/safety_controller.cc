@@ -35,6 +35,11 @@ SafetyController::SafetyController(const SafetyParams& params)
     : params_((params.Validate(), params)), avoid_(params.max_acceleration, params.min_separation) {}
 
 void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity) {
+  OnReport(report, Eigen::Vector2d::Constant(INFINITY), own_velocity, 0.0);
+}
+
+void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_position,
+                                const Eigen::Vector2d& own_velocity, double horizon) {
   Entry* entry = nullptr;
   for (Entry& e : tracks_) {
     if (e.track.address() == report.address) entry = &e;
@@ -44,12 +49,46 @@ void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen:
     entry = &tracks_.back();
   }
   if (!entry->track.Update(report)) return;
-  const double speed = (own_velocity - entry->track.velocity()).norm();
+  if (entry->set && static_cast<std::int64_t>(entry->track.address()) == frozen_) return;
+  const double range = own_position.allFinite()
+                           ? (own_position - entry->track.PositionAt(report.time_of_receipt)).norm()
+                           : INFINITY;
+  UpdateSet(*entry, own_velocity, std::isfinite(range) ? range : INFINITY, horizon);
+}
+
+void SafetyController::Maintain(double t, const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity,
+                                double horizon) {
+  for (Entry& e : tracks_) {
+    if (!e.track.initialized() || (e.set && static_cast<std::int64_t>(e.track.address()) == frozen_)) continue;
+    UpdateSet(e, own_velocity, (own_position - e.track.PositionAt(t)).norm(), horizon);
+  }
+}
+
+double SafetyController::Extent(double v) const {
+  const double a = params_.max_acceleration, r = params_.min_separation;
+  return std::max(v * std::sqrt(2.0 * r / a), r + v * v / (2.0 * a)) + v * params_.EffectiveReactionTime() + r +
+         params_.inflation;
+}
+
+void SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, double horizon) {
+  const double speed = (own_velocity - e.track.velocity()).norm();
   const double q = params_.speed_quantum;
   const double rounded = std::ceil(speed / q) * q;
-  if (entry->set && entry->set_speed == rounded) return;
-  entry->set = SetFor(rounded);
-  entry->set_speed = rounded;
+  if (e.set && e.set_speed == rounded) return;
+  if (std::isfinite(range)) {
+    // Within `horizon` the range shrinks by at most the closing speed (below rounded) plus what
+    // the ownship's acceleration (under 20 m/s^2) adds, over the horizon; 50 m to spare.
+    const double shrink = (rounded + 20.0 * horizon) * horizon + 50.0;
+    if (range > Extent(std::max(rounded, e.set_speed)) + shrink) return;
+  }
+  e.set = SetFor(rounded);
+  e.set_speed = rounded;
+}
+
+void SafetyController::Refresh(const Eigen::Vector2d& own_velocity) {
+  for (Entry& e : tracks_) {
+    if (e.track.initialized()) UpdateSet(e, own_velocity);
+  }
 }
 
 std::shared_ptr<const reach::GuardedSet> SafetyController::SetFor(double rounded_speed) {

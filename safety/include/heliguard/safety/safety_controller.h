@@ -87,8 +87,30 @@ class SafetyController {
  public:
   explicit SafetyController(const SafetyParams& params);
 
-  /// Processes a report received at `now` (s) with the ownship velocity then (m/s, NE).
+  /// Processes a report with the ownship velocity at its receipt (m/s, NE); the guarded set is
+  /// rebuilt whenever the rounded relative speed changed.
   void OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity);
+  /// The same with the ownship position (m, NE) too: a rebuild is put off while the intruder
+  /// is too far to reach the old set or the new one within `horizon` s (the ranges each set
+  /// can span, Extent(), plus what the range can shrink by meanwhile); Maintain(), called at
+  /// least every `horizon` s, builds it once it is near. Far away, both sets give a positive
+  /// margin: the guards read the same sign either way.
+  void OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_position,
+                const Eigen::Vector2d& own_velocity, double horizon);
+  /// Builds the put-off sets of the intruders near enough at time t (s).
+  void Maintain(double t, const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity, double horizon);
+  /// A bound on the range (m) from the intruder of any point of a guarded set for relative
+  /// speed v (m/s): the avoid set's top, max(v sqrt(2 r / a), r + v^2 / (2 a)), lifted by v
+  /// times the reaction time, plus r and the inflation.
+  double Extent(double v) const;
+  /// While a maneuver avoids `address`, its guarded set is kept as it is on reports: the maneuver
+  /// sweeps the relative speed (a rebuild per speed_quantum), and no guard reads that set then
+  /// ("retarget" and "clear" look at the others'). -1: no maneuver. Refresh() brings it up to
+  /// date when it is needed again.
+  void Freeze(std::int64_t address) { frozen_ = address; }
+  /// Brings every track's guarded set up to date for the ownship velocity (m/s, NE), as a
+  /// report would (the frozen one included).
+  void Refresh(const Eigen::Vector2d& own_velocity);
   /// Removes the tracks stale at `t` and appends their addresses to `dropped`.
   void DropStale(double t, std::vector<std::uint32_t>& dropped);
 
@@ -134,6 +156,9 @@ class SafetyController {
   // wanders across a quantum boundary and back reuses what it had (at most kCacheSize sets).
   std::shared_ptr<const reach::GuardedSet> SetFor(double rounded_speed);
   static constexpr std::size_t kCacheSize = 64;
+  // Rebuilds e's set if its rounded relative speed for `own_velocity` changed, unless `range`
+  // (m; infinity: not known) is too far for either set within `horizon` s.
+  void UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range = INFINITY, double horizon = 0.0);
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
 
@@ -141,6 +166,7 @@ class SafetyController {
   reach::AvoidSet avoid_;
   std::vector<Entry> tracks_;
   std::map<double, std::shared_ptr<const reach::GuardedSet>> cache_;
+  std::int64_t frozen_ = -1;
 };
 
 }  // namespace heliguard::safety
