@@ -75,6 +75,9 @@ void CampaignParams::Validate() const {
         "CampaignParams: altitude and margin must be > 0, after_cpa, inflation, inflation_sigmas and "
         "gps_correlation_time finite and >= 0");
   }
+  if (!(std::isfinite(step) && step > 0.0 && step <= 0.002)) {
+    throw std::invalid_argument("CampaignParams.step must be in (0, 0.002] s (one controller period at most)");
+  }
   if (model == ModelKind::kRotorcraft && !rotorcraft) {
     throw std::invalid_argument("CampaignParams: the rotorcraft model needs its parameter file (rotorcraft)");
   }
@@ -137,6 +140,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.hybrid.safety.compensate_drag = params.compensate_drag;
   sc.hybrid.gps_sigma = d.position_sigma;
   sc.hybrid.gps_correlation_time = params.gps_correlation_time;
+  sc.hybrid.step = params.step;
   sc.hybrid.seed = Mix(noise_seed + 1);
   sc.link.latency = d.latency;
   sc.link.position_sigma = d.position_sigma;
