@@ -148,14 +148,24 @@ int Run(const ex::CommandLine& cli) {
   if (!sc.wcert_table.empty()) {
     const hs::WcertTable table = hs::WcertTable::Read(sc.wcert_table);
     const double v = sc.WorstClosingSpeed();
+    // A flight-condition table at the largest air speed of the leg (cruise plus the wind's); the
+    // paper's tables (at rest alone) as the paper uses them.
+    const double airspeed =
+        table.grid.s_max > 0.0 ? sc.hybrid.control.position.cruise_speed + sc.wind_ned.head<2>().norm() : 0.0;
+    if (table.compensate_drag != sc.hybrid.safety.compensate_drag) {
+      throw std::invalid_argument(sc.wcert_table + ": computed for the " +
+                                  (table.compensate_drag ? "drag-compensating" : "paper's") +
+                                  " maneuver; the scenario flies the other (safety.compensate_drag)");
+    }
     try {
-      sc.hybrid.safety.reaction_time = table.Lookup(sc.hybrid.safety.max_acceleration, v);
+      sc.hybrid.safety.reaction_time = table.Lookup(sc.hybrid.safety.max_acceleration, v, airspeed);
     } catch (const std::out_of_range& e) {
       throw std::invalid_argument(sc.wcert_table + ": " + e.what());
     }
     char text[256];
-    std::snprintf(text, sizeof text, "table %s (%s) at a_max %.1f m/s^2, v %.1f m/s", sc.wcert_table.c_str(),
-                  hs::ConfigurationName(table.configuration), sc.hybrid.safety.max_acceleration, v);
+    std::snprintf(text, sizeof text, "table %s (%s) at a_max %.1f m/s^2, v %.1f m/s, air speed %.1f m/s",
+                  sc.wcert_table.c_str(), hs::ConfigurationName(table.configuration),
+                  sc.hybrid.safety.max_acceleration, v, airspeed);
     wcert_source = text;
   }
   if (!cli.String("wcert").empty()) {

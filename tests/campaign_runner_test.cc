@@ -90,7 +90,7 @@ TEST(CampaignTest, TheAssumptionGeometryIsAsDrawn) {
     EXPECT_NEAR(std::remainder(course * 180.0 / std::numbers::pi - d.relative_course, 360.0), 0.0, 1e-9);
     EXPECT_EQ(e.scenario.hybrid.safety.reaction_time,
               Table()->Lookup(d.max_acceleration, d.quad_speed + d.helicopter_speed, d.quad_speed + d.wind_speed));
-    EXPECT_EQ(e.scenario.hybrid.safety.inflation, std::max(5.0, 3.0 * d.position_sigma));
+    EXPECT_EQ(e.scenario.hybrid.safety.inflation, std::max(5.0, 3.0 * std::sqrt(2.0) * d.position_sigma));
     EXPECT_TRUE(e.scenario.hybrid.safety.compensate_drag);
     EXPECT_EQ(e.scenario.hybrid.safety.max_acceleration, d.max_acceleration);
     EXPECT_EQ(e.scenario.link.latency, d.latency);

@@ -39,6 +39,14 @@ TEST(ScenarioFileTest, KeysLeftOutKeepTheDefaults) {
   EXPECT_EQ(s.waypoint_ned, Fig6Scenario().waypoint_ned);
 }
 
+TEST(ScenarioFileTest, TheCampaignsManeuverAndGpsErrorCanBeChosen) {
+  const Scenario s = ParseScenario("[safety]\ncompensate_drag = true\n[sensors]\ngps_correlation_time_s = 60\n", "t.toml");
+  EXPECT_TRUE(s.hybrid.safety.compensate_drag);
+  EXPECT_EQ(s.hybrid.gps_correlation_time, 60.0);
+  EXPECT_FALSE(Fig6Scenario().hybrid.safety.compensate_drag);  // the paper's maneuver by default
+  EXPECT_EQ(Fig6Scenario().hybrid.gps_correlation_time, 0.0);
+}
+
 TEST(ScenarioFileTest, WcertTablePathIsRelativeToTheScenarioFile) {
   const Scenario s = ParseScenario("[safety]\nwcert_table = \"tables/wcert_ri_drag.json\"\n", "cases/s.toml");
   EXPECT_EQ(s.wcert_table, "cases/tables/wcert_ri_drag.json");
@@ -89,6 +97,8 @@ TEST(ScenarioFileTest, BadInputNamesTheKey) {
   ExpectError("[adsb]\nlatency_s = 3\nlatency_mode = \"add\"\n[safety]\nmax_latency_s = 2\n", "max_latency");
   ExpectError("[safety\nwcert_s = 1\n", "test.toml:1:");
   ExpectError("[mission]\ncruise_speed_mps = \"fast\"\n", "key 'mission.cruise_speed_mps' must be a number");
+  ExpectError("[safety]\ncompensate_drag = 1\n", "key 'safety.compensate_drag' must be true or false");
+  ExpectError("[sensors]\ngps_correlation_time_s = -1\n", "key 'sensors.gps_correlation_time_s' = -1");
   EXPECT_THROW(LoadScenario("no/such/file.toml"), ScenarioError);
 }
 

@@ -74,6 +74,14 @@ class Reader {
     out = *v;
   }
 
+  void Bool(const std::string& table, const std::string& key, bool& out) {
+    const toml::node* n = Find(table, key);
+    if (!n) return;
+    const std::optional<bool> v = n->value_exact<bool>();
+    if (!v) Fail(table.empty() ? key : table + "." + key, "must be true or false");
+    out = *v;
+  }
+
   // Every key of the file must have been read.
   void CheckUnknown() const {
     for (const auto& [key, node] : root_) {
@@ -118,6 +126,7 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   r.Vector("air", "wind_ned_mps", s.wind_ned);
   r.Number("sensors", "gps_sigma_m", s.hybrid.gps_sigma, 0.0, 1e3);
   r.Number("sensors", "gps_rate_hz", s.hybrid.gps_rate, 0.0, 1e3, true);
+  r.Number("sensors", "gps_correlation_time_s", s.hybrid.gps_correlation_time, 0.0, 1e5);
   r.Integer("sensors", "seed", s.hybrid.seed, 1ull << 62);
   r.Number("adsb", "rate_hz", s.link.report_rate, 0.0, 100.0, true);
   r.Number("adsb", "latency_s", s.link.latency, 0.0, 60.0);
@@ -139,6 +148,7 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   r.Number("safety", "max_latency_s", s.hybrid.safety.max_latency, 0.0, 60.0);
   r.Number("safety", "inflation_m", s.hybrid.safety.inflation, 0.0, 1e3);
   r.Number("safety", "stale_after_s", s.hybrid.safety.track.stale_after, 0.0, 3600.0, true);
+  r.Bool("safety", "compensate_drag", s.hybrid.safety.compensate_drag);
   r.String("safety", "wcert_table", s.wcert_table);
   if (!s.wcert_table.empty() && std::filesystem::path(s.wcert_table).is_relative()) {
     // Relative to the scenario file.

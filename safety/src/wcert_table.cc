@@ -133,6 +133,11 @@ double WcertTable::Lookup(double a, double v, double airspeed) const {
 
 void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::path& json,
                        const std::string& csv_name) const {
+  grid.Validate();
+  if (wcert.size() != static_cast<std::size_t>(grid.a_count() * grid.v_count() * grid.s_count())) {
+    throw WcertTableError("WcertTable::Write: " + std::to_string(wcert.size()) + " values for a grid of " +
+                          std::to_string(grid.a_count() * grid.v_count() * grid.s_count()) + " nodes");
+  }
   const std::string text = CsvText(*this);
   {
     std::ofstream out(csv);

@@ -62,8 +62,10 @@ struct CampaignParams {
   /// The guarded sets' position-uncertainty radius, m: the larger of `inflation` and
   /// `inflation_sigmas` times the encounter's drawn position sigma (0 when kinematic). The noise
   /// is Gaussian, not bounded: a fixed 5 m covers one sigma at the top of the default range.
+  /// 3 sqrt(2): three sigma of the relative position, whose error is the difference of the two
+  /// aircraft's independent errors of sigma each.
   double inflation = 5.0;
-  double inflation_sigmas = 3.0;
+  double inflation_sigmas = 3.0 * 1.4142135623730951;
   /// s: the ownship's GPS error is a Gauss-Markov process of this correlation time
   /// (safety::HybridParams::gps_correlation_time; 0: white, a new error each fix).
   double gps_correlation_time = 60.0;

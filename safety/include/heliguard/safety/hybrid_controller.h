@@ -70,7 +70,10 @@ struct LogEntry {
 ///   position: the DSC waypoint controller;
 ///   safety:   full acceleration a_max along the heading theta* fixed at activation (Pontryagin:
 ///             a constant direction), through eq. 9 to roll and pitch, altitude held (the thrust
-///             saturates at full when drag demands it).
+///             saturates at full when drag demands it). With SafetyParams::compensate_drag it
+///             also cancels the drag of the air velocity (ManeuverForceFor: the ground velocity's,
+///             plus the wind drag the waypoint controller had learned at activation, kWindDrag)
+///             through the exact tilt inverse; the waypoint controller resumes with that estimate.
 /// Transitions: "conflict" (position -> safety) when the smallest guarded-set margin over all
 /// intruders reaches zero (SafetyController::Margin, with the ownship's GPS fix and its true
 /// velocity); the most urgent intruder gives theta*, and its range at activation is kept.

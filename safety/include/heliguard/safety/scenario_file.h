@@ -22,11 +22,11 @@ class ScenarioError : public std::invalid_argument {
 ///   name = "..."                 duration_s = 60.0
 ///   [mission]  start_ned_m = [x, y, z]   waypoint_ned_m = [x, y, z]   cruise_speed_mps = 28.3
 ///   [air]      wind_ned_mps = [x, y, z]
-///   [sensors]  gps_sigma_m = 5.0   gps_rate_hz = 5.0   seed = 1
+///   [sensors]  gps_sigma_m = 5.0   gps_rate_hz = 5.0   gps_correlation_time_s = 0 (white)   seed = 1
 ///   [adsb]     rate_hz = 2.0   latency_s = 0.0   drop_probability = 0.0   position_sigma_m = 5.0
 ///              latency_mode = "propagate" | "add"   seed = 7
 ///   [safety]   max_acceleration_mps2 = 14.0   min_separation_m = 20.0   wcert_s = 0.1
-///              max_latency_s = 2.0   inflation_m = 5.0   stale_after_s = 5.0
+///              max_latency_s = 2.0   inflation_m = 5.0   stale_after_s = 5.0   compensate_drag = false
 ///              wcert_table = "wcert_ri_drag.json"   (relative to this file; overrides wcert_s)
 ///   [traffic]  file = "recorded.tlog"   (relative to this file)   format = "gdl90" | "mavlink" | "opensky"
 ///              reference_latitude_deg = 48.35   reference_longitude_deg = 11.78   reference_height_m = 450
