@@ -146,10 +146,17 @@ int Run(const ex::CommandLine& cli) {
   out.Commit();
 
   std::ofstream& gp = out.Open("maps.gp");
+  char cruise[160] = "";
+  if (grid.s_max > 0.0) {
+    std::snprintf(cruise, sizeof cruise, ", worst over air speeds 0-%g m/s, %d headings, %d boundary points%s",
+                  grid.s_max, coverage.directions, coverage.boundary_points,
+                  coverage.compensate_drag ? ", drag-compensating maneuver" : "");
+  }
   for (const Done& d : maps) {
     const std::string grid_data = "wcert_" + d.name + "_grid.dat";
-    WriteMap(gp, out, grid_data, "wcmmd_" + d.name + ".png", "WCMMD (m), " + d.name + ", r_min = 20 m", 4, "m");
-    if (d.wcert_map) WriteMap(gp, out, grid_data, "wcert_" + d.name + ".png", "WCERT (s), " + d.name, 3, "s");
+    WriteMap(gp, out, grid_data, "wcmmd_" + d.name + ".png", "WCMMD (m), " + d.name + ", r_min = 20 m" + cruise, 4,
+             "m");
+    if (d.wcert_map) WriteMap(gp, out, grid_data, "wcert_" + d.name + ".png", "WCERT (s), " + d.name + cruise, 3, "s");
   }
   gp.flush();
   ex::RunGnuplot(out.Pending("maps.gp"));

@@ -101,5 +101,52 @@ TEST(SafetyControllerTest, TheGpsErrorIsGaussMarkovWithItsSigma) {
   }
 }
 
+// The horizontal specific force of a ZYX attitude at vertical equilibrium (thrust m g / (cos phi
+// cos theta) along body -z), per unit mass, NE.
+Eigen::Vector2d HorizontalForce(const Eigen::Vector3d& angles) {
+  const double sphi = std::sin(angles[0]), cphi = std::cos(angles[0]);
+  const double sth = std::sin(angles[1]), cth = std::cos(angles[1]);
+  const double spsi = std::sin(angles[2]), cpsi = std::cos(angles[2]);
+  const Eigen::Vector3d body_z(cpsi * sth * cphi + spsi * sphi, spsi * sth * cphi - cpsi * sphi, cth * cphi);
+  const double thrust = dynamics::kGravity / (cth * cphi);
+  return -thrust * body_z.head<2>();
+}
+
+// The exact inverse gives the commanded force, at any heading, size and yaw; eq. 9 (the paper's,
+// one axis at a time) is off at large combined tilts: at 45 deg of heading and 14 m/s^2 it
+// commands roll = -pitch = 45.3 deg, whose force at vertical equilibrium points 54.9 deg from
+// north and is 23 % larger (body z = (-0.50, -0.71, 0.50), thrust 2 m g).
+TEST(SafetyControllerTest, TheExactTiltInverseGivesTheCommandedForce) {
+  const SafetyController s{SafetyParams{}};
+  for (double yaw : {0.0, 0.7}) {
+    for (double heading : {0.0, 0.785398, 2.0, -2.5}) {
+      for (double a : {3.0, 14.0, 17.0}) {
+        const Eigen::Vector2d f = HorizontalForce(s.AttitudeFor(heading, a, yaw, yaw, true).angles);
+        EXPECT_NEAR(f.x(), a * std::cos(heading), 1e-9 * a) << yaw << " " << heading << " " << a;
+        EXPECT_NEAR(f.y(), a * std::sin(heading), 1e-9 * a) << yaw << " " << heading << " " << a;
+      }
+    }
+  }
+  const Eigen::Vector2d eq9 = HorizontalForce(s.AttitudeFor(0.785398, 14.0, 0.0, 0.0).angles);
+  EXPECT_NEAR(std::atan2(eq9.y(), eq9.x()) * 180.0 / M_PI, 54.9, 0.1);
+  EXPECT_NEAR(eq9.norm() / 14.0, 1.228, 0.002);
+}
+
+// The maneuver's force: a along theta*, plus the drag of the air velocity when compensating
+// ((ct/m) v_ground + the learned wind drag), cut to kMaxManeuverForce with its direction kept.
+TEST(SafetyControllerTest, TheManeuverForceCancelsTheAirVelocitysDrag) {
+  const Eigen::Vector2d v(20.0, 0.0), wind_drag(0.0, -1.0);
+  const ManeuverForce plain = ManeuverForceFor(1.0, 8.0, false, 0.33, v, wind_drag);
+  EXPECT_EQ(plain.heading, 1.0);
+  EXPECT_EQ(plain.acceleration, 8.0);
+  const ManeuverForce f = ManeuverForceFor(M_PI / 2, 8.0, true, 0.33, v, wind_drag);
+  const Eigen::Vector2d want(0.33 * 20.0, 8.0 - 1.0);
+  EXPECT_NEAR(f.acceleration, want.norm(), 1e-12);
+  EXPECT_NEAR(f.heading, std::atan2(want.y(), want.x()), 1e-12);
+  const ManeuverForce cut = ManeuverForceFor(0.0, 15.0, true, 0.33, v, Eigen::Vector2d::Zero());
+  EXPECT_EQ(cut.acceleration, kMaxManeuverForce);  // 15 + 6.6 > 17 m/s^2
+  EXPECT_NEAR(cut.heading, 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace heliguard::safety

@@ -134,7 +134,7 @@ class SafetyController {
   /// With `exact`, the exact inverse of the ZYX thrust direction for vertical equilibrium instead
   /// (as the waypoint controller does): theta_d = atan2(-a_x, g), phi_d = atan2(a_y cos(theta_d), g).
   /// Eq. 9 treats the axes separately, so its force is off in heading and size when both angles
-  /// are large (about 4 deg and 11 % at 45 deg of heading and 14 m/s^2).
+  /// are large (at 45 deg of heading and 14 m/s^2: 9.9 deg and 23 %, at vertical equilibrium).
   dynamics::AttitudeReference AttitudeFor(double heading, double acceleration, double yaw,
                                           double yaw_reference, bool exact = false) const;
 
