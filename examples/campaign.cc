@@ -2,14 +2,17 @@
 // with the full 6-DOF hybrid controller, on threads and (when started by mpirun) MPI ranks.
 //
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
-//            [--wcert-table FILE.json | --kinematic] [--model-file FILE] [--ranges "name=lo,hi;..."]
+//            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--model-file FILE]
+//            [--ranges "name=lo,hi;..."]
 //   campaign --replay I [--out DIR] ...   (the same flags: reruns encounter I with full outputs)
 //
 // DIR (out/campaign) gets results.csv (one row per encounter, appended as they finish, in any
 // order; a killed campaign resumes from it), campaign.json (what the campaign is, checked on
 // resume), encounters.csv (the rows by index), summary.json, and PNG plots with their CSV:
-// min_separation.png, violations.png, navigation_delay.png. Without --wcert-table the
-// campaign computes the RI + drag table for its grid into DIR once (wcert_table.json).
+// min_separation.png, violations.png, navigation_delay.png. The maneuver compensates drag and
+// the reaction time comes from the flight-condition table in campaign/data/wcert unless
+// --wcert-table names another; with --paper-maneuver (and no --wcert-table) the campaign
+// computes the paper's RI + drag table (at rest) for its grid into DIR once (wcert_table.json).
 #include <heliguard/campaign/campaign.h>
 #include <heliguard/campaign/statistics.h>
 #include <heliguard/safety/wcert_table.h>
@@ -251,9 +254,15 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   }
   p.Validate();
   std::ostringstream id;
-  id << "heliguard campaign v2; model " << hc::ModelName(p.model)
+  char settings[256];
+  std::snprintf(settings, sizeof settings,
+                "; inflation max(%.17g m, %.17g sigma); GPS correlation %.17g s; step %.17g s", p.inflation,
+                p.inflation_sigmas, p.gps_correlation_time, p.step);
+  id << "heliguard campaign v3; model " << hc::ModelName(p.model)
      << (model_file.empty() ? "" : " (file content " + ContentHash(model_file) + ")") << "; seed " << p.seed << "; "
-     << (p.kinematic ? "kinematic" : "wcert table content " + ContentHash(s.wcert_source)) << (p.compensate_drag ? "; maneuver compensates drag" : "") << "; ranges " << ranges;
+     << (p.kinematic ? "kinematic" : "wcert table content " + ContentHash(s.wcert_source))
+     << (p.compensate_drag ? "; drag-compensating maneuver" : "; the paper's maneuver") << settings << "; ranges "
+     << ranges;
   s.identity = id.str();
   return s;
 }
@@ -587,7 +596,9 @@ int main(int argc, char** argv) {
   cli.AddValue("out", "out/campaign", "output directory (a campaign resumes from its results.csv)");
   cli.AddValue("seed", "1", "campaign seed: encounter i is a function of (seed, i)");
   cli.AddValue("threads", "", "worker threads per rank; empty: all cores (1 per rank under MPI)");
-  cli.AddValue("wcert-table", "", "WCERT table (.json from wcert_table); empty: computed for the campaign's grid");
+  cli.AddValue("wcert-table", "",
+               "WCERT table (.json from wcert_table); empty: the shipped flight-condition table (with "
+               "--paper-maneuver: the paper's, computed for the campaign's grid into DIR)");
   cli.AddSwitch("kinematic", "the purely kinematic boundary: WCERT 0 and no inflation");
   cli.AddSwitch("paper-maneuver",
                 "fly the paper's maneuver (no drag compensation) with its at-rest table, computed into DIR unless --wcert-table");

@@ -132,9 +132,9 @@ TEST(CampaignTest, RowsReadBack) {
 }
 
 // Fly samples every 10 ms and stops early once nothing can come near: it must tell the same
-// story as the full recorded run to the scenario's end (RunScenario, 1 ms): the same violation
-// verdict and activations, and the separation within what 10 ms of closing (<= 1.2 m) can hide
-// at a closest approach (<= 0.1 m here, with the separation above 5 m).
+// story as the full recorded run to the scenario's end (RunScenario, every integration step):
+// the same violation verdict and activations, and the separation within what 10 ms of closing
+// can hide at a closest approach.
 TEST(CampaignTest, FlyAgreesWithTheFullRun) {
   for (ModelKind model : {ModelKind::kAssumption, ModelKind::kRotorcraft}) {
     CampaignParams p = Params(model);
@@ -148,10 +148,11 @@ TEST(CampaignTest, FlyAgreesWithTheFullRun) {
       SCOPED_TRACE(std::string(ModelName(model)) + " encounter " + std::to_string(i));
       EXPECT_EQ(row.violation, full.separation_violated);
       EXPECT_EQ(row.activations, static_cast<int>(full.activations.size()));
-      // A closest approach at d sampled every 10 ms at up to 120 m/s of closing misses it by at
-      // most sqrt(d^2 + 0.6^2) - d (half a sample spacing of 1.2 m, across).
+      // A closest approach at d sampled every 10 ms at up to 150 m/s of closing (85 m/s of
+      // rotorcraft, a quadrotor sped up by its maneuver) misses it by at most
+      // sqrt(d^2 + 0.75^2) - d (half a sample spacing of 1.5 m, across).
       const double d = full.min_separation;
-      EXPECT_NEAR(row.min_separation, d, std::sqrt(d * d + 0.36) - d + 1e-6);
+      EXPECT_NEAR(row.min_separation, d, std::sqrt(d * d + 0.5625) - d + 1e-6);
       if (row.activations > 0) {
         EXPECT_NEAR(row.flight_time, full.flight_time, 0.011);
       }

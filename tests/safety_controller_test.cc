@@ -20,25 +20,26 @@ dynamics::AdsbReport Report(double t, const Eigen::Vector2d& position, const Eig
 }
 
 // A helicopter 3 km north, closing at 50 m/s on a hovering ownship: far beyond the set's reach
-// (Extent(50) plus what 0.5 s of closing takes), so its set is put off; once it is near,
-// Maintain() builds it, and the margin it reads is positive there (no guard crosses at the
-// build). The eager overload builds at once.
+// (Extent(50) plus what 0.5 s of closing takes, the fix's jump and 50 m), so its set is put
+// off; once it is near, Maintain() builds it, and the margin it reads is positive there (no
+// guard crosses at the build). The eager overload builds at once.
 TEST(SafetyControllerTest, AFarIntrudersSetIsBuiltWhenItComesNear) {
   SafetyParams p;
   SafetyController far(p);
   const Eigen::Vector2d own(0.0, 0.0), still(0.0, 0.0), heli_v(-50.0, 0.0);
-  far.OnReport(Report(0.0, {3000.0, 0.0}, heli_v), own, still, 0.5);
+  const PutOff put_off{own, 0.5, 30.0};
+  far.OnReport(Report(0.0, {3000.0, 0.0}, heli_v), still, put_off);
   ASSERT_EQ(far.track_count(), 1u);
   EXPECT_EQ(far.guarded_set(0), nullptr);
   EXPECT_GT(far.Margin(0.0, own, still), 0.0);
   const double extent = far.Extent(50.0);
   EXPECT_GT(extent, 50.0 * std::sqrt(2.0 * 20.0 / 14.0));
   // Coasting (no report) to where the range is just inside the put-off threshold.
-  const double threshold = extent + (50.0 + 20.0 * 0.5) * 0.5 + 50.0;
+  const double threshold = extent + (50.0 + 20.0 * 0.5) * 0.5 + 30.0 + 50.0;
   const double t_near = (3000.0 - threshold + 1.0) / 50.0;
-  far.Maintain(t_near - 1.0, own, still, 0.5);
+  far.Maintain(t_near - 1.0, still, put_off);
   EXPECT_EQ(far.guarded_set(0), nullptr);
-  far.Maintain(t_near, own, still, 0.5);
+  far.Maintain(t_near, still, put_off);
   ASSERT_NE(far.guarded_set(0), nullptr);
   EXPECT_GT(far.Margin(t_near, own, still), 0.0);
 
@@ -48,26 +49,28 @@ TEST(SafetyControllerTest, AFarIntrudersSetIsBuiltWhenItComesNear) {
 }
 
 // While frozen (a maneuver avoids it), the set stays for the speed it had, whatever the reports
-// say; Refresh() brings it to the current speed.
-TEST(SafetyControllerTest, AFrozenSetWaitsForRefresh) {
+// and checks say; unfrozen, the next check brings it to the current speed.
+TEST(SafetyControllerTest, AFrozenSetWaitsForTheManeuversEnd) {
   SafetyController s{SafetyParams{}};
-  const Eigen::Vector2d own(0.0, 0.0);
-  s.OnReport(Report(0.0, {200.0, 0.0}, {-50.0, 0.0}), own, {0.0, 0.0}, 0.5);
+  const PutOff near{Eigen::Vector2d::Zero(), 0.5, 0.0};
+  s.OnReport(Report(0.0, {200.0, 0.0}, {-50.0, 0.0}), {0.0, 0.0}, near);
   ASSERT_NE(s.guarded_set(0), nullptr);
-  const reach::GuardedSet* before = s.guarded_set(0);
+  EXPECT_EQ(s.guarded_set(0)->speed(), 50.0);
   s.Freeze(0xA00001);
-  s.OnReport(Report(0.5, {175.0, 0.0}, {-50.0, 0.0}), own, {10.0, 0.0}, 0.5);  // 60 m/s now
-  EXPECT_EQ(s.guarded_set(0), before);
+  s.OnReport(Report(0.5, {175.0, 0.0}, {-50.0, 0.0}), {10.0, 0.0}, near);  // 60 m/s now
+  s.Maintain(0.6, {10.0, 0.0}, near);
+  EXPECT_EQ(s.guarded_set(0)->speed(), 50.0);
   s.Freeze(-1);
-  s.Refresh({10.0, 0.0});
-  EXPECT_NE(s.guarded_set(0), before);
+  s.Maintain(0.7, {10.0, 0.0}, near);
+  EXPECT_EQ(s.guarded_set(0)->speed(), 60.0);
 }
 
 // The ownship's GPS error with a correlation time: a first-order Gauss-Markov process at the
 // fix rate, of standard deviation gps_sigma. Hovering for 400 s at 5 Hz with tau = 1 s (2,000
-// fixes, about 200 correlation times): the lag-one correlation is exp(-0.2 s / 1 s) = 0.819
-// (its estimate's standard error is about sqrt((1 - phi^2) / n) = 0.013), the variance sigma^2
-// within 20 % (about 2 standard errors of a variance from ~200 independent stretches). White
+// fixes, 400 correlation times, n (1 - phi) / (1 + phi) = 200 independent samples' worth): the
+// lag-one correlation is exp(-0.2 s / 1 s) = 0.819 (its estimate's standard error is about
+// sqrt((1 - phi^2) / n) = 0.013), the variance sigma^2 within 20 % (2 standard errors of a
+// variance from 200 independent samples, sqrt(2 / 200) = 10 % each). White
 // (tau = 0), the lag-one correlation is 0 within 4 / sqrt(2000) = 0.09.
 TEST(SafetyControllerTest, TheGpsErrorIsGaussMarkovWithItsSigma) {
   for (double tau : {1.0, 0.0}) {
@@ -133,18 +136,21 @@ TEST(SafetyControllerTest, TheExactTiltInverseGivesTheCommandedForce) {
 }
 
 // The maneuver's force: a along theta*, plus the drag of the air velocity when compensating
-// ((ct/m) v_ground + the learned wind drag), cut to kMaxManeuverForce with its direction kept.
+// ((ct/m) v_ground + the learned wind drag), cut to the force full thrust has with its direction
+// kept (sqrt(3) g for the paper's quadrotor, whose full thrust is 2 m g).
 TEST(SafetyControllerTest, TheManeuverForceCancelsTheAirVelocitysDrag) {
   const Eigen::Vector2d v(20.0, 0.0), wind_drag(0.0, -1.0);
-  const ManeuverForce plain = ManeuverForceFor(1.0, 8.0, false, 0.33, v, wind_drag);
+  const double limit = MaxManeuverForce(dynamics::QuadrotorParams{});
+  EXPECT_NEAR(limit, std::sqrt(3.0) * dynamics::kGravity, 1e-9);
+  const ManeuverForce plain = ManeuverForceFor(1.0, 8.0, false, 0.33, v, wind_drag, limit);
   EXPECT_EQ(plain.heading, 1.0);
   EXPECT_EQ(plain.acceleration, 8.0);
-  const ManeuverForce f = ManeuverForceFor(M_PI / 2, 8.0, true, 0.33, v, wind_drag);
+  const ManeuverForce f = ManeuverForceFor(M_PI / 2, 8.0, true, 0.33, v, wind_drag, limit);
   const Eigen::Vector2d want(0.33 * 20.0, 8.0 - 1.0);
   EXPECT_NEAR(f.acceleration, want.norm(), 1e-12);
   EXPECT_NEAR(f.heading, std::atan2(want.y(), want.x()), 1e-12);
-  const ManeuverForce cut = ManeuverForceFor(0.0, 15.0, true, 0.33, v, Eigen::Vector2d::Zero());
-  EXPECT_EQ(cut.acceleration, kMaxManeuverForce);  // 15 + 6.6 > 17 m/s^2
+  const ManeuverForce cut = ManeuverForceFor(0.0, 15.0, true, 0.33, v, Eigen::Vector2d::Zero(), limit);
+  EXPECT_EQ(cut.acceleration, limit);  // 15 + 6.6 > 17 m/s^2
   EXPECT_NEAR(cut.heading, 0.0, 1e-12);
 }
 

@@ -50,11 +50,13 @@ TEST(WcertTableTest, TheAirSpeedAxisIsLookedUpConservativelyAndRoundTrips) {
   t.directions = 12;
   t.boundary_points = 3;
   t.compensate_drag = true;
-  t.wcert = {0.1, 0.2, 0.9, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0, 1.1, 1.2};
+  t.wcert = {0.1, 0.9, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0, 1.1, 1.2};
   EXPECT_EQ(t.At(0, 1, 2), 0.5);
   EXPECT_EQ(t.Lookup(5.0, 50.0, 0.0), 0.1);
-  EXPECT_EQ(t.Lookup(5.0, 50.0, 5.0), 0.2);   // between air-speed nodes: the larger
-  EXPECT_EQ(t.Lookup(5.0, 50.0, 15.0), 0.9);
+  EXPECT_EQ(t.Lookup(5.0, 50.0, 5.0), 0.9);   // between air-speed nodes: the larger
+  // The air speed is a bound: the 0.9 s at 10 m/s counts at 20 m/s too, above the 0.2 s there.
+  EXPECT_EQ(t.Lookup(5.0, 50.0, 20.0), 0.9);
+  EXPECT_EQ(t.Lookup(5.0, 100.0, 20.0), 0.5);
   EXPECT_EQ(t.Lookup(10.0, 75.0, 5.0), 1.1);  // the largest of the eight around it
   EXPECT_THROW(t.Lookup(5.0, 50.0, 20.5), std::out_of_range);
   EXPECT_THROW(t.Lookup(5.0, 50.0, -0.1), std::out_of_range);

@@ -83,7 +83,8 @@ TEST(WcertTest, FromCruiseTheSearchesAgreeAndTheCompensatedManeuverTracksTheClos
 TEST(WcertTest, ThePapersManeuverFromCruiseNeedsMore) {
   const WcertSearch drag(WcertConfiguration::kRotationalInertiaDrag);
   const double a = 10.0, v = 60.0, th_c = reach::AvoidSet(a, 20.0).CriticalAngle(v);
-  // Flying away from the helicopter along the relative velocity (an overtake from behind).
+  // The air velocity along the maneuver's heading: the paper's maneuver then loses to drag
+  // what the compensating one keeps.
   const double direction = drag.Heading(a, v, th_c);
   const double compensated = drag.FastSearch(a, v, th_c, 0.05, 10.0, {25.0, direction, true});
   const double plain = drag.FastSearch(a, v, th_c, 0.05, 10.0, {25.0, direction, false});

@@ -87,7 +87,7 @@ void CampaignParams::Validate() const {
     const double fastest = quad_speed.hi + (model == ModelKind::kAssumption ? helicopter_speed.hi : kRotorcraftMaxSpeed);
     const double airspeed = quad_speed.hi + wind_speed.hi;
     if (max_acceleration.lo < g.a_min || max_acceleration.hi > g.a_max || quad_speed.lo < g.v_min || fastest > g.v_max ||
-        (g.s_max > 0.0 && airspeed > g.s_max)) {
+        (g.s_max > 0.0 && (airspeed > g.s_max || g.s_min != 0.0))) {
       std::ostringstream msg;
       msg << "CampaignParams: the WCERT table covers a_max [" << g.a_min << ", " << g.a_max << "], v [" << g.v_min
           << ", " << g.v_max << "] and air speeds [" << g.s_min << ", " << g.s_max << "] m/s, the campaign needs a_max ["

@@ -78,14 +78,16 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   laws_.push_back([](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
     SetMotors(fc.Update(x).motors, d);
   });
-  automaton_.AddMode(std::make_shared<PlantMode>("safety", plant_, wind_.get()));
+  safety_mode_ = automaton_.AddMode(std::make_shared<PlantMode>("safety", plant_, wind_.get()));
+  max_force_ = MaxManeuverForce(params_.quad);
   laws_.push_back([this](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
     // With compensate_drag, the drag of the air velocity: (ct/m) v of the ground velocity,
     // plus the wind's share that the waypoint controller had learned when the maneuver began.
     const ManeuverForce f = ManeuverForceFor(d[kHeading], params_.safety.max_acceleration,
                                              params_.safety.compensate_drag,
                                              params_.quad.translational_drag / params_.quad.mass,
-                                             x.segment<2>(hd::kVelocityIndex), d.segment<2>(kWindDrag));
+                                             x.segment<2>(hd::kVelocityIndex), d.segment<2>(kWindDrag),
+                                             max_force_);
     const hd::AttitudeReference ref = safety_.AttitudeFor(f.heading, f.acceleration, x[hd::kAttitudeIndex + 2],
                                                           fc.target_yaw(), params_.safety.compensate_drag);
     SetMotors(fc.TrackAttitudeHoldingAltitude(x, ref, d[kAltitude]).motors, d);
@@ -145,10 +147,14 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   clear.guard.direction = ha::TriggerDirection::kNonPositiveToPositive;
   clear.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
     post = pre;
-    // The waypoint controller takes over with the wind drag it had learned before the maneuver.
-    controller_.Reset(hd::QuadrotorState(pre), d.segment<2>(kWindDrag));
+    // With the compensating maneuver, the waypoint controller takes over with the wind drag it
+    // had learned before it (the paper's maneuver: from zero, as the paper's controller would).
+    controller_.Reset(hd::QuadrotorState(pre), params_.safety.compensate_drag ? Eigen::Vector2d(d.segment<2>(kWindDrag))
+                                                                              : Eigen::Vector2d::Zero());
+    // The avoided intruder's set is brought up to date by the next report or track check: a
+    // discrete update, where a jump of the conflict guard is seen (a rebuild here, inside the
+    // jump, would only arm the guard if the ownship were outside the new set).
     safety_.Freeze(-1);
-    safety_.Refresh(Velocity2(pre));  // the conflict guard reads every set again
     const bool gone = safety_.FindTrack(static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0))) < 0;
     log_.push_back({t, gone ? "safety off: the intruder's track was dropped"
                             : "safety off: past the closest approach, range above its value at activation"});
@@ -157,7 +163,6 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
 }
 
 void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector& d) {
-  safety_.Refresh(Velocity2(pre));  // a re-target: the avoided intruder's set was frozen
   const SafetyDecision decision = safety_.Decide(t, OwnFix(pre, d), Velocity2(pre));
   d[kHeading] = decision.heading;
   d[kRange] = decision.range;
@@ -207,6 +212,11 @@ Eigen::Vector2d HybridController::OwnFix(const automaton::Vector& x, const autom
   return x.segment<2>(hd::kPositionIndex) + d.segment<2>(kGpsError);
 }
 
+PutOff HybridController::PutOffAt(const automaton::Vector& x, const automaton::Vector& d) const {
+  // Until the next track check; two fixes differ by 6 sigma sqrt(2) at most, all but surely.
+  return {OwnFix(x, d), params_.track_check_period, 6.0 * std::sqrt(2.0) * params_.gps_sigma};
+}
+
 void HybridController::Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& d) {
   const hd::QuadrotorState s = x;
   laws_[mode](t, s, controller_, d);
@@ -225,10 +235,12 @@ void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
   ha::Vector d = ha::Vector::Zero(kDiscreteSize);
   d[kIntruder] = -1.0;
   sim_->AddPeriodicUpdate("tracks", params_.track_check_period, t0,
-                          [this](double t, const ha::Vector& x, ha::Vector& dv) {
+                          [this](double t, ha::ModeId mode, const ha::Vector& x, ha::Vector& dv) {
                             dropped_.clear();
                             safety_.DropStale(t, dropped_);
-                            safety_.Maintain(t, OwnFix(x, dv), Velocity2(x), params_.track_check_period);
+                            // A maneuver ended by a transition of the user's: nothing is avoided.
+                            if (mode != safety_mode_) safety_.Freeze(-1);
+                            safety_.Maintain(t, Velocity2(x), PutOffAt(x, dv));
                             for (std::uint32_t a : dropped_) {
                               char text[96];
                               std::snprintf(text, sizeof text, "track %06X dropped: no report for %.1f s", a,
@@ -259,7 +271,7 @@ void HybridController::Deliver(const dynamics::AdsbReport& report) {
   if (!sim_) throw std::logic_error("HybridController::Deliver: call Start() first");
   sim_->ScheduleEvent("adsb", report.time_of_receipt,
                       [this, report](double, const ha::Vector& x, ha::Vector& dv) {
-                        safety_.OnReport(report, OwnFix(x, dv), Velocity2(x), params_.track_check_period);
+                        safety_.OnReport(report, Velocity2(x), PutOffAt(x, dv));
                       });
 }
 

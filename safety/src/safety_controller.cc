@@ -35,11 +35,11 @@ SafetyController::SafetyController(const SafetyParams& params)
     : params_((params.Validate(), params)), avoid_(params.max_acceleration, params.min_separation) {}
 
 void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity) {
-  OnReport(report, Eigen::Vector2d::Constant(INFINITY), own_velocity, 0.0);
+  OnReport(report, own_velocity, PutOff{Eigen::Vector2d::Constant(INFINITY), 0.0, 0.0});
 }
 
-void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_position,
-                                const Eigen::Vector2d& own_velocity, double horizon) {
+void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity,
+                                const PutOff& put_off) {
   Entry* entry = nullptr;
   for (Entry& e : tracks_) {
     if (e.track.address() == report.address) entry = &e;
@@ -50,17 +50,17 @@ void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen:
   }
   if (!entry->track.Update(report)) return;
   if (entry->set && static_cast<std::int64_t>(entry->track.address()) == frozen_) return;
-  const double range = own_position.allFinite()
-                           ? (own_position - entry->track.PositionAt(report.time_of_receipt)).norm()
+  const double range = put_off.own_position.allFinite()
+                           ? (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm()
                            : INFINITY;
-  UpdateSet(*entry, own_velocity, std::isfinite(range) ? range : INFINITY, horizon);
+  UpdateSet(*entry, own_velocity, std::isfinite(range) ? range : INFINITY, put_off);
 }
 
-void SafetyController::Maintain(double t, const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity,
-                                double horizon) {
+void SafetyController::Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off) {
   for (Entry& e : tracks_) {
     if (!e.track.initialized() || (e.set && static_cast<std::int64_t>(e.track.address()) == frozen_)) continue;
-    UpdateSet(e, own_velocity, (own_position - e.track.PositionAt(t)).norm(), horizon);
+    const double range = (put_off.own_position - e.track.PositionAt(t)).norm();
+    UpdateSet(e, own_velocity, std::isfinite(range) ? range : INFINITY, put_off);
   }
 }
 
@@ -70,25 +70,20 @@ double SafetyController::Extent(double v) const {
          params_.inflation;
 }
 
-void SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, double horizon) {
+void SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off) {
   const double speed = (own_velocity - e.track.velocity()).norm();
   const double q = params_.speed_quantum;
   const double rounded = std::ceil(speed / q) * q;
   if (e.set && e.set_speed == rounded) return;
   if (std::isfinite(range)) {
-    // Within `horizon` the range shrinks by at most the closing speed (below rounded) plus what
-    // the ownship's acceleration (under 20 m/s^2) adds, over the horizon; 50 m to spare.
-    const double shrink = (rounded + 20.0 * horizon) * horizon + 50.0;
+    // Within the horizon the range shrinks by at most the closing speed (below rounded) plus
+    // what the ownship's acceleration (under 20 m/s^2) adds, and the fix may jump; 50 m to spare.
+    const double h = put_off.horizon;
+    const double shrink = (rounded + 20.0 * h) * h + put_off.fix_jump + 50.0;
     if (range > Extent(std::max(rounded, e.set_speed)) + shrink) return;
   }
   e.set = SetFor(rounded);
   e.set_speed = rounded;
-}
-
-void SafetyController::Refresh(const Eigen::Vector2d& own_velocity) {
-  for (Entry& e : tracks_) {
-    if (e.track.initialized()) UpdateSet(e, own_velocity);
-  }
 }
 
 std::shared_ptr<const reach::GuardedSet> SafetyController::SetFor(double rounded_speed) {
@@ -169,12 +164,18 @@ double SafetyController::RangeTo(int i, double t, const Eigen::Vector2d& own_pos
   return (own_position - tracks_.at(static_cast<std::size_t>(i)).track.PositionAt(t)).norm();
 }
 
+double MaxManeuverForce(const dynamics::QuadrotorParams& quad) {
+  const double f = quad.MaxThrust() / quad.mass;
+  return std::sqrt(std::max(f * f - quad.gravity * quad.gravity, 0.0));
+}
+
 ManeuverForce ManeuverForceFor(double heading, double acceleration, bool compensate_drag, double drag_per_mass,
-                               const Eigen::Vector2d& ground_velocity, const Eigen::Vector2d& wind_drag) {
+                               const Eigen::Vector2d& ground_velocity, const Eigen::Vector2d& wind_drag,
+                               double max_force) {
   if (!compensate_drag) return {heading, acceleration};
   const Eigen::Vector2d f =
       acceleration * Eigen::Vector2d(std::cos(heading), std::sin(heading)) + drag_per_mass * ground_velocity + wind_drag;
-  return {std::atan2(f.y(), f.x()), std::min(f.norm(), kMaxManeuverForce)};
+  return {std::atan2(f.y(), f.x()), std::min(f.norm(), max_force)};
 }
 
 dynamics::AttitudeReference SafetyController::AttitudeFor(double heading, double acceleration, double yaw,

@@ -64,6 +64,7 @@ class WcertSearch::Responder {
         heading_(heading),
         condition_(c),
         drag_per_mass_(search.quad_.translational_drag / search.quad_.mass),
+        max_force_(MaxManeuverForce(search.quad_)),
         velocity_(c.airspeed * Eigen::Vector2d(std::cos(c.direction), std::sin(c.direction))),
         conversion_([a] {
           SafetyParams sp;
@@ -102,7 +103,7 @@ class WcertSearch::Responder {
         if (condition_.compensate_drag) {
           const ManeuverForce f = ManeuverForceFor(heading_, a_, true, drag_per_mass_,
                                                    sim_.state().segment<2>(dynamics::kVelocityIndex),
-                                                   Eigen::Vector2d::Zero());
+                                                   Eigen::Vector2d::Zero(), max_force_);
           Hold(f.heading, f.acceleration);
         }
         sim_.Step();
@@ -120,6 +121,7 @@ class WcertSearch::Responder {
   double a_, heading_;
   WcertCondition condition_;
   double drag_per_mass_;
+  double max_force_;
   Eigen::Vector2d velocity_;  // the constant-velocity path the displacement is measured from
   SafetyController conversion_;
   ClosedLoopQuadrotor sim_;
@@ -154,8 +156,18 @@ double WcertSearch::WorstCase(double a, double v, double theta, double wcert, co
   return MinDistance(response, a, v, theta, wcert);
 }
 
+namespace {
+void CheckSearch(double dt, double max_wcert) {
+  if (!(std::isfinite(dt) && dt > 0.0 && std::isfinite(max_wcert) && max_wcert > 0.0)) {
+    throw std::invalid_argument("WcertSearch: dt = " + std::to_string(dt) + " s and max_wcert = " +
+                                std::to_string(max_wcert) + " s must be finite and > 0");
+  }
+}
+}  // namespace
+
 double WcertSearch::LinearSearch(double a, double v, double theta, double dt, double max_wcert,
                                  const WcertCondition& condition) const {
+  CheckSearch(dt, max_wcert);
   double wcert = 0.0;
   for (int i = 0; Intrudes(WorstCase(a, v, theta, wcert, condition), r_); ++i) {
     wcert = (i + 1) * dt;
@@ -166,6 +178,7 @@ double WcertSearch::LinearSearch(double a, double v, double theta, double dt, do
 
 double WcertSearch::FastSearch(double a, double v, double theta, double dt, double max_wcert,
                                const WcertCondition& condition) const {
+  CheckSearch(dt, max_wcert);
   // Each candidate sees the same samples LinearSearch's fresh simulation of it would: the
   // prefix, to Duration(candidate), of one simulation.
   Responder responder(*this, a, Heading(a, v, theta), condition);

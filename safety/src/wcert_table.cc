@@ -61,9 +61,8 @@ int WcertGrid::v_count() const { return Count(v_min, v_max, v_step, "v"); }
 int WcertGrid::s_count() const { return Count(s_min, s_max, s_step, "s", true); }
 
 void WcertGrid::Validate() const {
-  (void)a_count();
-  (void)v_count();
-  (void)s_count();
+  const double nodes = static_cast<double>(a_count()) * v_count() * s_count();
+  if (nodes > 1e7) throw std::invalid_argument("WcertGrid: more than 1e7 nodes");
 }
 
 const char* ConfigurationName(WcertConfiguration c) {
@@ -122,10 +121,13 @@ double WcertTable::Lookup(double a, double v, double airspeed) const {
   const auto [i0, i1] = bracket(fi, grid.a_count());
   const auto [j0, j1] = bracket(fj, grid.v_count());
   const auto [k0, k1] = bracket(fk, grid.s_count());
+  (void)k0;
+  // The air speed is a bound, not a value: every node up to it (the WCERT is not monotone in
+  // it, and the air speed changes in flight).
   double worst = 0.0;
   for (int i : {i0, i1}) {
     for (int j : {j0, j1}) {
-      for (int k : {k0, k1}) worst = std::max(worst, At(i, j, k));
+      for (int k = 0; k <= k1; ++k) worst = std::max(worst, At(i, j, k));
     }
   }
   return worst;
@@ -199,8 +201,10 @@ WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
     t.boundary_points = meta.at("boundary_points").get<int>();
     t.compensate_drag = meta.at("compensate_drag").get<bool>();
     t.max_wcert = meta.at("max_wcert_s").get<double>();
-    if (t.directions < 1 || t.boundary_points < 1 || !(t.max_wcert > 0.0 && t.max_wcert <= 60.0)) {
-      throw WcertTableError(who + ": directions and boundary_points must be >= 1, max_wcert_s in (0, 60]");
+    if (t.directions < 1 || t.boundary_points < 1 || (t.grid.s_max > 0.0 && t.directions < 2) ||
+        !(t.max_wcert > 0.0 && t.max_wcert <= 60.0)) {
+      throw WcertTableError(who + ": directions and boundary_points must be >= 1 (directions >= 2 with air speeds "
+                                  "above 0), max_wcert_s in (0, 60]");
     }
     t.dt = meta.at("dt_s").get<double>();
     t.delay = meta.at("delay_s").get<double>();

@@ -140,6 +140,7 @@ class HybridController {
 
  private:
   void Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& discrete);
+  PutOff PutOffAt(const automaton::Vector& x, const automaton::Vector& d) const;
   // The reset into safety mode (from "conflict" or "retarget"): theta*, range, intruder, altitude.
   void BeginManeuver(double t, const automaton::Vector& x, automaton::Vector& discrete);
 
@@ -159,6 +160,8 @@ class HybridController {
   std::vector<std::uint32_t> dropped_;
   long ticks_ = 0;
   bool gps_started_ = false;  // the first fix draws the error from its stationary distribution
+  automaton::ModeId safety_mode_ = 0;
+  double max_force_ = 0.0;  // MaxManeuverForce(params_.quad), m/s^2
   long telemetry_every_ = 1;
 };
 

@@ -65,22 +65,30 @@ struct ManeuverForce {
   double acceleration = 0.0;
 };
 
-/// The largest horizontal specific force a maneuver asks for, m/s^2: sqrt(3) g, a tilt of 60 deg
-/// (full thrust is 2 m g).
-inline constexpr double kMaxManeuverForce = 1.7320508075688772 * dynamics::kGravity;
+/// The largest horizontal specific force full thrust gives while holding altitude, m/s^2:
+/// sqrt((T_max / m)^2 - g^2) (sqrt(3) g, a tilt of 60 deg, for the paper's 2 m g).
+double MaxManeuverForce(const dynamics::QuadrotorParams& quad);
 
 /// The maneuver's force: `acceleration` along `heading`; with `compensate_drag` also the drag of
 /// the air velocity, drag_per_mass (ct/m, 1/s) times the ground velocity (m/s, NE) plus
 /// `wind_drag` (m/s^2, NE: what the waypoint controller learned of the wind's drag), its
-/// magnitude cut to kMaxManeuverForce (the direction kept). The hybrid controller's safety mode
-/// and the WCERT search both fly this.
+/// magnitude cut to `max_force` (m/s^2; the direction kept). The hybrid controller's safety
+/// mode and the WCERT search both fly this.
 ManeuverForce ManeuverForceFor(double heading, double acceleration, bool compensate_drag, double drag_per_mass,
-                               const Eigen::Vector2d& ground_velocity, const Eigen::Vector2d& wind_drag);
+                               const Eigen::Vector2d& ground_velocity, const Eigen::Vector2d& wind_drag,
+                               double max_force);
+
+/// When a guarded set's rebuild may wait (SafetyController::OnReport, Maintain).
+struct PutOff {
+  Eigen::Vector2d own_position = Eigen::Vector2d::Zero();  ///< the ownship's position fix, m NE
+  double horizon = 0.5;   ///< s until the next Maintain() at the latest
+  double fix_jump = 0.0;  ///< m the fix can move beyond the vehicle's own motion meanwhile (GPS noise)
+};
 
 /// Keeps one track and one guarded set per intruder address. The guarded set of a track is
-/// brought up to date at each of its reports, for the track's current relative speed with the
-/// ownship velocity given then (the paper: "on a traffic report the avoid set is computed"),
-/// rounded up to speed_quantum.
+/// brought up to date for the track's current relative speed, rounded up to speed_quantum, at
+/// its reports (the paper: "on a traffic report the avoid set is computed") or, when that was
+/// put off because the intruder was far, at Maintain(); never while frozen (Freeze()).
 /// The most urgent intruder is the one with the smallest margin per unit of relative speed
 /// (the least time before its set is reached): it drives the maneuver.
 class SafetyController {
@@ -90,27 +98,25 @@ class SafetyController {
   /// Processes a report with the ownship velocity at its receipt (m/s, NE); the guarded set is
   /// rebuilt whenever the rounded relative speed changed.
   void OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity);
-  /// The same with the ownship position (m, NE) too: a rebuild is put off while the intruder
-  /// is too far to reach the old set or the new one within `horizon` s (the ranges each set
-  /// can span, Extent(), plus what the range can shrink by meanwhile); Maintain(), called at
-  /// least every `horizon` s, builds it once it is near. Far away, both sets give a positive
-  /// margin: the guards read the same sign either way.
-  void OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_position,
-                const Eigen::Vector2d& own_velocity, double horizon);
+  /// The same, but a rebuild is put off while the intruder is too far from the ownship's fix to
+  /// reach the old set or the new one before the next check (the range either set can span,
+  /// Extent(), plus what the range can shrink by within put_off.horizon, plus the fix's jump,
+  /// plus 50 m); Maintain(), called at least every horizon, builds it once it is near. Far away,
+  /// both sets give a positive margin: the guards read the same sign either way.
+  void OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity, const PutOff& put_off);
   /// Builds the put-off sets of the intruders near enough at time t (s).
-  void Maintain(double t, const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity, double horizon);
+  void Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off);
   /// A bound on the range (m) from the intruder of any point of a guarded set for relative
   /// speed v (m/s): the avoid set's top, max(v sqrt(2 r / a), r + v^2 / (2 a)), lifted by v
   /// times the reaction time, plus r and the inflation.
   double Extent(double v) const;
   /// While a maneuver avoids `address`, its guarded set is kept as it is on reports: the maneuver
   /// sweeps the relative speed (a rebuild per speed_quantum), and no guard reads that set then
-  /// ("retarget" and "clear" look at the others'). -1: no maneuver. Refresh() brings it up to
-  /// date when it is needed again.
+  /// ("retarget" and "clear" look at the others'). -1: no maneuver; the next report or
+  /// Maintain() brings the set up to date (a discrete update, where the simulator sees a jump
+  /// of the guards).
   void Freeze(std::int64_t address) { frozen_ = address; }
-  /// Brings every track's guarded set up to date for the ownship velocity (m/s, NE), as a
-  /// report would (the frozen one included).
-  void Refresh(const Eigen::Vector2d& own_velocity);
+  std::int64_t frozen() const { return frozen_; }
   /// Removes the tracks stale at `t` and appends their addresses to `dropped`.
   void DropStale(double t, std::vector<std::uint32_t>& dropped);
 
@@ -156,9 +162,9 @@ class SafetyController {
   // wanders across a quantum boundary and back reuses what it had (at most kCacheSize sets).
   std::shared_ptr<const reach::GuardedSet> SetFor(double rounded_speed);
   static constexpr std::size_t kCacheSize = 64;
-  // Rebuilds e's set if its rounded relative speed for `own_velocity` changed, unless `range`
-  // (m; infinity: not known) is too far for either set within `horizon` s.
-  void UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range = INFINITY, double horizon = 0.0);
+  // Rebuilds e's set if its rounded relative speed for `own_velocity` changed, unless the
+  // intruder at `range` (m; infinity: not known) is too far for either set (see PutOff).
+  void UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range = INFINITY, const PutOff& put_off = {});
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
 

@@ -64,7 +64,9 @@ class WcertSearch {
   /// worst_case(wcert) of Algorithm 1: simulates afresh and returns min_t |x(t)|.
   double WorstCase(double a, double v, double theta, double wcert, const WcertCondition& condition = {}) const;
 
-  /// Algorithm 1: wcert = 0, dt, 2 dt, ... until the minimum distance reaches r_min.
+  /// Algorithm 1: wcert = 0, dt, 2 dt, ... until the minimum distance reaches r_min. Both
+  /// searches throw std::invalid_argument unless dt and max_wcert are finite and > 0, and
+  /// std::runtime_error when no WCERT up to max_wcert suffices.
   double LinearSearch(double a, double v, double theta, double dt, double max_wcert = 5.0,
                       const WcertCondition& condition = {}) const;
   /// The same grid value from one simulation (extended as the candidates need it).

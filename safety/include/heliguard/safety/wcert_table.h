@@ -61,13 +61,14 @@ class WcertTable {
   }
   /// Recomputed worst-case minimum maneuver distance v sqrt(2 r / a) + v (WCERT + delay), m.
   double Wcmmd(int i, int j, int k = 0) const;
-  /// Conservative lookup: the largest of the grid values around (a, v, air speed) (never below
-  /// any of them). Outside the grid: std::out_of_range naming the value and the grid's range.
+  /// Conservative lookup: the largest of the grid values around (a, v) over every air-speed
+  /// node up to the one at or above `airspeed`, a bound on the ownship's air speed (the WCERT is
+  /// not monotone in it). Outside the grid: std::out_of_range naming the value and the range.
   double Lookup(double a, double v, double airspeed = 0.0) const;
   /// What the table's nodes are the worst of, in words (for its metadata and the programs).
   std::string Case() const;
 
-  /// Writes the CSV (a_max_mps2, v_mps, wcert_s, wcmmd_m) and the JSON metadata (with the CSV's
+  /// Writes the CSV (a_max_mps2, v_mps, airspeed_mps, wcert_s, wcmmd_m) and the JSON metadata (with the CSV's
   /// row count and FNV-1a checksum). The JSON names the CSV `csv_name` (default: the CSV path's
   /// file name), to be found beside it.
   void Write(const std::filesystem::path& csv, const std::filesystem::path& json,
