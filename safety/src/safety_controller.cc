@@ -49,18 +49,13 @@ void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen:
     entry = &tracks_.back();
   }
   if (!entry->track.Update(report)) return;
-  if (entry->set && static_cast<std::int64_t>(entry->track.address()) == frozen_) return;
-  const double range = put_off.own_position.allFinite()
-                           ? (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm()
-                           : INFINITY;
-  UpdateSet(*entry, own_velocity, std::isfinite(range) ? range : INFINITY, put_off);
+  UpdateSet(*entry, own_velocity, (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm(),
+            put_off);
 }
 
 void SafetyController::Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off) {
   for (Entry& e : tracks_) {
-    if (!e.track.initialized() || (e.set && static_cast<std::int64_t>(e.track.address()) == frozen_)) continue;
-    const double range = (put_off.own_position - e.track.PositionAt(t)).norm();
-    UpdateSet(e, own_velocity, std::isfinite(range) ? range : INFINITY, put_off);
+    if (e.track.initialized()) UpdateSet(e, own_velocity, (put_off.own_position - e.track.PositionAt(t)).norm(), put_off);
   }
 }
 
@@ -71,6 +66,7 @@ double SafetyController::Extent(double v) const {
 }
 
 void SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off) {
+  if (e.set && static_cast<std::int64_t>(e.track.address()) == frozen_) return;
   const double speed = (own_velocity - e.track.velocity()).norm();
   const double q = params_.speed_quantum;
   const double rounded = std::ceil(speed / q) * q;

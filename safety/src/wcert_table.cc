@@ -120,8 +120,7 @@ double WcertTable::Lookup(double a, double v, double airspeed) const {
   };
   const auto [i0, i1] = bracket(fi, grid.a_count());
   const auto [j0, j1] = bracket(fj, grid.v_count());
-  const auto [k0, k1] = bracket(fk, grid.s_count());
-  (void)k0;
+  const int k1 = bracket(fk, grid.s_count()).second;
   // The air speed is a bound, not a value: every node up to it (the WCERT is not monotone in
   // it, and the air speed changes in flight).
   double worst = 0.0;

@@ -162,9 +162,10 @@ class SafetyController {
   // wanders across a quantum boundary and back reuses what it had (at most kCacheSize sets).
   std::shared_ptr<const reach::GuardedSet> SetFor(double rounded_speed);
   static constexpr std::size_t kCacheSize = 64;
-  // Rebuilds e's set if its rounded relative speed for `own_velocity` changed, unless the
-  // intruder at `range` (m; infinity: not known) is too far for either set (see PutOff).
-  void UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range = INFINITY, const PutOff& put_off = {});
+  // Rebuilds e's set if its rounded relative speed for `own_velocity` changed, unless it is
+  // frozen or the intruder at `range` (m; not finite: not known, build) is too far for either
+  // set (see PutOff).
+  void UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off);
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
 
