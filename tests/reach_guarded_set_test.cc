@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "support/allocation_counter.h"
 
@@ -63,6 +64,91 @@ TEST(GuardedSetTest, DiskOffsetMatchesTheClosedFormDistance) {
       ++checked;
     }
     EXPECT_GT(checked, 2500);
+  }
+}
+
+// The exact guarded set G = K_h (+) [0, L] e_y (+) disk(rho), L = v tau, is convex (the outward
+// normal turns monotonically: (cos th, sin th) along the branches, a corner at the apex, the
+// lower half circle), so its boundary is the set of points B + rho n over the boundary points B
+// of K_h (+) [0, L] e_y with their outward normals n. Boundary() lists them, with n, piece by
+// piece, from the closed form alone (eq. 7): nothing of the polygon's construction is reused.
+struct BoundaryPoint {
+  Eigen::Vector2d point, normal;
+  bool corner = false;  // on the arc around the apex: with rho = 0, the apex alone
+  double to_apex = INFINITY;  // m, for points of the branches
+};
+double CriticalAngle(double a, double r, double v) {
+  return v * v <= 2.0 * a * r ? M_PI / 2 : std::asin(std::sqrt(2.0 * a * r) / v);
+}
+std::vector<BoundaryPoint> Boundary(double a, double r, double v, double lift, double rho) {
+  const double k = v * v / (2.0 * a);
+  const double th_c = CriticalAngle(a, r, v);
+  auto unit = [](double phi) { return Eigen::Vector2d(std::cos(phi), std::sin(phi)); };
+  auto branch = [&](double th) {  // right branch; th in [0, th_c]
+    return Eigen::Vector2d((r - k * std::sin(th) * std::sin(th)) * std::cos(th),
+                           (r + k * (1.0 + std::cos(th) * std::cos(th))) * std::sin(th) + lift);
+  };
+  std::vector<BoundaryPoint> out;
+  const Eigen::Vector2d apex = branch(th_c);
+  const int n = 3000;
+  for (int i = 0; i <= n; ++i) {
+    const double th = th_c * i / n;
+    const Eigen::Vector2d b = branch(th);
+    const double to_apex = (b - apex).norm();
+    out.push_back({b + rho * unit(th), unit(th), false, to_apex});
+    out.push_back({Eigen::Vector2d(-b.x(), b.y()) + rho * unit(M_PI - th), unit(M_PI - th), false, to_apex});
+  }
+  for (int i = 0; i <= 600; ++i) {  // the offset's arc around the apex corner
+    const double phi = th_c + (M_PI - 2.0 * th_c) * i / 600;
+    out.push_back({apex + rho * unit(phi), unit(phi), true});
+  }
+  for (int i = 0; i <= 300; ++i) {  // the vertical sides the lift adds
+    const double y = lift * i / 300;
+    out.push_back({{r + rho, y}, {1.0, 0.0}, false});
+    out.push_back({{-r - rho, y}, {-1.0, 0.0}, false});
+  }
+  for (int i = 0; i <= n; ++i) {  // the lower half circle
+    const double phi = M_PI * (1.0 + static_cast<double>(i) / n);
+    out.push_back({(r + rho) * unit(phi), unit(phi), false});
+  }
+  return out;
+}
+
+// One-sided: every point of G must be in the polygon, since a guard built on a polygon that cuts
+// into G would let the ownship in unannounced. Points 1 mm inside G's boundary (along its exact
+// normal) must be contained (but for those the sharp apex of an uninflated set sends out of it),
+// for early reaction and inflation alone and combined, in the
+// maneuvering and in the braking regime (v^2 <= 2 a r: (5, 5), (10, 15)). The polygon may stand
+// off G, but by little: points 2 cm outside must be outside. That bound is the tangent
+// polylines' standoff from the branches (about their chords' sagitta, under 5 mm for 64 samples
+// over these cases) plus CGAL's offset tolerance (1 mm) plus the flattened arcs' (1 mm).
+TEST(GuardedSetTest, ThePolygonContainsTheExactSetAndStandsOffItByLittle) {
+  const Case cases[] = {{2, 20}, {5, 50}, {5, 100}, {10, 70}, {15, 100}, {14, 98.3}, {10, 15}, {5, 5}, {5, 25}};
+  const double r = 20.0, inside = 1e-3, outside = 2e-2;
+  for (const Case& c : cases) {
+    for (const double tau : {0.0, 0.65, 2.65}) {
+      for (const double rho : {0.0, 5.0, 7.0710678}) {
+        const GuardedSet set(AvoidSet(c.a, r), c.v, tau, rho);
+        int missed = 0, loose = 0;
+        for (const BoundaryPoint& b : Boundary(c.a, r, c.v, c.v * tau, rho)) {
+          // Without inflation the apex is a corner of half-angle th_c: a point of a branch closer
+          // to it than inside * (1 + cot(2 th_c)), moved inward, crosses the other branch.
+          const double th_c = CriticalAngle(c.a, r, c.v);
+          const double sharp = th_c < M_PI / 4 ? inside * (1.0 + 1.0 / std::tan(2.0 * th_c)) : 0.0;
+          const bool in_g = rho > inside || (!b.corner && b.to_apex > sharp);
+          if (in_g && !set.ContainsPoint(b.point - inside * b.normal) && ++missed <= 3) {
+            ADD_FAILURE() << "a " << c.a << " v " << c.v << " tau " << tau << " rho " << rho << ": "
+                          << (b.point - inside * b.normal).transpose() << " is in G but not in the polygon";
+          }
+          if (set.ContainsPoint(b.point + outside * b.normal) && ++loose <= 3) {
+            ADD_FAILURE() << "a " << c.a << " v " << c.v << " tau " << tau << " rho " << rho << ": "
+                          << (b.point + outside * b.normal).transpose() << " is 2 cm outside G but in the polygon";
+          }
+        }
+        EXPECT_EQ(missed, 0);
+        EXPECT_EQ(loose, 0);
+      }
+    }
   }
 }
 

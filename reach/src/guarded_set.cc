@@ -28,7 +28,12 @@ void Require(bool ok, const char* field, double value, const char* range) {
   }
 }
 
-// Appends the curve's points from its source towards (not including) its target.
+// Appends the curve's points from its source towards (not including) its target, never inside
+// the region the curve bounds (on its left: CGAL orients outer boundaries counter-clockwise and
+// holes clockwise). A counter-clockwise arc bulges out of the region, so a chord would cut into
+// it: it becomes the circumscribed polyline instead (vertices at radius R / cos(h/2), midway
+// between tangent points h apart, each edge tangent to the arc). A clockwise arc bulges into
+// the region, so its chords already lie outside it.
 void FlattenCurve(const OffsetTraits::X_monotone_curve_2& c, double chord_error,
                   std::vector<Eigen::Vector2d>& out) {
   const Eigen::Vector2d s(CGAL::to_double(c.source().x()), CGAL::to_double(c.source().y()));
@@ -45,7 +50,19 @@ void FlattenCurve(const OffsetTraits::X_monotone_curve_2& c, double chord_error,
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   if (ccw && a1 < a0) a1 += kTwoPi;
   if (!ccw && a1 > a0) a1 -= kTwoPi;
-  // Chord sagitta r (1 - cos(d/2)) <= chord_error.
+  if (ccw) {
+    // Circumscribed: the vertices stand R (1 / cos(h/2) - 1) <= chord_error off the arc.
+    const double max_step = 2.0 * std::acos(radius / (radius + chord_error));
+    const int n = std::max(1, static_cast<int>(std::ceil((a1 - a0) / max_step)));
+    const double h = (a1 - a0) / n;
+    const double outer = radius / std::cos(0.5 * h);
+    for (int i = 0; i < n; ++i) {
+      const double a = a0 + (i + 0.5) * h;
+      out.emplace_back(center.x() + outer * std::cos(a), center.y() + outer * std::sin(a));
+    }
+    return;
+  }
+  // Inscribed: the chord sagitta R (1 - cos(h/2)) <= chord_error.
   const double max_step = 2.0 * std::acos(std::max(-1.0, 1.0 - chord_error / radius));
   const int n = std::max(1, static_cast<int>(std::ceil(std::abs(a1 - a0) / max_step)));
   for (int i = 1; i < n; ++i) {
@@ -66,19 +83,35 @@ std::vector<Eigen::Vector2d> AvoidSetPolygon(const AvoidSet& avoid, double speed
                                              int per_branch) {
   const double r = avoid.min_separation();
   std::vector<Eigen::Vector2d> ring;
-  ring.reserve(3 * static_cast<std::size_t>(per_branch) + 2);
+  ring.reserve(4 * static_cast<std::size_t>(per_branch) + 2);
   if (lift > 0.0) ring.emplace_back(r, 0.0);  // the vertical side up to the raised branch
-  for (const BoundarySample& b : avoid.SampleBoundary(speed, per_branch)) {
+  // Each branch is convex with outward normal (cos th, sin th) at the point of heading th, so
+  // the tangent lines at the samples enclose it: between two samples of one branch the polygon
+  // turns at the intersection of their tangents instead of cutting the chord.
+  const std::vector<BoundarySample> samples = avoid.SampleBoundary(speed, per_branch);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const BoundarySample& b = samples[i];
     const Eigen::Vector2d p(b.point.x(), b.point.y() + lift);
     // The two branches share the apex: keep one copy (a polygon must be simple).
-    if (!ring.empty() && (ring.back() - p).norm() <= 1e-12 * r) continue;
-    ring.push_back(p);
+    if (ring.empty() || (ring.back() - p).norm() > 1e-12 * r) ring.push_back(p);
+    const bool same_branch = i + 1 < samples.size() && (i + 1) % static_cast<std::size_t>(per_branch) != 0;
+    if (!same_branch) continue;
+    const BoundarySample& c = samples[i + 1];
+    const Eigen::Vector2d q(c.point.x(), c.point.y() + lift);
+    const Eigen::Vector2d n0(std::cos(b.theta), std::sin(b.theta)), n1(std::cos(c.theta), std::sin(c.theta));
+    const double det = n0.x() * n1.y() - n0.y() * n1.x();  // sin of the turn between the normals
+    if (!(std::abs(det) > 1e-12)) continue;                // coincident samples (v = 0)
+    const double c0 = n0.dot(p), c1 = n1.dot(q);
+    ring.emplace_back((c0 * n1.y() - c1 * n0.y()) / det, (n0.x() * c1 - n1.x() * c0) / det);
   }
   if (lift > 0.0) ring.emplace_back(-r, 0.0);
-  // The lower half circle, from (-r, 0) (already in) to (r, 0) (the first vertex).
-  for (int i = 1; i < per_branch; ++i) {
-    const double phi = std::numbers::pi * (1.0 + static_cast<double>(i) / per_branch);
-    ring.emplace_back(r * std::cos(phi), r * std::sin(phi));
+  // The lower half circle from (-r, 0) (already in) to (r, 0) (the first vertex), circumscribed
+  // as well: vertices at radius r / cos(h/2) midway between tangent points h = pi / per_branch apart.
+  const double h = std::numbers::pi / per_branch;
+  const double outer = r / std::cos(0.5 * h);
+  for (int i = 0; i < per_branch; ++i) {
+    const double phi = std::numbers::pi + (i + 0.5) * h;
+    ring.emplace_back(outer * std::cos(phi), outer * std::sin(phi));
   }
   return ring;
 }

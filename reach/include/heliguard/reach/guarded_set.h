@@ -14,7 +14,9 @@ struct GuardedSetOptions {
   /// within 2.5e-4 of the exact area over a_max 2..15 m/s^2, v 15..100 m/s, and the build fast.
   int points_per_branch = 64;
   double offset_tolerance = 1e-3;  ///< CGAL's approximation bound for the disk offset, m, > 0
-  double arc_chord_error = 1e-3;   ///< sagitta allowed when flattening offset arcs, m, > 0
+  /// How far the flattened offset arcs may stand off the exact arcs, m, > 0 (outward for the
+  /// arcs that bulge out of the set, so the polygon never cuts into it).
+  double arc_chord_error = 1e-3;
 };
 
 /// G = K_h (+) [0, v tau] e_y (+) disk(rho), in the encounter frame at relative speed v.
@@ -23,9 +25,16 @@ struct GuardedSetOptions {
 /// vertically convex ({lower(x) < y < upper(x)} over |x| < r), so that sum is exactly K_h with
 /// its upper boundary raised by v tau (and vertical sides from (+-r, 0) to (+-r, v tau)): it is
 /// built that way, without approximation. The position uncertainty rho (m) is then the
-/// Minkowski sum with a disk, CGAL's approximated_offset_2 on the exact-constructions kernel. The
-/// result is flattened to doubles once (offset arcs become chords within arc_chord_error); all
-/// queries run on doubles and never allocate. CGAL appears in no public header.
+/// Minkowski sum with a disk, CGAL's approximated_offset_2 on the exact-constructions kernel
+/// (which returns a superset of the exact offset, within offset_tolerance). The result is
+/// flattened to doubles once; all queries run on doubles and never allocate. CGAL appears in no
+/// public header.
+///
+/// The polygon contains the exact set G: K_h's curved pieces are circumscribed by tangent
+/// polylines (AvoidSetPolygon), CGAL's offset contains the exact offset, and offset arcs that
+/// bulge out of the set are flattened to circumscribed polylines (those that bulge into it, to
+/// chords). It stands off G by at most the tangent polylines' gap (a few mm at 64 samples per
+/// branch) plus offset_tolerance plus arc_chord_error.
 class GuardedSet {
  public:
   /// Throws std::invalid_argument for v < 0 or non-finite, tau < 0, rho < 0, bad options.
@@ -63,9 +72,11 @@ class GuardedSet {
   double speed_, reaction_time_, inflation_;
 };
 
-/// The polygon of K_h raised by `lift` m (early reaction), in the encounter frame:
+/// A polygon that contains K_h raised by `lift` m (early reaction), in the encounter frame:
 /// counter-clockwise, from (r, 0) up the right branch, over the apex, down the left branch, along
-/// the lower half circle. `per_branch` points per branch and on the half circle.
+/// the lower half circle. Each branch passes through `per_branch` boundary samples and turns at
+/// the intersections of their tangents (K_h is convex: the outward normal at the point of
+/// heading th is (cos th, sin th)); the half circle is circumscribed by `per_branch` edges.
 std::vector<Eigen::Vector2d> AvoidSetPolygon(const AvoidSet& avoid, double speed, double lift,
                                              int per_branch);
 
