@@ -191,8 +191,8 @@ TEST(CampaignTest, ThePapersManeuverAndTableDoNotCoverCruise) {
 }
 
 // The shipped table is what this code computes: two (a_max, v) columns over every air speed,
-// recomputed. A different build may differ in the last bits of a distance on r_min and so move
-// a node by one search step (dt), no more.
+// recomputed. Never below it; a different build may differ in the last bits of a distance on
+// r_min and so move a node by one search step (dt), which a shipped value may stand above.
 TEST(CampaignTest, TheShippedTableIsWhatTheCodeComputes) {
   const safety::WcertTable& shipped = *Table();
   ASSERT_TRUE(shipped.compensate_drag);
@@ -204,8 +204,12 @@ TEST(CampaignTest, TheShippedTableIsWhatTheCodeComputes) {
     const safety::WcertTable t =
         safety::ComputeWcertTable(shipped.configuration, g, shipped.dt, shipped.delay, 2, {}, safety::WcertMethod::kFast,
                                   {shipped.directions, shipped.boundary_points, shipped.compensate_drag, shipped.max_wcert});
+    // One-sided: a shipped value below what the code computes is a reaction time too short. One
+    // search step above is tolerated (a table left conservative), no more.
     for (int k = 0; k < g.s_count(); ++k) {
-      EXPECT_NEAR(t.At(0, 0, k), shipped.At(i, j, k), shipped.dt + 1e-9)
+      EXPECT_GE(shipped.At(i, j, k), t.At(0, 0, k) - 1e-9)
+          << "a " << g.a_min << " v " << g.v_min << " air speed " << g.s(k);
+      EXPECT_LE(shipped.At(i, j, k), t.At(0, 0, k) + shipped.dt + 1e-9)
           << "a " << g.a_min << " v " << g.v_min << " air speed " << g.s(k);
     }
   }

@@ -2,6 +2,8 @@
 // truncated and edited files rejected.
 #include <heliguard/safety/wcert_table.h>
 
+#include <heliguard/reach/avoid_set.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +18,14 @@ namespace fs = std::filesystem;
 
 WcertGrid Coarse() { return {5.0, 15.0, 5.0, 50.0, 100.0, 25.0}; }  // 3 x 3 nodes
 
+// The closed-form WCMMD at (a, v) for r = 20 m, written out here rather than taken from the
+// code: the apex y(th_c) of eq. 7 is v sqrt(2 r / a) when v^2 > 2 a r; when v^2 <= 2 a r the
+// maneuver can brake to a stop short of the circle, th_c = pi/2, and the apex is r + v^2 / (2a).
+double ClosedFormWcmmd(double a, double v) {
+  const double r = 20.0;
+  return v * v > 2.0 * a * r ? v * std::sqrt(2.0 * r / a) : r + v * v / (2.0 * a);
+}
+
 // The recomputed WCMMD on every cell of a computed table (what the maps plot): the closed-form
 // WCMMD plus the distance covered during WCERT and the delay; and the delay configuration shares
 // the drag configuration's WCERT.
@@ -26,13 +36,36 @@ TEST(WcertTableTest, WcmmdIsTheClosedFormPlusTheReactionOnEveryCell) {
     for (int j = 0; j < 3; ++j) {
       const double a = t.grid.a(i), v = t.grid.v(j);
       EXPECT_GT(t.At(i, j), 0.0);
-      EXPECT_NEAR(t.Wcmmd(i, j), v * std::sqrt(2.0 * 20.0 / a) + v * (t.At(i, j) + 2.0), 1e-9);
+      EXPECT_NEAR(t.Wcmmd(i, j), ClosedFormWcmmd(a, v) + v * (t.At(i, j) + 2.0), 1e-9);
     }
   }
   // The delay configuration has the drag configuration's WCERT.
   const WcertTable drag = ComputeWcertTable(WcertConfiguration::kRotationalInertiaDrag, Coarse(), 0.05, 2.0, 1);
   EXPECT_EQ(drag.wcert, t.wcert);
   EXPECT_EQ(drag.delay, 0.0);
+}
+
+// Slow encounters, where braking is possible (v^2 <= 2 a r: up to v = 20 m/s at a = 10, 24.5 m/s
+// at a = 15), and the ones just past it: the WCMMD is the braking distance plus r there, never
+// less than r (v sqrt(2 r / a) would give 15.4 m at a = 5, v = 5), and it is continuous where the
+// regimes meet (both give 2 r at v^2 = 2 a r).
+TEST(WcertTableTest, WcmmdInTheBrakingRegime) {
+  WcertTable t;
+  t.grid = {5.0, 15.0, 5.0, 5.0, 25.0, 5.0};  // 3 x 5 nodes
+  t.delay = 0.0;
+  t.configuration = WcertConfiguration::kRotationalInertiaDrag;
+  for (int n = 0; n < 15; ++n) t.wcert.push_back(0.05 * n);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      const double a = t.grid.a(i), v = t.grid.v(j);
+      const double expected = ClosedFormWcmmd(a, v) + v * t.At(i, j);
+      EXPECT_NEAR(t.Wcmmd(i, j), expected, 1e-9) << "a " << a << " v " << v;
+      EXPECT_NEAR(t.Wcmmd(i, j), reach::AvoidSet(a, 20.0).Wcmmd(v) + v * t.At(i, j), 1e-9) << "a " << a << " v " << v;
+      EXPECT_GE(t.Wcmmd(i, j), 20.0);
+    }
+  }
+  EXPECT_NEAR(ClosedFormWcmmd(10.0, 20.0), 40.0, 1e-12);
+  EXPECT_NEAR(ClosedFormWcmmd(10.0, 20.0 + 1e-9), 40.0, 1e-6);
 }
 
 WcertTable Synthetic() {

@@ -85,8 +85,8 @@ WcertConfiguration ParseConfiguration(const std::string& name) {
 }
 
 double WcertTable::Wcmmd(int i, int j, int k) const {
-  const double a = grid.a(i), v = grid.v(j);
-  return v * std::sqrt(2.0 * r_min / a) + v * (At(i, j, k) + delay);
+  const double v = grid.v(j);
+  return reach::AvoidSet(grid.a(i), r_min).Wcmmd(v) + v * (At(i, j, k) + delay);
 }
 
 std::string WcertTable::Case() const {

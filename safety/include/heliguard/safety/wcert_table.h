@@ -59,7 +59,9 @@ class WcertTable {
   double At(int i, int j, int k = 0) const {
     return wcert[static_cast<std::size_t>((i * grid.v_count() + j) * grid.s_count() + k)];
   }
-  /// Recomputed worst-case minimum maneuver distance v sqrt(2 r / a) + v (WCERT + delay), m.
+  /// Recomputed worst-case minimum maneuver distance, m: the closed form's (AvoidSet::Wcmmd:
+  /// v sqrt(2 r / a), or r + v^2 / (2a) where braking is possible, v^2 <= 2 a r) plus
+  /// v (WCERT + delay).
   double Wcmmd(int i, int j, int k = 0) const;
   /// Conservative lookup: the largest of the grid values around (a, v) over every air-speed
   /// node up to the one at or above `airspeed`, a bound on the ownship's air speed (the WCERT is
