@@ -1,13 +1,219 @@
-// Scenario files: the shipped Fig. 6 file equals the built-in default; every bad key, value or
-// syntax is rejected with its name.
+// Scenario files: every key is stored in its own field, the shipped Fig. 6 file equals the
+// built-in default in every field, and every bad key, value or syntax is rejected with its name.
 #include <heliguard/safety/scenario_file.h>
 
 #include <gtest/gtest.h>
 
+#include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace heliguard::safety {
 namespace {
+
+// Field-by-field comparison of two scenarios, down to the last controller gain, each failure
+// naming its field ("scenario.hybrid.safety.track.stale_after"). Doubles may differ by
+// `tolerance` (0: exactly equal). Each struct's overload opens with a structured binding of all
+// its fields: adding a field to the struct stops it compiling, so this list cannot silently fall
+// behind the struct.
+void ExpectSame(const std::string& what, double actual, double expected, double tolerance) {
+  EXPECT_NEAR(actual, expected, tolerance) << what;
+}
+void ExpectSame(const std::string& what, const Eigen::Vector3d& actual, const Eigen::Vector3d& expected,
+                double tolerance) {
+  EXPECT_LE((actual - expected).cwiseAbs().maxCoeff(), tolerance)
+      << what << " = [" << actual.transpose() << "], expected [" << expected.transpose() << "]";
+}
+void ExpectSame(const std::string& what, const std::string& actual, const std::string& expected, double) {
+  EXPECT_EQ(actual, expected) << what;
+}
+void ExpectSame(const std::string& what, bool actual, bool expected, double) { EXPECT_EQ(actual, expected) << what; }
+void ExpectSame(const std::string& what, std::uint64_t actual, std::uint64_t expected, double) {
+  EXPECT_EQ(actual, expected) << what;
+}
+void ExpectSame(const std::string& what, std::uint32_t actual, std::uint32_t expected, double) {
+  EXPECT_EQ(actual, expected) << what;
+}
+void ExpectSame(const std::string& what, LatencyMode actual, LatencyMode expected, double) {
+  EXPECT_EQ(static_cast<int>(actual), static_cast<int>(expected))
+      << what << " (" << static_cast<int>(LatencyMode::kAddToReactionTime) << ": add, "
+      << static_cast<int>(LatencyMode::kPropagateByAge) << ": propagate)";
+}
+template <typename T>
+void ExpectSame(const std::string& what, const std::optional<T>& actual, const std::optional<T>& expected,
+                double tolerance) {
+  ASSERT_EQ(actual.has_value(), expected.has_value()) << what << " is set in one scenario only";
+  if (actual) ExpectSame(what, *actual, *expected, tolerance);
+}
+
+#define HELIGUARD_EXPECT_SAME_FIELD(field) ExpectSame(what + "." #field, actual.field, expected.field, tolerance)
+
+void ExpectSame(const std::string& what, const dynamics::QuadrotorParams& actual,
+                const dynamics::QuadrotorParams& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(mass);
+  HELIGUARD_EXPECT_SAME_FIELD(inertia_x);
+  HELIGUARD_EXPECT_SAME_FIELD(inertia_y);
+  HELIGUARD_EXPECT_SAME_FIELD(inertia_z);
+  HELIGUARD_EXPECT_SAME_FIELD(rotor_inertia);
+  HELIGUARD_EXPECT_SAME_FIELD(thrust_coefficient);
+  HELIGUARD_EXPECT_SAME_FIELD(torque_coefficient);
+  HELIGUARD_EXPECT_SAME_FIELD(arm_length);
+  HELIGUARD_EXPECT_SAME_FIELD(translational_drag);
+  HELIGUARD_EXPECT_SAME_FIELD(rotational_drag);
+  HELIGUARD_EXPECT_SAME_FIELD(gravity);
+  HELIGUARD_EXPECT_SAME_FIELD(max_motor_speed);
+}
+
+void ExpectSame(const std::string& what, const dynamics::PositionControllerParams& actual,
+                const dynamics::PositionControllerParams& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(cruise_speed);
+  HELIGUARD_EXPECT_SAME_FIELD(max_vertical_speed);
+  HELIGUARD_EXPECT_SAME_FIELD(position_gain);
+  HELIGUARD_EXPECT_SAME_FIELD(velocity_gain);
+  HELIGUARD_EXPECT_SAME_FIELD(velocity_integral_gain);
+  HELIGUARD_EXPECT_SAME_FIELD(integral_limit);
+  HELIGUARD_EXPECT_SAME_FIELD(velocity_filter_time);
+  HELIGUARD_EXPECT_SAME_FIELD(attitude_filter_time);
+  HELIGUARD_EXPECT_SAME_FIELD(vertical_gain);
+  HELIGUARD_EXPECT_SAME_FIELD(vertical_filter_time);
+  HELIGUARD_EXPECT_SAME_FIELD(max_vertical_acceleration);
+  HELIGUARD_EXPECT_SAME_FIELD(thrust_margin);
+  HELIGUARD_EXPECT_SAME_FIELD(max_tilt);
+}
+
+void ExpectSame(const std::string& what, const dynamics::SlidingModeGains& actual,
+                const dynamics::SlidingModeGains& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(lambda);
+  HELIGUARD_EXPECT_SAME_FIELD(k);
+  HELIGUARD_EXPECT_SAME_FIELD(boundary);
+}
+
+void ExpectSame(const std::string& what, const dynamics::AttitudeControllerGains& actual,
+                const dynamics::AttitudeControllerGains& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(roll);
+  HELIGUARD_EXPECT_SAME_FIELD(pitch);
+  HELIGUARD_EXPECT_SAME_FIELD(yaw);
+}
+
+void ExpectSame(const std::string& what, const dynamics::FlightControllerParams& actual,
+                const dynamics::FlightControllerParams& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(rate_hz);
+  HELIGUARD_EXPECT_SAME_FIELD(position);
+  HELIGUARD_EXPECT_SAME_FIELD(attitude);
+  HELIGUARD_EXPECT_SAME_FIELD(altitude);
+}
+
+void ExpectSame(const std::string& what, const TrackParams& actual, const TrackParams& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(position_sigma);
+  HELIGUARD_EXPECT_SAME_FIELD(velocity_sigma);
+  HELIGUARD_EXPECT_SAME_FIELD(acceleration_psd);
+  HELIGUARD_EXPECT_SAME_FIELD(stale_after);
+  HELIGUARD_EXPECT_SAME_FIELD(latency_mode);
+}
+
+void ExpectSame(const std::string& what, const SafetyParams& actual, const SafetyParams& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(max_acceleration);
+  HELIGUARD_EXPECT_SAME_FIELD(min_separation);
+  HELIGUARD_EXPECT_SAME_FIELD(reaction_time);
+  HELIGUARD_EXPECT_SAME_FIELD(max_latency);
+  HELIGUARD_EXPECT_SAME_FIELD(inflation);
+  HELIGUARD_EXPECT_SAME_FIELD(speed_quantum);
+  HELIGUARD_EXPECT_SAME_FIELD(compensate_drag);
+  HELIGUARD_EXPECT_SAME_FIELD(track);
+}
+
+void ExpectSame(const std::string& what, const HybridParams& actual, const HybridParams& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(quad);
+  HELIGUARD_EXPECT_SAME_FIELD(control);
+  HELIGUARD_EXPECT_SAME_FIELD(safety);
+  HELIGUARD_EXPECT_SAME_FIELD(step);
+  HELIGUARD_EXPECT_SAME_FIELD(gps_rate);
+  HELIGUARD_EXPECT_SAME_FIELD(gps_sigma);
+  HELIGUARD_EXPECT_SAME_FIELD(gps_correlation_time);
+  HELIGUARD_EXPECT_SAME_FIELD(track_check_period);
+  HELIGUARD_EXPECT_SAME_FIELD(telemetry_period);
+  HELIGUARD_EXPECT_SAME_FIELD(seed);
+  HELIGUARD_EXPECT_SAME_FIELD(record_steps);
+}
+
+void ExpectSame(const std::string& what, const dynamics::AdsbLinkParams& actual,
+                const dynamics::AdsbLinkParams& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(report_rate);
+  HELIGUARD_EXPECT_SAME_FIELD(latency);
+  HELIGUARD_EXPECT_SAME_FIELD(drop_probability);
+  HELIGUARD_EXPECT_SAME_FIELD(position_sigma);
+  HELIGUARD_EXPECT_SAME_FIELD(first_report_time);
+  HELIGUARD_EXPECT_SAME_FIELD(seed);
+}
+
+void ExpectSame(const std::string& what, const IntruderSpec& actual, const IntruderSpec& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(callsign);
+  HELIGUARD_EXPECT_SAME_FIELD(address);
+  HELIGUARD_EXPECT_SAME_FIELD(position_ned);
+  HELIGUARD_EXPECT_SAME_FIELD(velocity_ned);
+}
+
+void ExpectSame(const std::string& what, const RecordedIntruderSpec& actual, const RecordedIntruderSpec& expected,
+                double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(callsign);
+  HELIGUARD_EXPECT_SAME_FIELD(address);
+  EXPECT_EQ(actual.track.get(), expected.track.get()) << what << ".track";  // shared, so the same track
+}
+
+// After the element overloads, which it must see (they are not found by argument lookup here).
+template <typename T>
+void ExpectSame(const std::string& what, const std::vector<T>& actual, const std::vector<T>& expected,
+                double tolerance) {
+  ASSERT_EQ(actual.size(), expected.size()) << what << ".size()";
+  for (std::size_t i = 0; i < actual.size(); ++i) {
+    ExpectSame(what + "[" + std::to_string(i) + "]", actual[i], expected[i], tolerance);
+  }
+}
+
+void ExpectSame(const std::string& what, const TrafficSource& actual, const TrafficSource& expected,
+                double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(file);
+  HELIGUARD_EXPECT_SAME_FIELD(format);
+  HELIGUARD_EXPECT_SAME_FIELD(reference);
+  HELIGUARD_EXPECT_SAME_FIELD(start_time);
+  HELIGUARD_EXPECT_SAME_FIELD(max_gap);
+}
+
+void ExpectSame(const std::string& what, const Scenario& actual, const Scenario& expected, double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(name);
+  HELIGUARD_EXPECT_SAME_FIELD(start_ned);
+  HELIGUARD_EXPECT_SAME_FIELD(start_velocity_ned);
+  HELIGUARD_EXPECT_SAME_FIELD(waypoint_ned);
+  HELIGUARD_EXPECT_SAME_FIELD(wind_ned);
+  HELIGUARD_EXPECT_SAME_FIELD(duration);
+  HELIGUARD_EXPECT_SAME_FIELD(hybrid);
+  HELIGUARD_EXPECT_SAME_FIELD(link);
+  HELIGUARD_EXPECT_SAME_FIELD(intruders);
+  HELIGUARD_EXPECT_SAME_FIELD(recorded_intruders);
+  HELIGUARD_EXPECT_SAME_FIELD(traffic);
+  HELIGUARD_EXPECT_SAME_FIELD(wcert_table);
+}
+
+#undef HELIGUARD_EXPECT_SAME_FIELD
+
+void ExpectSameScenario(const Scenario& actual, const Scenario& expected, double tolerance = 0.0) {
+  ExpectSame("scenario", actual, expected, tolerance);
+}
 
 void ExpectError(const std::string& toml, const std::string& expected) {
   try {
@@ -18,25 +224,125 @@ void ExpectError(const std::string& toml, const std::string& expected) {
   }
 }
 
+// Every key the parser accepts, each set to a value unlike its default and unlike every other
+// key's value, so that a key read but not stored (its field keeps the default) and a key stored
+// into another field (that field loses its default, this one keeps it) both fail; every field
+// without a key must keep Fig6Scenario()'s value. The values are exact in binary, so the
+// comparison is exact.
+TEST(ScenarioFileTest, EveryKeyIsStoredInItsOwnField) {
+  const Scenario s = ParseScenario(R"(
+name = "every key"
+duration_s = 47.25
+
+[mission]
+start_ned_m = [3.5, -4.25, -6.75]
+waypoint_ned_m = [611.5, -422.75, -88.25]
+cruise_speed_mps = 23.75
+
+[air]
+wind_ned_mps = [2.125, -7.375, 0.625]
+
+[sensors]
+gps_sigma_m = 3.25
+gps_rate_hz = 8.5
+gps_correlation_time_s = 42.5
+seed = 1234
+
+[adsb]
+rate_hz = 1.75
+latency_s = 0.375
+drop_probability = 0.125
+position_sigma_m = 6.5
+latency_mode = "add"
+seed = 5678
+
+[safety]
+max_acceleration_mps2 = 11.5
+min_separation_m = 27.5
+wcert_s = 0.8125
+max_latency_s = 1.625
+inflation_m = 4.75
+stale_after_s = 9.25
+compensate_drag = true
+wcert_table = "tables/wcert.json"
+
+[traffic]
+file = "recordings/heli.tlog"
+format = "opensky"
+reference_latitude_deg = 47.125
+reference_longitude_deg = 8.5625
+reference_height_m = 512.5
+start_time_s = 1700000123.5
+max_gap_s = 17.75
+
+[[intruder]]
+callsign = "GLIDER7"
+address = 0x3C4D5E
+position_ned_m = [-210.5, 330.25, -120.5]
+velocity_ned_mps = [12.5, -31.25, 1.5]
+
+[[intruder]]
+address = 0xABCDEF
+position_ned_m = [905.5, -640.25, -150.5]
+velocity_ned_mps = [-18.5, 22.25, -0.5]
+)",
+                                   "test.toml");
+
+  Scenario expected = Fig6Scenario();
+  expected.name = "every key";
+  expected.duration = 47.25;
+  expected.start_ned = {3.5, -4.25, -6.75};
+  expected.waypoint_ned = {611.5, -422.75, -88.25};
+  expected.hybrid.control.position.cruise_speed = 23.75;
+  expected.wind_ned = {2.125, -7.375, 0.625};
+  expected.hybrid.gps_sigma = 3.25;
+  expected.hybrid.gps_rate = 8.5;
+  expected.hybrid.gps_correlation_time = 42.5;
+  expected.hybrid.seed = 1234;
+  expected.link.report_rate = 1.75;
+  expected.link.latency = 0.375;
+  expected.link.drop_probability = 0.125;
+  expected.link.position_sigma = 6.5;
+  expected.hybrid.safety.track.latency_mode = LatencyMode::kAddToReactionTime;
+  expected.link.seed = 5678;
+  expected.hybrid.safety.max_acceleration = 11.5;
+  expected.hybrid.safety.min_separation = 27.5;
+  expected.hybrid.safety.reaction_time = 0.8125;
+  expected.hybrid.safety.max_latency = 1.625;
+  expected.hybrid.safety.inflation = 4.75;
+  expected.hybrid.safety.track.stale_after = 9.25;
+  expected.hybrid.safety.compensate_drag = true;
+  expected.wcert_table = "tables/wcert.json";  // relative to test.toml's (empty) directory
+  expected.traffic.file = "recordings/heli.tlog";
+  expected.traffic.format = "opensky";
+  expected.traffic.reference = Eigen::Vector3d(47.125, 8.5625, 512.5);
+  expected.traffic.start_time = 1700000123.5;
+  expected.traffic.max_gap = 17.75;
+  // The file's intruders replace Fig. 6's helicopter, in the file's order; the second one's
+  // callsign is left out and keeps IntruderSpec's default.
+  expected.intruders = {{"GLIDER7", 0x3C4D5E, {-210.5, 330.25, -120.5}, {12.5, -31.25, 1.5}},
+                        {IntruderSpec{}.callsign, 0xABCDEF, {905.5, -640.25, -150.5}, {-18.5, 22.25, -0.5}}};
+  ExpectSameScenario(s, expected);
+}
+
+// The shipped file spells out the built-in default, every field of it. The parser starts from
+// Fig6Scenario(), so this test alone cannot tell a key that is stored from one that is dropped
+// (the default fills in either way): EveryKeyIsStoredInItsOwnField is what proves each key is
+// stored. This one proves that the file's values are the paper's and that none of its keys lands
+// in a field whose default differs.
 TEST(ScenarioFileTest, ShippedFig6FileIsTheDefault) {
   const Scenario file = LoadScenario(std::string(HELIGUARD_SCENARIO_DIR) + "/fig6.toml");
-  const Scenario built_in = Fig6Scenario();
-  EXPECT_EQ(file.name, built_in.name);
-  EXPECT_EQ(file.waypoint_ned, built_in.waypoint_ned);
-  EXPECT_EQ(file.wind_ned, built_in.wind_ned);
-  EXPECT_EQ(file.hybrid.safety.reaction_time, built_in.hybrid.safety.reaction_time);
-  EXPECT_EQ(file.hybrid.safety.max_acceleration, built_in.hybrid.safety.max_acceleration);
-  EXPECT_EQ(file.link.latency, built_in.link.latency);
-  EXPECT_EQ(file.link.seed, built_in.link.seed);
-  ASSERT_EQ(file.intruders.size(), 1u);
-  EXPECT_EQ(file.intruders[0].address, built_in.intruders[0].address);
-  EXPECT_LT((file.intruders[0].velocity_ned - built_in.intruders[0].velocity_ned).norm(), 1e-12);
+  // The file writes the helicopter's velocity, 70/sqrt(2) m/s per axis, in 16 significant
+  // digits, one ulp (7.1e-15 m/s) from the value Fig6Scenario() computes; every other value is
+  // exact in both, and 1e-13 is far below any value a wrong key could put there.
+  ExpectSameScenario(file, Fig6Scenario(), 1e-13);
 }
 
 TEST(ScenarioFileTest, KeysLeftOutKeepTheDefaults) {
-  const Scenario s = ParseScenario("[safety]\nwcert_s = 0.65\n", "test.toml");
-  EXPECT_EQ(s.hybrid.safety.reaction_time, 0.65);
-  EXPECT_EQ(s.waypoint_ned, Fig6Scenario().waypoint_ned);
+  ExpectSameScenario(ParseScenario("", "test.toml"), Fig6Scenario());
+  Scenario expected = Fig6Scenario();
+  expected.hybrid.safety.reaction_time = 0.65;
+  ExpectSameScenario(ParseScenario("[safety]\nwcert_s = 0.65\n", "test.toml"), expected);
 }
 
 TEST(ScenarioFileTest, TheCampaignsManeuverAndGpsErrorCanBeChosen) {
