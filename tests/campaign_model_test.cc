@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 
@@ -102,24 +105,74 @@ TEST(EncounterModelTest, SampledMarginalsMatchTheCounts) {
   }
 }
 
+// An angle wrapped to (-pi, pi].
+double Wrap(double angle) {
+  const double r = std::remainder(angle, 2.0 * std::numbers::pi);  // in [-pi, pi]
+  return r <= -std::numbers::pi ? r + 2.0 * std::numbers::pi : r;
+}
+
+// The rates recorded with a track are the rates it flies. The sampler integrates with explicit
+// Euler over 1 s steps (as the model's sample2track): from sample k to k + 1 it flies at the
+// speed and heading of sample k, and the heading, altitude and speed of sample k + 1 are those
+// of sample k plus turn_rate_dps[k], vertical_rate_fpm[k] and acceleration_kts[k] times 1 s.
+// So the course read from the positions alone is the recorded heading, and it turns between
+// steps by exactly the recorded turn rate times the step. Euler leaves no truncation error in
+// these relations; only double rounding does. Each sample is the previous one plus an increment,
+// rounded once (half an ulp of the largest magnitude M in the series), and the test's difference
+// of two samples is rounded once more: at most ulp(M) <= 2 eps M together, with the increment's
+// own rounding (eps times a smaller number) on top, so a difference is within 4 eps M; we allow
+// 8 eps M. A position step of length v with each component off by E gives a course off by at
+// most sqrt(2) E / v, plus the rounding of the angles themselves (8 eps of their magnitude).
 TEST(EncounterModelTest, SampledTracksTurnClimbAndChangeSpeed) {
+  constexpr double kKnot = 1852.0 / 3600.0, kFoot = 0.3048, kDeg = std::numbers::pi / 180.0, kStep = 1.0;
+  constexpr double kRounding = 8.0 * std::numeric_limits<double>::epsilon();
+  const auto largest = [](const std::vector<double>& v) {
+    double m = 0.0;
+    for (double x : v) m = std::max(m, std::abs(x));
+    return m;
+  };
   dynamics::GaussianNoise rng(7);
   int turning = 0, climbing = 0, accelerating = 0;
   for (int s = 0; s < 200; ++s) {
+    SCOPED_TRACE("track " + std::to_string(s));
     const SampledTrack t = Model().SampleTrack(60.0, rng, 165.0);
-    ASSERT_EQ(t.north_m.size(), 61u);
+    const std::size_t n = t.north_m.size();
+    ASSERT_EQ(n, 61u);
+    for (const auto* v : {&t.east_m, &t.up_m, &t.speed_mps, &t.heading_rad, &t.turn_rate_dps, &t.vertical_rate_fpm,
+                          &t.acceleration_kts}) {
+      ASSERT_EQ(v->size(), n);
+    }
+    const double position_error = kRounding * std::max(largest(t.north_m), largest(t.east_m));
+    const double heading_error = kRounding * std::max(largest(t.heading_rad), std::numbers::pi);
+    const double up_error = kRounding * largest(t.up_m), speed_error = kRounding * largest(t.speed_mps);
+    // The course of the step from sample k to k + 1, from the positions alone.
+    const auto course = [&t](std::size_t k) {
+      return std::atan2(t.east_m[k + 1] - t.east_m[k], t.north_m[k + 1] - t.north_m[k]);
+    };
     bool turns = false, climbs = false, accelerates = false;
-    for (std::size_t k = 0; k < t.north_m.size(); ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
       EXPECT_GT(t.speed_mps[k], 0.0);
       EXPECT_LT(t.speed_mps[k], 165.0 * 1852.0 / 3600.0);
       EXPECT_LE(std::abs(t.turn_rate_dps[k]), 8.0);  // the outer turn-rate boundaries
       turns |= t.turn_rate_dps[k] != 0.0;
       climbs |= t.vertical_rate_fpm[k] != 0.0;
       accelerates |= t.acceleration_kts[k] != 0.0;
-      if (k > 0) {  // 1 s Euler steps: the distance flown is the previous second's speed
-        const double step = std::hypot(t.north_m[k] - t.north_m[k - 1], t.east_m[k] - t.east_m[k - 1]);
-        EXPECT_NEAR(step, t.speed_mps[k - 1], 1e-9);
+      if (k + 1 < n) {  // the step flown from sample k: at the speed and heading of sample k
+        const double step = std::hypot(t.north_m[k + 1] - t.north_m[k], t.east_m[k + 1] - t.east_m[k]);
+        EXPECT_NEAR(step, t.speed_mps[k] * kStep, 2.0 * position_error);
+        EXPECT_NEAR(Wrap(course(k) - t.heading_rad[k]), 0.0, 2.0 * position_error / (t.speed_mps[k] * kStep) + heading_error)
+            << "k " << k;
       }
+      if (k == 0) continue;
+      const double turn = t.turn_rate_dps[k - 1] * kDeg * kStep;
+      EXPECT_NEAR(Wrap(t.heading_rad[k] - t.heading_rad[k - 1] - turn), 0.0, heading_error) << "k " << k;
+      if (k + 1 < n) {  // the course flown turns by the same angle
+        const double course_error = 2.0 * position_error / (t.speed_mps[k - 1] * kStep) +
+                                    2.0 * position_error / (t.speed_mps[k] * kStep) + 2.0 * heading_error;
+        EXPECT_NEAR(Wrap(course(k) - course(k - 1) - turn), 0.0, course_error) << "k " << k;
+      }
+      EXPECT_NEAR(t.up_m[k] - t.up_m[k - 1], t.vertical_rate_fpm[k - 1] / 60.0 * kFoot * kStep, up_error) << "k " << k;
+      EXPECT_NEAR(t.speed_mps[k] - t.speed_mps[k - 1], t.acceleration_kts[k - 1] * kKnot * kStep, speed_error) << "k " << k;
     }
     turning += turns;
     climbing += climbs;

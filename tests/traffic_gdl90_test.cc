@@ -158,16 +158,48 @@ TEST(Gdl90Test, MalformedInputIsCountedAndAValidFrameAfterGarbageIsFound) {
   EXPECT_EQ(d.skipped()[SkipReason::kBadLength], 1);
 }
 
-// Random bytes never crash the decoder and decode nothing with a valid CRC by accident in this
-// seeded sample (a 16-bit CRC lets ~1 in 65536 random frames through; 2000 frames of noise).
+// 200 kB of seeded noise decodes nothing, and every frame in it is counted once. In noise a
+// flag (0x7E) comes once in 256 bytes, so it holds ~780 frames; each of 3 bytes or more has its
+// 16-bit CRC checked, which a random frame passes with probability 2^-16, so the chance that any
+// of them passes is about 740 / 65536 = 1.1%, and one that did would still need a known ID with
+// that message's exact length to decode. With the seed fixed the outcome is fixed: none passes,
+// and the counts below are exact. Independently of the decoder, the test counts the frames:
+// the non-empty runs of bytes between two flags (and the open one after the last flag, which
+// Finish counts as truncated). Frames of more than 1024 bytes, which noise has when flags are
+// far apart, are bad_length; frames under 3 bytes or ending in an escape are truncated.
 TEST(Gdl90Test, RandomBytesAreSafe) {
   std::mt19937_64 rng(3);
   std::vector<std::uint8_t> noise(200000);
   for (auto& b : noise) b = static_cast<std::uint8_t>(rng());
+  long frames = 0, run = -1;  // run: bytes since the last flag, -1 before the first
+  for (std::uint8_t b : noise) {
+    if (b == 0x7E) {
+      if (run > 0) ++frames;
+      run = 0;
+    } else if (run >= 0) {
+      ++run;
+    }
+  }
+  ASSERT_EQ(frames, 760);
+  ASSERT_GT(run, 0);  // the noise ends inside a frame
   Decoder d;
   d.Feed(noise);
-  (void)d.TakeTraffic();
-  EXPECT_GT(d.skipped().total(), 100);
+  EXPECT_EQ(d.decoded(), 0);
+  EXPECT_TRUE(d.TakeTraffic().empty());
+  EXPECT_TRUE(d.TakeHeartbeats().empty());
+  EXPECT_FALSE(d.clock());
+  EXPECT_EQ(d.skipped()[SkipReason::kBadCrc], 740);
+  EXPECT_EQ(d.skipped()[SkipReason::kBadLength], 14);
+  EXPECT_EQ(d.skipped()[SkipReason::kTruncated], 6);
+  EXPECT_EQ(d.skipped().total(), frames);  // nothing else: no unknown_id, no out_of_range
+  d.Finish();
+  EXPECT_EQ(d.skipped()[SkipReason::kTruncated], 7);
+  EXPECT_EQ(d.skipped().total(), frames + 1);
+  // The decoder is not left stuck: a valid frame after the noise is decoded.
+  d.Feed(Frame(kSpecExample));
+  EXPECT_EQ(d.TakeTraffic().size(), 1u);
+  EXPECT_EQ(d.decoded(), 1);
+  EXPECT_EQ(d.skipped().total(), frames + 1);
 }
 
 // Reports take the clock of the last Heartbeat with "UTC OK"; before one they have no time;

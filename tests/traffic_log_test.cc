@@ -48,19 +48,62 @@ Flight TurningHelicopter() {
   return f;
 }
 
+// The local frame against the ellipsoid's geometry, written out here independently of
+// GeographicLib. On WGS-84 (a = 6378137 m, f = 1/298.257223563, e^2 = f (2 - f)) a point at
+// latitude phi and height h lies at distance p = (N + h) cos(phi) from the polar axis and
+// z = (N (1 - e^2) + h) sin(phi) above the equator, N = a / sqrt(1 - e^2 sin^2(phi)) being the
+// prime vertical radius of curvature. The frame's north and up axes at the reference latitude
+// phi0 are (-sin(phi0), cos(phi0)) and (cos(phi0), sin(phi0)) in that (p, z) meridian plane, east
+// is normal to it.
+//  - Moved by dlat along the meridian: east 0, and north and up from the change in (p, z).
+//  - Moved by dlon along the parallel (same phi0, h0): the point stays on the circle of radius
+//    R = (N + h0) cos(phi0) about the axis, so east = R sin(dlon), and the chord's remaining
+//    R (1 - cos(dlon)) points at the axis, which is north by sin(phi0) and down by cos(phi0).
+//  - Moved up along the reference normal by dh: down is -dh exactly.
+// Both sides are doubles computed from ECEF-sized numbers (~6.4e6 m, rounding unit 9.3e-10 m)
+// through a few operations, so they agree to ~1e-8 m; 1 micrometre leaves a factor 100.
 TEST(GeodesyTest, LocalNedAxesAndRoundTrip) {
+  constexpr double kA = 6378137.0, kF = 1.0 / 298.257223563, kE2 = kF * (2.0 - kF);
+  constexpr double kDeg = std::numbers::pi / 180.0, kTolerance = 1e-6;  // m
+  const auto meridian_plane = [&](double latitude_deg, double height_m) {  // (p, z), m
+    const double phi = latitude_deg * kDeg;
+    const double n = kA / std::sqrt(1.0 - kE2 * std::sin(phi) * std::sin(phi));
+    return Eigen::Vector2d((n + height_m) * std::cos(phi), (n * (1.0 - kE2) + height_m) * std::sin(phi));
+  };
+  const double phi0 = kReference.latitude_deg * kDeg, h0 = kReference.height_m;
   const LocalNed frame(kReference);
-  EXPECT_LT(frame.ToNed(kReference).norm(), 1e-9);
-  const Eigen::Vector3d north = frame.ToNed({kReference.latitude_deg + 0.01, kReference.longitude_deg, 450.0});
-  // One hundredth of a degree of latitude at 48.35 N is 1112.3 m on WGS-84 (meridian radius
-  // of curvature 6.3735e6 m there); the frame is exact, the bound only covers that figure's digits.
-  EXPECT_NEAR(north.x(), 1112.3, 0.5);
-  EXPECT_NEAR(north.y(), 0.0, 1e-6);
-  const Eigen::Vector3d east = frame.ToNed({kReference.latitude_deg, kReference.longitude_deg + 0.01, 450.0});
-  EXPECT_GT(east.y(), 700.0);
-  EXPECT_LT(frame.ToNed({kReference.latitude_deg, kReference.longitude_deg, 500.0}).z(), -49.99);
+  EXPECT_LT(frame.ToNed(kReference).norm(), kTolerance);
+
+  const double dlat = 0.01;  // deg, about 1.1 km
+  const Eigen::Vector3d north = frame.ToNed({kReference.latitude_deg + dlat, kReference.longitude_deg, h0});
+  const Eigen::Vector2d moved = meridian_plane(kReference.latitude_deg + dlat, h0) - meridian_plane(kReference.latitude_deg, h0);
+  EXPECT_NEAR(north.x(), -std::sin(phi0) * moved.x() + std::cos(phi0) * moved.y(), kTolerance);
+  EXPECT_NEAR(north.y(), 0.0, kTolerance);
+  EXPECT_NEAR(north.z(), -(std::cos(phi0) * moved.x() + std::sin(phi0) * moved.y()), kTolerance);
+  // A second route to the same number: the meridian arc, (M + h0) dlat with the meridian radius
+  // of curvature M = a (1 - e^2) / (1 - e^2 sin^2(phi))^(3/2) = 6.3711e6 m at the mid latitude,
+  // is 1112.0515 m; its chord's north component is shorter by the arc times dlat^2 / 6 (5.6e-6
+  // m), which leaves a few nanometres between the two.
+  const double phi_mid = phi0 + 0.5 * dlat * kDeg;
+  const double m = kA * (1.0 - kE2) / std::pow(1.0 - kE2 * std::sin(phi_mid) * std::sin(phi_mid), 1.5);
+  const double arc = (m + h0) * dlat * kDeg;
+  EXPECT_NEAR(north.x(), arc * (1.0 - (dlat * kDeg) * (dlat * kDeg) / 6.0), kTolerance);
+
+  const double dlon = 0.01;  // deg, about 740 m
+  const Eigen::Vector3d east = frame.ToNed({kReference.latitude_deg, kReference.longitude_deg + dlon, h0});
+  const double radius = meridian_plane(kReference.latitude_deg, h0).x();  // R = (N + h0) cos(phi0)
+  const double sag = radius * (1.0 - std::cos(dlon * kDeg));
+  EXPECT_NEAR(east.x(), sag * std::sin(phi0), kTolerance);
+  EXPECT_NEAR(east.y(), radius * std::sin(dlon * kDeg), kTolerance);
+  EXPECT_NEAR(east.z(), sag * std::cos(phi0), kTolerance);
+
+  const Eigen::Vector3d up = frame.ToNed({kReference.latitude_deg, kReference.longitude_deg, h0 + 50.0});
+  EXPECT_NEAR(up.x(), 0.0, kTolerance);
+  EXPECT_NEAR(up.y(), 0.0, kTolerance);
+  EXPECT_NEAR(up.z(), -50.0, kTolerance);
+
   const Eigen::Vector3d p(1234.5, -678.9, -150.0);
-  EXPECT_LT((frame.ToNed(frame.ToGeodetic(p)) - p).norm(), 1e-6);
+  EXPECT_LT((frame.ToNed(frame.ToGeodetic(p)) - p).norm(), kTolerance);
   EXPECT_THROW(LocalNed({91.0, 0.0, 0.0}), std::invalid_argument);
   EXPECT_THROW(LocalNed({0.0, NAN, 0.0}), std::invalid_argument);
   EXPECT_THROW(frame.ToNed({0.0, 181.0, 0.0}), std::invalid_argument);

@@ -1,5 +1,6 @@
-// MAVLink 2 ADSB_VEHICLE: the checksum's check value, round trips (truncated payloads, signed
-// frames, telemetry-log times), and malformed input counted and skipped.
+// MAVLink 2 ADSB_VEHICLE: the checksum's check value, golden frames from an independent
+// implementation, round trips (truncated payloads, signed frames, telemetry-log times), and
+// malformed input counted and skipped.
 #include <heliguard/traffic/mavlink.h>
 
 #include <gtest/gtest.h>
@@ -86,6 +87,113 @@ TEST(MavlinkTest, EncodeThenDecodeRoundTrips) {
   EXPECT_DOUBLE_EQ(*r.ground_speed_mps, 35.5);
   EXPECT_DOUBLE_EQ(*r.vertical_rate_mps, -2.5);
   EXPECT_EQ(r.callsign, "HELI7");
+}
+
+// Golden frames from an independent implementation: the npm package node-mavlink 2.3.0 (message
+// definitions from mavlink-mappings 1.0.21-20250824-1, generated from common.xml), run under
+// node 20 by tests/data/mavlink_golden.js, which says how. It serialized one ADSB_VEHICLE with
+// sequence 201, system 17, component 156 (MAV_COMP_ID_ADSB) and these fields:
+//   ICAO_address 0x3C6DD4, lat -338688123 degE7, lon 1512093456 degE7, altitude 456789 mm,
+//   heading 31415 cdeg, hor_velocity 4321 cm/s, ver_velocity -432 cm/s, callsign "RESCUE42",
+//   emitter_type 7 (ROTOCRAFT), tslc 3 s, flags 447 (VALID_COORDS | VALID_ALTITUDE |
+//   VALID_HEADING | VALID_VELOCITY | VALID_CALLSIGN | VALID_SQUAWK | VERTICAL_VELOCITY_VALID |
+//   BARO_VALID), squawk 7700, altitude_type 1 (GEOMETRIC)
+// as a MAVLink 2 frame, as a MAVLink 1 frame, and with tslc and emitter_type 0 as a MAVLink 2
+// frame whose payload is truncated of its three trailing zeros. Each line: the header, the
+// payload in field order, the checksum. The payload holds 0xFE (ver_velocity's high byte), a
+// MAVLink 1 start marker that the decoder must not take for a frame.
+const std::vector<std::uint8_t> kGoldenV2 = {
+    0xFD, 0x26, 0x00, 0x00, 0xC9, 0x11, 0x9C, 0xF6, 0x00, 0x00,
+    0xD4, 0x6D, 0x3C, 0x00, 0x85, 0x07, 0xD0, 0xEB, 0x10, 0xB7, 0x20, 0x5A, 0x55,
+    0xF8, 0x06, 0x00, 0xB7, 0x7A, 0xE1, 0x10, 0x50, 0xFE, 0xBF, 0x01, 0x14, 0x1E,
+    0x01, 0x52, 0x45, 0x53, 0x43, 0x55, 0x45, 0x34, 0x32, 0x00, 0x07, 0x03,
+    0xC7, 0x18};
+const std::vector<std::uint8_t> kGoldenV1 = {
+    0xFE, 0x26, 0xC9, 0x11, 0x9C, 0xF6,
+    0xD4, 0x6D, 0x3C, 0x00, 0x85, 0x07, 0xD0, 0xEB, 0x10, 0xB7, 0x20, 0x5A, 0x55,
+    0xF8, 0x06, 0x00, 0xB7, 0x7A, 0xE1, 0x10, 0x50, 0xFE, 0xBF, 0x01, 0x14, 0x1E,
+    0x01, 0x52, 0x45, 0x53, 0x43, 0x55, 0x45, 0x34, 0x32, 0x00, 0x07, 0x03,
+    0x75, 0x35};
+const std::vector<std::uint8_t> kGoldenV2Truncated = {
+    0xFD, 0x23, 0x00, 0x00, 0xC9, 0x11, 0x9C, 0xF6, 0x00, 0x00,
+    0xD4, 0x6D, 0x3C, 0x00, 0x85, 0x07, 0xD0, 0xEB, 0x10, 0xB7, 0x20, 0x5A, 0x55,
+    0xF8, 0x06, 0x00, 0xB7, 0x7A, 0xE1, 0x10, 0x50, 0xFE, 0xBF, 0x01, 0x14, 0x1E,
+    0x01, 0x52, 0x45, 0x53, 0x43, 0x55, 0x45, 0x34, 0x32,
+    0x03, 0x33};
+
+// The message given to node-mavlink, in our struct (its units are the wire's).
+AdsbVehicle Golden() {
+  AdsbVehicle v;
+  v.icao_address = 0x3C6DD4;
+  v.lat_e7 = -338688123;
+  v.lon_e7 = 1512093456;
+  v.altitude_mm = 456789;
+  v.heading_cdeg = 31415;
+  v.hor_velocity_cms = 4321;
+  v.ver_velocity_cms = -432;
+  v.flags = 447;
+  v.squawk = 7700;
+  v.altitude_type = 1;
+  v.callsign = "RESCUE42";
+  v.emitter_type = 7;
+  v.tslc = 3;
+  v.sequence = 201;
+  v.system_id = 17;
+  v.component_id = 156;
+  return v;
+}
+
+TEST(MavlinkTest, GoldenFramesFromAnIndependentImplementation) {
+  // The flag names agree with node-mavlink's bit values.
+  EXPECT_EQ(kValidCoords | kValidAltitude | kValidHeading | kValidVelocity | kValidCallsign | kValidSquawk |
+                kVerticalVelocityValid | kBaroValid,
+            447);
+  for (const auto* frame : {&kGoldenV2, &kGoldenV1}) {
+    SCOPED_TRACE(frame == &kGoldenV2 ? "MAVLink 2" : "MAVLink 1");
+    Decoder d;
+    const auto got = DecodeAll(*frame, d);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(d.skipped().total(), 0);  // the 0xFE inside the payload is not a candidate
+    const AdsbVehicle& v = got[0];
+    EXPECT_EQ(v.icao_address, 0x3C6DD4u);
+    EXPECT_EQ(v.lat_e7, -338688123);
+    EXPECT_EQ(v.lon_e7, 1512093456);
+    EXPECT_EQ(v.altitude_mm, 456789);
+    EXPECT_EQ(v.heading_cdeg, 31415);
+    EXPECT_EQ(v.hor_velocity_cms, 4321);
+    EXPECT_EQ(v.ver_velocity_cms, -432);
+    EXPECT_EQ(v.flags, 447);
+    EXPECT_EQ(v.squawk, 7700);
+    EXPECT_EQ(v.altitude_type, 1);
+    EXPECT_EQ(v.callsign, "RESCUE42");
+    EXPECT_EQ(v.emitter_type, 7);
+    EXPECT_EQ(v.tslc, 3);
+    EXPECT_EQ(v.sequence, 201);
+    EXPECT_EQ(v.system_id, 17);
+    EXPECT_EQ(v.component_id, 156);
+    // In common units: degE7, mm, cdeg and cm/s scaled by 1e-7, 1e-3, 1e-2, 1e-2 (each a product
+    // of an integer and a power of ten, within an ulp or two of the decimal).
+    const TrafficRecord r = ToRecord(v);
+    EXPECT_EQ(r.address, 0x3C6DD4u);
+    EXPECT_DOUBLE_EQ(r.latitude_deg, -33.8688123);
+    EXPECT_DOUBLE_EQ(r.longitude_deg, 151.2093456);
+    ASSERT_TRUE(r.altitude_m && r.track_deg && r.ground_speed_mps && r.vertical_rate_mps);
+    EXPECT_DOUBLE_EQ(*r.altitude_m, 456.789);
+    EXPECT_DOUBLE_EQ(*r.track_deg, 314.15);
+    EXPECT_DOUBLE_EQ(*r.ground_speed_mps, 43.21);
+    EXPECT_DOUBLE_EQ(*r.vertical_rate_mps, -4.32);
+    EXPECT_EQ(r.callsign, "RESCUE42");
+  }
+  // Our encoder writes MAVLink 2 only: byte for byte the same frames, truncation included.
+  EXPECT_EQ(EncodeAdsbVehicle(Golden()), kGoldenV2);
+  AdsbVehicle quiet = Golden();
+  quiet.tslc = 0;
+  quiet.emitter_type = 0;
+  EXPECT_EQ(EncodeAdsbVehicle(quiet), kGoldenV2Truncated);
+  Decoder d;
+  const auto got = DecodeAll(kGoldenV2Truncated, d);
+  ASSERT_EQ(got.size(), 1u);
+  ExpectSame(got[0], quiet);
 }
 
 // MAVLink 2 drops trailing zero bytes of a payload; the receiver zero-extends.
@@ -322,19 +430,39 @@ TEST(MavlinkTest, HeadingAndAltitudeTypeOutOfRangeAreSkipped) {
 }
 
 // 300 kB of seeded noise, then a valid frame: nothing crashes, the frame is found past the
-// decoder's internal compaction (every 64 KiB), and noise decodes nothing here (a candidate
-// must carry a known id and pass a 16-bit checksum).
+// decoder's internal compaction (every 64 KiB), and the noise decodes nothing. Each start
+// marker (0xFD or 0xFE, 2 in 256 bytes: 2354 here) is a candidate, counted once: a MAVLink 2
+// candidate carries a known id with probability 9 / 2^24 and a MAVLink 1 one with 9 / 256 (47
+// here); only those have a checksum to verify, which a random frame passes with probability
+// 2^-16, so the chance that any candidate passes is about 47 / 65536 = 0.07%. With the seed
+// fixed the outcome is fixed: the 47 fail their checksum, the rest are unknown_id, and the last
+// candidate runs past the end of the stream (truncated).
 TEST(MavlinkTest, RandomBytesAreSafe) {
   std::mt19937_64 rng(11);
   std::vector<std::uint8_t> noise(300000);
   for (auto& b : noise) b = static_cast<std::uint8_t>(rng());
+  const long markers = std::count_if(noise.begin(), noise.end(), [](std::uint8_t b) { return b == kStx || b == kStx1; });
+  ASSERT_EQ(markers, 2354);
+  Decoder alone;
+  EXPECT_TRUE(DecodeAll(noise, alone).empty());
+  EXPECT_EQ(alone.decoded(), 0);
+  EXPECT_EQ(alone.skipped()[SkipReason::kBadCrc], 47);
+  EXPECT_EQ(alone.skipped()[SkipReason::kUnknownId], 2306);
+  EXPECT_EQ(alone.skipped()[SkipReason::kTruncated], 1);
+  EXPECT_EQ(alone.skipped().total(), markers);
+
   const auto good = EncodeAdsbVehicle(Sample());
   noise.insert(noise.end(), good.begin(), good.end());
   Decoder d;
   const auto got = DecodeAll(noise, d);
   ASSERT_EQ(got.size(), 1u);
   ExpectSame(got[0], Sample());
-  EXPECT_GT(d.skipped().total(), 100);
+  EXPECT_EQ(d.decoded(), 1);
+  // The same candidates, counted the same: the last one still claims more bytes than follow.
+  EXPECT_EQ(d.skipped()[SkipReason::kBadCrc], 47);
+  EXPECT_EQ(d.skipped()[SkipReason::kUnknownId], 2306);
+  EXPECT_EQ(d.skipped()[SkipReason::kTruncated], 1);
+  EXPECT_EQ(d.skipped().total(), markers);
 }
 
 TEST(MavlinkTest, AnEmptyPayloadDecodesAsZeros) {
