@@ -48,6 +48,40 @@ TEST(SafetyControllerTest, AFarIntrudersSetIsBuiltWhenItComesNear) {
   EXPECT_NE(eager.guarded_set(0), nullptr);
 }
 
+// K_h and the early-reaction lift grow with the relative speed, so a set built for a speed below
+// the true one is too small: the speed must be rounded up to the quantum, never down. Relative
+// speeds that are not multiples of the quantum (2 m/s here, to make the rounding visible) get
+// the next multiple above; an exact multiple keeps its value. The set built for the rounded speed
+// contains the one for the exact speed: every vertex of the exact one, pulled 1 nm toward the
+// origin (inside both), is inside it.
+TEST(SafetyControllerTest, SetsAreBuiltForTheRelativeSpeedRoundedUp) {
+  SafetyParams p;
+  p.speed_quantum = 2.0;
+  p.inflation = 0.0;
+  for (const double v : {5.7, 12.25, 37.3, 50.01, 70.99, 98.3, 40.0}) {
+    SafetyController s(p);
+    const Eigen::Vector2d own_velocity(3.0, -4.0);  // 5 m/s, not along the closing direction
+    const Eigen::Vector2d heli_velocity = own_velocity - Eigen::Vector2d(0.0, v);  // relative: v due east
+    s.OnReport(Report(0.0, {0.0, 400.0}, heli_velocity), own_velocity);
+    ASSERT_NE(s.guarded_set(0), nullptr);
+    const double relative = (own_velocity - s.track(0).velocity()).norm();
+    ASSERT_NEAR(relative, v, 1e-9);
+    const double built = s.guarded_set(0)->speed();
+    EXPECT_GE(built, relative) << "v " << v;
+    EXPECT_LT(built, relative + 2.0) << "v " << v;
+    EXPECT_EQ(std::remainder(built, 2.0), 0.0) << "v " << v << " built " << built;
+    if (v == 40.0) {
+      EXPECT_EQ(built, 40.0);
+    }
+    const reach::GuardedSet exact(s.avoid_set(), relative, p.EffectiveReactionTime(), 0.0);
+    int outside = 0;
+    for (const Eigen::Vector2d& q : exact.polygon().rings()[0]) {
+      if (!s.guarded_set(0)->ContainsPoint(q - 1e-9 * q.normalized())) ++outside;
+    }
+    EXPECT_EQ(outside, 0) << "v " << v << ": the set for " << built << " m/s misses the exact set's vertices";
+  }
+}
+
 // While frozen (a maneuver avoids it), the set stays for the speed it had, whatever the reports
 // and checks say; unfrozen, the next check brings it to the current speed.
 TEST(SafetyControllerTest, AFrozenSetWaitsForTheManeuversEnd) {
