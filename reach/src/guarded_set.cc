@@ -6,8 +6,10 @@
 #include <CGAL/Gps_circle_segment_traits_2.h>
 #include <CGAL/Polygon_2.h>
 #include <CGAL/approximated_offset_2.h>
+#include <CGAL/convex_hull_2.h>
 
 #include <cmath>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -87,14 +89,18 @@ std::vector<Eigen::Vector2d> AvoidSetPolygon(const AvoidSet& avoid, double speed
   if (lift > 0.0) ring.emplace_back(r, 0.0);  // the vertical side up to the raised branch
   // Each branch is convex with outward normal (cos th, sin th) at the point of heading th, so
   // the tangent lines at the samples enclose it: between two samples of one branch the polygon
-  // turns at the intersection of their tangents instead of cutting the chord.
+  // turns at the intersection of their tangents instead of cutting the chord. A sample between
+  // two such turns lies on the edge joining them and is left out (a vertex with no turn would
+  // only slow CGAL's exact predicates down); the branches' ends, (+-r, lift) and the apex, stay.
   const std::vector<BoundarySample> samples = avoid.SampleBoundary(speed, per_branch);
+  const auto branch = static_cast<std::size_t>(per_branch);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const BoundarySample& b = samples[i];
     const Eigen::Vector2d p(b.point.x(), b.point.y() + lift);
+    const bool end = i % branch == 0 || i % branch == branch - 1;
     // The two branches share the apex: keep one copy (a polygon must be simple).
-    if (ring.empty() || (ring.back() - p).norm() > 1e-12 * r) ring.push_back(p);
-    const bool same_branch = i + 1 < samples.size() && (i + 1) % static_cast<std::size_t>(per_branch) != 0;
+    if (end && (ring.empty() || (ring.back() - p).norm() > 1e-12 * r)) ring.push_back(p);
+    const bool same_branch = i + 1 < samples.size() && (i + 1) % branch != 0;
     if (!same_branch) continue;
     const BoundarySample& c = samples[i + 1];
     const Eigen::Vector2d q(c.point.x(), c.point.y() + lift);
@@ -133,8 +139,14 @@ GuardedSet::GuardedSet(const AvoidSet& avoid, double speed, double reaction_time
     polygon_ = FlatPolygon({std::move(ring)});
     return;
   }
-  ExactPolygon exact;
-  for (const Eigen::Vector2d& p : ring) exact.push_back(Kernel::Point_2(p.x(), p.y()));
+  // The set is convex, but the rounded tangent intersections can leave vertices a hair reflex,
+  // and CGAL offsets a non-convex polygon by decomposing it (some 15 times slower). Their convex
+  // hull (exact predicates) still contains the ring, so it still contains K_h.
+  std::vector<Kernel::Point_2> points, hull;
+  points.reserve(ring.size());
+  for (const Eigen::Vector2d& p : ring) points.emplace_back(p.x(), p.y());
+  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull));
+  const ExactPolygon exact(hull.begin(), hull.end());
   const auto offset = CGAL::approximated_offset_2(exact, Kernel::FT(inflation), options.offset_tolerance);
   std::vector<std::vector<Eigen::Vector2d>> rings;
   rings.push_back(FlattenOffset(offset.outer_boundary(), options.arc_chord_error));
