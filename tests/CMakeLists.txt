@@ -49,6 +49,7 @@ heliguard_test(safety_scenario_file_test LIBS heliguard::safety)
 target_compile_definitions(safety_scenario_file_test PRIVATE
   HELIGUARD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 heliguard_test(safety_wcert_test LIBS heliguard::safety)
+heliguard_test(safety_wcert_end_to_end_test LIBS heliguard::safety)
 heliguard_test(safety_wcert_table_test LIBS heliguard::safety)
 
 # The traffic programs end to end, on the shipped example files and on bad input.

@@ -79,12 +79,17 @@ class WcertSearch::Responder {
     }
     if (kinematic_) return;
     // Level flight in trim: the tilt whose horizontal specific force cancels the drag.
+    const dynamics::AttitudeReference trim =
+        conversion_.AttitudeFor(c.direction, drag_per_mass_ * c.airspeed, 0.0, 0.0, /*exact=*/true);
     dynamics::QuadrotorState x = dynamics::RestState({0.0, 0.0, kAltitude});
     dynamics::Velocity(x) << velocity_, 0.0;
-    dynamics::Attitude(x) =
-        conversion_.AttitudeFor(c.direction, drag_per_mass_ * c.airspeed, 0.0, 0.0, /*exact=*/true).angles;
+    dynamics::Attitude(x) = trim.angles;
     sim_.Reset(x);
-    if (!c.compensate_drag) Hold(heading_, a_);
+    // The hybrid controller's safety mode takes over at the first controller tick after its
+    // guard crossed, up to one period later: the worst case is a whole period of the trim
+    // command before the maneuver's first tick.
+    sim_.HoldAttitude(trim, {kAltitude, 0.0, 0.0});
+    start_step_ = std::lround(1.0 / (search.control_.rate_hz * step_));
   }
 
   // Appends samples until `r` holds ceil(duration / step) + 1 of them.
@@ -100,11 +105,17 @@ class WcertSearch::Responder {
         continue;
       }
       if (!r.displacement.empty()) {
-        if (condition_.compensate_drag) {
-          const ManeuverForce f = ManeuverForceFor(heading_, a_, true, drag_per_mass_,
+        // The safety mode's law, as the hybrid controller's applies it at each tick: the
+        // maneuver's force (with the drag of the air velocity when compensating) through the
+        // tilt conversion at the current yaw, which the tilt-up itself disturbs.
+        if (static_cast<long>(r.displacement.size()) - 1 >= start_step_) {
+          const ManeuverForce f = ManeuverForceFor(heading_, a_, condition_.compensate_drag, drag_per_mass_,
                                                    sim_.state().segment<2>(dynamics::kVelocityIndex),
                                                    Eigen::Vector2d::Zero(), max_force_);
-          Hold(f.heading, f.acceleration);
+          sim_.HoldAttitude(conversion_.AttitudeFor(f.heading, f.acceleration,
+                                                    sim_.state()[dynamics::kAttitudeIndex + 2], 0.0,
+                                                    condition_.compensate_drag),
+                            {kAltitude, 0.0, 0.0});
         }
         sim_.Step();
       }
@@ -113,10 +124,6 @@ class WcertSearch::Responder {
   }
 
  private:
-  void Hold(double heading, double a) {
-    sim_.HoldAttitude(conversion_.AttitudeFor(heading, a, 0.0, 0.0, condition_.compensate_drag), {kAltitude, 0.0, 0.0});
-  }
-
   bool kinematic_;
   double a_, heading_;
   WcertCondition condition_;
@@ -126,6 +133,7 @@ class WcertSearch::Responder {
   SafetyController conversion_;
   ClosedLoopQuadrotor sim_;
   double step_;
+  long start_step_ = 0;  // the step of the maneuver's first controller tick
 };
 
 ManeuverResponse WcertSearch::Respond(double a, double heading, double duration, const WcertCondition& condition) const {

@@ -31,9 +31,13 @@ struct WcertCondition {
 };
 
 /// The ownship's horizontal displacement (m, N and E) from its constant-velocity path (from
-/// rest, in the paper's case), sampled every `step` s, while it flies the maneuver: full a_max
-/// along a fixed heading, through eq. 9 and the attitude controller (altitude held), or ideally
-/// (kinematic: a t^2 / 2 along the heading, whatever the condition).
+/// rest, in the paper's case), sampled every `step` s, while it flies the maneuver as the hybrid
+/// controller's safety mode does: full a_max along a fixed heading, converted to roll and pitch
+/// at the current yaw at each controller tick (eq. 9, or the exact inverse when compensating
+/// drag), tracked by the attitude controller with the altitude held, the first maneuver tick one
+/// controller period after the start (the mode switch waits for the next tick: the worst phase)
+/// with the trim command before it; or ideally (kinematic: a t^2 / 2 along the heading from the
+/// start, whatever the condition).
 struct ManeuverResponse {
   double step = 0.0;
   std::vector<Eigen::Vector2d> displacement;
@@ -43,10 +47,10 @@ struct ManeuverResponse {
 /// helicopter approaches at relative speed v, the maneuver starts `wcert` s before the boundary
 /// point of heading th (the apex th_c by default).
 ///
-/// Hint followed (issue 6): the quadrotor's response does not depend on the helicopter, so
-/// FastSearch() simulates it once per (a, th) and evaluates every candidate WCERT on the stored
-/// response, while LinearSearch() is Algorithm 1 literally (a fresh simulation per candidate).
-/// Both evaluate the same candidates on the same samples and return the same grid value.
+/// The quadrotor's response does not depend on the helicopter, so FastSearch() simulates it once
+/// per (a, th) and evaluates every candidate WCERT on the stored response, while LinearSearch()
+/// is Algorithm 1 literally (a fresh simulation per candidate). Both evaluate the same candidates
+/// on the same samples and return the same grid value.
 class WcertSearch {
  public:
   WcertSearch(WcertConfiguration configuration, const dynamics::QuadrotorParams& quad = {},
