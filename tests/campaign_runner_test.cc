@@ -1,13 +1,16 @@
 // Campaign encounters: pure in (seed, index), the drawn geometry flown as drawn, rows that read
 // back, the kinematic boundary's violations, and parameter checks.
 #include <heliguard/campaign/campaign.h>
+#include <heliguard/reach/avoid_set.h>
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <thread>
+#include <vector>
 
 namespace heliguard::campaign {
 namespace {
@@ -165,11 +168,61 @@ TEST(CampaignTest, FlyAgreesWithTheFullRun) {
 // first 1,000 comes closer than r_min. The same campaign with the purely kinematic boundary
 // (WCERT 0, no inflation), right only for the kinematic vehicle, has violations: the 6-DOF
 // quadrotor's attitude lag is what the table's reaction times cover.
+//
+// And every activation of those 1,000 comes no later than the guarded set promises, which a
+// set too small for the encounter (built for a lower speed, without the reaction time's lift or
+// without the inflation) breaks even where r_min is kept. The bound, from the controller's own
+// estimate at activation (relative state p in the encounter frame, speed v), with tau the
+// reaction time the set was lifted by and rho its inflation:
+//   T(p) >= tau + (rho - depth - (C + tau) d) / v
+// where T(p) = (y - Y_v(|x|)) / v is the closed form's time left before the maneuver must
+// start (AvoidSet::TimeToManeuver, infinite beside K_h). Derivation: the set was built for
+// s >= c, the speed c at its last confirmation rounded up, and its polygon contains
+// K_h(s) (+) [0, s tau] e_y (+) disk(rho), whose upper boundary above x is at least
+// Y_s(|x|) + s tau + rho; the activation came `depth` below it (0 at a continuous crossing). The
+// boundary Y_v(x) rises with v at a rate below C = 2 sqrt(2 r / a) (dY/dv at fixed x is at most
+// dy/dv = v (1 + cos^2 th) sin th / a <= 2 v sin th_c / a, with sin th_c = sqrt(2 a r) / v), so
+// a speed that grew by d = max(v - c, 0) since the confirmation lowers the bound by (C + tau) d.
+// No tolerance is needed beyond round-off (1e-9 s): the polygon stands outside the exact set.
 TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
   CampaignParams p;
   p.wcert_table = Table();
   p.Validate();
-  EXPECT_EQ(Violations(p, 1000), 0);
+  std::atomic<long> next{0}, violations{0}, activations{0}, late{0};
+  std::mutex mutex;
+  auto work = [&] {
+    for (long i; (i = next.fetch_add(1)) < 1000;) {
+      const Encounter e = MakeEncounter(p, i);
+      std::vector<safety::ActivationRecord> records;
+      violations += Fly(e, records).violation ? 1 : 0;
+      const safety::SafetyParams& sp = e.scenario.hybrid.safety;
+      ASSERT_EQ(sp.track.latency_mode, safety::LatencyMode::kPropagateByAge);  // tau is the WCERT alone
+      const reach::AvoidSet avoid(sp.max_acceleration, sp.min_separation);
+      const double tau = e.draw.wcert, rho = sp.inflation;
+      const double C = 2.0 * std::sqrt(2.0 * sp.min_separation / sp.max_acceleration);
+      for (const safety::ActivationRecord& on : records) {
+        ++activations;
+        const double v = on.relative.velocity.norm();
+        const double d = std::max(v - on.confirmed_speed, 0.0);
+        const double bound = tau + (rho - on.depth - (C + tau) * d) / v;
+        const double lead = avoid.TimeToManeuver(on.relative);
+        if (lead >= bound - 1e-9) continue;
+        std::lock_guard<std::mutex> lock(mutex);
+        if (++late <= 5) {
+          ADD_FAILURE() << "encounter " << i << " at t = " << on.time << " s: " << lead << " s before the closed-form "
+                        << "boundary, below the bound " << bound << " s (set for " << on.set_speed
+                        << " m/s, confirmed at " << on.confirmed_speed << " m/s, now " << v << " m/s; depth "
+                        << on.depth << " m)";
+        }
+      }
+    }
+  };
+  std::thread other(work);
+  work();
+  other.join();
+  EXPECT_EQ(violations.load(), 0);
+  EXPECT_GT(activations.load(), 200);
+  EXPECT_EQ(late.load(), 0) << "of " << activations.load() << " activations";
   p.kinematic = true;
   p.wcert_table.reset();
   p.Validate();

@@ -236,6 +236,7 @@ struct Run {
   double arrival = -1.0;
   int activations = 0;
   double stopped = 0.0;  // s, when the run ended
+  std::vector<safety::ActivationRecord> records;
 };
 
 double FarRange(const safety::Scenario& sc) {
@@ -308,15 +309,22 @@ Run FlyScenario(const safety::Scenario& sc, bool need_arrival) {
   }
   const automaton::EventLog& ev = hc.simulator().events();
   for (std::size_t i = 0; i < ev.size(); ++i) run.activations += ev.to(i) == safety_mode ? 1 : 0;
+  run.records = hc.activations();
   return run;
 }
 
 }  // namespace
 
 EncounterRow Fly(const Encounter& e) {
+  std::vector<safety::ActivationRecord> activations;
+  return Fly(e, activations);
+}
+
+EncounterRow Fly(const Encounter& e, std::vector<safety::ActivationRecord>& activations) {
   EncounterRow row;
   row.draw = e.draw;
-  const Run run = FlyScenario(e.scenario, false);
+  Run run = FlyScenario(e.scenario, false);
+  activations = std::move(run.records);
   row.min_separation = run.min_separation;
   row.min_separation_time = run.min_separation_time;
   row.violation = run.min_separation < e.scenario.hybrid.safety.min_separation;

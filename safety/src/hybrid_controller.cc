@@ -176,7 +176,7 @@ void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector
                 decision.range);
   log_.push_back({t, text});
   ActivationRecord record{t, static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0)), decision.heading,
-                          decision.range, {}};
+                          decision.range, {}, 0.0, 0.0, 0.0, {}};
   if (decision.intruder >= 0) {
     const std::size_t i = static_cast<std::size_t>(decision.intruder);
     const IntruderTrack& track = safety_.track(i);
@@ -187,6 +187,12 @@ void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector
     for (const Eigen::Vector2d& p : set->polygon().rings().front()) {
       record.guarded_set.push_back(heli + frame.ToWorld(p));
     }
+    record.set_speed = set->speed();
+    record.confirmed_speed = safety_.confirmed_speed(i);
+    record.relative = {OwnFix(pre, d) - heli, rel_v};
+    const Eigen::Vector2d p = reach::GuardedSet::ToEncounter(record.relative);
+    double lo = 0.0, hi = 0.0;
+    if (set->polygon().VerticalExtent(p.x(), lo, hi)) record.depth = std::max(hi - p.y(), 0.0);
   }
   activations_.push_back(std::move(record));
   safety_.Freeze(static_cast<std::int64_t>(d[kIntruder]));

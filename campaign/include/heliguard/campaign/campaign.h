@@ -139,6 +139,8 @@ struct EncounterRow {
 /// after an activation, once the quadrotor has arrived). After an activation the same leg is
 /// flown alone, to its arrival, for the navigation delay.
 EncounterRow Fly(const Encounter& e);
+/// The same, also handing back the activations of the encounter's run (not of the baseline).
+EncounterRow Fly(const Encounter& e, std::vector<safety::ActivationRecord>& activations);
 
 /// The result file: a header line, then one line per encounter (any order), each ending in
 /// '\n'. FormatRow writes fixed decimals, so that the same row is the same text everywhere.

@@ -57,6 +57,18 @@ struct ActivationRecord {
   double heading = 0.0;       ///< theta*, rad from north
   double range = 0.0;         ///< m
   std::vector<Eigen::Vector2d> guarded_set;  ///< outer ring, m
+  /// The relative speed (m/s) the set of the intruder avoided was built for, rounded up to
+  /// SafetyParams::speed_quantum ...
+  double set_speed = 0.0;
+  /// ... from the estimate at its last build or confirmation (SafetyController::confirmed_speed), m/s.
+  double confirmed_speed = 0.0;
+  /// How far below that set's upper boundary (encounter frame) the activation came, m: about 0
+  /// when the guard crossed it continuously, more when a discrete update (a report, a GPS fix, a
+  /// rebuilt set) put the ownship inside at once; 0 beside the set.
+  double depth = 0.0;
+  /// The relative state the controller estimated at activation (GPS fix and true velocity of
+  /// the ownship, less the track's), m and m/s.
+  reach::RelativeState relative;
 };
 
 /// A line of the controller's log (activations, returns, dropped tracks).

@@ -149,6 +149,10 @@ class SafetyController {
   std::size_t track_count() const { return tracks_.size(); }
   const IntruderTrack& track(std::size_t i) const { return tracks_[i].track; }
   const reach::GuardedSet* guarded_set(std::size_t i) const { return tracks_[i].set.get(); }
+  /// The estimated relative speed (m/s) at which track i's set was last built or found still
+  /// conservative (its rounded speed unchanged): the set's speed is at least this. A put-off or
+  /// frozen update leaves it as it was. 0 before the set is built.
+  double confirmed_speed(std::size_t i) const { return tracks_[i].confirmed_speed; }
   const reach::AvoidSet& avoid_set() const { return avoid_; }
   const SafetyParams& params() const { return params_; }
 
@@ -157,6 +161,7 @@ class SafetyController {
     IntruderTrack track;
     std::shared_ptr<const reach::GuardedSet> set;
     double set_speed = -1.0;  // the rounded speed the set was built for, m/s
+    double confirmed_speed = 0.0;  // see confirmed_speed()
   };
   // The set for a rounded speed, built once per controller: a track whose speed estimate
   // wanders across a quantum boundary and back reuses what it had (at most kCacheSize sets).
