@@ -188,7 +188,7 @@ TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
   CampaignParams p;
   p.wcert_table = Table();
   p.Validate();
-  std::atomic<long> next{0}, violations{0}, activations{0}, late{0};
+  std::atomic<long> next{0}, violations{0}, activations{0}, late{0}, tight{0};
   std::mutex mutex;
   auto work = [&] {
     for (long i; (i = next.fetch_add(1)) < 1000;) {
@@ -206,6 +206,9 @@ TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
         const double d = std::max(v - on.confirmed_speed, 0.0);
         const double bound = tau + (rho - on.depth - (C + tau) * d) / v;
         const double lead = avoid.TimeToManeuver(on.relative);
+        EXPECT_GT(on.confirmed_speed, 0.0) << "encounter " << i;
+        EXPECT_GE(on.set_speed, on.confirmed_speed) << "encounter " << i;
+        if (bound > tau) ++tight;
         if (lead >= bound - 1e-9) continue;
         std::lock_guard<std::mutex> lock(mutex);
         if (++late <= 5) {
@@ -223,6 +226,9 @@ TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
   EXPECT_EQ(violations.load(), 0);
   EXPECT_GT(activations.load(), 200);
   EXPECT_EQ(late.load(), 0) << "of " << activations.load() << " activations";
+  // Not a vacuous bound: the drift and depth terms leave it above tau for nearly every activation
+  // (331 of 332 when this was written; the slack's median is 0.40 s, its minimum 0.01 s).
+  EXPECT_GT(tight.load(), activations.load() * 9 / 10);
   p.kinematic = true;
   p.wcert_table.reset();
   p.Validate();

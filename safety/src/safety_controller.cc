@@ -70,7 +70,10 @@ void SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, 
   const double speed = (own_velocity - e.track.velocity()).norm();
   const double q = params_.speed_quantum;
   const double rounded = std::ceil(speed / q) * q;
-  if (e.set && e.set_speed == rounded) return;
+  if (e.set && e.set_speed == rounded) {
+    e.confirmed_speed = speed;
+    return;
+  }
   if (std::isfinite(range)) {
     // Within the horizon the range shrinks by at most the closing speed (below rounded) plus
     // what the ownship's acceleration (under 20 m/s^2) adds, and the fix may jump; 50 m to spare.
@@ -80,6 +83,7 @@ void SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, 
   }
   e.set = SetFor(rounded);
   e.set_speed = rounded;
+  e.confirmed_speed = speed;
 }
 
 std::shared_ptr<const reach::GuardedSet> SafetyController::SetFor(double rounded_speed) {
