@@ -15,7 +15,7 @@ PACKAGES := cmake g++ make pkg-config libeigen3-dev libgtest-dev libbenchmark-de
             coinor-libipopt-dev libtomlplusplus-dev nlohmann-json3-dev gnuplot-nox \
             libgeographiclib-dev clang libclang-rt-14-dev libopenmpi-dev openmpi-bin
 
-.PHONY: all deps configure build test demo bench fuzz clean
+.PHONY: all deps configure build test demo bench fuzz mutants clean
 
 all: build
 
@@ -64,5 +64,10 @@ fuzz: deps
 	    -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus/$$t examples/traffic || exit 1; \
 	done
 
+# `make mutants`: every unsafe one-line change in tests/mutants/mutants.txt, applied to a scratch
+# copy of the tree in build-mutants/ and rebuilt incrementally, must fail a safety test.
+mutants: deps
+	bash tests/mutants/run_mutants.sh
+
 clean:
-	rm -rf $(BUILD) $(FUZZ_BUILD) out
+	rm -rf $(BUILD) $(FUZZ_BUILD) build-mutants out

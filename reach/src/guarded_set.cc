@@ -108,7 +108,8 @@ std::vector<Eigen::Vector2d> AvoidSetPolygon(const AvoidSet& avoid, double speed
     const double det = n0.x() * n1.y() - n0.y() * n1.x();  // sin of the turn between the normals
     if (!(std::abs(det) > 1e-12)) continue;                // coincident samples (v = 0)
     const double c0 = n0.dot(p), c1 = n1.dot(q);
-    ring.emplace_back((c0 * n1.y() - c1 * n0.y()) / det, (n0.x() * c1 - n1.x() * c0) / det);
+    const Eigen::Vector2d corner((c0 * n1.y() - c1 * n0.y()) / det, (n0.x() * c1 - n1.x() * c0) / det);
+    ring.push_back(corner);
   }
   if (lift > 0.0) ring.emplace_back(-r, 0.0);
   // The lower half circle from (-r, 0) (already in) to (r, 0) (the first vertex), circumscribed
