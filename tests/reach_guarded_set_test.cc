@@ -18,14 +18,15 @@ struct Case {
 };
 const Case kCases[] = {{2, 20}, {5, 50}, {5, 100}, {10, 70}, {15, 100}, {14, 98.3}, {10, 15}};
 
-// An inscribed polygon loses O(h^2 curvature) of area per edge; with the default 64 samples per
-// branch and on the half circle the loss is at most ~2.5e-4 relative over these cases, inside
-// the 0.1 % the issue asks for (200 samples: ~2.5e-5).
+// The polygon circumscribes K_h, so its area is above the exact one, by O(h^2 curvature) per
+// edge: with the default 64 samples per branch and on the half circle, 4.5e-5 to 1.2e-4
+// relative over these cases, inside the 0.1 % asked for.
 TEST(GuardedSetTest, PolygonAreaIsWithinATenthOfAPercentOfTheExactArea) {
   for (const Case& c : kCases) {
     const AvoidSet avoid(c.a, 20.0);
     const GuardedSet set(avoid, c.v, 0.0, 0.0);
-    EXPECT_NEAR(set.area() / avoid.Area(c.v), 1.0, 1e-3) << c.a << " " << c.v;
+    EXPECT_GE(set.area() / avoid.Area(c.v), 1.0) << c.a << " " << c.v;
+    EXPECT_LE(set.area() / avoid.Area(c.v), 1.0 + 1e-3) << c.a << " " << c.v;
     EXPECT_GT(set.area(), 0.0);  // counter-clockwise
   }
 }

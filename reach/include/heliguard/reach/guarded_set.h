@@ -11,7 +11,7 @@ namespace heliguard::reach {
 /// How a GuardedSet is built.
 struct GuardedSetOptions {
   /// Samples of each branch of dK_h (and of the half circle), >= 8. 64 keeps the polygon's area
-  /// within 2.5e-4 of the exact area over a_max 2..15 m/s^2, v 15..100 m/s, and the build fast.
+  /// within 1.2e-4 above the exact area over a_max 2..15 m/s^2, v 15..100 m/s, and the build fast.
   int points_per_branch = 64;
   double offset_tolerance = 1e-3;  ///< CGAL's approximation bound for the disk offset, m, > 0
   /// How far the flattened offset arcs may stand off the exact arcs, m, > 0 (outward for the
