@@ -1,9 +1,9 @@
 // Golden ADSB_VEHICLE (id 246) frames for tests/traffic_mavlink_test.cc, made by an independent
 // MAVLink implementation: the npm package node-mavlink 2.3.0, whose message definitions come
 // from mavlink-mappings 1.0.21-20250824-1 (generated from MAVLink's common.xml); run with node
-// 20. Outside the repository:
-//   mkdir /tmp/golden && cd /tmp/golden && npm install node-mavlink@2.3.0
-//   NODE_PATH=/tmp/golden/node_modules node <repo>/tests/data/mavlink_golden.js
+// 20. From the repository root, with the package installed in a scratch folder it ignores:
+//   mkdir -p build-golden && (cd build-golden && npm install node-mavlink@2.3.0)
+//   NODE_PATH=build-golden/node_modules node tests/data/mavlink_golden.js
 // It prints the frames as the C++ byte lists pasted into the test.
 'use strict';
 const { MavLinkProtocolV1, MavLinkProtocolV2, common } = require('node-mavlink');
