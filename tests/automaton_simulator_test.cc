@@ -459,6 +459,110 @@ TEST(SimulatorTest, SpecificationErrorsNameWhatIsWrong) {
   EXPECT_THROW(bad.AdvanceTo(2.0), StateSizeMismatchError);
 }
 
+// Level semantics. Modes "cruise" and "avoid" (state: a clock). Discrete 0 is a threat flag a
+// report sets; "threat" (cruise -> avoid) has the guard 0.5 - threat (<= 0 while threatened).
+// "give_up" (avoid -> cruise) is a user's transition at t = 2 s that hands back to cruise while
+// the threat still holds: an edge guard is disarmed on entry and never fires again; a level
+// guard fires at the instant of entry.
+HybridAutomaton ThreatAutomaton(bool level) {
+  HybridAutomaton a;
+  auto clock = [](double, const Vector&, const Vector&, Vector& xd) { xd[0] = 1.0; };
+  a.AddMode(std::make_shared<LambdaMode>("cruise", 1, clock));
+  a.AddMode(std::make_shared<LambdaMode>("avoid", 1, clock));
+  Transition threat{.name = "threat", .source = "cruise", .target = "avoid"};
+  threat.guard.function = [](double, const Vector&, const Vector& d) { return 0.5 - d[0]; };
+  threat.guard.level = level;
+  a.AddTransition(threat);
+  Transition give_up{.name = "give_up", .source = "avoid", .target = "cruise"};
+  give_up.guard.function = [](double, const Vector& x, const Vector&) { return x[0] - 2.0; };
+  give_up.guard.direction = TriggerDirection::kNonPositiveToPositive;
+  a.AddTransition(give_up);
+  return a;
+}
+
+TEST(SimulatorTest, LevelGuardFiresWhenItsModeIsEnteredWithTheConditionHolding) {
+  for (bool level : {false, true}) {
+    Simulator sim(ThreatAutomaton(level), Tight(Integrator::kRk4));
+    sim.Initialize("cruise", 0.0, Vector{{0.0}}, Vector{{0.0}});
+    sim.ScheduleEvent("report", 1.0, [](double, const Vector&, Vector& d) { d[0] = 1.0; });
+    sim.AdvanceTo(5.0);
+    const auto& trs = sim.automaton().transitions();
+    // Both: the report fires "threat" at 1 s (a crossing at a discrete input), "give_up" at 2 s.
+    ASSERT_GE(sim.events().size(), 2u) << "level " << level;
+    EXPECT_EQ(trs[sim.events().transition(0)].name, "threat");
+    EXPECT_DOUBLE_EQ(sim.events().time(0), 1.0);
+    EXPECT_EQ(trs[sim.events().transition(1)].name, "give_up");
+    EXPECT_NEAR(sim.events().time(1), 2.0, 1e-8);
+    if (!level) {
+      // Edge: cruise was entered with the threat holding, so it never fires again.
+      EXPECT_EQ(sim.events().size(), 2u);
+      EXPECT_EQ(sim.automaton().mode(sim.state().mode).name(), "cruise");
+    } else {
+      // Level: "threat" fires at the instant cruise is entered; then "give_up" cannot fire
+      // again (the clock is past 2 s and its edge guard is disarmed on entry).
+      ASSERT_EQ(sim.events().size(), 3u);
+      EXPECT_EQ(trs[sim.events().transition(2)].name, "threat");
+      EXPECT_EQ(sim.events().time(2), sim.events().time(1));
+      EXPECT_EQ(sim.automaton().mode(sim.state().mode).name(), "avoid");
+    }
+  }
+}
+
+TEST(SimulatorTest, LevelGuardHoldingAtTheStartFiresAtTheStartTime) {
+  Simulator sim(ThreatAutomaton(true), Tight(Integrator::kDormandPrince));
+  sim.Initialize("cruise", 0.25, Vector{{0.0}}, Vector{{1.0}});
+  sim.AdvanceTo(0.25);
+  ASSERT_EQ(sim.events().size(), 1u);
+  EXPECT_EQ(sim.events().time(0), 0.25);
+  EXPECT_EQ(sim.automaton().mode(sim.state().mode).name(), "avoid");
+}
+
+TEST(SimulatorTest, LevelGuardAtExactlyZeroIsPastAFallingCrossing) {
+  // g = 0 is the non-positive side: a falling level guard fires there; an edge one does not arm.
+  for (bool level : {false, true}) {
+    Simulator sim(ThreatAutomaton(level), Tight(Integrator::kRk4));
+    sim.Initialize("cruise", 0.0, Vector{{0.0}}, Vector{{0.5}});
+    sim.AdvanceTo(1.0);
+    EXPECT_EQ(sim.events().size(), level ? 1u : 0u) << "level " << level;
+  }
+}
+
+TEST(SimulatorTest, ACycleOfLevelGuardsThatHoldAtOnceIsZeno) {
+  HybridAutomaton a;
+  auto still = [](double, const Vector&, const Vector&, Vector& xd) { xd.setZero(); };
+  a.AddMode(std::make_shared<LambdaMode>("a", 1, still));
+  a.AddMode(std::make_shared<LambdaMode>("b", 1, still));
+  for (auto [from, to] : {std::pair{"a", "b"}, std::pair{"b", "a"}}) {
+    Transition t{.name = std::string(from) + "_to_" + to, .source = from, .target = to};
+    t.guard.function = [](double, const Vector&, const Vector&) { return -1.0; };
+    t.guard.level = true;
+    a.AddTransition(t);
+  }
+  Simulator sim(a);
+  sim.Initialize("a", 0.0, Vector{{0.0}});
+  EXPECT_THROW(sim.AdvanceTo(1.0), ZenoError);
+}
+
+TEST(SimulatorTest, LevelGuardsNeedASideAndAnUrgentTransition) {
+  auto one = [](double, const Vector&, const Vector&, Vector& xd) { xd.setZero(); };
+  for (auto [direction, kind] : {std::pair{TriggerDirection::kEither, TransitionKind::kUrgent},
+                                 std::pair{TriggerDirection::kPositiveToNonPositive, TransitionKind::kPermissive}}) {
+    HybridAutomaton a;
+    a.AddMode(std::make_shared<LambdaMode>("a", 1, one));
+    Transition t{.name = "bad_level", .source = "a", .target = "a", .kind = kind};
+    t.guard.function = [](double, const Vector& x, const Vector&) { return x[0]; };
+    t.guard.direction = direction;
+    t.guard.level = true;
+    a.AddTransition(t);
+    try {
+      a.Validate();
+      FAIL();
+    } catch (const InvalidTransitionError& e) {
+      EXPECT_NE(std::string(e.what()).find("'bad_level'"), std::string::npos) << e.what();
+    }
+  }
+}
+
 std::string BallRunCsv() {
   Simulator sim(BouncingBall(0.8));
   sim.AddPeriodicUpdate("tick", 0.05, 0.0, [](double, const Vector&, Vector&) {});

@@ -54,6 +54,16 @@ void HybridAutomaton::Validate() const {
       throw InvalidTransitionError("HybridAutomaton: " + label + " has guard max_rate = " +
                                    std::to_string(tr.guard.max_rate) + ", must be > 0");
     }
+    if (tr.guard.level && tr.guard.direction == TriggerDirection::kEither) {
+      throw InvalidTransitionError("HybridAutomaton: " + label +
+                                   " has a level guard with TriggerDirection::kEither: a level "
+                                   "guard needs a post-crossing side (g <= 0 or g > 0)");
+    }
+    if (tr.guard.level && tr.kind == TransitionKind::kPermissive) {
+      throw InvalidTransitionError("HybridAutomaton: " + label +
+                                   " is permissive with a level guard: only urgent transitions "
+                                   "fire on their guard");
+    }
     const Mode& src = mode(FindMode(tr.source));
     const Mode& dst = mode(FindMode(tr.target));
     if (!tr.reset && src.state_size() != dst.state_size()) {

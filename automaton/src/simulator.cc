@@ -240,6 +240,11 @@ void Simulator::AdvanceTo(double t_final) {
                                 Num(state_.time) + " s");
   }
   for (;;) {
+    if (level_pending_) {
+      // Fire() re-enters EnterMode(), which sets or clears the next pending level transition.
+      Fire(*level_pending_, state_.time, state_.x);
+      continue;
+    }
     const double t_input = NextInputTime();
     if (t_input <= state_.time) {
       ProcessInputsAt(state_.time);
@@ -308,10 +313,20 @@ void Simulator::EnterMode(ModeId id, double t) {
   ModeData& m = *modes_[id];
   if (m.dp) m.dp->Reset();
   m.f0_valid = false;
+  const auto& trs = automaton_.transitions();
+  level_pending_.reset();
   for (std::size_t i = 0; i < m.urgent.size(); ++i) {
     const double g = Evaluate({false, i}, t, state_.x);
     guard_prev_[i] = g;
-    guard_armed_[i] = StrictlyPreCrossing(i, g);
+    const Transition& tr = trs[m.urgent[i]];
+    if (!tr.guard.level) {
+      guard_armed_[i] = StrictlyPreCrossing(i, g);
+      continue;
+    }
+    guard_armed_[i] = 1;
+    if (PastCrossing(i, g) && (!level_pending_ || tr.priority > trs[*level_pending_].priority)) {
+      level_pending_ = m.urgent[i];
+    }
   }
   if (m.mode->has_invariant()) {
     invariant_prev_ = m.mode->Invariant(t, state_.x, state_.discrete);
@@ -330,6 +345,16 @@ bool Simulator::StrictlyPreCrossing(std::size_t i, double g) const {
     case TriggerDirection::kPositiveToNonPositive: return g > 0.0;
     case TriggerDirection::kNonPositiveToPositive: return g < 0.0;
     case TriggerDirection::kEither: return g != 0.0;
+  }
+  return false;
+}
+
+bool Simulator::PastCrossing(std::size_t i, double g) const {
+  const ModeData& m = *modes_[state_.mode];
+  switch (automaton_.transitions()[m.urgent[i]].guard.direction) {
+    case TriggerDirection::kPositiveToNonPositive: return g <= 0.0;
+    case TriggerDirection::kNonPositiveToPositive: return g > 0.0;
+    case TriggerDirection::kEither: return false;  // rejected for level guards by Validate()
   }
   return false;
 }

@@ -75,6 +75,7 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   telemetry_every_ = std::max(1L, std::lround(params_.telemetry_period / controller_.period()));
 
   automaton_.AddMode(std::make_shared<PlantMode>("position", plant_, wind_.get()));
+  hooks_.resize(2);  // "position" and "safety" have none: their transitions are this class's
   laws_.push_back([](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
     SetMotors(fc.Update(x).motors, d);
   });
@@ -101,6 +102,8 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
     return safety_.Margin(t, OwnFix(x, d), Velocity2(x));
   };
   conflict.guard.direction = ha::TriggerDirection::kPositiveToNonPositive;
+  // A level: "position" entered already inside a set (a user's transition, a GPS fix) fires it.
+  conflict.guard.level = true;
   conflict.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
     post = pre;
     d.segment<2>(kWindDrag) = controller_.disturbance_estimate();
@@ -140,9 +143,10 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
     // range above its value at activation: both, so that a GPS fix jumping the range up right
     // after activation does not end the maneuver.
     const double along = rel.dot(rel_v) / std::max(rel_v.norm(), 1e-6);
-    // And not while inside another intruder's set (that one re-targets the maneuver instead).
-    const double others = safety_.MarginExcept(track.address(), t, OwnFix(x, d), Velocity2(x));
-    return std::min({rel.norm() - d[kRange], along, others});
+    // And not while inside any set: another intruder's re-targets the maneuver instead, and
+    // "position" entered inside the avoided one's would fire the (level) conflict guard at once.
+    const double sets = safety_.Margin(t, OwnFix(x, d), Velocity2(x));
+    return std::min({rel.norm() - d[kRange], along, sets});
   };
   clear.guard.direction = ha::TriggerDirection::kNonPositiveToPositive;
   clear.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
@@ -198,16 +202,61 @@ void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector
   safety_.Freeze(static_cast<std::int64_t>(d[kIntruder]));
 }
 
-void HybridController::AddMode(const std::string& name, ControlLaw law) {
+void HybridController::AddMode(const std::string& name, ControlLaw law, ModeHooks hooks) {
   if (sim_) throw std::logic_error("HybridController::AddMode('" + name + "'): after Start()");
   if (!law) throw std::invalid_argument("HybridController::AddMode('" + name + "'): empty control law");
   automaton_.AddMode(std::make_shared<PlantMode>(name, plant_, wind_.get()));
   laws_.push_back(std::move(law));
+  hooks_.push_back(std::move(hooks));
 }
 
 void HybridController::AddTransition(automaton::Transition transition) {
   if (sim_) throw std::logic_error("HybridController::AddTransition('" + transition.name + "'): after Start()");
-  automaton_.AddTransition(std::move(transition));
+  user_transitions_.push_back(std::move(transition));
+}
+
+Eigen::Index HybridController::AddDiscrete(const std::string& name, Eigen::Index size, double initial) {
+  if (sim_) throw std::logic_error("HybridController::AddDiscrete('" + name + "'): after Start()");
+  if (size <= 0) {
+    throw std::invalid_argument("HybridController::AddDiscrete('" + name + "'): size = " + std::to_string(size) +
+                                " must be > 0");
+  }
+  const Eigen::Index first = kDiscreteSize + static_cast<Eigen::Index>(user_discrete_.size());
+  for (Eigen::Index i = 0; i < size; ++i) user_discrete_.emplace_back(name, initial);
+  return first;
+}
+
+ha::Transition HybridController::WithModeSemantics(ha::Transition tr) {
+  // Resolved here, not in the reset: the names are checked by the automaton's Validate().
+  const bool from_safety = tr.source == "safety", to_safety = tr.target == "safety";
+  const bool to_position = tr.target == "position" && tr.source != "position";
+  const ModeHooks* exit_hooks = nullptr;
+  const ModeHooks* enter_hooks = nullptr;
+  for (ha::ModeId id = 2; id < automaton_.mode_count(); ++id) {
+    if (automaton_.mode(id).name() == tr.source) exit_hooks = &hooks_[id];
+    if (automaton_.mode(id).name() == tr.target) enter_hooks = &hooks_[id];
+  }
+  tr.reset = [this, user = std::move(tr.reset), name = tr.name, from_safety, to_safety, to_position, exit_hooks,
+              enter_hooks](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
+    if (user) {
+      user(t, pre, d, post);
+    } else {
+      post = pre;
+    }
+    const hd::QuadrotorState x = post;
+    if (exit_hooks && exit_hooks->on_exit) exit_hooks->on_exit(t, x, controller_, d);
+    if (from_safety && !to_safety) {
+      safety_.Freeze(-1);
+      log_.push_back({t, "safety off: by transition '" + name + "'"});
+    }
+    if (to_position) controller_.Reset(x, controller_.disturbance_estimate());
+    if (to_safety) {
+      if (!from_safety) d.segment<2>(kWindDrag) = controller_.disturbance_estimate();
+      BeginManeuver(t, post, d);
+    }
+    if (enter_hooks && enter_hooks->on_enter) enter_hooks->on_enter(t, x, controller_, d);
+  };
+  return tr;
 }
 
 void HybridController::SetMotors(const dynamics::MotorCommand& command, automaton::Vector& d) {
@@ -236,16 +285,17 @@ void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
   options.integrator = ha::SimulatorOptions::Integrator::kRk4;
   options.rk4_step = params_.step;
   options.record_steps = params_.record_steps;
-  sim_ = std::make_unique<ha::Simulator>(automaton_, options);
+  ha::HybridAutomaton automaton = automaton_;
+  for (const ha::Transition& tr : user_transitions_) automaton.AddTransition(WithModeSemantics(tr));
+  sim_ = std::make_unique<ha::Simulator>(std::move(automaton), options);
   controller_.Reset(x0);
-  ha::Vector d = ha::Vector::Zero(kDiscreteSize);
+  ha::Vector d = ha::Vector::Zero(kDiscreteSize + static_cast<Eigen::Index>(user_discrete_.size()));
   d[kIntruder] = -1.0;
+  for (std::size_t i = 0; i < user_discrete_.size(); ++i) d[kDiscreteSize + static_cast<Eigen::Index>(i)] = user_discrete_[i].second;
   sim_->AddPeriodicUpdate("tracks", params_.track_check_period, t0,
-                          [this](double t, ha::ModeId mode, const ha::Vector& x, ha::Vector& dv) {
+                          [this](double t, const ha::Vector& x, ha::Vector& dv) {
                             dropped_.clear();
                             safety_.DropStale(t, dropped_);
-                            // A maneuver ended by a transition of the user's: nothing is avoided.
-                            if (mode != safety_mode_) safety_.Freeze(-1);
                             safety_.Maintain(t, Velocity2(x), PutOffAt(x, dv));
                             for (std::uint32_t a : dropped_) {
                               char text[96];

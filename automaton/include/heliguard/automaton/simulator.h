@@ -12,6 +12,7 @@
 #include <iosfwd>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -121,8 +122,12 @@ class EventLog {
 /// kNonPositiveToPositive, g != 0 for kEither); otherwise it arms at the first step end where
 /// it is (while disarmed, four interior points of each step's dense output are also probed, so
 /// that arming and crossing within one step is seen). So a reset that leaves a guard at zero
-/// does not fire it again at once. After every jump the adaptive step restarts from Hairer's
-/// starting-step heuristic.
+/// does not fire it again at once. A level guard (Witness::level) is always armed: found on its
+/// post-crossing side on entering its source mode (after a jump, or at Initialize()), its
+/// transition fires at that instant, before any input due then (the highest priority, then the
+/// first declared, among several); after a discrete input it fires like an armed edge guard. A
+/// cycle of level guards that hold at once is caught as Zeno behaviour. After every jump the
+/// adaptive step restarts from Hairer's starting-step heuristic.
 class Simulator {
  public:
   /// Validates the automaton and options (throws SpecificationError / std::invalid_argument).
@@ -204,6 +209,7 @@ class Simulator {
   void FireAtInvariantBoundary(double t, const Vector& x);
   void ReevaluateAfterDiscreteChange(double t);
   bool StrictlyPreCrossing(std::size_t urgent_index, double g) const;
+  bool PastCrossing(std::size_t urgent_index, double g) const;
   void CheckZeno(double t, std::size_t transition);
   void InterpolateStep(double t, Vector& out) const;
   double Evaluate(WitnessRef w, double t, const Vector& x);
@@ -231,6 +237,8 @@ class Simulator {
   std::vector<char> guard_armed_;
   std::vector<double> guard_end_;
   double invariant_prev_ = 0.0;
+  // A level guard found past its crossing on entering the mode: its transition fires next.
+  std::optional<std::size_t> level_pending_;
   std::vector<ModeId> target_of_;      // target mode of each transition
   std::vector<Candidate> candidates_;  // events found in the current step
   Vector discrete_scratch_;            // a reset works on this copy until it succeeds

@@ -30,6 +30,14 @@ struct Witness {
   std::function<double(double t, const Vector& x, const Vector& discrete)> function{};
   TriggerDirection direction = TriggerDirection::kPositiveToNonPositive;
   double max_rate = std::numeric_limits<double>::infinity();  ///< (unit of g)/s, > 0
+  /// Edge semantics (false): the transition fires on a crossing in `direction`; a guard found
+  /// already past it on entering the source mode waits until it has been back on its
+  /// pre-crossing side (see Simulator). Level semantics (true): the transition also fires
+  /// whenever its guard is found on the post-crossing side (g <= 0 for kPositiveToNonPositive,
+  /// g > 0 for kNonPositiveToPositive) on entering the source mode, at the start of a run and
+  /// after a discrete input: for a safety guard, whose condition must act even when it already
+  /// holds as the mode is entered. Not with kEither (which has no post-crossing side).
+  bool level = false;
 };
 
 /// How a transition is taken.

@@ -98,8 +98,14 @@ struct LogEntry {
 /// "retarget" (safety -> safety) when another intruder's set is reached during a maneuver: the
 /// most urgent intruder then gives a new theta*; "clear" waits while any other set is entered.
 ///
-/// Users may add modes (with their own control law) and transitions before Start(), without
-/// touching this class: see AddMode().
+/// Users may add modes (with their own control law, entry and exit hooks and discrete slots) and
+/// transitions before Start(), without touching this class: see AddMode(). The conflict guard
+/// is a level (Witness::level): "position" entered inside a guarded set, by any transition,
+/// starts the maneuver at once. Every transition into "safety", a user's included, sets the
+/// maneuver up as "conflict" does (theta*, range, altitude held, the wind drag learned, the
+/// record in activations() and the log); every transition out of it ends the maneuver (the
+/// avoided set is no longer frozen); every transition into "position" from another mode
+/// restarts the waypoint controller bumplessly, with the wind drag it had learned.
 class HybridController {
  public:
   /// Indices of the discrete variables.
@@ -118,16 +124,33 @@ class HybridController {
                                         dynamics::FlightController& controller,
                                         automaton::Vector& discrete)>;
 
+  /// What a user mode does when it is entered and left, at the jump (after the transition's own
+  /// reset): for example point the flight controller at a climb target and back at the mission
+  /// (mission_waypoint()). Either may be empty.
+  struct ModeHooks {
+    ControlLaw on_enter{};
+    ControlLaw on_exit{};
+  };
+
   HybridController(const HybridParams& params, const Eigen::Vector3d& waypoint_ned,
                    std::shared_ptr<const dynamics::WindModel> wind = nullptr);
   // Its modes and transitions refer back to it: it stays where it was built.
   HybridController(const HybridController&) = delete;
   HybridController& operator=(const HybridController&) = delete;
 
-  /// Adds a user mode (same plant flow) with its control law. Before Start().
-  void AddMode(const std::string& name, ControlLaw law);
-  /// Adds a transition between any modes (names "position", "safety" or the user's). Before Start().
+  /// Adds a user mode (same plant flow) with its control law and hooks. Before Start().
+  void AddMode(const std::string& name, ControlLaw law, ModeHooks hooks);
+  void AddMode(const std::string& name, ControlLaw law) { AddMode(name, std::move(law), ModeHooks{}); }
+  /// Adds a transition between any modes (names "position", "safety" or the user's). Before
+  /// Start(). Its reset (empty: the identity) runs first, then what the class comment says of
+  /// the modes it leaves and enters.
   void AddTransition(automaton::Transition transition);
+  /// Reserves `size` discrete variables for a user's mode or transitions (a timer, a target
+  /// altitude...), set to `initial` at Start(), and returns the index of the first; the
+  /// simulator owns them like the others, so resets and updates change them. Before Start().
+  Eigen::Index AddDiscrete(const std::string& name, Eigen::Index size = 1, double initial = 0.0);
+  /// The waypoint the controller was built for, m NED.
+  const Eigen::Vector3d& mission_waypoint() const { return waypoint_; }
 
   /// Builds and validates the automaton and starts in position mode at `x0`, time `t0`.
   void Start(const dynamics::QuadrotorState& x0, double t0 = 0.0);
@@ -153,6 +176,8 @@ class HybridController {
  private:
   void Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& discrete);
   PutOff PutOffAt(const automaton::Vector& x, const automaton::Vector& d) const;
+  // A user's transition with the semantics of the modes it leaves and enters (class comment).
+  automaton::Transition WithModeSemantics(automaton::Transition transition);
   // The reset into safety mode (from "conflict" or "retarget"): theta*, range, intruder, altitude.
   void BeginManeuver(double t, const automaton::Vector& x, automaton::Vector& discrete);
 
@@ -165,6 +190,9 @@ class HybridController {
   dynamics::GaussianNoise gps_noise_;
   automaton::HybridAutomaton automaton_;
   std::vector<ControlLaw> laws_;  // by mode id
+  std::vector<ModeHooks> hooks_;  // by mode id
+  std::vector<automaton::Transition> user_transitions_;  // wrapped and added at Start()
+  std::vector<std::pair<std::string, double>> user_discrete_;  // name and initial value, in order
   std::unique_ptr<automaton::Simulator> sim_;
   std::vector<TelemetrySample> telemetry_;
   std::vector<LogEntry> log_;
