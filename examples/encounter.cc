@@ -15,6 +15,7 @@
 // log.txt, summary.json, paths.png (horizontal paths with the guarded set at activation) and
 // history.png (X, Y, Z, roll, pitch, U1 against time, like the paper's Fig. 6b).
 #include <heliguard/dynamics/intruder.h>
+#include <heliguard/safety/encounter_runner.h>
 #include <heliguard/safety/scenario.h>
 #include <heliguard/safety/scenario_file.h>
 #include <heliguard/safety/wcert_table.h>
@@ -147,26 +148,18 @@ int Run(const ex::CommandLine& cli) {
   std::string wcert_source = "scenario";
   if (!sc.wcert_table.empty()) {
     const hs::WcertTable table = hs::WcertTable::Read(sc.wcert_table);
-    const double v = sc.WorstClosingSpeed();
-    // A flight-condition table at the largest air speed of the leg (cruise plus the wind's); the
-    // paper's tables (at rest alone) as the paper uses them.
-    const double airspeed =
-        table.grid.s_max > 0.0 ? sc.hybrid.control.position.cruise_speed + sc.wind_ned.head<2>().norm() : 0.0;
-    if (table.compensate_drag != sc.hybrid.safety.compensate_drag) {
-      throw std::invalid_argument(sc.wcert_table + ": computed for the " +
-                                  (table.compensate_drag ? "drag-compensating" : "paper's") +
-                                  " maneuver; the scenario flies the other (safety.compensate_drag)");
-    }
+    const double airspeed = table.grid.s_max > 0.0 ? hs::LegAirspeed(sc) : 0.0;
     try {
-      sc.hybrid.safety.reaction_time = table.Lookup(sc.hybrid.safety.max_acceleration, v, airspeed);
-    } catch (const std::out_of_range& e) {
+      sc.hybrid.safety.reaction_time = hs::ReactionTimeFromTable(table, sc, airspeed);
+    } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(sc.wcert_table + ": " + e.what());
     }
     char text[256];
     std::snprintf(text, sizeof text, "table %s (%s) at a_max %.1f m/s^2, v %.1f m/s, air speed %.1f m/s",
                   sc.wcert_table.c_str(), hs::ConfigurationName(table.configuration),
-                  sc.hybrid.safety.max_acceleration, v, airspeed);
+                  sc.hybrid.safety.max_acceleration, sc.WorstClosingSpeed(), airspeed);
     wcert_source = text;
+    sc.wcert_table.clear();  // looked up: the run flies reaction_time (which --wcert may override)
   }
   if (!cli.String("wcert").empty()) {
     sc.hybrid.safety.reaction_time = cli.Number("wcert", 0.0, 100.0);
@@ -181,9 +174,16 @@ int Run(const ex::CommandLine& cli) {
   } else if (!mode.empty()) {
     throw ex::UsageError("--latency-mode = '" + mode + "' is out of range: must be propagate or add");
   }
-  // In "add" mode the reaction time must cover the latency actually flown.
-  if (sc.hybrid.safety.track.latency_mode == hs::LatencyMode::kAddToReactionTime) {
-    sc.hybrid.safety.max_latency = std::max(sc.hybrid.safety.max_latency, sc.link.latency);
+  if (!cli.String("max-latency").empty()) sc.hybrid.safety.max_latency = cli.Number("max-latency", 0.0, 100.0);
+  // In "add" mode only max_latency is added to the reaction time: it must cover the link's.
+  if (sc.hybrid.safety.track.latency_mode == hs::LatencyMode::kAddToReactionTime &&
+      sc.link.latency > sc.hybrid.safety.max_latency) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "ADS-B latency %.3g s (--latency or adsb.latency_s) is above the %.3g s added to the reaction time "
+                  "(--max-latency or safety.max_latency_s) with --latency-mode add",
+                  sc.link.latency, sc.hybrid.safety.max_latency);
+    throw ex::UsageError(text);
   }
   if (!cli.String("seed").empty()) {
     const int seed = cli.Integer("seed", 0, 1 << 30);
@@ -200,12 +200,16 @@ int Run(const ex::CommandLine& cli) {
   std::printf("heliguard encounter: %s\n", sc.name.c_str());
   std::printf("  WCERT from %s\n", wcert_source.c_str());
   std::printf("%s", traffic.c_str());
+  char latency[128];
+  if (sc.hybrid.safety.track.latency_mode == hs::LatencyMode::kAddToReactionTime) {
+    std::snprintf(latency, sizeof latency, "%.1f s added to the reaction time: sets lifted for %.2f s",
+                  sc.hybrid.safety.max_latency, sc.hybrid.safety.EffectiveReactionTime());
+  } else {
+    std::snprintf(latency, sizeof latency, "reports propagated by age");
+  }
   std::printf("  a_max %.1f m/s^2, r_min %.0f m, WCERT %.2f s, ADS-B latency %.1f s (%s), GPS error %.0f m\n",
               sc.hybrid.safety.max_acceleration, sc.hybrid.safety.min_separation, sc.hybrid.safety.reaction_time,
-              sc.link.latency,
-              sc.hybrid.safety.track.latency_mode == hs::LatencyMode::kAddToReactionTime ? "added to the reaction time"
-                                                                                         : "reports propagated by age",
-              sc.hybrid.gps_sigma);
+              sc.link.latency, latency, sc.hybrid.gps_sigma);
   for (const auto& a : r.activations) {
     if (a.off >= 0.0) {
       std::printf("  safety mode from t = %.2f s to %.2f s (%.2f s)\n", a.on, a.off, a.off - a.on);
@@ -227,9 +231,10 @@ int Run(const ex::CommandLine& cli) {
   };
   std::printf("  flight time %s, %s without the helicopter\n", arrival(r.flight_time).c_str(),
               arrival(r.baseline_flight_time).c_str());
-  if (r.separation_violated && sc.recorded_intruders.empty()) {
-    std::printf("  note: this 6-DOF model with the paper's drag needs a larger WCERT than the paper's 0.1 s\n"
-                "        for this encounter (try --wcert 0.6); see README, 'The paper's encounters'.\n");
+  if (r.separation_violated) {
+    std::printf("  note: a WCERT of %.2f s is too short for this 6-DOF model in this encounter: give a larger\n"
+                "        --wcert, or --wcert-table with a table for this vehicle (README, 'The paper's encounters').\n",
+                sc.hybrid.safety.reaction_time);
   }
   std::printf("  outputs in %s\n", cli.String("out").c_str());
   return 0;
@@ -244,6 +249,7 @@ int main(int argc, char** argv) {
   cli.AddValue("wcert-table", "", "WCERT table (.json from wcert_table), looked up at a_max and the worst closing speed");
   cli.AddValue("latency", "", "ADS-B latency, s; empty: the scenario's");
   cli.AddValue("latency-mode", "", "propagate (filter reports by age) or add (add the latency to WCERT)");
+  cli.AddValue("max-latency", "", "s added to the reaction time with --latency-mode add; empty: the scenario's");
   cli.AddValue("seed", "", "noise seed; empty: the scenario's");
   cli.AddValue("traffic", "", "recorded traffic to fly against (GDL90 capture, MAVLink .tlog or OpenSky CSV)");
   cli.AddValue("format", "", "gdl90, mavlink or opensky; empty: from the file name");

@@ -3,6 +3,7 @@
 heliguard_library(safety
   SOURCES
     src/closed_loop.cc
+    src/encounter_runner.cc
     src/hybrid_controller.cc
     src/intruder_track.cc
     src/safety_controller.cc

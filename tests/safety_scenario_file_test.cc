@@ -319,9 +319,9 @@ velocity_ned_mps = [-18.5, 22.25, -0.5]
   expected.traffic.start_time = 1700000123.5;
   expected.traffic.max_gap = 17.75;
   // The file's intruders replace Fig. 6's helicopter, in the file's order; the second one's
-  // callsign is left out and keeps IntruderSpec's default.
+  // callsign is left out and becomes its address in hexadecimal.
   expected.intruders = {{"GLIDER7", 0x3C4D5E, {-210.5, 330.25, -120.5}, {12.5, -31.25, 1.5}},
-                        {IntruderSpec{}.callsign, 0xABCDEF, {905.5, -640.25, -150.5}, {-18.5, 22.25, -0.5}}};
+                        {"ABCDEF", 0xABCDEF, {905.5, -640.25, -150.5}, {-18.5, 22.25, -0.5}}};
   ExpectSameScenario(s, expected);
 }
 
@@ -386,6 +386,22 @@ TEST(ScenarioFileTest, ShippedRecordedHelicopterScenario) {
   EXPECT_TRUE(s.traffic.reference);
 }
 
+TEST(ScenarioFileTest, AMissingCallsignIsTheAddressInHexadecimal) {
+  const Scenario s = ParseScenario(
+      "[[intruder]]\naddress = 0xC0FFEE\nposition_ned_m = [0, 0, 0]\nvelocity_ned_mps = [1, 0, 0]\n"
+      "[[intruder]]\naddress = 0x00002A\ncallsign = \"N42\"\nposition_ned_m = [9, 0, 0]\nvelocity_ned_mps = [1, 0, 0]\n",
+      "s.toml");
+  ASSERT_EQ(s.intruders.size(), 2u);
+  EXPECT_EQ(s.intruders[0].callsign, "C0FFEE");
+  EXPECT_EQ(s.intruders[1].callsign, "N42");
+}
+
+TEST(ScenarioFileTest, LatencyModeLeftOutKeepsTheDefaultsMode) {
+  // Without adsb.latency_mode the Fig. 6 default's mode stays (and "add" then checks the latency).
+  EXPECT_EQ(ParseScenario("[adsb]\nlatency_s = 1.5\n", "s.toml").hybrid.safety.track.latency_mode,
+            Fig6Scenario().hybrid.safety.track.latency_mode);
+}
+
 TEST(ScenarioFileTest, BadInputNamesTheKey) {
   ExpectError("[safety]\nwcert_s = -1\n", "key 'safety.wcert_s' = -1 is out of range: must be in [0, 60]");
   ExpectError("[safety]\nwcert = 1\n", "key 'safety.wcert' is not a known scenario key");
@@ -400,7 +416,9 @@ TEST(ScenarioFileTest, BadInputNamesTheKey) {
   ExpectError("[[intruder]]\naddress = 7\n" + heli + "[[intruder]]\naddress = 7\n" + heli, "its own ICAO address");
   ExpectError("[[intruder]]\naddress = true\n" + heli, "intruder[0].address");
   ExpectError("[sensors]\nseed = 3.0\n", "key 'sensors.seed' must be an integer");
-  ExpectError("[adsb]\nlatency_s = 3\nlatency_mode = \"add\"\n[safety]\nmax_latency_s = 2\n", "max_latency");
+  // The newcomer's case: both keys named, with their values.
+  ExpectError("[adsb]\nlatency_s = 3\nlatency_mode = \"add\"\n[safety]\nmax_latency_s = 1\n",
+              "key 'adsb.latency_s' = 3 s is above safety.max_latency_s = 1 s");
   ExpectError("[safety\nwcert_s = 1\n", "test.toml:1:");
   ExpectError("[mission]\ncruise_speed_mps = \"fast\"\n", "key 'mission.cruise_speed_mps' must be a number");
   ExpectError("[safety]\ncompensate_drag = 1\n", "key 'safety.compensate_drag' must be true or false");

@@ -2,6 +2,7 @@
 #include <heliguard/campaign/campaign.h>
 
 #include <heliguard/campaign/statistics.h>
+#include <heliguard/safety/encounter_runner.h>
 #include <heliguard/dynamics/intruder.h>
 #include <heliguard/dynamics/random.h>
 #include <heliguard/dynamics/wind.h>
@@ -215,126 +216,28 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   return e;
 }
 
-namespace {
-
-// One run of a campaign scenario, sampled every kSample s instead of recorded step by step:
-// the smallest horizontal separation to any intruder while its motion is known, the first
-// arrival at the waypoint (safety::Arrived, as safety::ArrivalTime uses), the activations.
-//
-// It stops before the scenario's end only when nothing can happen any more: outside the safety
-// mode, the quadrotor stays on the straight line from where it is to its waypoint (and hovers
-// there), and it can only leave it through an activation, which needs an intruder inside a
-// guarded set. So the run stops once, for the rest of the scenario, every intruder's known
-// motion stays farther from that line than FarRange(): twice the largest extent a guarded set
-// of the encounter can have, plus the tracking errors. With `need_arrival`, it also stops at
-// the arrival (the baseline: only its flight time is wanted).
-constexpr double kSample = 0.01;
-
-struct Run {
-  double min_separation = std::numeric_limits<double>::infinity();
-  double min_separation_time = 0.0;
-  double arrival = -1.0;
-  int activations = 0;
-  double stopped = 0.0;  // s, when the run ended
-  std::vector<safety::ActivationRecord> records;
-};
-
-double FarRange(const safety::Scenario& sc) {
-  const safety::SafetyParams& s = sc.hybrid.safety;
-  const double v = sc.WorstClosingSpeed();
-  // The guarded set's extent: the avoid set (v sqrt(2 r / a) along the relative velocity, r
-  // across), lifted by v (WCERT + latency), inflated; the tracks' errors are a few sigma, and a
-  // report up to `latency` old is a further v latency away.
-  const double reach = v * (std::sqrt(2.0 * s.min_separation / s.max_acceleration) + s.EffectiveReactionTime() +
-                            2.0 * sc.link.latency + 1.0) +
-                       s.min_separation + s.inflation + 10.0 * sc.link.position_sigma;
-  return 2.0 * reach + 200.0;
-}
-
-double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + u * ab)).norm();
-}
-
-Run FlyScenario(const safety::Scenario& sc, bool need_arrival) {
-  sc.Validate();
-  safety::HybridParams hp = sc.hybrid;
-  hp.record_steps = false;
-  const auto wind = std::make_shared<dynamics::ConstantWind>(sc.wind_ned);
-  safety::HybridController hc(hp, sc.waypoint_ned, wind);
-  hc.Start(safety::StartState(sc));
-  const std::vector<safety::IntruderTruth> truth = sc.Intruders();
-  safety::DeliverReports(sc, truth, hc);
-  const automaton::ModeId safety_mode = hc.simulator().automaton().FindMode("safety");
-  const double far = FarRange(sc);
-  Run run;
-  const long steps = static_cast<long>(std::ceil(sc.duration / kSample));
-  for (long k = 0; k <= steps; ++k) {
-    const double t = std::min(sc.duration, static_cast<double>(k) * kSample);
-    hc.AdvanceTo(t);
-    run.stopped = t;
-    const automaton::HybridState& st = hc.simulator().state();
-    const Eigen::Vector3d p = st.x.head<3>();
-    for (const safety::IntruderTruth& h : truth) {
-      if (!h.motion->Covers(t)) continue;
-      const double range = (p - h.motion->StateAt(t).position_ned).head<2>().norm();
-      if (range < run.min_separation) {
-        run.min_separation = range;
-        run.min_separation_time = t;
-      }
-    }
-    if (run.arrival < 0.0 && safety::Arrived(p, st.x.segment<3>(dynamics::kVelocityIndex), sc.waypoint_ned)) {
-      run.arrival = t;
-      if (need_arrival) break;
-    }
-    if (k % 100 != 0 || st.mode == safety_mode || truth.empty()) continue;  // check once a second, outside a maneuver
-    bool clear = true;
-    for (const safety::IntruderTruth& h : truth) {
-      // The intruder's rest of the run, every 0.5 s (it moves at most ~43 m between samples,
-      // inside the +200 m of FarRange).
-      for (double tau = t; clear && tau <= sc.duration + 0.25; tau += 0.5) {
-        const double at = std::min(tau, sc.duration);
-        if (!h.motion->Covers(at)) continue;
-        clear = DistanceToSegment(h.motion->StateAt(at).position_ned.head<2>(), p.head<2>(), sc.waypoint_ned.head<2>()) > far;
-      }
-    }
-    if (!clear) continue;
-    // A run that used the safety mode goes on to its arrival (the navigation delay needs it).
-    bool activated = false;
-    const automaton::EventLog& so_far = hc.simulator().events();
-    for (std::size_t i = 0; i < so_far.size() && !activated; ++i) activated = so_far.to(i) == safety_mode;
-    if (!activated || run.arrival >= 0.0) break;
-  }
-  const automaton::EventLog& ev = hc.simulator().events();
-  for (std::size_t i = 0; i < ev.size(); ++i) run.activations += ev.to(i) == safety_mode ? 1 : 0;
-  run.records = hc.activations();
-  return run;
-}
-
-}  // namespace
-
 EncounterRow Fly(const Encounter& e) {
   std::vector<safety::ActivationRecord> activations;
   return Fly(e, activations);
 }
 
 EncounterRow Fly(const Encounter& e, std::vector<safety::ActivationRecord>& activations) {
+  safety::RunOptions options;
+  options.baseline = safety::Baseline::kIfActivated;
+  options.sample_period = kSamplePeriod;
+  options.stop_early = true;
+  std::unique_ptr<safety::HybridController> hc;
+  const safety::EncounterResult r = safety::RunEncounter(e.scenario, options, &hc);
+  activations = hc->activations();
   EncounterRow row;
   row.draw = e.draw;
-  Run run = FlyScenario(e.scenario, false);
-  activations = std::move(run.records);
-  row.min_separation = run.min_separation;
-  row.min_separation_time = run.min_separation_time;
-  row.violation = run.min_separation < e.scenario.hybrid.safety.min_separation;
-  row.activations = run.activations;
+  row.min_separation = r.min_separation;
+  row.min_separation_time = r.min_separation_time;
+  row.violation = r.separation_violated;
+  row.activations = static_cast<int>(r.activations.size());
   if (row.activations > 0) {
-    row.flight_time = run.arrival;
-    safety::Scenario alone = e.scenario;
-    alone.intruders.clear();
-    alone.recorded_intruders.clear();
-    row.baseline_flight_time = FlyScenario(alone, true).arrival;
+    row.flight_time = r.flight_time;
+    row.baseline_flight_time = r.baseline_flight_time;
     row.navigation_delay = (row.flight_time >= 0.0 && row.baseline_flight_time >= 0.0)
                                ? row.flight_time - row.baseline_flight_time
                                : 0.0;

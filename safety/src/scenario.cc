@@ -1,6 +1,8 @@
 // Scenario validation, the Fig. 6 default, and running an encounter.
 #include <heliguard/safety/scenario.h>
 
+#include <heliguard/safety/encounter_runner.h>
+
 #include <heliguard/dynamics/intruder.h>
 
 #include <limits>
@@ -163,50 +165,9 @@ double ArrivalTime(const automaton::Trajectory& tr, const Eigen::Vector3d& waypo
 
 EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller,
                             bool with_baseline) {
-  scenario.Validate();
-  const auto wind = std::make_shared<dynamics::ConstantWind>(scenario.wind_ned);
-  EncounterResult result;
-
-  // Baseline: the same mission and noise with nobody else in the sky.
-  if (with_baseline) {
-    HybridController baseline(scenario.hybrid, scenario.waypoint_ned, wind);
-    baseline.Start(StartState(scenario));
-    baseline.ReserveUntil(scenario.duration);
-    baseline.AdvanceTo(scenario.duration);
-    result.baseline_flight_time = ArrivalTime(baseline.simulator().trajectory(), scenario.waypoint_ned);
-  }
-
-  controller = std::make_unique<HybridController>(scenario.hybrid, scenario.waypoint_ned, wind);
-  controller->Start(StartState(scenario));
-  controller->ReserveUntil(scenario.duration);
-  const std::vector<IntruderTruth> truth = scenario.Intruders();
-  result.reports_delivered = DeliverReports(scenario, truth, *controller);
-  controller->AdvanceTo(scenario.duration);
-
-  const automaton::Trajectory& tr = controller->simulator().trajectory();
-  result.min_separation = result.min_separation_3d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < tr.size(); ++i) {
-    const auto x = tr.state(i);
-    for (const IntruderTruth& heli : truth) {
-      if (!heli.motion->Covers(tr.time(i))) continue;  // a recorded aircraft not in the air then
-      const Eigen::Vector3d d = x.head<3>() - heli.motion->StateAt(tr.time(i)).position_ned;
-      if (d.head<2>().norm() < result.min_separation) {
-        result.min_separation = d.head<2>().norm();
-        result.min_separation_time = tr.time(i);
-      }
-      result.min_separation_3d = std::min(result.min_separation_3d, d.norm());
-    }
-  }
-  const automaton::EventLog& ev = controller->simulator().events();
-  const automaton::ModeId safety_mode = controller->simulator().automaton().FindMode("safety");
-  for (std::size_t e = 0; e < ev.size(); ++e) {
-    // A re-target (safety -> safety) closes one activation and opens the next.
-    if (ev.from(e) == safety_mode && !result.activations.empty()) result.activations.back().off = ev.time(e);
-    if (ev.to(e) == safety_mode) result.activations.push_back({ev.time(e), -1.0});
-  }
-  result.flight_time = ArrivalTime(tr, scenario.waypoint_ned);
-  result.separation_violated = result.min_separation < scenario.hybrid.safety.min_separation;
-  return result;
+  RunOptions options;
+  options.baseline = with_baseline ? Baseline::kAlways : Baseline::kNone;
+  return RunEncounter(scenario, options, &controller);
 }
 
 }  // namespace heliguard::safety

@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <fstream>
 #include <set>
@@ -133,7 +134,7 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   r.Number("adsb", "drop_probability", s.link.drop_probability, 0.0, 1.0);
   r.Number("adsb", "position_sigma_m", s.link.position_sigma, 0.0, 1e3);
   r.Integer("adsb", "seed", s.link.seed, 1ull << 62);
-  std::string mode = "propagate";
+  std::string mode = s.hybrid.safety.track.latency_mode == LatencyMode::kAddToReactionTime ? "add" : "propagate";
   r.String("adsb", "latency_mode", mode);
   if (mode == "propagate") {
     s.hybrid.safety.track.latency_mode = LatencyMode::kPropagateByAge;
@@ -146,6 +147,14 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   r.Number("safety", "min_separation_m", s.hybrid.safety.min_separation, 0.0, 1e4, true);
   r.Number("safety", "wcert_s", s.hybrid.safety.reaction_time, 0.0, 60.0);
   r.Number("safety", "max_latency_s", s.hybrid.safety.max_latency, 0.0, 60.0);
+  if (s.hybrid.safety.track.latency_mode == LatencyMode::kAddToReactionTime &&
+      s.link.latency > s.hybrid.safety.max_latency) {
+    std::ostringstream msg;
+    msg << "= " << s.link.latency << " s is above safety.max_latency_s = " << s.hybrid.safety.max_latency
+        << " s: with adsb.latency_mode = \"add\" only max_latency_s is added to the reaction time, so it must "
+           "cover the link's latency";
+    r.Fail("adsb.latency_s", msg.str());
+  }
   r.Number("safety", "inflation_m", s.hybrid.safety.inflation, 0.0, 1e3);
   r.Number("safety", "stale_after_s", s.hybrid.safety.track.stale_after, 0.0, 3600.0, true);
   r.Bool("safety", "compensate_drag", s.hybrid.safety.compensate_drag);
@@ -189,6 +198,7 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
       const toml::table* t = (*a)[i].as_table();
       if (!t) r.Fail(path, "must be a table");
       IntruderSpec spec;
+      spec.callsign.clear();
       for (const char* required : {"address", "position_ned_m", "velocity_ned_mps"}) {
         if (!t->contains(required)) r.Fail(path + "." + required, "is required");
       }
@@ -209,6 +219,12 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
         } else {
           r.Fail(path + "." + k, "is not a known intruder key");
         }
+      }
+      // Without a callsign the aircraft is named by its address, as traffic displays do.
+      if (spec.callsign.empty()) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "%06X", static_cast<unsigned>(spec.address));
+        spec.callsign = hex;
       }
       s.intruders.push_back(spec);
     }

@@ -131,13 +131,13 @@ struct EncounterRow {
   double navigation_delay = 0.0;     ///< s, flight_time - baseline_flight_time; 0 without activation (the route was never left)
 };
 
-/// Flies encounter `e`, sampled every 10 ms (the separation's error is below 1 cm at the
-/// campaign's closing speeds: half a sample spacing of at most 1.2 m, squared, over 2 r_min).
-/// The run ends at the scenario's end, or earlier once no intruder can come near again:
-/// outside a maneuver, when the rest of every intruder's known motion stays farther from the
-/// quadrotor's remaining straight leg than twice the largest guarded set it could trigger (and,
-/// after an activation, once the quadrotor has arrived). After an activation the same leg is
-/// flown alone, to its arrival, for the navigation delay.
+/// The campaign's sample period, s: the separation's error is below 1 cm at its closing speeds
+/// (half a sample spacing of at most 1.2 m, squared, over 2 r_min).
+inline constexpr double kSamplePeriod = 0.01;
+
+/// Flies encounter `e` with safety::RunEncounter, sampled every kSamplePeriod and stopped early
+/// once no intruder can come near again (safety::FarRange); after an activation the same leg
+/// is flown alone, to its arrival, for the navigation delay.
 EncounterRow Fly(const Encounter& e);
 /// The same, also handing back the activations of the encounter's run (not of the baseline).
 EncounterRow Fly(const Encounter& e, std::vector<safety::ActivationRecord>& activations);

@@ -104,8 +104,9 @@ struct EncounterResult {
   long reports_delivered = 0;
 };
 
-/// Runs `scenario` (and, if `with_baseline`, the same mission without intruders for
-/// baseline_flight_time). The controller is left at the end of the run for the caller's outputs.
+/// RunEncounter (encounter_runner.h) with the trajectory recorded step by step and, if
+/// `with_baseline`, the baseline flown. The controller is left at the end of the run for the
+/// caller's outputs.
 EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller,
                             bool with_baseline = true);
 

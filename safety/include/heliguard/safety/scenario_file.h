@@ -25,6 +25,8 @@ class ScenarioError : public std::invalid_argument {
 ///   [sensors]  gps_sigma_m = 5.0   gps_rate_hz = 5.0   gps_correlation_time_s = 0 (white)   seed = 1
 ///   [adsb]     rate_hz = 2.0   latency_s = 0.0   drop_probability = 0.0   position_sigma_m = 5.0
 ///              latency_mode = "propagate" | "add"   seed = 7
+///              (with "add", latency_s above [safety] max_latency_s is an error: only
+///              max_latency_s is added to the reaction time)
 ///   [safety]   max_acceleration_mps2 = 14.0   min_separation_m = 20.0   wcert_s = 0.1
 ///              max_latency_s = 2.0   inflation_m = 5.0   stale_after_s = 5.0   compensate_drag = false
 ///              wcert_table = "wcert_ri_drag.json"   (relative to this file; overrides wcert_s)
@@ -33,7 +35,9 @@ class ScenarioError : public std::invalid_argument {
 ///              (all three or none: the NED origin)   start_time_s = 1.7e9   max_gap_s = 30
 ///              (see TrafficSource; examples/encounter reads the file)
 ///   [[intruder]]  callsign = "HELI1"   address = 0xA00001   position_ned_m = [...]
-///                 velocity_ned_mps = [...]      (any number; if present they replace Fig. 6's)
+///                 velocity_ned_mps = [...]      (any number; if present they replace Fig. 6's;
+///                 address, position and velocity are required, the callsign defaults to the
+///                 address in six hexadecimal digits, "A00001")
 Scenario ParseScenario(std::string_view toml_text, const std::string& source_name);
 /// Reads and parses a file; throws ScenarioError if it cannot be read.
 Scenario LoadScenario(const std::filesystem::path& path);
