@@ -193,8 +193,9 @@ TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
   auto work = [&] {
     for (long i; (i = next.fetch_add(1)) < 1000;) {
       const Encounter e = MakeEncounter(p, i);
-      std::vector<safety::ActivationRecord> records;
-      violations += Fly(e, records).violation ? 1 : 0;
+      FlightDetails details;
+      violations += Fly(e, details).violation ? 1 : 0;
+      const std::vector<safety::ActivationRecord>& records = details.activations;
       const safety::SafetyParams& sp = e.scenario.hybrid.safety;
       ASSERT_EQ(sp.track.latency_mode, safety::LatencyMode::kPropagateByAge);  // tau is the WCERT alone
       const reach::AvoidSet avoid(sp.max_acceleration, sp.min_separation);

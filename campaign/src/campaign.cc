@@ -213,22 +213,25 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
     d.wcert = t.Lookup(d.max_acceleration, sc.WorstClosingSpeed(), t.grid.s_max > 0.0 ? d.quad_speed + d.wind_speed : 0.0);
   }
   sc.hybrid.safety.reaction_time = d.wcert;
+  e.setup = params.setup;
   return e;
 }
 
 EncounterRow Fly(const Encounter& e) {
-  std::vector<safety::ActivationRecord> activations;
-  return Fly(e, activations);
+  FlightDetails details;
+  return Fly(e, details);
 }
 
-EncounterRow Fly(const Encounter& e, std::vector<safety::ActivationRecord>& activations) {
+EncounterRow Fly(const Encounter& e, FlightDetails& details) {
   safety::RunOptions options;
+  options.setup = e.setup;
   options.baseline = safety::Baseline::kIfActivated;
   options.sample_period = kSamplePeriod;
   options.stop_early = true;
   std::unique_ptr<safety::HybridController> hc;
   const safety::EncounterResult r = safety::RunEncounter(e.scenario, options, &hc);
-  activations = hc->activations();
+  details.activations = hc->activations();
+  details.time_in_mode = r.time_in_mode;
   EncounterRow row;
   row.draw = e.draw;
   row.min_separation = r.min_separation;

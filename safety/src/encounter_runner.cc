@@ -102,6 +102,14 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
     if (ev.to(e) == safety_mode) r.activations.push_back({ev.time(e), -1.0});
   }
   r.separation_violated = r.min_separation < sc.hybrid.safety.min_separation;
+  const automaton::HybridAutomaton& a = hc.simulator().automaton();
+  for (automaton::ModeId m = 0; m < a.mode_count(); ++m) r.time_in_mode[std::string(a.mode(m).name())] = 0.0;
+  double since = 0.0;
+  for (std::size_t e = 0; e < ev.size(); ++e) {
+    r.time_in_mode[std::string(a.mode(ev.from(e)).name())] += ev.time(e) - since;
+    since = ev.time(e);
+  }
+  r.time_in_mode[std::string(a.mode(hc.simulator().state().mode).name())] += hc.simulator().state().time - since;
 }
 
 double FlyAlone(const Scenario& sc, const RunOptions& options) {

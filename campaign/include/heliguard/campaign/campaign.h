@@ -3,10 +3,12 @@
 #pragma once
 
 #include <heliguard/campaign/encounter_model.h>
+#include <heliguard/safety/encounter_runner.h>
 #include <heliguard/safety/scenario.h>
 #include <heliguard/safety/wcert_table.h>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -82,6 +84,10 @@ struct CampaignParams {
   /// must have been computed for the same maneuver.
   bool compensate_drag = true;
   std::shared_ptr<const EncounterModel> rotorcraft;  ///< required for kRotorcraft
+  /// The user's modes and transitions, added to every controller the campaign flies (see
+  /// safety::ControllerSetup). Code, not data: the results file's resume identity does not
+  /// cover it, so a campaign with a set-up needs its own output directory.
+  safety::ControllerSetup setup{};
 
   /// Throws std::invalid_argument naming a range that is empty, reversed or out of bounds, a
   /// missing table or model, or a range the table does not cover.
@@ -107,10 +113,11 @@ struct EncounterDraw {
   double max_turn_rate = 0.0;      ///< deg/s, the helicopter's largest |turn rate| (0 in-assumption)
 };
 
-/// Encounter i of a campaign: what was drawn, and the scenario to fly.
+/// Encounter i of a campaign: what was drawn, the scenario to fly, the user's set-up.
 struct Encounter {
   EncounterDraw draw;
   safety::Scenario scenario;
+  safety::ControllerSetup setup{};
 };
 /// Pure in (params, i): the same encounter on every machine, rank and thread.
 Encounter MakeEncounter(const CampaignParams& params, long index);
@@ -139,8 +146,13 @@ inline constexpr double kSamplePeriod = 0.01;
 /// once no intruder can come near again (safety::FarRange); after an activation the same leg
 /// is flown alone, to its arrival, for the navigation delay.
 EncounterRow Fly(const Encounter& e);
-/// The same, also handing back the activations of the encounter's run (not of the baseline).
-EncounterRow Fly(const Encounter& e, std::vector<safety::ActivationRecord>& activations);
+/// What a row leaves out, of the encounter's run (not of the baseline).
+struct FlightDetails {
+  std::vector<safety::ActivationRecord> activations;
+  std::map<std::string, double> time_in_mode;  ///< s in each mode, by name
+};
+/// The same, also handing back the details.
+EncounterRow Fly(const Encounter& e, FlightDetails& details);
 
 /// The result file: a header line, then one line per encounter (any order), each ending in
 /// '\n'. FormatRow writes fixed decimals, so that the same row is the same text everywhere.

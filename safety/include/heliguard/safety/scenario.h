@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -102,6 +103,8 @@ struct EncounterResult {
   double baseline_flight_time = -1.0;  ///< same mission without intruders, s
   bool separation_violated = false;    ///< min_separation < r_min
   long reports_delivered = 0;
+  /// Seconds spent in each mode (by name) during the run, the user's modes included.
+  std::map<std::string, double> time_in_mode;
 };
 
 /// RunEncounter (encounter_runner.h) with the trajectory recorded step by step and, if
