@@ -1,6 +1,9 @@
 # Example programs: one small main() each, public API only.
 heliguard_program(waypoint_flight waypoint_flight.cc LIBS heliguard::safety)
 heliguard_program(custom_mode custom_mode.cc LIBS heliguard::automaton)
+heliguard_program(climb_mode climb_mode.cc LIBS heliguard::campaign)
+target_compile_definitions(climb_mode PRIVATE
+  HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json")
 heliguard_program(avoid_set avoid_set.cc LIBS heliguard::reach)
 heliguard_program(validate_avoid_set validate_avoid_set.cc LIBS heliguard::reach)
 heliguard_program(encounter encounter.cc LIBS heliguard::safety heliguard::traffic)

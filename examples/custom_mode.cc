@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+// [readme: mode]
 namespace ha = heliguard::automaton;
 
 // 1. A mode is a class: a name, a state size and a flow. It keeps nothing of the run: the
@@ -26,8 +27,10 @@ class HoldAndHover final : public ha::Mode {
  private:
   double tau_;
 };
+// [readme: mode]
 
 int main() {
+  // [readme: automaton]
   ha::HybridAutomaton automaton;
   // 2. Quick modes can be lambdas: cruise tracks 20 m/s with a 2 s time constant.
   automaton.AddMode(std::make_shared<ha::LambdaMode>(
@@ -56,6 +59,7 @@ int main() {
 
   // 5. The event log: time, transition, modes, and the state before and after each jump.
   sim.WriteEventsCsv(std::cout);
+  // [readme: automaton]
   std::printf("final: mode %s, position %.1f m, speed %.2f m/s after %ld jumps\n",
               std::string(automaton.mode(sim.state().mode).name()).c_str(), sim.state().x[0],
               sim.state().x[1], sim.state().jumps);

@@ -102,6 +102,8 @@ heliguard_test(campaign_model_test LIBS heliguard::campaign)
 target_compile_definitions(campaign_model_test PRIVATE
   HELIGUARD_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt")
 heliguard_test(safety_user_mode_test LIBS heliguard::campaign)
+heliguard_test(readme_snippets_test LIBS heliguard::automaton)
+target_compile_definitions(readme_snippets_test PRIVATE HELIGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 heliguard_test(campaign_runner_test LIBS heliguard::campaign)
 target_compile_definitions(campaign_runner_test PRIVATE
   HELIGUARD_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt"

@@ -31,6 +31,9 @@ done || die "cannot copy the tree to $src"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DHELIGUARD_BUILD_EXAMPLES=OFF \
     -DHELIGUARD_BUILD_BENCHMARKS=OFF > "$dir/configure.log" 2>&1 || die "configure failed (see $dir/configure.log)"
+else
+  # Configured before: again, so that tests added since then are targets.
+  cmake "$build" > "$dir/configure.log" 2>&1 || die "configure failed (see $dir/configure.log)"
 fi
 
 build_tests() { cmake --build "$build" -j "$jobs" --target "${tests[@]}" > "$dir/build.log" 2>&1; }

@@ -1,0 +1,89 @@
+// A user's mode for the quadrotor, flown in an encounter and in a campaign.
+//
+//   climb_mode [--encounters N]
+//
+// "Climb 20 m when a helicopter is reported": a mode written here, outside heliguard, with
+// its own control law, entry and exit hooks and a discrete slot. The same set-up function
+// flies the paper's Fig. 6 through the encounter runner and a small in-assumption campaign
+// (with the shipped flight-condition WCERT table), and the program prints how long each spent
+// climbing and how close the helicopter came. The README's "Defining a mode" shows this file between its markers.
+#include <heliguard/campaign/campaign.h>
+#include <heliguard/safety/encounter_runner.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "support/cli.h"
+
+namespace {
+
+namespace ex = heliguard::examples;
+
+// The shipped flight-condition table (campaign/data/wcert/), as the campaign program uses it.
+constexpr const char* kShippedTable = HELIGUARD_DEFAULT_WCERT_TABLE;
+
+// [readme: climb mode]
+namespace ha = heliguard::automaton;
+namespace hd = heliguard::dynamics;
+namespace hs = heliguard::safety;
+
+void AddClimbMode(hs::HybridController& hc) {
+  const Eigen::Index target = hc.AddDiscrete("climb_target_z_m");  // a slot the simulator owns
+  const hs::HybridController* self = &hc;
+  hs::HybridController::ModeHooks hooks;
+  hooks.on_enter = [target](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
+    d[target] = x[2] - 20.0;  // NED: up is negative z
+    fc.SetWaypoint({x[0], x[1], d[target]});
+  };
+  hooks.on_exit = [self](double, const hd::QuadrotorState&, hd::FlightController& fc, ha::Vector&) {
+    fc.SetWaypoint(self->mission_waypoint());  // back to the mission
+  };
+  hc.AddMode("climb",
+             [](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
+               hs::HybridController::SetMotors(fc.Update(x).motors, d);  // the waypoint controller
+             },
+             hooks);
+  // Entered on the first report (a discrete input), left once within 0.5 m of the target.
+  hc.AddTransition({.name = "reported", .source = "position", .target = "climb",
+                    .guard = {.function = [self](double, const ha::Vector&, const ha::Vector&) {
+                      return 0.5 - static_cast<double>(self->safety().track_count());
+                    }}});
+  hc.AddTransition({.name = "climbed", .source = "climb", .target = "position",
+                    .guard = {.function = [target](double, const ha::Vector& x, const ha::Vector& d) {
+                      return x[2] - (d[target] + 0.5);
+                    }}});
+}
+// [readme: climb mode]
+
+int Run(const ex::CommandLine& cli) {
+  const long n = cli.Integer("encounters", 1, 100000);
+  // [readme: climb flown]
+  hs::Scenario fig6 = hs::Fig6Scenario();
+  fig6.hybrid.safety.reaction_time = 0.6;  // what this 6-DOF model needs for Fig. 6
+  hs::RunOptions options;
+  options.setup = AddClimbMode;
+  const hs::EncounterResult r = hs::RunEncounter(fig6, options);
+  std::printf("Fig. 6: %.1f s climbing, separation %.1f m, flight time %.1f s\n", r.time_in_mode.at("climb"),
+              r.min_separation, r.flight_time);
+
+  heliguard::campaign::CampaignParams params;  // the in-assumption campaign's defaults
+  params.wcert_table = std::make_shared<const hs::WcertTable>(hs::WcertTable::Read(kShippedTable));
+  params.setup = AddClimbMode;
+  params.Validate();
+  for (long i = 0; i < n; ++i) {
+    heliguard::campaign::FlightDetails details;
+    const auto row = heliguard::campaign::Fly(heliguard::campaign::MakeEncounter(params, i), details);
+    std::printf("encounter %ld: %.1f s climbing, separation %.1f m\n", i, details.time_in_mode.at("climb"),
+                row.min_separation);
+  }
+  // [readme: climb flown]
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ex::CommandLine cli("climb_mode");
+  cli.AddValue("encounters", "5", "campaign encounters to fly with the climb mode");
+  return ex::RunProgram("climb_mode", cli, argc, argv, Run);
+}
