@@ -6,7 +6,8 @@ target_compile_definitions(climb_mode PRIVATE
   HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json")
 heliguard_program(avoid_set avoid_set.cc LIBS heliguard::reach)
 heliguard_program(validate_avoid_set validate_avoid_set.cc LIBS heliguard::reach)
-heliguard_program(encounter encounter.cc LIBS heliguard::safety heliguard::traffic)
+find_package(nlohmann_json REQUIRED)
+heliguard_program(encounter encounter.cc LIBS heliguard::safety heliguard::traffic nlohmann_json::nlohmann_json)
 heliguard_program(safety_response safety_response.cc LIBS heliguard::safety)
 heliguard_program(wcert_table wcert_table.cc LIBS heliguard::safety)
 heliguard_program(adsb_dump adsb_dump.cc LIBS heliguard::traffic)
@@ -20,7 +21,7 @@ set(campaign_mpi "")
 if(MPI_CXX_FOUND)
   set(campaign_mpi MPI::MPI_CXX)
 endif()
-heliguard_program(campaign campaign.cc LIBS ${campaign_mpi} heliguard::campaign Threads::Threads)
+heliguard_program(campaign campaign.cc LIBS ${campaign_mpi} heliguard::campaign Threads::Threads nlohmann_json::nlohmann_json)
 target_link_options(campaign PRIVATE -Wl,--as-needed)
 target_compile_definitions(campaign PRIVATE
   HELIGUARD_DEFAULT_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt"

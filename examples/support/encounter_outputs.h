@@ -1,11 +1,16 @@
 // The files an encounter run writes (the encounter program's, and campaign --replay's):
 // trajectory.csv, telemetry.csv, events.csv, log.txt, guarded_sets.csv, summary.json,
-// paths.png and history.png (gnuplot, from those CSVs).
+// paths.png and history.png (gnuplot, from those CSVs). The trajectory's intruder columns carry
+// their callsigns; summary.json gives the separation per intruder and the time in each mode.
 #pragma once
 
 #include <heliguard/safety/scenario.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -14,6 +19,26 @@
 #include "output.h"
 
 namespace heliguard::examples {
+
+/// Column-name stems for the intruders of a trajectory file: each callsign with anything but
+/// letters, digits and '_' replaced by '_', its address in hexadecimal when it has none or
+/// shares it with an earlier intruder.
+inline std::vector<std::string> IntruderColumnNames(const std::vector<safety::IntruderTruth>& truth) {
+  std::vector<std::string> names;
+  for (const safety::IntruderTruth& h : truth) {
+    std::string name;
+    for (char c : h.callsign) name += std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? c : '_';
+    char address[8];
+    std::snprintf(address, sizeof address, "%06X", static_cast<unsigned>(h.address));
+    if (name.empty()) {
+      name = address;
+    } else if (std::find(names.begin(), names.end(), name) != names.end()) {
+      name += std::string("_") + address;
+    }
+    names.push_back(name);
+  }
+  return names;
+}
 
 inline void WriteEncounterOutputs(OutputDir& out, const safety::Scenario& sc, const safety::EncounterResult& r,
                                   const safety::HybridController& hc) {
@@ -29,7 +54,7 @@ inline void WriteEncounterOutputs(OutputDir& out, const safety::Scenario& sc, co
   Eigen::Vector2d hi = sc.start_ned.head<2>().cwiseMax(sc.waypoint_ned.head<2>()).array() + 150.0;
   std::ofstream& csv = out.Open("trajectory.csv");
   csv << "t_s,mode,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,vx_mps,vy_mps,vz_mps";
-  for (std::size_t i = 0; i < truth.size(); ++i) csv << ",heli" << i + 1 << "_x_m,heli" << i + 1 << "_y_m";
+  for (const std::string& name : IntruderColumnNames(truth)) csv << ',' << name << "_x_m," << name << "_y_m";
   csv << '\n';
   for (std::size_t p = 0; p < tr.size(); ++p) {
     const bool jump = tr.kind(p) != heliguard::automaton::PointKind::kStep;
@@ -67,22 +92,38 @@ inline void WriteEncounterOutputs(OutputDir& out, const safety::Scenario& sc, co
     for (const auto& p : ring) sets << a << ',' << p.x() << ',' << p.y() << '\n';
     if (!ring.empty()) sets << a << ',' << ring.front().x() << ',' << ring.front().y() << "\n\n\n";
   }
-  std::ofstream& js = out.Open("summary.json");
-  auto number = [](double v) { return std::isfinite(v) ? std::to_string(v) : std::string("null"); };
-  js << "{\n  \"scenario\": \"" << ex::JsonEscape(sc.name) << "\",\n  \"min_separation_m\": " << number(r.min_separation)
-     << ",\n  \"min_separation_time_s\": " << r.min_separation_time << ",\n  \"min_separation_3d_m\": "
-     << number(r.min_separation_3d) << ",\n  \"activations\": [";
-  for (std::size_t a = 0; a < r.activations.size(); ++a) {
-    js << (a ? ", " : "") << "{\"t_on_s\": " << r.activations[a].on << ", \"t_off_s\": ";
-    if (r.activations[a].off >= 0) js << r.activations[a].off; else js << "null";
-    js << "}";
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
+  nlohmann::ordered_json activations = nlohmann::ordered_json::array();
+  for (const auto& a : r.activations) {
+    activations.push_back({{"t_on_s", a.on}, {"t_off_s", a.off >= 0.0 ? nlohmann::ordered_json(a.off) : nlohmann::ordered_json(nullptr)}});
   }
-  js << "],\n  \"flight_time_s\": " << r.flight_time << ",\n  \"baseline_flight_time_s\": " << r.baseline_flight_time
-     << ",\n  \"separation_violated\": " << (r.separation_violated ? "true" : "false")
-     << ",\n  \"r_min_m\": " << sc.hybrid.safety.min_separation << ",\n  \"wcert_s\": " << sc.hybrid.safety.reaction_time
-     << ",\n  \"effective_reaction_time_s\": " << sc.hybrid.safety.EffectiveReactionTime()
-     << ",\n  \"adsb_latency_s\": " << sc.link.latency << ",\n  \"reports_delivered\": " << r.reports_delivered
-     << "\n}\n";
+  nlohmann::ordered_json per_intruder = nlohmann::ordered_json::array();
+  for (const auto& i : r.per_intruder) {
+    char address[8];
+    std::snprintf(address, sizeof address, "%06X", static_cast<unsigned>(i.address));
+    per_intruder.push_back({{"callsign", i.callsign}, {"address", address},
+                            {"min_separation_m", number(i.min_separation)},
+                            {"min_separation_time_s", std::isfinite(i.min_separation) ? nlohmann::ordered_json(i.min_separation_time)
+                                                                                      : nlohmann::ordered_json(nullptr)}});
+  }
+  const nlohmann::ordered_json summary = {
+      {"scenario", sc.name},
+      {"min_separation_m", number(r.min_separation)},
+      {"min_separation_time_s", r.min_separation_time},
+      {"min_separation_3d_m", number(r.min_separation_3d)},
+      {"per_intruder", per_intruder},
+      {"activations", activations},
+      {"time_in_mode_s", r.time_in_mode},
+      {"flight_time_s", r.flight_time},
+      {"baseline_flight_time_s", r.baseline_flight_time},
+      {"separation_violated", r.separation_violated},
+      {"r_min_m", sc.hybrid.safety.min_separation},
+      {"wcert_s", sc.hybrid.safety.reaction_time},
+      {"effective_reaction_time_s", sc.hybrid.safety.EffectiveReactionTime()},
+      {"adsb_latency_s", sc.link.latency},
+      {"reports_delivered", r.reports_delivered},
+  };
+  out.Open("summary.json") << summary.dump(2) << '\n';
   out.Commit();
 
   std::ofstream& gp = out.Open("plots.gp");

@@ -29,12 +29,19 @@ std::unique_ptr<HybridController> Build(const Scenario& sc, const RunOptions& op
 }
 
 void Measure(EncounterResult& r, double t, const Eigen::Vector3d& p, const std::vector<IntruderTruth>& truth) {
-  for (const IntruderTruth& heli : truth) {
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const IntruderTruth& heli = truth[i];
     if (!heli.motion->Covers(t)) continue;  // a recorded aircraft not in the air then
     const Eigen::Vector3d d = p - heli.motion->StateAt(t).position_ned;
-    if (d.head<2>().norm() < r.min_separation) {
-      r.min_separation = d.head<2>().norm();
+    const double horizontal = d.head<2>().norm();
+    if (horizontal < r.min_separation) {
+      r.min_separation = horizontal;
       r.min_separation_time = t;
+    }
+    EncounterResult::IntruderSeparation& own = r.per_intruder[i];
+    if (horizontal < own.min_separation) {
+      own.min_separation = horizontal;
+      own.min_separation_time = t;
     }
     r.min_separation_3d = std::min(r.min_separation_3d, d.norm());
   }
@@ -65,6 +72,8 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
   const std::vector<IntruderTruth> truth = sc.Intruders();
   r.reports_delivered = DeliverReports(sc, truth, hc);
   r.min_separation = r.min_separation_3d = std::numeric_limits<double>::infinity();
+  r.per_intruder.clear();
+  for (const IntruderTruth& h : truth) r.per_intruder.push_back({h.address, h.callsign});
   const automaton::ModeId safety_mode = hc.simulator().automaton().FindMode("safety");
   if (options.sample_period == 0.0) {
     hc.ReserveUntil(sc.duration);

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -105,6 +107,14 @@ struct EncounterResult {
   long reports_delivered = 0;
   /// Seconds spent in each mode (by name) during the run, the user's modes included.
   std::map<std::string, double> time_in_mode;
+  /// The smallest horizontal separation to each intruder, in Scenario::Intruders() order.
+  struct IntruderSeparation {
+    std::uint32_t address = 0;
+    std::string callsign;
+    double min_separation = std::numeric_limits<double>::infinity();  ///< m (infinite: never in the air)
+    double min_separation_time = 0.0;                                   ///< s
+  };
+  std::vector<IntruderSeparation> per_intruder;
 };
 
 /// RunEncounter (encounter_runner.h) with the trajectory recorded step by step and, if
