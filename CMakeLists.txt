@@ -43,6 +43,7 @@ if(HELIGUARD_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+add_subdirectory(common)
 add_subdirectory(automaton)
 add_subdirectory(dynamics)
 add_subdirectory(reach)

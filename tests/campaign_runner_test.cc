@@ -1,14 +1,17 @@
 // Campaign encounters: pure in (seed, index), the drawn geometry flown as drawn, rows that read
 // back, the kinematic boundary's violations, and parameter checks.
 #include <heliguard/campaign/campaign.h>
+#include <heliguard/campaign/results.h>
 #include <heliguard/reach/avoid_set.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
 #include <numbers>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -132,6 +135,62 @@ TEST(CampaignTest, RowsReadBack) {
   EXPECT_FALSE(ParseRow(text + ",1"));
   EXPECT_FALSE(ParseRow(""));
   for (std::size_t cut = 1; cut < 8; ++cut) EXPECT_FALSE(ParseRow(text.substr(0, text.size() - cut))) << cut;
+}
+
+// The header, the writer and the reader come from one field list: every field has its own
+// column, written and read back bit for bit at the written precision.
+TEST(CampaignTest, EveryRowFieldHasItsColumnAndRoundTrips) {
+  const std::vector<RowField>& fields = RowFields();
+  const std::string header = RowHeader();
+  EXPECT_EQ(static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1, fields.size());
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    EXPECT_EQ(RowColumn(fields[i].name), static_cast<int>(i) + 1);
+    // A row whose every field is zero but field i: only column i may change.
+    EncounterRow r;
+    r.draw.index = 1;
+    const std::string before = FormatRow(r);
+    switch (fields[i].kind) {
+      case RowField::Kind::kIndex: *static_cast<long*>(fields[i].at(r)) = 7; break;
+      case RowField::Kind::kSeed: *static_cast<std::uint64_t*>(fields[i].at(r)) = 18446744073709551615ull; break;
+      case RowField::Kind::kReal: *static_cast<double*>(fields[i].at(r)) = -12.345678; break;
+      case RowField::Kind::kCount: *static_cast<int*>(fields[i].at(r)) = 3; break;
+      case RowField::Kind::kFlag: *static_cast<bool*>(fields[i].at(r)) = true; break;
+    }
+    const std::string after = FormatRow(r);
+    const std::optional<EncounterRow> back = ParseRow(after);
+    ASSERT_TRUE(back) << fields[i].name;
+    EXPECT_EQ(FormatRow(*back), after) << fields[i].name;
+    std::vector<std::string> a, b;
+    std::stringstream sa(before), sb(after);
+    for (std::string x; std::getline(sa, x, ',');) a.push_back(x);
+    for (std::string x; std::getline(sb, x, ',');) b.push_back(x);
+    ASSERT_EQ(a.size(), fields.size());
+    ASSERT_EQ(b.size(), fields.size());
+    for (std::size_t j = 0; j < fields.size(); ++j) EXPECT_EQ(a[j] != b[j], j == i) << fields[i].name << " / " << j;
+  }
+  EXPECT_THROW(RowColumn("no_such_column"), std::invalid_argument);
+}
+
+// What a resumed campaign must match changes with whatever changes what is flown.
+TEST(CampaignTest, TheIdentityCoversEveryParameter) {
+  CampaignParams base = Params();
+  base.kinematic = true;
+  const std::string id = CampaignIdentity(base, "", "");
+  std::vector<CampaignParams> changed(12, base);
+  changed[0].seed = 2;
+  changed[1].quad_speed.hi = 20.0;
+  changed[2].altitude = 120.0;
+  changed[3].after_cpa = 10.0;
+  changed[4].margin = 30.0;
+  changed[5].latency_mode = safety::LatencyMode::kAddToReactionTime;
+  changed[6].inflation = 6.0;
+  changed[7].inflation_sigmas = 2.0;
+  changed[8].gps_correlation_time = 0.0;
+  changed[9].step = 0.001;
+  changed[10].speed_quantum = 1.0;
+  changed[11].setup = [](safety::HybridController&) {};
+  for (std::size_t i = 0; i < changed.size(); ++i) EXPECT_NE(CampaignIdentity(changed[i], "", ""), id) << i;
+  EXPECT_NE(id.find(RowHeader()), std::string::npos);  // a new column is a new campaign
 }
 
 // Fly samples every 10 ms and stops early once nothing can come near: it must tell the same

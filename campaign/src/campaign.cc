@@ -105,6 +105,43 @@ void CampaignParams::Validate() const {
   }
 }
 
+void ApplyRanges(const std::string& text, CampaignParams& p) {
+  const std::pair<const char*, Range*> known[] = {
+      {"helicopter_speed", &p.helicopter_speed}, {"relative_course", &p.relative_course},
+      {"miss_distance", &p.miss_distance},       {"cpa_time", &p.cpa_time},
+      {"quad_speed", &p.quad_speed},             {"latency", &p.latency},
+      {"position_sigma", &p.position_sigma},     {"wind_speed", &p.wind_speed},
+      {"max_acceleration", &p.max_acceleration}};
+  std::vector<const Range*> seen;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = std::min(text.find(';', at), text.size());
+    const std::string item = text.substr(at, end - at);
+    at = end + 1;
+    if (item.empty()) continue;
+    const std::size_t eq = item.find('='), comma = item.find(',');
+    Range* target = nullptr;
+    for (const auto& [name, range] : known) {
+      if (eq != std::string::npos && item.substr(0, eq) == name) target = range;
+    }
+    char* stop = nullptr;
+    const bool shaped = eq != std::string::npos && comma != std::string::npos && comma > eq + 1 && comma + 1 < item.size();
+    const double lo = shaped ? std::strtod(item.c_str() + eq + 1, &stop) : NAN;
+    const bool lo_ok = shaped && stop == item.c_str() + comma;
+    const double hi = lo_ok ? std::strtod(item.c_str() + comma + 1, &stop) : NAN;
+    if (target != nullptr && std::find(seen.begin(), seen.end(), target) != seen.end()) {
+      throw std::invalid_argument("ranges: '" + item.substr(0, eq) + "' is given twice");
+    }
+    seen.push_back(target);
+    if (target == nullptr || !lo_ok || stop != item.c_str() + item.size() || !std::isfinite(lo) || !std::isfinite(hi)) {
+      std::string names;
+      for (const auto& [name, range] : known) names += std::string(names.empty() ? "" : ", ") + name;
+      throw std::invalid_argument("ranges: '" + item + "' must be NAME=LO,HI with NAME one of " + names);
+    }
+    *target = {lo, hi};
+  }
+}
+
 std::uint64_t EncounterSeed(const CampaignParams& params, long index) {
   return Mix(Mix(params.seed) ^ static_cast<std::uint64_t>(index));
 }
@@ -246,46 +283,6 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
                                : 0.0;
   }
   return row;
-}
-
-std::string RowHeader() {
-  return "index,seed,a_max_mps2,quad_speed_mps,quad_course_deg,heli_speed_mps,relative_course_deg,miss_m,cpa_time_s,"
-         "closing_speed_mps,latency_s,sigma_m,wind_mps,wcert_s,max_turn_dps,min_separation_m,min_separation_time_s,"
-         "violation,activations,flight_time_s,baseline_flight_time_s,navigation_delay_s";
-}
-
-std::string FormatRow(const EncounterRow& r) {
-  const EncounterDraw& d = r.draw;
-  char text[640];
-  std::snprintf(text, sizeof text,
-                "%ld,%llu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f",
-                d.index, static_cast<unsigned long long>(d.seed), d.max_acceleration, d.quad_speed, d.quad_course,
-                d.helicopter_speed, d.relative_course, d.miss_distance, d.cpa_time, d.closing_speed, d.latency,
-                d.position_sigma, d.wind_speed, d.wcert, d.max_turn_rate, r.min_separation, r.min_separation_time,
-                r.violation ? 1 : 0, r.activations, r.flight_time, r.baseline_flight_time, r.navigation_delay);
-  return text;
-}
-
-std::optional<EncounterRow> ParseRow(const std::string& line) {
-  EncounterRow r;
-  EncounterDraw& d = r.draw;
-  unsigned long long seed = 0;
-  int violation = 0, consumed = 0;
-  const int n = std::sscanf(line.c_str(),
-                            "%ld,%llu,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d,%d,%lf,%lf,%lf%n", &d.index,
-                            &seed, &d.max_acceleration, &d.quad_speed, &d.quad_course, &d.helicopter_speed,
-                            &d.relative_course, &d.miss_distance, &d.cpa_time, &d.closing_speed, &d.latency,
-                            &d.position_sigma, &d.wind_speed, &d.wcert, &d.max_turn_rate, &r.min_separation,
-                            &r.min_separation_time, &violation, &r.activations, &r.flight_time, &r.baseline_flight_time,
-                            &r.navigation_delay, &consumed);
-  if (n != 22 || consumed != static_cast<int>(line.size()) || d.index < 0 || (violation != 0 && violation != 1)) {
-    return std::nullopt;
-  }
-  d.seed = seed;
-  r.violation = violation == 1;
-  // Only FormatRow's own text: a row cut inside its last number ("-2.") parses, but is not it.
-  if (FormatRow(r) != line) return std::nullopt;
-  return r;
 }
 
 Summary Summarize(const std::vector<EncounterRow>& rows) {

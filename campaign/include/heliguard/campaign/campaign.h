@@ -94,6 +94,12 @@ struct CampaignParams {
   void Validate() const;
 };
 
+/// Overrides ranges of `params` from text "name=lo,hi;name=lo,hi" (names as the fields:
+/// helicopter_speed, relative_course, ...; an empty text changes nothing). Throws
+/// std::invalid_argument naming an item that is not NAME=LO,HI with a known name and finite
+/// numbers, or a name given twice. The ranges themselves are checked by Validate().
+void ApplyRanges(const std::string& text, CampaignParams& params);
+
 /// The geometry and settings drawn for one encounter.
 struct EncounterDraw {
   long index = 0;

@@ -1,0 +1,85 @@
+// The campaign's report files; the figures' columns come from the row field list.
+#include <heliguard/campaign/report.h>
+
+#include <heliguard/campaign/results.h>
+#include <heliguard/common/output_dir.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+
+namespace heliguard::campaign {
+
+Summary WriteReport(const std::filesystem::path& dir, const ReportHeader& header, const std::vector<EncounterRow>& rows) {
+  const Summary s = Summarize(rows);
+  common::OutputDir out(dir);
+  std::ofstream& csv = out.Open("encounters.csv");
+  csv << RowHeader() << '\n';
+  for (const EncounterRow& r : rows) csv << FormatRow(r) << '\n';
+
+  nlohmann::ordered_json separation = {{"min", s.min_separation_min}};
+  for (const auto& [q, m] : s.min_separation_quantiles) {
+    char key[32];
+    std::snprintf(key, sizeof key, "q%g", q);
+    separation[key] = m;
+  }
+  const nlohmann::ordered_json summary = {
+      {"campaign", header.identity},
+      {"model", ModelName(header.model)},
+      {"seed", header.seed},
+      {"wcert", header.wcert_source},
+      {"encounters", s.encounters},
+      {"violations", s.violations},
+      {"violation_rate", s.violation_rate},
+      {"violation_rate_ci95", {s.rate_lower, s.rate_upper}},
+      {"with_activation", s.with_activation},
+      {"min_separation_m", separation},
+      {"mean_navigation_delay_s", s.mean_navigation_delay},
+      {"mean_navigation_delay_with_activation_s", s.mean_navigation_delay_active},
+      {"not_arrived", s.not_arrived},
+  };
+  out.Open("summary.json") << summary.dump(2) << '\n';
+  out.Commit();
+
+  const auto col = [](const char* name) { return std::to_string(RowColumn(name)); };
+  std::ofstream& gp = out.Open("plots.gp");
+  const std::string data = out.Final("encounters.csv").string();
+  gp << "set datafile separator ','\nset terminal pngcairo size 900,600\nset grid\n"
+     << "set output '" << out.External("min_separation.png").string() << "'\n"
+     << "set title 'Minimum horizontal separation, " << s.encounters << " encounters (" << ModelName(header.model)
+     << " model)'\nset xlabel 'minimum separation (m)'\nset ylabel 'encounters'\nbinwidth = 5\n"
+     << "bin(x) = binwidth * floor(x / binwidth) + binwidth / 2.0\nset boxwidth binwidth\nset style fill solid 0.5\n"
+     << "set arrow 1 from " << header.r_min << ", graph 0 to " << header.r_min << ", graph 1 nohead lw 2 lc rgb 'red'\n"
+     << "set label 1 'r_min' at " << header.r_min + 2 << ", graph 0.95 tc rgb 'red' noenhanced\n"
+     << "plot '" << data << "' skip 1 u (bin($" << col("min_separation_m")
+     << ")):(1.0) smooth freq w boxes lc rgb '#1f77b4' notitle\n"
+     << "unset arrow 1\nunset label 1\n"
+     << "set output '" << out.External("violations.png").string() << "'\n"
+     << "set title 'Encounters by relative course and closing speed (red: separation below r_min)' noenhanced\n"
+     << "set xlabel 'relative course, helicopter minus quadrotor (deg)'\nset ylabel 'closing speed (m/s)'\n"
+     << "set key outside right\n"
+     << "plot '" << data << "' skip 1 u " << col("relative_course_deg") << ":" << col("closing_speed_mps")
+     << " w p pt 7 ps 0.3 lc rgb '#9fb7d0' t 'encounters'";
+  // gnuplot refuses a series without a point: the empty ones are left out.
+  if (s.violations > 0) {
+    gp << ", \\\n     '' skip 1 u " << col("relative_course_deg") << ":($" << col("violation") << " > 0 ? $"
+       << col("closing_speed_mps") << " : 1/0) w p pt 7 ps 1.0 lc rgb 'red' t 'violations'";
+  }
+  gp << "\nset output '" << out.External("navigation_delay.png").string() << "'\n"
+     << "set title 'Navigation delay of the encounters with an activation (" << s.with_activation << ")'\n"
+     << "set xlabel 'extra flight time to the waypoint (s)'\nset ylabel 'encounters'\nunset key\nbinwidth = 1\n"
+     << "set boxwidth binwidth\n";
+  if (s.with_activation > 0) {
+    // Every row is binned (smooth freq needs defined x); only those with an activation count.
+    gp << "plot '" << data << "' skip 1 u (bin($" << col("navigation_delay_s") << ")):($" << col("activations")
+       << " > 0 ? 1.0 : 0.0) smooth freq w boxes lc rgb '#2ca02c' notitle\n";
+  } else {
+    gp << "set label 1 'no encounter used the safety mode' at graph 0.3, graph 0.5\nplot [0:1] [0:1] -1 notitle\n";
+  }
+  gp.flush();
+  common::RunGnuplot(out.Pending("plots.gp"));
+  out.Commit();
+  return s;
+}
+
+}  // namespace heliguard::campaign
