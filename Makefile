@@ -13,7 +13,7 @@ FUZZ_RUNS  ?= 500000
 # Debian packages the build and the demo need; `make deps` installs the missing ones.
 PACKAGES := cmake g++ make pkg-config libeigen3-dev libgtest-dev libbenchmark-dev libcgal-dev \
             coinor-libipopt-dev libtomlplusplus-dev nlohmann-json3-dev gnuplot-nox \
-            libgeographiclib-dev clang libclang-rt-14-dev libopenmpi-dev openmpi-bin
+            libgeographiclib-dev libcli11-dev clang libclang-rt-14-dev libopenmpi-dev openmpi-bin
 
 .PHONY: all deps configure build test demo bench fuzz mutants clean
 
