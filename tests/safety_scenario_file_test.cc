@@ -120,7 +120,7 @@ void ExpectSame(const std::string& what, const TrackParams& actual, const TrackP
 }
 
 void ExpectSame(const std::string& what, const SafetyParams& actual, const SafetyParams& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(max_acceleration);
   HELIGUARD_EXPECT_SAME_FIELD(min_separation);
   HELIGUARD_EXPECT_SAME_FIELD(reaction_time);
@@ -129,6 +129,7 @@ void ExpectSame(const std::string& what, const SafetyParams& actual, const Safet
   HELIGUARD_EXPECT_SAME_FIELD(speed_quantum);
   HELIGUARD_EXPECT_SAME_FIELD(compensate_drag);
   HELIGUARD_EXPECT_SAME_FIELD(track);
+  EXPECT_EQ(actual.avoid_set, expected.avoid_set) << what << ".avoid_set (no key sets it)";
 }
 
 void ExpectSame(const std::string& what, const HybridParams& actual, const HybridParams& expected, double tolerance) {

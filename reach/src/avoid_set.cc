@@ -79,6 +79,11 @@ Eigen::Vector2d AvoidSet::BoundaryPoint(double theta, double v) const {
 
 double AvoidSet::ManeuverTime(double theta, double v) const { return v * std::sin(theta) / a_; }
 
+double AvoidSet::Extent(double v) const {
+  CheckSpeed(v);
+  return std::max(v * std::sqrt(2.0 * r_ / a_), r_ + v * v / (2.0 * a_)) + r_;
+}
+
 double AvoidSet::Wcmmd(double v) const {
   return BoundaryPoint(CriticalAngle(v), v).y();
 }

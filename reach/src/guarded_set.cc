@@ -123,7 +123,11 @@ std::vector<Eigen::Vector2d> AvoidSetPolygon(const AvoidSet& avoid, double speed
   return ring;
 }
 
-GuardedSet::GuardedSet(const AvoidSet& avoid, double speed, double reaction_time, double inflation,
+std::vector<Eigen::Vector2d> AvoidSet::CircumscribedBoundary(double v, double lift, int resolution) const {
+  return AvoidSetPolygon(*this, v, lift, resolution);
+}
+
+GuardedSet::GuardedSet(const AvoidSetModel& avoid, double speed, double reaction_time, double inflation,
                        const GuardedSetOptions& options)
     : speed_(speed), reaction_time_(reaction_time), inflation_(inflation) {
   Require(std::isfinite(speed) && speed >= 0.0, "speed", speed, "finite and >= 0 m/s");
@@ -135,7 +139,7 @@ GuardedSet::GuardedSet(const AvoidSet& avoid, double speed, double reaction_time
   Require(options.arc_chord_error > 0.0, "arc_chord_error", options.arc_chord_error, "> 0 m");
 
   std::vector<Eigen::Vector2d> ring =
-      AvoidSetPolygon(avoid, speed, speed * reaction_time, options.points_per_branch);
+      avoid.CircumscribedBoundary(speed, speed * reaction_time, options.points_per_branch);
   if (inflation == 0.0) {
     polygon_ = FlatPolygon({std::move(ring)});
     return;

@@ -164,9 +164,8 @@ double ReactionTimeFromTable(const WcertTable& table, const Scenario& sc, double
 double FarRange(const Scenario& sc) {
   const SafetyParams& s = sc.hybrid.safety;
   const double v = sc.WorstClosingSpeed();
-  const double reach = v * (std::sqrt(2.0 * s.min_separation / s.max_acceleration) + s.EffectiveReactionTime() +
-                            2.0 * sc.link.latency + 1.0) +
-                       s.min_separation + s.inflation + 10.0 * sc.link.position_sigma;
+  const double reach = AvoidSetOf(s)->Extent(v) + v * (s.EffectiveReactionTime() + 2.0 * sc.link.latency + 1.0) +
+                       s.inflation + 10.0 * sc.link.position_sigma;
   return 2.0 * reach + 200.0;
 }
 

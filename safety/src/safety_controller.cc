@@ -29,10 +29,22 @@ void SafetyParams::Validate() const {
   Require(std::isfinite(inflation) && inflation >= 0.0, "inflation", inflation, "finite and >= 0 m");
   Require(std::isfinite(speed_quantum) && speed_quantum > 0.0, "speed_quantum", speed_quantum, "finite and > 0 m/s");
   track.Validate();
+  if (avoid_set && (avoid_set->max_acceleration() != max_acceleration || avoid_set->min_separation() != min_separation)) {
+    std::ostringstream msg;
+    msg << "SafetyParams.avoid_set is for a_max " << avoid_set->max_acceleration() << " m/s^2 and r_min "
+        << avoid_set->min_separation() << " m, the parameters say " << max_acceleration << " m/s^2 and "
+        << min_separation << " m";
+    throw std::invalid_argument(msg.str());
+  }
 }
 
 SafetyController::SafetyController(const SafetyParams& params)
-    : params_((params.Validate(), params)), avoid_(params.max_acceleration, params.min_separation) {}
+    : params_((params.Validate(), params)), avoid_(AvoidSetOf(params_)) {}
+
+std::shared_ptr<const reach::AvoidSetModel> AvoidSetOf(const SafetyParams& params) {
+  if (params.avoid_set) return params.avoid_set;
+  return std::make_shared<const reach::AvoidSet>(params.max_acceleration, params.min_separation);
+}
 
 void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity) {
   OnReport(report, own_velocity, PutOff{Eigen::Vector2d::Constant(INFINITY), 0.0, 0.0});
@@ -60,9 +72,7 @@ void SafetyController::Maintain(double t, const Eigen::Vector2d& own_velocity, c
 }
 
 double SafetyController::Extent(double v) const {
-  const double a = params_.max_acceleration, r = params_.min_separation;
-  return std::max(v * std::sqrt(2.0 * r / a), r + v * v / (2.0 * a)) + v * params_.EffectiveReactionTime() + r +
-         params_.inflation;
+  return avoid_->Extent(v) + v * params_.EffectiveReactionTime() + params_.inflation;
 }
 
 void SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off) {
@@ -89,7 +99,7 @@ void SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, 
 std::shared_ptr<const reach::GuardedSet> SafetyController::SetFor(double rounded_speed) {
   if (auto it = cache_.find(rounded_speed); it != cache_.end()) return it->second;
   if (cache_.size() >= kCacheSize) cache_.clear();  // tracks keep theirs alive
-  auto set = std::make_shared<const reach::GuardedSet>(avoid_, rounded_speed, params_.EffectiveReactionTime(),
+  auto set = std::make_shared<const reach::GuardedSet>(*avoid_, rounded_speed, params_.EffectiveReactionTime(),
                                                        params_.inflation);
   cache_.emplace(rounded_speed, set);
   return set;
@@ -145,7 +155,7 @@ SafetyDecision SafetyController::Decide(double t, const Eigen::Vector2d& own_pos
       d.margin = margin;
       d.urgency = urgency;
       d.range = rel.position.norm();
-      d.heading = avoid_.OptimalHeading(rel);
+      d.heading = avoid_->OptimalHeading(rel);
     }
   }
   d.inside = d.intruder >= 0 && d.margin <= 0.0;

@@ -1,6 +1,8 @@
 // The closed-form avoid set K_h of paper section IV-A (eq. 7 and 8, with the squares restored).
 #pragma once
 
+#include <heliguard/reach/avoid_set_model.h>
+
 #include <Eigen/Core>
 
 #include <vector>
@@ -52,13 +54,18 @@ struct BoundarySample {
 /// right branch is the graph y = Y(x) of a function over [0, r]. K_h is the region under the
 /// branches and above the lower half of the circle: {|x| < r, -sqrt(r^2 - x^2) < y < Y(|x|)}.
 /// A point on the boundary is outside.
-class AvoidSet {
+///
+/// As an AvoidSetModel: CircumscribedBoundary is AvoidSetPolygon (guarded_set.h), Extent is
+/// max(v sqrt(2 r / a), r + v^2 / (2a)) + r (a bound on the top, plus r across).
+class AvoidSet final : public AvoidSetModel {
  public:
   /// Throws std::invalid_argument unless both are finite and > 0.
   AvoidSet(double max_acceleration, double min_separation);
 
-  double max_acceleration() const { return a_; }  ///< m/s^2
-  double min_separation() const { return r_; }    ///< m
+  double max_acceleration() const override { return a_; }  ///< m/s^2
+  double min_separation() const override { return r_; }    ///< m
+  std::vector<Eigen::Vector2d> CircumscribedBoundary(double v, double lift, int resolution) const override;
+  double Extent(double v) const override;
 
   // --- the boundary at relative speed v (m/s, finite, >= 0; checked) -----------------------
   /// th_c, rad, in (0, pi/2].
@@ -69,7 +76,7 @@ class AvoidSet {
   double ManeuverTime(double theta, double v) const;
   /// Worst-case minimum maneuver distance y(th_c) = v sqrt(2 r / a) (or r + v^2/(2a) when
   /// braking is possible), m.
-  double Wcmmd(double v) const;
+  double Wcmmd(double v) const override;
   /// Exact inversion of eq. 7: the heading th of the boundary point with lateral coordinate x
   /// (m, |x| <= r): th in [0, th_c] for x >= 0, in [pi - th_c, pi] for x < 0. Safeguarded Newton
   /// on the monotone x(th), to ~1e-15 rad.
@@ -90,7 +97,7 @@ class AvoidSet {
   /// Optimal acceleration heading (world frame, rad) by exact inversion: the state keeps its
   /// lateral offset x as it closes at constant relative velocity, so it meets the boundary at
   /// (x, Y(|x|)); the heading is that point's th. Exact for a state on the boundary.
-  double OptimalHeading(const RelativeState& s) const;
+  double OptimalHeading(const RelativeState& s) const override;
   /// The paper's rule: th of the nearest of `grid_points` boundary points (half per branch,
   /// evenly spaced in th), world frame. Off the boundary it picks the point closest in the
   /// plane, not the one the state will reach: the two agree on the boundary up to half a grid

@@ -19,7 +19,8 @@ struct GuardedSetOptions {
   double arc_chord_error = 1e-3;
 };
 
-/// G = K_h (+) [0, v tau] e_y (+) disk(rho), in the encounter frame at relative speed v.
+/// G = K_h (+) [0, v tau] e_y (+) disk(rho), in the encounter frame at relative speed v, for any
+/// AvoidSetModel K_h (the closed form's is described here).
 ///
 /// Early reaction by tau (s) is the Minkowski sum with the segment v tau along +y. K_h is
 /// vertically convex ({lower(x) < y < upper(x)} over |x| < r), so that sum is exactly K_h with
@@ -38,7 +39,7 @@ struct GuardedSetOptions {
 class GuardedSet {
  public:
   /// Throws std::invalid_argument for v < 0 or non-finite, tau < 0, rho < 0, bad options.
-  GuardedSet(const AvoidSet& avoid, double speed, double reaction_time, double inflation,
+  GuardedSet(const AvoidSetModel& avoid, double speed, double reaction_time, double inflation,
              const GuardedSetOptions& options = {});
 
   /// Whether an encounter-frame point (m) is inside. Allocation-free.

@@ -38,6 +38,9 @@ struct SafetyParams {
   /// maneuver it was computed for (WcertTable::compensate_drag).
   bool compensate_drag = false;
   TrackParams track;
+  /// The avoid set's shape; empty: the closed form (reach::AvoidSet) for max_acceleration and
+  /// min_separation. A model given here must be for those two values.
+  std::shared_ptr<const reach::AvoidSetModel> avoid_set;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;
@@ -46,6 +49,9 @@ struct SafetyParams {
     return reaction_time + (track.latency_mode == LatencyMode::kAddToReactionTime ? max_latency : 0.0);
   }
 };
+
+/// The avoid set `params` fly: params.avoid_set, or the closed form for their a_max and r_min.
+std::shared_ptr<const reach::AvoidSetModel> AvoidSetOf(const SafetyParams& params);
 
 /// What the safety controller decides for the ownship at one instant.
 struct SafetyDecision {
@@ -107,8 +113,8 @@ class SafetyController {
   /// Builds the put-off sets of the intruders near enough at time t (s).
   void Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off);
   /// A bound on the range (m) from the intruder of any point of a guarded set for relative
-  /// speed v (m/s): the avoid set's top, max(v sqrt(2 r / a), r + v^2 / (2 a)), lifted by v
-  /// times the reaction time, plus r and the inflation.
+  /// speed v (m/s): the avoid set's (AvoidSetModel::Extent), plus v times the reaction time and
+  /// the inflation.
   double Extent(double v) const;
   /// While a maneuver avoids `address`, its guarded set is kept as it is on reports: the maneuver
   /// sweeps the relative speed (a rebuild per speed_quantum), and no guard reads that set then
@@ -153,7 +159,7 @@ class SafetyController {
   /// conservative (its rounded speed unchanged): the set's speed is at least this. A put-off or
   /// frozen update leaves it as it was. 0 before the set is built.
   double confirmed_speed(std::size_t i) const { return tracks_[i].confirmed_speed; }
-  const reach::AvoidSet& avoid_set() const { return avoid_; }
+  const reach::AvoidSetModel& avoid_set() const { return *avoid_; }
   const SafetyParams& params() const { return params_; }
 
  private:
@@ -175,7 +181,7 @@ class SafetyController {
                                 const Eigen::Vector2d& own_velocity) const;
 
   SafetyParams params_;
-  reach::AvoidSet avoid_;
+  std::shared_ptr<const reach::AvoidSetModel> avoid_;
   std::vector<Entry> tracks_;
   std::map<double, std::shared_ptr<const reach::GuardedSet>> cache_;
   std::int64_t frozen_ = -1;
