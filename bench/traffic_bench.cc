@@ -95,7 +95,8 @@ BENCHMARK(BM_OpenSkyReader);
 
 // The whole path to common records (what encounter and adsb_dump use).
 void BM_DecodeTraffic(benchmark::State& state) {
-  const auto format = static_cast<ht::Format>(state.range(0));
+  constexpr ht::Format kFormats[] = {ht::Format::kGdl90, ht::Format::kMavlink, ht::Format::kOpenSky};
+  const ht::Format format = kFormats[state.range(0)];
   const auto& bytes = Bytes(format);
   std::size_t reports = 0;
   for (auto _ : state) {
@@ -105,8 +106,7 @@ void BM_DecodeTraffic(benchmark::State& state) {
   state.SetLabel(ht::FormatName(format));
   Finish(state, bytes.size(), reports);
 }
-BENCHMARK(BM_DecodeTraffic)->Arg(static_cast<int>(ht::Format::kGdl90))->Arg(static_cast<int>(ht::Format::kMavlink))
-    ->Arg(static_cast<int>(ht::Format::kOpenSky));
+BENCHMARK(BM_DecodeTraffic)->Arg(0)->Arg(1)->Arg(2);  // gdl90, mavlink, opensky
 
 // Baselines: a checksum pass over the bytes (each decoder checks every frame byte once) ...
 void BM_BaselineGdl90Crc(benchmark::State& state) {

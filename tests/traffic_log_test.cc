@@ -3,10 +3,13 @@
 // ADS-B link model at zero latency and noise is the track itself.
 #include <heliguard/dynamics/adsb_link.h>
 #include <heliguard/traffic/traffic_log.h>
+#include <heliguard/traffic/wire_format.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -233,6 +236,81 @@ TEST(TrafficLogTest, ReplayThroughTheLinkAtZeroLatencyAndNoiseIsTheTrack) {
       EXPECT_EQ(r.position_ned, track.samples()[i / 2].position_ned);
     }
     EXPECT_EQ(r.address, 0xC0FFEEu);
+  }
+}
+
+// A format of a program's own, plugged in with one registration: "tsv" lines of
+// "time<TAB>address<TAB>latitude<TAB>longitude<TAB>altitude", read and written through the
+// same DecodeTraffic, EncodeTraffic, FormatFromPath and ParseFormat as the shipped ones.
+class TsvDecoder final : public StreamDecoder {
+ public:
+  void Feed(std::span<const std::uint8_t> bytes) override { text_.append(bytes.begin(), bytes.end()); }
+  void Finish() override {}
+  void TakeRecords(std::vector<TrafficRecord>& out) override {
+    std::istringstream in(text_);
+    for (std::string line; std::getline(in, line);) {
+      TrafficRecord r;
+      double t = 0.0, alt = 0.0;
+      if (std::sscanf(line.c_str(), "%lf\t%x\t%lf\t%lf\t%lf", &t, &r.address, &r.latitude_deg, &r.longitude_deg,
+                      &alt) != 5) {
+        skipped_.Add(SkipReason::kBadSyntax);
+        continue;
+      }
+      r.time_s = t;
+      r.altitude_m = alt;
+      out.push_back(r);
+      ++decoded_;
+    }
+    text_.clear();
+  }
+  long decoded() const override { return decoded_; }
+  SkipCounts skipped() const override { return skipped_; }
+
+ private:
+  std::string text_;
+  long decoded_ = 0;
+  SkipCounts skipped_;
+};
+
+class TsvEncoder final : public StreamEncoder {
+ public:
+  void Append(const TrafficRecord& r, std::vector<std::uint8_t>& out) override {
+    char line[160];
+    const int n = std::snprintf(line, sizeof line, "%.3f\t%06X\t%.7f\t%.7f\t%.2f\n", *r.time_s, r.address,
+                                r.latitude_deg, r.longitude_deg, r.altitude_m.value_or(0.0));
+    out.insert(out.end(), line, line + n);
+  }
+};
+
+TEST(TrafficLogTest, AProgramsOwnFormatPlugsIn) {
+  RegisterWireFormat({"tsv", {".tsv"}, [] { return std::make_unique<TsvDecoder>(); },
+                      [] { return std::make_unique<TsvEncoder>(); }});
+  const Format tsv = ParseFormat("tsv");
+  EXPECT_EQ(FormatFromPath("recording.TSV"), tsv);
+  TrafficRecord r;
+  r.time_s = 100.5;
+  r.address = 0xABC123;
+  r.latitude_deg = 48.1234567;
+  r.longitude_deg = 11.7654321;
+  r.altitude_m = 450.25;
+  std::vector<std::uint8_t> bytes = EncodeTraffic({r, r}, tsv);
+  const std::string garbage = "not a row\n";
+  bytes.insert(bytes.end(), garbage.begin(), garbage.end());
+  const TrafficLog log = DecodeTraffic(bytes, tsv);
+  EXPECT_EQ(log.format, tsv);
+  ASSERT_EQ(log.records.size(), 2u);
+  EXPECT_EQ(log.records[1].address, 0xABC123u);
+  EXPECT_EQ(log.records[1].latitude_deg, 48.1234567);
+  EXPECT_EQ(log.skipped[SkipReason::kBadSyntax], 1);
+  EXPECT_STREQ(FormatName(tsv), "tsv");
+  // Registered once; the error for an unknown one lists every format, this one included.
+  EXPECT_THROW(RegisterWireFormat({"tsv", {}, [] { return std::make_unique<TsvDecoder>(); }, {}}),
+               std::invalid_argument);
+  try {
+    ParseFormat("asterix");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gdl90, mavlink, opensky or tsv"), std::string::npos) << e.what();
   }
 }
 

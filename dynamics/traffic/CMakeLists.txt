@@ -12,6 +12,10 @@ heliguard_library(traffic
   SOURCES
     src/common.cc
     src/gdl90.cc
+    src/gdl90_format.cc
+    src/mavlink_format.cc
+    src/opensky_format.cc
+    src/wire_formats.cc
     src/geodesy.cc
     src/mavlink.cc
     src/opensky.cc

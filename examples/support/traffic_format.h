@@ -3,6 +3,7 @@
 
 #include <heliguard/traffic/record.h>
 #include <heliguard/traffic/traffic_log.h>
+#include <heliguard/traffic/wire_format.h>
 
 #include <string>
 
@@ -15,8 +16,9 @@ namespace heliguard::examples {
 inline traffic::Format ChooseFormat(const std::string& name, const std::string& path) {
   if (!name.empty()) return traffic::ParseFormat(name);
   if (const auto guessed = traffic::FormatFromPath(path)) return *guessed;
-  throw UsageError("cannot tell the format of " + path +
-                   " from its name (.gdl90, .tlog or .csv): give --format gdl90|mavlink|opensky");
+  std::string names;
+  for (const std::string& n : traffic::WireFormatNames()) names += (names.empty() ? "" : "|") + n;
+  throw UsageError("cannot tell the format of " + path + " from its name: give --format " + names);
 }
 
 }  // namespace heliguard::examples

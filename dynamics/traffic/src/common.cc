@@ -33,20 +33,4 @@ SkipCounts& SkipCounts::operator+=(const SkipCounts& other) {
   return *this;
 }
 
-const char* FormatName(Format f) {
-  switch (f) {
-    case Format::kGdl90: return "gdl90";
-    case Format::kMavlink: return "mavlink";
-    case Format::kOpenSky: return "opensky";
-  }
-  return "?";
-}
-
-Format ParseFormat(const std::string& name) {
-  for (Format f : {Format::kGdl90, Format::kMavlink, Format::kOpenSky}) {
-    if (name == FormatName(f)) return f;
-  }
-  throw std::invalid_argument("traffic format '" + name + "' is not known: must be gdl90, mavlink or opensky");
-}
-
 }  // namespace heliguard::traffic

@@ -4,15 +4,31 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace heliguard::traffic {
 
-/// The wire formats read here.
-enum class Format { kGdl90, kMavlink, kOpenSky };
+/// A wire format, by the name it is registered under (wire_format.h): the shipped ones are
+/// the constants below; a program may register more. Compared by name.
+class Format {
+ public:
+  static const Format kGdl90, kMavlink, kOpenSky;
+  /// `name` must outlive the Format (a literal, or a registered format's name).
+  constexpr explicit Format(std::string_view name) : name_(name) {}
+  constexpr std::string_view name() const { return name_; }
+  friend constexpr bool operator==(const Format& a, const Format& b) { return a.name_ == b.name_; }
 
-/// "gdl90", "mavlink", "opensky".
+ private:
+  std::string_view name_;
+};
+inline constexpr Format Format::kGdl90{"gdl90"};
+inline constexpr Format Format::kMavlink{"mavlink"};
+inline constexpr Format Format::kOpenSky{"opensky"};
+
+/// The format's name, NUL-terminated ("gdl90", "mavlink", "opensky", or a registered one's).
 const char* FormatName(Format f);
-/// Parses a FormatName(); throws std::invalid_argument naming the text and the choices.
+/// The registered format of that name; throws std::invalid_argument naming the text and the
+/// choices.
 Format ParseFormat(const std::string& name);
 
 /// A decoded position report of one aircraft, SI units and degrees. Optional fields are empty

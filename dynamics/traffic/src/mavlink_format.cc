@@ -1,0 +1,76 @@
+// MAVLink 2 ADSB_VEHICLE as a wire format: the decoder's vehicles, and an encoder that writes a
+// telemetry log (.tlog: UNIX time in microseconds before each frame).
+#include <heliguard/traffic/mavlink.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "record_decoder.h"
+#include "wire_formats.h"
+
+namespace heliguard::traffic {
+namespace {
+
+std::int32_t Scaled(double value, double scale, const char* field) {
+  const double v = std::round(value * scale);
+  if (!(v >= -2147483648.0 && v <= 2147483647.0)) throw std::invalid_argument(std::string(field) + " does not fit");
+  return static_cast<std::int32_t>(v);
+}
+
+class MavlinkEncoder final : public StreamEncoder {
+ public:
+  void Append(const TrafficRecord& r, std::vector<std::uint8_t>& out) override {
+    if (!(*r.time_s >= 946684800.0 && *r.time_s < 4102444800.0)) {
+      throw std::invalid_argument("time_s is not a UNIX time in 2000..2099, as a telemetry log needs");
+    }
+    mavlink::AdsbVehicle v;
+    v.icao_address = r.address;
+    v.lat_e7 = Scaled(r.latitude_deg, 1e7, "latitude_deg");
+    v.lon_e7 = Scaled(r.longitude_deg, 1e7, "longitude_deg");
+    v.flags = mavlink::kValidCoords;
+    if (r.altitude_m) {
+      v.altitude_mm = Scaled(*r.altitude_m, 1e3, "altitude_m");
+      v.flags |= mavlink::kValidAltitude;
+    }
+    if (r.track_deg) {
+      if (!(*r.track_deg >= 0.0 && *r.track_deg <= 360.0)) throw std::invalid_argument("track_deg is not in [0, 360]");
+      v.heading_cdeg = static_cast<std::uint16_t>(static_cast<int>(std::round(*r.track_deg * 100.0)) % 36000);
+      v.flags |= mavlink::kValidHeading;
+    }
+    if (r.ground_speed_mps) {
+      const double cms = std::round(*r.ground_speed_mps * 100.0);
+      if (!(cms >= 0.0 && cms <= 65535.0)) throw std::invalid_argument("ground_speed_mps does not fit");
+      v.hor_velocity_cms = static_cast<std::uint16_t>(cms);
+      v.flags |= mavlink::kValidVelocity;
+    }
+    if (r.vertical_rate_mps) {
+      const double cms = std::round(*r.vertical_rate_mps * 100.0);
+      if (!(cms >= -32768.0 && cms <= 32767.0)) throw std::invalid_argument("vertical_rate_mps does not fit");
+      v.ver_velocity_cms = static_cast<std::int16_t>(cms);
+      v.flags |= mavlink::kVerticalVelocityValid;
+    }
+    if (!r.callsign.empty()) {
+      v.callsign = r.callsign;
+      v.flags |= mavlink::kValidCallsign;
+    }
+    v.altitude_type = 1;  // geometric
+    v.sequence = sequence_++;
+    v.system_id = 1;
+    v.component_id = 156;  // MAV_COMP_ID_ADSB
+    mavlink::AppendTlog(out, static_cast<std::uint64_t>(std::llround(*r.time_s * 1e6)), mavlink::EncodeAdsbVehicle(v));
+  }
+
+ private:
+  std::uint8_t sequence_ = 0;
+};
+
+}  // namespace
+
+WireFormat MavlinkFormat() {
+  return {"mavlink", {".tlog", ".mavlink"},
+          [] { return std::make_unique<RecordDecoder<mavlink::Decoder, &mavlink::Decoder::TakeVehicles>>(); },
+          [] { return std::make_unique<MavlinkEncoder>(); }};
+}
+
+}  // namespace heliguard::traffic
