@@ -130,6 +130,82 @@ Simulator::Simulator(HybridAutomaton automaton, SimulatorOptions options)
   recent_jumps_.assign(static_cast<std::size_t>(options_.zeno_max_jumps) + 1, -kInf);
 }
 
+Simulator::Simulator(const Simulator& o)
+    : automaton_(o.automaton_),
+      options_(o.options_),
+      state_(o.state_),
+      initialized_(o.initialized_),
+      h_(o.h_),
+      step_t0_(o.step_t0_),
+      step_t1_(o.step_t1_),
+      periodic_(o.periodic_),
+      scheduled_(o.scheduled_),
+      guard_prev_(o.guard_prev_),
+      guard_armed_(o.guard_armed_),
+      guard_end_(o.guard_end_),
+      invariant_prev_(o.invariant_prev_),
+      level_pending_(o.level_pending_),
+      target_of_(o.target_of_),
+      candidates_(o.candidates_),
+      discrete_scratch_(o.discrete_scratch_),
+      recent_jumps_(o.recent_jumps_),
+      recent_next_(o.recent_next_),
+      trajectory_(o.trajectory_),
+      events_(o.events_),
+      accepted_steps_(o.accepted_steps_),
+      rejected_steps_(o.rejected_steps_),
+      guard_evaluations_(o.guard_evaluations_) {
+  candidates_.reserve(o.candidates_.capacity());
+  for (ModeId id = 0; id < o.modes_.size(); ++id) {
+    modes_.push_back(std::make_unique<ModeData>(*o.modes_[id]));
+    modes_.back()->mode = &automaton_.mode(id);
+  }
+}
+
+void Simulator::Rebind(HybridAutomaton automaton, std::vector<ModeAwareUpdate> periodic) {
+  automaton.Validate();
+  if (automaton.mode_count() != automaton_.mode_count() ||
+      automaton.transitions().size() != automaton_.transitions().size()) {
+    throw SpecificationError("Simulator::Rebind: the automaton has " + std::to_string(automaton.mode_count()) +
+                             " modes and " + std::to_string(automaton.transitions().size()) +
+                             " transitions, the run's has " + std::to_string(automaton_.mode_count()) + " and " +
+                             std::to_string(automaton_.transitions().size()));
+  }
+  for (ModeId id = 0; id < automaton.mode_count(); ++id) {
+    if (automaton.mode(id).name() != automaton_.mode(id).name() ||
+        automaton.mode(id).state_size() != automaton_.mode(id).state_size()) {
+      throw SpecificationError("Simulator::Rebind: mode " + std::to_string(id) + " is '" +
+                               std::string(automaton.mode(id).name()) + "', the run's is '" +
+                               std::string(automaton_.mode(id).name()) + "' (or their state sizes differ)");
+    }
+  }
+  for (std::size_t k = 0; k < automaton.transitions().size(); ++k) {
+    const Transition& a = automaton.transitions()[k];
+    const Transition& b = automaton_.transitions()[k];
+    if (a.name != b.name || a.source != b.source || a.target != b.target || a.kind != b.kind) {
+      throw SpecificationError("Simulator::Rebind: transition " + std::to_string(k) + " is '" + a.name +
+                               "', the run's is '" + b.name + "' (or their modes or kinds differ)");
+    }
+  }
+  if (periodic.size() != periodic_.size()) {
+    throw std::invalid_argument("Simulator::Rebind: " + std::to_string(periodic.size()) + " periodic updates, the run has " +
+                                std::to_string(periodic_.size()));
+  }
+  for (std::size_t i = 0; i < periodic.size(); ++i) {
+    if (!periodic[i]) throw std::invalid_argument("Simulator::Rebind: periodic update " + std::to_string(i) + " is empty");
+  }
+  automaton_ = std::move(automaton);
+  for (ModeId id = 0; id < modes_.size(); ++id) modes_[id]->mode = &automaton_.mode(id);
+  for (std::size_t i = 0; i < periodic.size(); ++i) periodic_[i].update = std::move(periodic[i]);
+  scheduled_.clear();
+}
+
+std::vector<double> Simulator::PendingEventTimes() const {
+  std::vector<double> times;
+  for (const auto& [t, input] : scheduled_) times.push_back(t);
+  return times;
+}
+
 Simulator::~Simulator() = default;
 Simulator::Simulator(Simulator&&) noexcept = default;
 Simulator& Simulator::operator=(Simulator&&) noexcept = default;

@@ -22,10 +22,8 @@ double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, con
 std::unique_ptr<HybridController> Build(const Scenario& sc, const RunOptions& options) {
   HybridParams hp = sc.hybrid;
   hp.record_steps = options.sample_period == 0.0;
-  auto hc = std::make_unique<HybridController>(hp, sc.waypoint_ned,
-                                               std::make_shared<dynamics::ConstantWind>(sc.wind_ned));
-  if (options.setup) options.setup(*hc);
-  return hc;
+  return std::make_unique<HybridController>(hp, sc.waypoint_ned, std::make_shared<dynamics::ConstantWind>(sc.wind_ned),
+                                            options.setup);
 }
 
 void Measure(EncounterResult& r, double t, const Eigen::Vector3d& p, const std::vector<IntruderTruth>& truth) {

@@ -63,7 +63,7 @@ void HybridParams::Validate() const {
 }
 
 HybridController::HybridController(const HybridParams& params, const Eigen::Vector3d& waypoint_ned,
-                                   std::shared_ptr<const dynamics::WindModel> wind)
+                                   std::shared_ptr<const dynamics::WindModel> wind, ControllerSetup setup)
     : params_((params.Validate(), params)),
       waypoint_(waypoint_ned),
       wind_(std::move(wind)),
@@ -164,6 +164,8 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
                             : "safety off: past the closest approach, range above its value at activation"});
   };
   automaton_.AddTransition(clear);
+  setup_ = std::move(setup);
+  if (setup_) setup_(*this);
 }
 
 void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector& d) {
@@ -280,55 +282,97 @@ void HybridController::Tick(double t, automaton::ModeId mode, const automaton::V
   }
 }
 
-void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
-  ha::SimulatorOptions options;
-  options.integrator = ha::SimulatorOptions::Integrator::kRk4;
-  options.rk4_step = params_.step;
-  options.record_steps = params_.record_steps;
+ha::HybridAutomaton HybridController::BuildAutomaton() {
   ha::HybridAutomaton automaton = automaton_;
   for (const ha::Transition& tr : user_transitions_) automaton.AddTransition(WithModeSemantics(tr));
-  sim_ = std::make_unique<ha::Simulator>(std::move(automaton), options);
-  controller_.Reset(x0);
-  ha::Vector d = ha::Vector::Zero(kDiscreteSize + static_cast<Eigen::Index>(user_discrete_.size()));
-  d[kIntruder] = -1.0;
-  for (std::size_t i = 0; i < user_discrete_.size(); ++i) d[kDiscreteSize + static_cast<Eigen::Index>(i)] = user_discrete_[i].second;
-  sim_->AddPeriodicUpdate("tracks", params_.track_check_period, t0,
-                          [this](double t, const ha::Vector& x, ha::Vector& dv) {
-                            dropped_.clear();
-                            safety_.DropStale(t, dropped_);
-                            safety_.Maintain(t, Velocity2(x), PutOffAt(x, dv));
-                            for (std::uint32_t a : dropped_) {
-                              char text[96];
-                              std::snprintf(text, sizeof text, "track %06X dropped: no report for %.1f s", a,
-                                            params_.safety.track.stale_after);
-                              log_.push_back({t, text});
-                            }
-                          });
+  return automaton;
+}
+
+std::vector<ha::ModeAwareUpdate> HybridController::PeriodicUpdates() {
+  std::vector<ha::ModeAwareUpdate> updates;
+  updates.push_back([this](double t, ha::ModeId, const ha::Vector& x, ha::Vector& dv) {
+    dropped_.clear();
+    safety_.DropStale(t, dropped_);
+    safety_.Maintain(t, Velocity2(x), PutOffAt(x, dv));
+    for (std::uint32_t a : dropped_) {
+      char text[96];
+      std::snprintf(text, sizeof text, "track %06X dropped: no report for %.1f s", a, params_.safety.track.stale_after);
+      log_.push_back({t, text});
+    }
+  });
   // e_k = phi e_{k-1} + sigma sqrt(1 - phi^2) n_k keeps the variance sigma^2 at every fix.
   const double phi = params_.gps_correlation_time > 0.0
                          ? std::exp(-1.0 / (params_.gps_rate * params_.gps_correlation_time))
                          : 0.0;
-  gps_started_ = false;
-  sim_->AddPeriodicUpdate("gps", 1.0 / params_.gps_rate, t0, [this, phi](double, const ha::Vector&, ha::Vector& dv) {
+  updates.push_back([this, phi](double, ha::ModeId, const ha::Vector&, ha::Vector& dv) {
     const double keep = gps_started_ ? phi : 0.0;
     const double fresh = params_.gps_sigma * std::sqrt(1.0 - keep * keep);
     dv[kGpsError] = keep * dv[kGpsError] + fresh * gps_noise_.Next();
     dv[kGpsError + 1] = keep * dv[kGpsError + 1] + fresh * gps_noise_.Next();
     gps_started_ = true;
   });
-  sim_->AddPeriodicUpdate("controller", controller_.period(), t0,
-                          [this](double t, ha::ModeId mode, const ha::Vector& x, ha::Vector& dv) {
-                            Tick(t, mode, x, dv);
-                          });
+  updates.push_back([this](double t, ha::ModeId mode, const ha::Vector& x, ha::Vector& dv) { Tick(t, mode, x, dv); });
+  return updates;
+}
+
+void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
+  ha::SimulatorOptions options;
+  options.integrator = ha::SimulatorOptions::Integrator::kRk4;
+  options.rk4_step = params_.step;
+  options.record_steps = params_.record_steps;
+  sim_ = std::make_unique<ha::Simulator>(BuildAutomaton(), options);
+  controller_.Reset(x0);
+  ha::Vector d = ha::Vector::Zero(kDiscreteSize + static_cast<Eigen::Index>(user_discrete_.size()));
+  d[kIntruder] = -1.0;
+  for (std::size_t i = 0; i < user_discrete_.size(); ++i) d[kDiscreteSize + static_cast<Eigen::Index>(i)] = user_discrete_[i].second;
+  gps_started_ = false;
+  std::vector<ha::ModeAwareUpdate> updates = PeriodicUpdates();
+  // In this order: PeriodicUpdates() and Rebind() in Clone() rely on it.
+  sim_->AddPeriodicUpdate("tracks", params_.track_check_period, t0, std::move(updates[0]));
+  sim_->AddPeriodicUpdate("gps", 1.0 / params_.gps_rate, t0, std::move(updates[1]));
+  sim_->AddPeriodicUpdate("controller", controller_.period(), t0, std::move(updates[2]));
   sim_->Initialize("position", t0, x0, d);
 }
 
 void HybridController::Deliver(const dynamics::AdsbReport& report) {
   if (!sim_) throw std::logic_error("HybridController::Deliver: call Start() first");
-  sim_->ScheduleEvent("adsb", report.time_of_receipt,
-                      [this, report](double, const ha::Vector& x, ha::Vector& dv) {
-                        safety_.OnReport(report, Velocity2(x), PutOffAt(x, dv));
+  deliveries_.push_back({report, false});
+  Schedule(deliveries_.size() - 1);
+}
+
+void HybridController::Schedule(std::size_t i) {
+  sim_->ScheduleEvent("adsb", deliveries_[i].report.time_of_receipt,
+                      [this, i](double, const ha::Vector& x, ha::Vector& dv) {
+                        deliveries_[i].done = true;
+                        safety_.OnReport(deliveries_[i].report, Velocity2(x), PutOffAt(x, dv));
                       });
+}
+
+std::unique_ptr<HybridController> HybridController::Clone() const {
+  if (!sim_) throw std::logic_error("HybridController::Clone: call Start() first");
+  auto c = std::make_unique<HybridController>(params_, waypoint_, wind_, setup_);
+  if (!setup_) {
+    for (ha::ModeId id = 2; id < automaton_.mode_count(); ++id) {
+      c->AddMode(std::string(automaton_.mode(id).name()), laws_[id], hooks_[id]);
+    }
+    c->user_transitions_ = user_transitions_;
+    c->user_discrete_ = user_discrete_;
+  }
+  c->controller_ = controller_;
+  c->safety_ = safety_;
+  c->gps_noise_ = gps_noise_;
+  c->telemetry_ = telemetry_;
+  c->log_ = log_;
+  c->activations_ = activations_;
+  c->ticks_ = ticks_;
+  c->gps_started_ = gps_started_;
+  c->sim_ = std::make_unique<ha::Simulator>(*sim_);
+  c->sim_->Rebind(c->BuildAutomaton(), c->PeriodicUpdates());
+  c->deliveries_ = deliveries_;
+  for (std::size_t i = 0; i < deliveries_.size(); ++i) {
+    if (!deliveries_[i].done) c->Schedule(i);
+  }
+  return c;
 }
 
 void HybridController::ReserveUntil(double t) {

@@ -135,6 +135,21 @@ class Simulator {
   ~Simulator();
   Simulator(Simulator&&) noexcept;
   Simulator& operator=(Simulator&&) noexcept;
+  /// A copy of the run at this instant: both continue identically. The copy shares the
+  /// automaton's modes and the inputs' functions; when those refer to an object of the caller's
+  /// (a controller whose state they change), copy that object too and Rebind() the copy to it.
+  Simulator(const Simulator& other);
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// Replaces the automaton and the periodic inputs' functions with equivalents bound to other
+  /// objects, keeping the run (mode, time, state, input counts, trajectory, events): the
+  /// automaton must have the same modes (names and sizes) and transitions (names, ends), in the
+  /// same order, and `periodic` one update per periodic input, in the order they were added.
+  /// Scheduled events are dropped (their functions are bound too): schedule them again.
+  /// Throws SpecificationError or std::invalid_argument, leaving the simulator as it was.
+  void Rebind(HybridAutomaton automaton, std::vector<ModeAwareUpdate> periodic);
+  /// The times of the scheduled events not yet applied, in the order they will be.
+  std::vector<double> PendingEventTimes() const;
 
   /// Starts a run in mode `mode` at time `t0` (s). Throws UnknownModeError,
   /// StateSizeMismatchError (x0 of the wrong size) or InvariantViolationError (x0 outside the

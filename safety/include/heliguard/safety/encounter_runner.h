@@ -11,11 +11,6 @@
 
 namespace heliguard::safety {
 
-/// Adds a user's modes, transitions and discrete slots to a controller before it starts
-/// (HybridController::AddMode, AddTransition, AddDiscrete). The runner calls it for every
-/// controller it builds, the baseline's included: the same vehicle flies both.
-using ControllerSetup = std::function<void(HybridController&)>;
-
 /// When the mission is also flown alone, for the baseline flight time.
 enum class Baseline {
   kNone,
@@ -33,6 +28,8 @@ struct RunOptions {
   /// With sample_period > 0: end the run early once nothing can happen any more (see
   /// RunEncounter), and end a baseline at its arrival.
   bool stop_early = false;
+  /// The user's modes (ControllerSetup), for every controller the run builds, the baseline's
+  /// included: the same vehicle flies both.
   ControllerSetup setup{};
 
   /// Throws std::invalid_argument naming a field out of range.

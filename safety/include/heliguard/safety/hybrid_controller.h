@@ -77,6 +77,13 @@ struct LogEntry {
   std::string text;
 };
 
+class HybridController;
+/// Adds a user's modes, transitions and discrete slots to a controller before it starts
+/// (HybridController::AddMode, AddTransition, AddDiscrete). Given to the constructor, it is run
+/// there and again for every Clone(), so its closures may refer to the controller they are
+/// given; the encounter runner calls it for every controller it builds.
+using ControllerSetup = std::function<void(HybridController&)>;
+
 /// Position and safety modes share one flow, the 6-DOF plant with the held motor speeds; what
 /// differs is the control law the 500 Hz controller update applies in each:
 ///   position: the DSC waypoint controller;
@@ -133,7 +140,7 @@ class HybridController {
   };
 
   HybridController(const HybridParams& params, const Eigen::Vector3d& waypoint_ned,
-                   std::shared_ptr<const dynamics::WindModel> wind = nullptr);
+                   std::shared_ptr<const dynamics::WindModel> wind = nullptr, ControllerSetup setup = {});
   // Its modes and transitions refer back to it: it stays where it was built.
   HybridController(const HybridController&) = delete;
   HybridController& operator=(const HybridController&) = delete;
@@ -156,6 +163,13 @@ class HybridController {
   void Start(const dynamics::QuadrotorState& x0, double t0 = 0.0);
   /// Delivers an ADS-B report at its time of receipt (after Start(), not in the past).
   void Deliver(const dynamics::AdsbReport& report);
+  /// A copy of the run at this instant (after Start()): the simulator's state, the flight and
+  /// safety controllers' (integrators, filters, tracks, sets), the GPS noise generator, the
+  /// reports still to come, the logs. The copy and this one then continue identically. The
+  /// user's modes come from the constructor's set-up, run again for the copy; modes and
+  /// transitions added without one are copied as they are, so their closures must not refer
+  /// to this controller.
+  std::unique_ptr<HybridController> Clone() const;
   void AdvanceTo(double t);
   /// Makes room in the trajectory for a run up to time `t` (s), so that AdvanceTo(t) does not
   /// reallocate as it records (after Start()).
@@ -176,6 +190,13 @@ class HybridController {
  private:
   void Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& discrete);
   PutOff PutOffAt(const automaton::Vector& x, const automaton::Vector& d) const;
+  // The automaton the simulator runs: the built-in modes and transitions, the user's, and
+  // the user's transitions wrapped by WithModeSemantics.
+  automaton::HybridAutomaton BuildAutomaton();
+  // The tracks check, the GPS fix and the controller tick, in the order Start() adds them.
+  std::vector<automaton::ModeAwareUpdate> PeriodicUpdates();
+  // Schedules deliveries_[i] at its time of receipt.
+  void Schedule(std::size_t i);
   // A user's transition with the semantics of the modes it leaves and enters (class comment).
   automaton::Transition WithModeSemantics(automaton::Transition transition);
   // The reset into safety mode (from "conflict" or "retarget"): theta*, range, intruder, altitude.
@@ -198,6 +219,12 @@ class HybridController {
   std::vector<LogEntry> log_;
   std::vector<ActivationRecord> activations_;
   std::vector<std::uint32_t> dropped_;
+  struct Delivery {
+    dynamics::AdsbReport report;
+    bool done = false;  // processed by the simulator
+  };
+  std::vector<Delivery> deliveries_;
+  ControllerSetup setup_;
   long ticks_ = 0;
   bool gps_started_ = false;  // the first fix draws the error from its stationary distribution
   automaton::ModeId safety_mode_ = 0;
