@@ -508,6 +508,30 @@ TEST(SimulatorTest, LevelGuardFiresWhenItsModeIsEnteredWithTheConditionHolding) 
   }
 }
 
+TEST(SimulatorTest, TheEventLogNamesJumpsAndScheduledInputsInTheirOrder) {
+  Simulator sim(ThreatAutomaton(true), Tight(Integrator::kRk4));
+  sim.AddPeriodicUpdate("tick", 0.5, 0.0, [](double, const Vector&, Vector&) {});  // not logged
+  sim.Initialize("cruise", 0.0, Vector{{0.0}}, Vector{{0.0}});
+  sim.ScheduleEvent("report", 1.0, [](double, const Vector&, Vector& d) { d[0] = 1.0; });
+  sim.AdvanceTo(3.0);
+  ASSERT_EQ(sim.inputs().size(), 1u);
+  EXPECT_EQ(sim.inputs().name(0), "report");
+  EXPECT_EQ(sim.automaton().mode(sim.inputs().mode(0)).name(), "cruise");
+  EXPECT_EQ(sim.TransitionName(0), "threat");
+  std::ostringstream csv;
+  sim.WriteEventsCsv(csv);
+  std::istringstream lines(csv.str());
+  std::vector<std::string> kinds;
+  for (std::string line; std::getline(lines, line);) kinds.push_back(line.substr(0, line.find(',', line.find(',') + 1)));
+  // The report, then the jump it caused at the same time, then the hand-back and the level guard.
+  ASSERT_EQ(kinds.size(), 5u);
+  EXPECT_EQ(kinds[0], "t_s,kind");
+  EXPECT_EQ(kinds[1], "1,input");
+  EXPECT_EQ(kinds[2], "1,jump");
+  EXPECT_NE(csv.str().find(",input,report,cruise,cruise,"), std::string::npos) << csv.str();
+  EXPECT_NE(csv.str().find(",jump,give_up,avoid,cruise,"), std::string::npos) << csv.str();
+}
+
 TEST(SimulatorTest, LevelGuardHoldingAtTheStartFiresAtTheStartTime) {
   Simulator sim(ThreatAutomaton(true), Tight(Integrator::kDormandPrince));
   sim.Initialize("cruise", 0.25, Vector{{0.0}}, Vector{{1.0}});
@@ -578,8 +602,8 @@ TEST(SimulatorTest, SameInputsSameBits) {
   const std::string a = BallRunCsv(), b = BallRunCsv();
   EXPECT_EQ(a, b);
   EXPECT_NE(a.find("t_s,mode,kind,x0,x1\n"), std::string::npos);
-  EXPECT_NE(a.find("t_s,transition,from,to,pre_state,post_state\n"), std::string::npos);
-  EXPECT_NE(a.find(",bounce,flight,flight,"), std::string::npos);
+  EXPECT_NE(a.find("t_s,kind,name,from,to,pre_state,post_state\n"), std::string::npos);
+  EXPECT_NE(a.find(",jump,bounce,flight,flight,"), std::string::npos);
 }
 
 }  // namespace

@@ -84,6 +84,18 @@ void EventLog::Clear() {
   post_.Clear();
 }
 
+void InputLog::Append(double t, std::string name, ModeId mode, const Vector& x) {
+  time_.push_back(t);
+  name_.push_back(std::move(name));
+  states_.Append(t, mode, PointKind::kInput, x);
+}
+
+void InputLog::Clear() {
+  time_.clear();
+  name_.clear();
+  states_.Clear();
+}
+
 // ---- Simulator ----------------------------------------------------------------------------
 
 struct Simulator::ModeData {
@@ -152,6 +164,8 @@ Simulator::Simulator(const Simulator& o)
       recent_next_(o.recent_next_),
       trajectory_(o.trajectory_),
       events_(o.events_),
+      inputs_(o.inputs_),
+      log_order_(o.log_order_),
       accepted_steps_(o.accepted_steps_),
       rejected_steps_(o.rejected_steps_),
       guard_evaluations_(o.guard_evaluations_) {
@@ -237,6 +251,8 @@ void Simulator::Initialize(std::string_view mode_name, double t0, const Vector& 
   discrete_scratch_ = discrete;
   trajectory_.Clear();
   events_.Clear();
+  inputs_.Clear();
+  log_order_.clear();
   scheduled_.clear();
   std::fill(recent_jumps_.begin(), recent_jumps_.end(), -kInf);
   recent_next_ = 0;
@@ -343,6 +359,8 @@ void Simulator::ProcessInputsAt(double t) {
   while (!scheduled_.empty() && scheduled_.begin()->first <= t) {
     auto node = scheduled_.extract(scheduled_.begin());
     node.mapped().update(t, state_.mode, state_.x, state_.discrete);
+    inputs_.Append(t, std::move(node.mapped().name), state_.mode, state_.x);
+    log_order_.emplace_back(true, inputs_.size() - 1);
     any = true;
   }
   if (!any) return;
@@ -722,6 +740,7 @@ void Simulator::Fire(std::size_t k, double t, const Vector& x_pre) {
   }
   trajectory_.Append(t, from, PointKind::kPreJump, x_pre);
   events_.Append(t, k, from, to, x_pre, target.x_post);
+  log_order_.emplace_back(false, events_.size() - 1);
   state_.mode = to;
   state_.time = t;
   state_.x = target.x_post;
@@ -798,14 +817,21 @@ void Simulator::WriteTrajectoryCsv(std::ostream& out) const {
 
 void Simulator::WriteEventsCsv(std::ostream& out) const {
   const auto precision = out.precision(17);
-  out << "t_s,transition,from,to,pre_state,post_state\n";
-  for (std::size_t e = 0; e < events_.size(); ++e) {
-    out << events_.time(e) << ',' << automaton_.transitions()[events_.transition(e)].name << ','
-        << automaton_.mode(events_.from(e)).name() << ',' << automaton_.mode(events_.to(e)).name()
-        << ',';
-    WriteState(out, events_.pre_state(e), ' ');
-    out << ',';
-    WriteState(out, events_.post_state(e), ' ');
+  out << "t_s,kind,name,from,to,pre_state,post_state\n";
+  for (const auto& [input, i] : log_order_) {
+    if (input) {
+      const std::string_view mode = automaton_.mode(inputs_.mode(i)).name();
+      out << inputs_.time(i) << ",input," << inputs_.name(i) << ',' << mode << ',' << mode << ',';
+      WriteState(out, inputs_.state(i), ' ');
+      out << ',';
+      WriteState(out, inputs_.state(i), ' ');
+    } else {
+      out << events_.time(i) << ",jump," << TransitionName(i) << ',' << automaton_.mode(events_.from(i)).name() << ','
+          << automaton_.mode(events_.to(i)).name() << ',';
+      WriteState(out, events_.pre_state(i), ' ');
+      out << ',';
+      WriteState(out, events_.post_state(i), ' ');
+    }
     out << '\n';
   }
   out.precision(precision);

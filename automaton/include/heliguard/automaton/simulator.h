@@ -106,6 +106,25 @@ class EventLog {
   Trajectory pre_, post_;  // reused for their flat storage
 };
 
+/// The scheduled (one-off) inputs as they were applied: time, name and the mode they found.
+/// Periodic inputs are not logged (a 500 Hz controller would swamp it).
+class InputLog {
+ public:
+  std::size_t size() const { return time_.size(); }
+  double time(std::size_t i) const { return time_[i]; }
+  const std::string& name(std::size_t i) const { return name_[i]; }
+  ModeId mode(std::size_t i) const { return states_.mode(i); }
+  Eigen::Map<const Vector> state(std::size_t i) const { return states_.state(i); }  ///< after the input
+
+  void Append(double t, std::string name, ModeId mode, const Vector& x);
+  void Clear();
+
+ private:
+  std::vector<double> time_;
+  std::vector<std::string> name_;
+  Trajectory states_;  // reused for its flat storage
+};
+
 /// Runs a HybridAutomaton (copied at construction; its modes are shared).
 ///
 /// Each AdvanceTo() integrates the current mode step by step. Steps never cross the time of a
@@ -182,13 +201,19 @@ class Simulator {
   /// Trajectory::Reserve on the run's trajectory.
   void ReserveTrajectory(std::size_t points, std::size_t dimension) { trajectory_.Reserve(points, dimension); }
   const EventLog& events() const { return events_; }
+  const InputLog& inputs() const { return inputs_; }
+  /// The name of the transition of jump `i` of events().
+  const std::string& TransitionName(std::size_t i) const { return automaton_.transitions()[events_.transition(i)].name; }
   long accepted_steps() const { return accepted_steps_; }
   long rejected_steps() const { return rejected_steps_; }
   long guard_evaluations() const { return guard_evaluations_; }
 
   /// CSV with header `t_s,mode,kind,x0,x1,...` (full precision, one row per trajectory point).
   void WriteTrajectoryCsv(std::ostream& out) const;
-  /// CSV with header `t_s,transition,from,to,pre_state,post_state`; states space-separated.
+  /// CSV with header `t_s,kind,name,from,to,pre_state,post_state`, in time order (a jump before
+  /// an input at the same time when the jump came first): kind "jump" with the transition's
+  /// name, or "input" with the scheduled input's name (from = to = the mode it found,
+  /// pre_state = post_state = the state then); states space-separated.
   void WriteEventsCsv(std::ostream& out) const;
 
  private:
@@ -262,6 +287,8 @@ class Simulator {
 
   Trajectory trajectory_;
   EventLog events_;
+  InputLog inputs_;
+  std::vector<std::pair<bool, std::size_t>> log_order_;  // (input?, index): jumps and inputs as they came
   long accepted_steps_ = 0;
   long rejected_steps_ = 0;
   long guard_evaluations_ = 0;
