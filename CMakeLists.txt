@@ -78,4 +78,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/heliguardConfigVers
 install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/heliguardConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/heliguardConfigVersion.cmake
+  cmake/heliguardGeographicLib.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/heliguard)

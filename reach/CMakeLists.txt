@@ -10,20 +10,14 @@ heliguard_library(reach
   DEPENDS
     Eigen3::Eigen)
 
-# CGAL is header-only apart from GMP and MPFR. In the build tree link its imported target; an
-# installed static heliguard_reach needs only the two shared libraries, found by name.
-target_link_libraries(heliguard_reach PRIVATE
-  $<BUILD_INTERFACE:CGAL::CGAL>
-  $<INSTALL_INTERFACE:gmp>
-  $<INSTALL_INTERFACE:mpfr>)
+# CGAL's imported target (GMP and MPFR through it); the installed package finds CGAL again.
+target_link_libraries(heliguard_reach PRIVATE CGAL::CGAL)
 
 # Ipopt through pkg-config (Debian's coinor-libipopt-dev), likewise private.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 target_sources(heliguard_reach PRIVATE src/ipopt_validation.cc)
-target_link_libraries(heliguard_reach PRIVATE
-  $<BUILD_INTERFACE:PkgConfig::IPOPT>
-  $<INSTALL_INTERFACE:ipopt>)
+target_link_libraries(heliguard_reach PRIVATE PkgConfig::IPOPT)
 
 # CGAL's arrangement iterators downcast from base face records (Arrangement_2_iterators.h), which
 # UBSan's vptr check reports inside CGAL's headers. Keep every other check on that file.

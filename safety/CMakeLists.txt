@@ -18,9 +18,7 @@ heliguard_library(safety
 
 # toml++ (Debian libtomlplusplus-dev) for scenario files, private to scenario_file.cc.
 find_package(tomlplusplus REQUIRED)
-target_link_libraries(heliguard_safety PRIVATE
-  $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>
-  $<INSTALL_INTERFACE:tomlplusplus>)
+target_link_libraries(heliguard_safety PRIVATE tomlplusplus::tomlplusplus)
 
 # nlohmann-json (header-only, Debian nlohmann-json3-dev) for table metadata; threads for tables.
 find_package(nlohmann_json REQUIRED)

@@ -2,11 +2,7 @@
 # ADSB_VEHICLE, OpenSky state vectors), WGS-84 to local NED, recorded tracks for replay.
 # Depends on heliguard::dynamics (RecordedTrack) and Eigen; GeographicLib is private to
 # src/geodesy.cc.
-find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/LocalCartesian.hpp)
-find_library(GEOGRAPHICLIB_LIBRARY NAMES Geographic GeographicLib)
-if(NOT GEOGRAPHICLIB_INCLUDE_DIR OR NOT GEOGRAPHICLIB_LIBRARY)
-  message(FATAL_ERROR "GeographicLib not found: install Debian's libgeographiclib-dev (make deps does)")
-endif()
+include(${PROJECT_SOURCE_DIR}/cmake/heliguardGeographicLib.cmake)
 
 heliguard_library(traffic
   SOURCES
@@ -23,8 +19,4 @@ heliguard_library(traffic
   DEPENDS
     heliguard::dynamics
     Eigen3::Eigen)
-target_include_directories(heliguard_traffic SYSTEM PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})
-# The installed static library needs the shared GeographicLib, found by name.
-target_link_libraries(heliguard_traffic PRIVATE
-  $<BUILD_INTERFACE:${GEOGRAPHICLIB_LIBRARY}>
-  $<INSTALL_INTERFACE:GeographicLib>)
+target_link_libraries(heliguard_traffic PRIVATE heliguard_deps::GeographicLib)
