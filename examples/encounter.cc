@@ -4,7 +4,7 @@
 //             [--seed N] [--traffic FILE [--format gdl90|mavlink|opensky] [--reference LAT,LON,H]
 //             [--traffic-start S] [--max-gap S]] [--out DIR]
 //
-// With no arguments it flies the paper's Fig. 6 (DESIGN.md); --scenario flies a file (see
+// With no arguments it flies the paper's Fig. 6 (hs::Fig6Scenario()); --scenario flies a file (see
 // examples/scenarios/ and safety/include/heliguard/safety/scenario_file.h); the other flags
 // override the scenario's values. With recorded traffic (--traffic, or the scenario's
 // [traffic] table) the file's aircraft replace the scenario's intruders: each flies its

@@ -73,7 +73,7 @@ struct CampaignParams {
   double gps_correlation_time = 60.0;
   /// s, the RK4 step of the 6-DOF plant: one per 500 Hz controller tick (the motor speeds are
   /// held over it anyway). Against 1 ms, the first 400 encounters' separations differ by at most
-  /// 24 um and their activations not at all; it is 1.3 times faster.
+  /// 24 um and their activations not at all.
   double step = 0.002;
   /// m/s: guarded sets are built for the relative speed rounded up to this (conservative: the
   /// boundary rises with speed); coarser than a single encounter's 0.5 m/s, because a

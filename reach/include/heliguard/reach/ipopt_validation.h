@@ -32,7 +32,9 @@ struct TranscriptionOptions {
 /// What Ipopt reported. A result whose `success` is false must not be used as a value.
 struct SolveReport {
   bool success = false;
-  std::string status;  ///< Ipopt's SolverReturn, e.g. "SUCCESS", "MAXITER_EXCEEDED"
+  /// Ipopt's ApplicationReturnStatus by name, e.g. "Solve_Succeeded",
+  /// "Maximum_Iterations_Exceeded"; "Initialize: <status>" if Ipopt could not start.
+  std::string status;
   int iterations = 0;
   double solve_time = 0.0;  ///< s, wall clock
 };

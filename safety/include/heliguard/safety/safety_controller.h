@@ -28,7 +28,7 @@ struct SafetyParams {
   double inflation = 5.0;          ///< position-uncertainty radius, m, >= 0
   /// Guarded sets are built for the relative speed rounded up to this step (m/s, > 0) and kept
   /// while the rounded speed does not change: K_h and the early-reaction lift grow with the
-  /// speed, so the rounding is conservative, and a steady encounter rebuilds (CGAL, ~2.4 ms)
+  /// speed, so the rounding is conservative, and a steady encounter rebuilds (a CGAL offset)
   /// only when the speed really changes.
   double speed_quantum = 0.5;
   /// Off: the paper's maneuver (a_max along theta*, nothing else). On: the maneuver also cancels
