@@ -31,6 +31,7 @@ if(HELIGUARD_FUZZ)
   # libFuzzer's main. Only the libraries the decoders need are built.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(common)
   add_subdirectory(dynamics)
   add_subdirectory(fuzz)
   return()

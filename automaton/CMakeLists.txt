@@ -6,4 +6,6 @@ heliguard_library(automaton
     src/hybrid_automaton.cc
     src/simulator.cc
   DEPENDS
-    Eigen3::Eigen)
+    Eigen3::Eigen
+  PRIVATE_DEPENDS
+    heliguard::common)

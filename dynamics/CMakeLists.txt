@@ -14,7 +14,9 @@ heliguard_library(dynamics
     src/sliding_mode.cc
     src/wind.cc
   DEPENDS
-    Eigen3::Eigen)
+    Eigen3::Eigen
+  PRIVATE_DEPENDS
+    heliguard::common)
 
 # The wire formats, in a folder of their own: they need GeographicLib, the plant does not.
 add_subdirectory(traffic)

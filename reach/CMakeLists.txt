@@ -8,7 +8,9 @@ heliguard_library(reach
     src/flat_polygon.cc
     src/guarded_set.cc
   DEPENDS
-    Eigen3::Eigen)
+    Eigen3::Eigen
+  PRIVATE_DEPENDS
+    heliguard::common)
 
 # CGAL's imported target (GMP and MPFR through it); the installed package finds CGAL again.
 target_link_libraries(heliguard_reach PRIVATE CGAL::CGAL)

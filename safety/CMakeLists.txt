@@ -14,7 +14,9 @@ heliguard_library(safety
   DEPENDS
     heliguard::automaton
     heliguard::dynamics
-    heliguard::reach)
+    heliguard::reach
+  PRIVATE_DEPENDS
+    heliguard::common)
 
 # toml++ (Debian libtomlplusplus-dev) for scenario files, private to scenario_file.cc.
 find_package(tomlplusplus REQUIRED)

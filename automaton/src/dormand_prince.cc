@@ -1,18 +1,15 @@
 // Validation of the Dormand-Prince options (kept out of the header template).
 #include <heliguard/automaton/dormand_prince.h>
 
+#include <heliguard/common/validate.h>
+
 #include <sstream>
 
 namespace heliguard::automaton {
 namespace {
 
 void Require(bool ok, const char* field, double value, const char* range) {
-  if (!ok) {
-    std::ostringstream msg;
-    msg << "DormandPrinceOptions." << field << " = " << value << " is out of range: must be "
-        << range;
-    throw std::invalid_argument(msg.str());
-  }
+  common::Require(ok, "DormandPrinceOptions", field, value, range);
 }
 
 }  // namespace

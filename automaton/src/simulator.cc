@@ -1,6 +1,8 @@
 // The hybrid simulator: stepping, event localization on dense output, jumps, discrete inputs.
 #include <heliguard/automaton/simulator.h>
 
+#include <heliguard/common/validate.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -15,11 +17,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void RequirePositive(bool ok, const char* field, double value) {
-  if (!ok) {
-    std::ostringstream msg;
-    msg << "SimulatorOptions." << field << " = " << value << " is out of range: must be > 0";
-    throw std::invalid_argument(msg.str());
-  }
+  common::Require(ok, "SimulatorOptions", field, value, "> 0");
 }
 
 std::string Num(double v) {

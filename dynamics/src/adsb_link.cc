@@ -4,17 +4,17 @@
 #include <cmath>
 #include <string>
 
-#include "validate.h"
+#include <heliguard/common/validate.h>
 
 namespace heliguard::dynamics {
 
 void AdsbLinkParams::Validate() const {
   constexpr const char* kWho = "AdsbLinkParams";
-  internal::RequirePositive(kWho, "report_rate", report_rate, "Hz");
-  internal::RequireNonNegative(kWho, "latency", latency, "s");
-  internal::RequireInRange(kWho, "drop_probability", drop_probability, "", 0.0, 1.0);
-  internal::RequireNonNegative(kWho, "position_sigma", position_sigma, "m");
-  internal::RequireFinite(kWho, "first_report_time", first_report_time, "s");
+  common::RequirePositive(kWho, "report_rate", report_rate, "Hz");
+  common::RequireNonNegative(kWho, "latency", latency, "s");
+  common::RequireInRange(kWho, "drop_probability", drop_probability, "", 0.0, 1.0);
+  common::RequireNonNegative(kWho, "position_sigma", position_sigma, "m");
+  common::RequireFinite(kWho, "first_report_time", first_report_time, "s");
 }
 
 AdsbLink::AdsbLink(const AdsbLinkParams& params, const AdsbIdentity& identity)
@@ -37,12 +37,12 @@ AdsbLink::AdsbLink(const AdsbLinkParams& params, const AdsbIdentity& identity)
 
 int AdsbLink::Poll(double t, const Intruder& truth, std::vector<AdsbReport>& out) {
   if (!std::isfinite(t)) {
-    throw std::invalid_argument("AdsbLink::Poll: t = " + internal::Format(t) + " s is not finite");
+    throw std::invalid_argument("AdsbLink::Poll: t = " + common::FormatNumber(t) + " s is not finite");
   }
   if (!(t >= last_poll_)) {
-    throw std::invalid_argument("AdsbLink::Poll: t = " + internal::Format(t) +
+    throw std::invalid_argument("AdsbLink::Poll: t = " + common::FormatNumber(t) +
                                 " s is before the previous poll at " +
-                                internal::Format(last_poll_) + " s");
+                                common::FormatNumber(last_poll_) + " s");
   }
   last_poll_ = t;
   int received = 0;

@@ -1,12 +1,12 @@
 // Composition of the flight-control stack.
 #include <heliguard/dynamics/flight_controller.h>
 
-#include "validate.h"
+#include <heliguard/common/validate.h>
 
 namespace heliguard::dynamics {
 
 void FlightControllerParams::Validate() const {
-  internal::RequirePositive("FlightControllerParams", "rate_hz", rate_hz, "Hz");
+  common::RequirePositive("FlightControllerParams", "rate_hz", rate_hz, "Hz");
   position.Validate();
   attitude.roll.Validate("AttitudeControllerGains.roll");
   attitude.pitch.Validate("AttitudeControllerGains.pitch");

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "validate.h"
+#include <heliguard/common/validate.h>
 
 namespace heliguard::dynamics {
 
@@ -14,16 +14,16 @@ ConstantVelocityIntruder::ConstantVelocityIntruder(const Eigen::Vector3d& positi
                                                    const Eigen::Vector3d& velocity_ned, double t0)
     : p0_(position_ned_at_t0), v_(velocity_ned), t0_(t0) {
   for (int i = 0; i < 3; ++i) {
-    internal::RequireFinite("ConstantVelocityIntruder", "position_ned", p0_[i], "m");
-    internal::RequireFinite("ConstantVelocityIntruder", "velocity_ned", v_[i], "m/s");
+    common::RequireFinite("ConstantVelocityIntruder", "position_ned", p0_[i], "m");
+    common::RequireFinite("ConstantVelocityIntruder", "velocity_ned", v_[i], "m/s");
   }
-  internal::RequireFinite("ConstantVelocityIntruder", "t0", t0_, "s");
+  common::RequireFinite("ConstantVelocityIntruder", "t0", t0_, "s");
 }
 
 ConstantVelocityIntruder ConstantVelocityIntruder::FromHeading(
     const Eigen::Vector3d& position_ned_at_t0, double heading, double ground_speed, double t0) {
-  internal::RequireFinite("ConstantVelocityIntruder", "heading", heading, "rad");
-  internal::RequireNonNegative("ConstantVelocityIntruder", "ground_speed", ground_speed, "m/s");
+  common::RequireFinite("ConstantVelocityIntruder", "heading", heading, "rad");
+  common::RequireNonNegative("ConstantVelocityIntruder", "ground_speed", ground_speed, "m/s");
   return ConstantVelocityIntruder(
       position_ned_at_t0,
       Eigen::Vector3d(ground_speed * std::cos(heading), ground_speed * std::sin(heading), 0.0),
@@ -41,7 +41,7 @@ RecordedTrack::RecordedTrack(std::vector<TrackSample> samples, double max_gap)
                                 " samples given, at least 2 are needed");
   }
   if (!(max_gap_ > 0.0)) {
-    throw std::invalid_argument("RecordedTrack: max_gap = " + internal::Format(max_gap_) + " s must be > 0");
+    throw std::invalid_argument("RecordedTrack: max_gap = " + common::FormatNumber(max_gap_) + " s must be > 0");
   }
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const TrackSample& s = samples_[i];
@@ -50,9 +50,9 @@ RecordedTrack::RecordedTrack(std::vector<TrackSample> samples, double max_gap)
       throw std::invalid_argument(where + ": time or position is not finite");
     }
     if (i > 0 && !(s.t > samples_[i - 1].t)) {
-      throw std::invalid_argument(where + ": time " + internal::Format(s.t) +
+      throw std::invalid_argument(where + ": time " + common::FormatNumber(s.t) +
                                   " s is not after the previous sample's " +
-                                  internal::Format(samples_[i - 1].t) + " s");
+                                  common::FormatNumber(samples_[i - 1].t) + " s");
     }
   }
 }
@@ -73,10 +73,10 @@ bool RecordedTrack::Covers(double t) const {
 
 IntruderState RecordedTrack::StateAt(double t) const {
   if (!Covers(t)) {
-    throw std::out_of_range("RecordedTrack: t = " + internal::Format(t) +
-                            " s is outside the track [" + internal::Format(start_time()) + ", " +
-                            internal::Format(end_time()) + "] s or inside a gap longer than " +
-                            internal::Format(max_gap_) + " s");
+    throw std::out_of_range("RecordedTrack: t = " + common::FormatNumber(t) +
+                            " s is outside the track [" + common::FormatNumber(start_time()) + ", " +
+                            common::FormatNumber(end_time()) + "] s or inside a gap longer than " +
+                            common::FormatNumber(max_gap_) + " s");
   }
   // The segment that starts at or before t, so that a sample time uses the segment starting
   // there; a segment across a gap has no velocity to give: at a sample bordering one, the

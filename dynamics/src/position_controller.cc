@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "validate.h"
+#include <heliguard/common/validate.h>
 
 namespace heliguard::dynamics {
 
 void PositionControllerParams::Validate() const {
-  using internal::RequireNonNegative;
-  using internal::RequirePositive;
+  using common::RequireNonNegative;
+  using common::RequirePositive;
   constexpr const char* kWho = "PositionControllerParams";
   RequirePositive(kWho, "cruise_speed", cruise_speed, "m/s");
   RequirePositive(kWho, "max_vertical_speed", max_vertical_speed, "m/s");
@@ -24,10 +24,10 @@ void PositionControllerParams::Validate() const {
   RequirePositive(kWho, "vertical_filter_time", vertical_filter_time, "s");
   RequirePositive(kWho, "max_vertical_acceleration", max_vertical_acceleration, "m/s^2");
   if (!(thrust_margin > 0.0 && thrust_margin <= 1.0)) {
-    internal::Fail(kWho, "thrust_margin", thrust_margin, "", "in (0, 1]");
+    common::FailRange(kWho, "thrust_margin", thrust_margin, "", "in (0, 1]");
   }
   if (!(max_tilt > 0.0 && max_tilt <= 1.4)) {
-    internal::Fail(kWho, "max_tilt", max_tilt, "rad", "in (0, 1.4]");
+    common::FailRange(kWho, "max_tilt", max_tilt, "rad", "in (0, 1.4]");
   }
 }
 
@@ -37,14 +37,14 @@ DscPositionController::DscPositionController(const QuadrotorParams& quad,
   quad_.Validate();
   params_.Validate();
   tan_max_tilt_ = std::tan(params_.max_tilt);
-  internal::RequirePositive("DscPositionController", "dt", dt, "s");
+  common::RequirePositive("DscPositionController", "dt", dt, "s");
   // A DSC filter discretised with forward Euler is stable only for dt < 2 tau; ask for margin.
   const double fastest = std::min({params_.velocity_filter_time, params_.attitude_filter_time,
                                    params_.vertical_filter_time});
   if (dt > 0.5 * fastest) {
-    internal::Fail("DscPositionController", "dt", dt, "s",
+    common::FailRange("DscPositionController", "dt", dt, "s",
                    "at most half the shortest filter time constant (" +
-                       internal::Format(0.5 * fastest) + " s)");
+                       common::FormatNumber(0.5 * fastest) + " s)");
   }
 }
 
@@ -64,9 +64,9 @@ void DscPositionController::Reset(const QuadrotorState& x, const Eigen::Vector2d
 
 void DscPositionController::SetTarget(const Eigen::Vector3d& waypoint_ned, double yaw) {
   for (int i = 0; i < 3; ++i) {
-    internal::RequireFinite("DscPositionController", "waypoint", waypoint_ned[i], "m");
+    common::RequireFinite("DscPositionController", "waypoint", waypoint_ned[i], "m");
   }
-  internal::RequireFinite("DscPositionController", "yaw", yaw, "rad");
+  common::RequireFinite("DscPositionController", "yaw", yaw, "rad");
   target_ = waypoint_ned;
   target_yaw_ = yaw;
 }

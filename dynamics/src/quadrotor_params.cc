@@ -1,13 +1,13 @@
 // Validation of QuadrotorParams.
 #include <heliguard/dynamics/quadrotor_params.h>
 
-#include "validate.h"
+#include <heliguard/common/validate.h>
 
 namespace heliguard::dynamics {
 
 void QuadrotorParams::Validate() const {
-  using internal::RequireNonNegative;
-  using internal::RequirePositive;
+  using common::RequireNonNegative;
+  using common::RequirePositive;
   constexpr const char* kWho = "QuadrotorParams";
   RequirePositive(kWho, "mass", mass, "kg");
   RequirePositive(kWho, "inertia_x", inertia_x, "kg m^2");
@@ -22,9 +22,9 @@ void QuadrotorParams::Validate() const {
   RequirePositive(kWho, "gravity", gravity, "m/s^2");
   RequirePositive(kWho, "max_motor_speed", max_motor_speed, "rad/s");
   if (!(MaxThrust() > HoverThrust())) {
-    internal::Fail(kWho, "max_motor_speed", max_motor_speed, "rad/s",
+    common::FailRange(kWho, "max_motor_speed", max_motor_speed, "rad/s",
                    "large enough that 4 kf wmax^2 exceeds the weight m g (wmax > " +
-                       internal::Format(MaxMotorSpeedForThrustRatio(1.0)) + " rad/s)");
+                       common::FormatNumber(MaxMotorSpeedForThrustRatio(1.0)) + " rad/s)");
   }
 }
 

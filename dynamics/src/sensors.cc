@@ -1,13 +1,13 @@
 // GPS sensor.
 #include <heliguard/dynamics/sensors.h>
 
-#include "validate.h"
+#include <heliguard/common/validate.h>
 
 namespace heliguard::dynamics {
 
 GpsSensor::GpsSensor(double horizontal_sigma, std::uint64_t seed)
     : sigma_(horizontal_sigma), noise_(seed) {
-  internal::RequireNonNegative("GpsSensor", "horizontal_sigma", horizontal_sigma, "m");
+  common::RequireNonNegative("GpsSensor", "horizontal_sigma", horizontal_sigma, "m");
 }
 
 Eigen::Vector3d GpsSensor::Measure(const Eigen::Vector3d& true_position_ned) {

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "validate.h"
+#include <heliguard/common/validate.h>
 
 namespace heliguard::dynamics {
 namespace {
@@ -16,9 +16,9 @@ double Sat(double v) { return std::clamp(v, -1.0, 1.0); }
 }  // namespace
 
 void SlidingModeGains::Validate(const char* who) const {
-  internal::RequirePositive(who, "lambda", lambda, "1/s");
-  internal::RequirePositive(who, "k", k, "1/s^2 (times the unit of the error)");
-  internal::RequirePositive(who, "boundary", boundary, "1/s (times the unit of the error)");
+  common::RequirePositive(who, "lambda", lambda, "1/s");
+  common::RequirePositive(who, "k", k, "1/s^2 (times the unit of the error)");
+  common::RequirePositive(who, "boundary", boundary, "1/s (times the unit of the error)");
 }
 
 double WrapAngle(double angle) {

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <numbers>
 
-#include "validate.h"
+#include <heliguard/common/validate.h>
 
 namespace heliguard::dynamics {
 namespace {
 
 void RequireFiniteVector(const char* who, const char* field, const Eigen::Vector3d& v) {
-  for (int i = 0; i < 3; ++i) internal::RequireFinite(who, field, v[i], "m/s");
+  for (int i = 0; i < 3; ++i) common::RequireFinite(who, field, v[i], "m/s");
 }
 
 }  // namespace
@@ -25,8 +25,8 @@ DiscreteGustWind::DiscreteGustWind(const Eigen::Vector3d& steady_ned,
     : steady_(steady_ned), amplitude_(amplitude_ned), start_(start), duration_(duration) {
   RequireFiniteVector("DiscreteGustWind", "steady_ned", steady_);
   RequireFiniteVector("DiscreteGustWind", "amplitude_ned", amplitude_);
-  internal::RequireFinite("DiscreteGustWind", "start", start, "s");
-  internal::RequirePositive("DiscreteGustWind", "duration", duration, "s");
+  common::RequireFinite("DiscreteGustWind", "start", start, "s");
+  common::RequirePositive("DiscreteGustWind", "duration", duration, "s");
 }
 
 Eigen::Vector3d DiscreteGustWind::VelocityAt(double t, const Eigen::Vector3d&) const {

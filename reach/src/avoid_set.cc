@@ -1,6 +1,8 @@
 // Closed-form avoid set: boundary, inversion, area and queries.
 #include <heliguard/reach/avoid_set.h>
 
+#include <heliguard/common/validate.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,11 +17,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void Require(bool ok, const char* field, double value, const char* range) {
-  if (!ok) {
-    std::ostringstream msg;
-    msg << "AvoidSet: " << field << " = " << value << " is out of range: must be " << range;
-    throw std::invalid_argument(msg.str());
-  }
+  common::Require(ok, "AvoidSet", field, value, range);
 }
 
 double WrapPi(double a) {

@@ -2,6 +2,8 @@
 // This is the only translation unit of heliguard that includes CGAL.
 #include <heliguard/reach/guarded_set.h>
 
+#include <heliguard/common/validate.h>
+
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Gps_circle_segment_traits_2.h>
 #include <CGAL/Polygon_2.h>
@@ -23,11 +25,7 @@ using OffsetTraits = CGAL::Gps_circle_segment_traits_2<Kernel>;
 using OffsetPolygon = OffsetTraits::Polygon_2;
 
 void Require(bool ok, const char* field, double value, const char* range) {
-  if (!ok) {
-    std::ostringstream msg;
-    msg << "GuardedSet: " << field << " = " << value << " is out of range: must be " << range;
-    throw std::invalid_argument(msg.str());
-  }
+  common::Require(ok, "GuardedSet", field, value, range);
 }
 
 // Appends the curve's points from its source towards (not including) its target, never inside

@@ -1,6 +1,8 @@
 // The hybrid controller: modes, transitions and discrete inputs on the automaton engine.
 #include <heliguard/safety/hybrid_controller.h>
 
+#include <heliguard/common/validate.h>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -13,11 +15,7 @@ namespace ha = heliguard::automaton;
 namespace hd = heliguard::dynamics;
 
 void Require(bool ok, const char* field, double value, const char* range) {
-  if (!ok) {
-    std::ostringstream msg;
-    msg << "HybridParams." << field << " = " << value << " is out of range: must be " << range;
-    throw std::invalid_argument(msg.str());
-  }
+  common::Require(ok, "HybridParams", field, value, range);
 }
 
 // The 6-DOF plant driven by the held motor speeds in the discrete variables, in the wind.

@@ -1,6 +1,8 @@
 // Constant-velocity Kalman filter for ADS-B tracks.
 #include <heliguard/safety/intruder_track.h>
 
+#include <heliguard/common/validate.h>
+
 #include <Eigen/LU>
 
 #include <cmath>
@@ -11,11 +13,7 @@ namespace heliguard::safety {
 namespace {
 
 void Require(bool ok, const char* field, double value, const char* range) {
-  if (!ok) {
-    std::ostringstream msg;
-    msg << "TrackParams." << field << " = " << value << " is out of range: must be " << range;
-    throw std::invalid_argument(msg.str());
-  }
+  common::Require(ok, "TrackParams", field, value, range);
 }
 
 }  // namespace

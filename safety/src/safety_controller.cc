@@ -1,6 +1,8 @@
 // Safety decision and control conversion.
 #include <heliguard/safety/safety_controller.h>
 
+#include <heliguard/common/validate.h>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -9,11 +11,7 @@ namespace heliguard::safety {
 namespace {
 
 void Require(bool ok, const char* field, double value, const char* range) {
-  if (!ok) {
-    std::ostringstream msg;
-    msg << "SafetyParams." << field << " = " << value << " is out of range: must be " << range;
-    throw std::invalid_argument(msg.str());
-  }
+  common::Require(ok, "SafetyParams", field, value, range);
 }
 
 constexpr double kNoThreat = 1e9;  // margin without any track, m: finite, for the root finder
