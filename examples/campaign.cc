@@ -17,6 +17,7 @@
 #include <heliguard/campaign/fly_all.h>
 #include <heliguard/campaign/report.h>
 #include <heliguard/campaign/results.h>
+#include <heliguard/common/parallel.h>
 #include <heliguard/safety/wcert_table.h>
 
 #include <algorithm>
@@ -169,7 +170,7 @@ int Run(const ex::CommandLine& cli, const World& world) {
   }
   if (world.rank() == 0) {
     std::ofstream file(results, std::ios::app | std::ios::binary);
-    hc::Progress progress(n, already);
+    heliguard::common::Progress progress("", n, already, "encounters");
     int remote_done = 0;
     const hc::RemoteRows remote = [&](const hc::RowSink& sink) {
       std::string row;

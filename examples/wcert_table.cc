@@ -12,6 +12,7 @@
 // Writes DIR/wcert_<config>.csv and .json (the table encounter --wcert-table loads),
 // DIR/summary.json (per configuration: min and max WCERT, WCMMD at the four grid corners, wall
 // time) and DIR/wcmmd_<config>.png, DIR/wcert_<config>.png (colour maps with labelled contours).
+#include <heliguard/common/parallel.h>
 #include <heliguard/reach/avoid_set.h>
 #include <heliguard/safety/wcert_table.h>
 
@@ -28,15 +29,6 @@ namespace {
 
 namespace hs = heliguard::safety;
 namespace ex = heliguard::examples;
-
-void Progress(const char* name, int done, int total, double elapsed) {
-  const int width = 30;
-  const int filled = total > 0 ? width * done / total : width;
-  const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
-  std::fprintf(stderr, "\r%-14s [%.*s%*s] %3d/%d  ETA %5.1f s", name, filled, "==============================",
-               width - filled, "", done, total, eta);
-  if (done == total) std::fprintf(stderr, "\n");
-}
 
 // The table as gnuplot grid data: one block per a_max, blank lines between (v, a, WCERT, WCMMD),
 // the worst over the air speeds.
@@ -98,9 +90,9 @@ int Run(const ex::CommandLine& cli) {
     const double dt = (c == hs::WcertConfiguration::kRotationalInertia || c == hs::WcertConfiguration::kKinematic) ? 0.02 : 0.05;
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    heliguard::common::Progress progress(name, grid.a_count() * grid.v_count() * grid.s_count(), 0, "cells");
     const hs::WcertTable table = hs::ComputeWcertTable(
-        c, grid, dt, delay, threads, [&](int done, int total) { Progress(name, done, total, elapsed()); },
-        hs::WcertMethod::kFast, coverage);
+        c, grid, dt, delay, threads, [&](int done, int) { progress.Update(done); }, hs::WcertMethod::kFast, coverage);
     const double wall = elapsed();
     total_wall += wall;
     const std::string stem = std::string("wcert_") + name;

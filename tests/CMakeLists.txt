@@ -13,6 +13,7 @@ endfunction()
 add_library(heliguard_test_support STATIC support/allocation_counter.cc)
 heliguard_warnings(heliguard_test_support)
 
+heliguard_test(common_parallel_test LIBS heliguard::common)
 heliguard_test(automaton_integrators_test LIBS heliguard::automaton heliguard_test_support)
 heliguard_test(automaton_simulator_test LIBS heliguard::automaton)
 heliguard_test(dynamics_params_test LIBS heliguard::dynamics)

@@ -1,6 +1,8 @@
 // WCERT tables: parallel computation, files, conservative lookup.
 #include <heliguard/safety/wcert_table.h>
 
+#include <heliguard/common/parallel.h>
+
 #include <heliguard/reach/avoid_set.h>
 
 #include <nlohmann/json.hpp>
@@ -287,13 +289,11 @@ WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& 
       configuration == WcertConfiguration::kRotationalInertiaDragDelay ? WcertConfiguration::kRotationalInertiaDrag
                                                                        : configuration;
   const WcertSearch search(simulated, {}, {}, t.r_min);
-  std::atomic<int> next{0}, done{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr failure;  // written under `mutex`, read after the join
-  std::mutex mutex;
-  auto work = [&] {
-    for (int cell; (cell = next.fetch_add(1)) < total;) {
-      try {
+  std::atomic<int> done{0};
+  common::ParallelFor(
+      static_cast<std::size_t>(total), threads,
+      [&](std::size_t index) {
+        const int cell = static_cast<int>(index);
         const double a = grid.a(cell / (nv * ns)), v = grid.v(cell / ns % nv), s = grid.s(cell % ns);
         const double th_c = reach::AvoidSet(a, t.r_min).CriticalAngle(v);
         // At rest the air velocity has no heading: one direction covers it.
@@ -316,39 +316,13 @@ WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& 
             }
           }
         }
-        t.wcert[static_cast<std::size_t>(cell)] = worst;
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        failed.store(true);
-        next.store(total);  // stop handing out cells
-      }
-      done.fetch_add(1);
-    }
-  };
-  std::vector<std::thread> pool;
-  // Whatever happens on this thread (a throwing progress callback, a thread that cannot start),
-  // the workers are stopped and joined before it propagates.
-  auto stop_and_join = [&] {
-    next.store(total);
-    for (std::thread& th : pool) {
-      if (th.joinable()) th.join();
-    }
-  };
-  try {
-    for (int k = 0; k < threads; ++k) pool.emplace_back(work);
-    while (done.load() < total) {
-      if (failed.load()) break;
-      if (progress) progress(done.load(), total);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-  } catch (...) {
-    stop_and_join();
-    throw;
-  }
-  stop_and_join();
-  if (failure) std::rethrow_exception(failure);
-  if (progress) progress(total, total);
+        t.wcert[index] = worst;
+        done.fetch_add(1);
+      },
+      [&] {
+        if (progress) progress(done.load(), total);
+      },
+      std::chrono::milliseconds(100));
   return t;
 }
 

@@ -1,10 +1,9 @@
-// Flying many encounters on threads, each finished row handed to the caller's thread, with a
-// progress bar.
+// Flying many encounters on threads (common::ParallelFor), each finished row handed to the
+// caller's thread.
 #pragma once
 
 #include <heliguard/campaign/campaign.h>
 
-#include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,23 +19,9 @@ using RemoteRows = std::function<bool(const RowSink& sink)>;
 /// Flies encounters `indices` of `params` on `threads` (>= 1) threads, each row to `sink` as
 /// it finishes (in any order), then waits for `remote` (if given) to be done. The first
 /// encounter that throws stops the workers and is rethrown as std::runtime_error naming it; a
-/// throwing sink stops them too and its exception leaves FlyAll.
+/// throwing sink stops them too and its exception leaves FlyAll. For a progress bar, count the
+/// rows in the sink (common::Progress).
 void FlyAll(const CampaignParams& params, const std::vector<long>& indices, int threads, const RowSink& sink,
             const RemoteRows& remote = {});
-
-/// A one-line progress bar on stderr: redrawn at most five times a second on a terminal,
-/// otherwise one line per tenth of the work.
-class Progress {
- public:
-  /// `total` encounters, of which `already` were done before (they do not count in the rate).
-  Progress(long total, long already);
-  /// One more done.
-  void Step();
-
- private:
-  long total_, done_, start_done_;
-  bool tty_;
-  std::chrono::steady_clock::time_point start_, last_;
-};
 
 }  // namespace heliguard::campaign
