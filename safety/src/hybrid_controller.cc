@@ -115,7 +115,7 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   retarget.source = "safety";
   retarget.target = "safety";
   retarget.guard.function = [this](double t, const ha::Vector& x, const ha::Vector& d) {
-    return safety_.MarginExcept(static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0)), t, OwnFix(x, d),
+    return safety_.MarginExcept(avoided_.value_or(0), t, OwnFix(x, d),
                                 Velocity2(x));
   };
   retarget.guard.direction = ha::TriggerDirection::kPositiveToNonPositive;
@@ -132,8 +132,8 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
   clear.source = "safety";
   clear.target = "position";
   clear.guard.function = [this](double t, const ha::Vector& x, const ha::Vector& d) {
-    const int i = safety_.FindTrack(static_cast<std::uint32_t>(d[kIntruder]));
-    if (i < 0) return 1.0;  // the track is gone: nothing left to avoid (logged as such below)
+    const int i = avoided_ ? safety_.FindTrack(*avoided_) : -1;
+    if (i < 0) return 1.0;  // no track (or it is gone): nothing left to avoid (logged as such below)
     const IntruderTrack& track = safety_.track(static_cast<std::size_t>(i));
     const Eigen::Vector2d rel = OwnFix(x, d) - track.PositionAt(t);
     const Eigen::Vector2d rel_v = Velocity2(x) - track.velocity();
@@ -157,7 +157,8 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
     // discrete update, where a jump of the conflict guard is seen (a rebuild here, inside the
     // jump, would only arm the guard if the ownship were outside the new set).
     safety_.Freeze(-1);
-    const bool gone = safety_.FindTrack(static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0))) < 0;
+    const bool gone = !avoided_ || safety_.FindTrack(*avoided_) < 0;
+    avoided_.reset();
     log_.push_back({t, gone ? "safety off: the intruder's track was dropped"
                             : "safety off: past the closest approach, range above its value at activation"});
   };
@@ -170,16 +171,15 @@ void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector
   const SafetyDecision decision = safety_.Decide(t, OwnFix(pre, d), Velocity2(pre));
   d[kHeading] = decision.heading;
   d[kRange] = decision.range;
-  d[kIntruder] = decision.intruder >= 0
-                     ? static_cast<double>(safety_.track(static_cast<std::size_t>(decision.intruder)).address())
-                     : -1.0;
+  avoided_.reset();
+  if (decision.intruder >= 0) avoided_ = safety_.track(static_cast<std::size_t>(decision.intruder)).address();
   d[kAltitude] = pre[hd::kPositionIndex + 2];
   char text[128];
   std::snprintf(text, sizeof text, "safety on: intruder %06X, heading %.1f deg, range %.1f m",
-                static_cast<unsigned>(std::max(d[kIntruder], 0.0)), decision.heading * 180.0 / 3.141592653589793,
+                static_cast<unsigned>(avoided_.value_or(0)), decision.heading * 180.0 / 3.141592653589793,
                 decision.range);
   log_.push_back({t, text});
-  ActivationRecord record{t, static_cast<std::uint32_t>(std::max(d[kIntruder], 0.0)), decision.heading,
+  ActivationRecord record{t, avoided_.value_or(0), decision.heading,
                           decision.range, {}, 0.0, 0.0, 0.0, {}};
   if (decision.intruder >= 0) {
     const std::size_t i = static_cast<std::size_t>(decision.intruder);
@@ -199,7 +199,7 @@ void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector
     if (set->polygon().VerticalExtent(p.x(), lo, hi)) record.depth = std::max(hi - p.y(), 0.0);
   }
   activations_.push_back(std::move(record));
-  safety_.Freeze(static_cast<std::int64_t>(d[kIntruder]));
+  safety_.Freeze(avoided_ ? static_cast<std::int64_t>(*avoided_) : -1);
 }
 
 void HybridController::AddMode(const std::string& name, ControlLaw law, ModeHooks hooks) {
@@ -247,6 +247,7 @@ ha::Transition HybridController::WithModeSemantics(ha::Transition tr) {
     if (exit_hooks && exit_hooks->on_exit) exit_hooks->on_exit(t, x, controller_, d);
     if (from_safety && !to_safety) {
       safety_.Freeze(-1);
+      avoided_.reset();
       log_.push_back({t, "safety off: by transition '" + name + "'"});
     }
     if (to_position) controller_.Reset(x, controller_.disturbance_estimate());
@@ -321,7 +322,7 @@ void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
   sim_ = std::make_unique<ha::Simulator>(BuildAutomaton(), options);
   controller_.Reset(x0);
   ha::Vector d = ha::Vector::Zero(kDiscreteSize + static_cast<Eigen::Index>(user_discrete_.size()));
-  d[kIntruder] = -1.0;
+  avoided_.reset();
   for (std::size_t i = 0; i < user_discrete_.size(); ++i) d[kDiscreteSize + static_cast<Eigen::Index>(i)] = user_discrete_[i].second;
   gps_started_ = false;
   std::vector<ha::ModeAwareUpdate> updates = PeriodicUpdates();
@@ -364,6 +365,7 @@ std::unique_ptr<HybridController> HybridController::Clone() const {
   c->activations_ = activations_;
   c->ticks_ = ticks_;
   c->gps_started_ = gps_started_;
+  c->avoided_ = avoided_;
   c->sim_ = std::make_unique<ha::Simulator>(*sim_);
   c->sim_->Rebind(c->BuildAutomaton(), c->PeriodicUpdates());
   c->deliveries_ = deliveries_;

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -119,11 +120,10 @@ class HybridController {
   static constexpr Eigen::Index kMotors = 0;       // 4 held motor speeds, rad/s
   static constexpr Eigen::Index kHeading = 4;      // theta* of the maneuver, rad
   static constexpr Eigen::Index kRange = 5;        // range at activation, m
-  static constexpr Eigen::Index kIntruder = 6;     // ICAO address of the intruder avoided (-1: none)
-  static constexpr Eigen::Index kAltitude = 7;     // altitude held in safety mode, m (NED z)
-  static constexpr Eigen::Index kGpsError = 8;     // 2: the current GPS fix error, m
-  static constexpr Eigen::Index kWindDrag = 10;    // 2: the wind drag the waypoint controller had learned at activation, m/s^2 NE
-  static constexpr Eigen::Index kDiscreteSize = 12;
+  static constexpr Eigen::Index kAltitude = 6;     // altitude held in safety mode, m (NED z)
+  static constexpr Eigen::Index kGpsError = 7;     // 2: the current GPS fix error, m
+  static constexpr Eigen::Index kWindDrag = 9;     // 2: the wind drag the waypoint controller had learned at activation, m/s^2 NE
+  static constexpr Eigen::Index kDiscreteSize = 11;  // the user's slots (AddDiscrete) follow
 
   /// A mode's control law: at each controller tick it writes the held motor speeds into
   /// discrete[kMotors..kMotors+3] (SetMotors() helps).
@@ -182,6 +182,9 @@ class HybridController {
   const std::vector<ActivationRecord>& activations() const { return activations_; }
   const HybridParams& params() const { return params_; }
   dynamics::QuadrotorState state() const { return sim_->state().x; }
+  /// The ICAO address of the intruder the maneuver avoids; empty outside a maneuver (or when a
+  /// user's transition into "safety" found no track).
+  std::optional<std::uint32_t> avoided() const { return avoided_; }
   /// The ownship's horizontal GPS fix as the safety logic sees it, m.
   static Eigen::Vector2d OwnFix(const automaton::Vector& x, const automaton::Vector& discrete);
 
@@ -225,6 +228,7 @@ class HybridController {
   };
   std::vector<Delivery> deliveries_;
   ControllerSetup setup_;
+  std::optional<std::uint32_t> avoided_;  // set by BeginManeuver, cleared when the maneuver ends
   long ticks_ = 0;
   bool gps_started_ = false;  // the first fix draws the error from its stationary distribution
   automaton::ModeId safety_mode_ = 0;
