@@ -19,6 +19,8 @@
 #include <numbers>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "support/cli.h"
 #include "support/output.h"
 
@@ -94,8 +96,7 @@ int Run(const ex::CommandLine& cli) {
   csv << "case,drag,a_max_mps2,t_s,roll_cmd_deg,roll_deg,pitch_cmd_deg,pitch_deg\n";
   std::ofstream& sum = out.Open("summary.csv");
   sum << "drag,a_max_mps2,avoidance_duration_s,closed_form_duration_s,tracking_delay_s,min_distance_m,ert_s\n";
-  std::ofstream& js = out.Open("summary.json");
-  js << "{\n  \"v_mps\": " << kV << ",\n  \"r_min_m\": " << kR << ",\n  \"cases\": [\n";
+  nlohmann::ordered_json cases = nlohmann::ordered_json::array();
   std::printf("%-6s %6s %12s %12s %10s %10s %8s\n", "drag", "a_max", "duration s", "closed form", "delay s",
               "min dist m", "ERT s");
   int index = 0;
@@ -113,15 +114,14 @@ int Run(const ex::CommandLine& cli) {
       csv << "\n\n";
       sum << (drag ? 1 : 0) << ',' << a << ',' << r.closest_time << ',' << closed << ',' << r.tracking_delay << ','
           << r.min_distance << ',' << ert << '\n';
-      js << (index ? ",\n" : "") << "    {\"drag\": " << (drag ? "true" : "false") << ", \"a_max_mps2\": " << a
-         << ", \"avoidance_duration_s\": " << r.closest_time << ", \"tracking_delay_s\": " << r.tracking_delay
-         << ", \"min_distance_m\": " << r.min_distance << ", \"ert_s\": " << ert << "}";
+      cases.push_back({{"drag", drag}, {"a_max_mps2", a}, {"avoidance_duration_s", r.closest_time},
+                       {"tracking_delay_s", r.tracking_delay}, {"min_distance_m", r.min_distance}, {"ert_s", ert}});
       std::printf("%-6s %6.0f %12.2f %12.2f %10.2f %10.2f %8.3f\n", drag ? "yes" : "no", a, r.closest_time, closed,
                   r.tracking_delay, r.min_distance, ert);
       ++index;
     }
   }
-  js << "\n  ]\n}\n";
+  out.Open("summary.json") << nlohmann::ordered_json{{"v_mps", kV}, {"r_min_m", kR}, {"cases", cases}}.dump(2) << '\n';
   out.Commit();
 
   std::ofstream& gp = out.Open("response.gp");

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "support/cli.h"
 #include "support/output.h"
 
@@ -152,11 +154,16 @@ int Run(const ex::CommandLine& cli) {
       curves << "\n\n";
     }
   }
-  std::ofstream& summary = out.Open("summary.json");
-  summary << "{\n  \"cases\": " << rows.size() << ",\n  \"failures\": " << failures
-          << ",\n  \"max_rel_error\": " << max_rel << ",\n  \"worst_case\": \"" << (worst ? worst->check + " " + worst->label : "")
-          << "\",\n  \"intervals\": " << options.intervals << ",\n  \"total_solve_time_s\": " << total_time
-          << ",\n  \"tolerances\": {\"min_y0\": 1e-3, \"clear\": 1e-3, \"heading_deg\": 0.5}\n}\n";
+  const nlohmann::ordered_json summary = {
+      {"cases", rows.size()},
+      {"failures", failures},
+      {"max_rel_error", max_rel},
+      {"worst_case", worst ? worst->check + " " + worst->label : std::string()},
+      {"intervals", options.intervals},
+      {"total_solve_time_s", total_time},
+      {"tolerances", {{"min_y0", 1e-3}, {"clear", 1e-3}, {"heading_deg", 0.5}}},
+  };
+  out.Open("summary.json") << summary.dump(2) << '\n';
   out.Commit();
 
   std::ofstream& script = out.Open("overlay.gp");

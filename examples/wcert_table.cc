@@ -22,6 +22,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "support/cli.h"
 #include "support/output.h"
 
@@ -76,8 +78,7 @@ int Run(const ex::CommandLine& cli) {
   }
 
   ex::OutputDir out(cli.String("out"));
-  std::ofstream& summary = out.Open("summary.json");
-  summary << "{\n";
+  nlohmann::ordered_json summary;
   struct Done {
     std::string name;
     bool wcert_map;
@@ -100,18 +101,17 @@ int Run(const ex::CommandLine& cli) {
     WriteGrid(out.Open(stem + "_grid.dat"), table);
     const auto [lo, hi] = std::minmax_element(table.wcert.begin(), table.wcert.end());
     const int na = grid.a_count() - 1, nv = grid.v_count() - 1;
-    summary << (k ? ",\n" : "") << "  \"" << name << "\": {\"wcert_min_s\": " << *lo << ", \"wcert_max_s\": " << *hi
-            << ", \"dt_s\": " << dt << ", \"delay_s\": " << table.delay << ", \"wall_time_s\": " << wall
-            << ", \"wcmmd_m\": {\"a_min_v_min\": " << table.Wcmmd(0, 0) << ", \"a_min_v_max\": " << table.Wcmmd(0, nv)
-            << ", \"a_max_v_min\": " << table.Wcmmd(na, 0) << ", \"a_max_v_max\": " << table.Wcmmd(na, nv) << "}}";
+    summary[name] = {{"wcert_min_s", *lo}, {"wcert_max_s", *hi}, {"dt_s", dt}, {"delay_s", table.delay},
+                     {"wall_time_s", wall},
+                     {"wcmmd_m", {{"a_min_v_min", table.Wcmmd(0, 0)}, {"a_min_v_max", table.Wcmmd(0, nv)},
+                                  {"a_max_v_min", table.Wcmmd(na, 0)}, {"a_max_v_max", table.Wcmmd(na, nv)}}}};
     std::printf("%-14s WCERT %.2f..%.2f s; WCMMD (a_min, v_max) %.0f m, (a_max, v_min) %.0f m; %.1f s\n", name, *lo,
                 *hi, table.Wcmmd(0, nv), table.Wcmmd(na, 0), wall);
     maps.push_back({name, c == hs::WcertConfiguration::kRotationalInertia || c == hs::WcertConfiguration::kRotationalInertiaDrag});
   }
   // Beyond the paper's head-on case: the worst WCERT over the 120-point boundary grid (60 headings
   // per branch; by symmetry one branch suffices) at the grid's corners.
-  summary << ",\n  \"boundary_grid_worst_case\": [";
-  int written = 0;
+  nlohmann::ordered_json boundary = nlohmann::ordered_json::array();
   for (hs::WcertConfiguration c : configs) {
     if (c != hs::WcertConfiguration::kRotationalInertia && c != hs::WcertConfiguration::kRotationalInertiaDrag) continue;
     const hs::WcertSearch search(c);
@@ -126,15 +126,18 @@ int Run(const ex::CommandLine& cli) {
           if (w > worst) worst = w, worst_th = th;
         }
         const double head_on = search.FastSearch(a, v, th_c, dt);
-        summary << (written++ ? ",\n    " : "\n    ") << "{\"configuration\": \"" << hs::ConfigurationName(c)
-                << "\", \"a_max_mps2\": " << a << ", \"v_mps\": " << v << ", \"head_on_wcert_s\": " << head_on
-                << ", \"worst_wcert_s\": " << worst << ", \"worst_theta_over_theta_c\": " << worst_th / th_c << "}";
+        boundary.push_back({{"configuration", hs::ConfigurationName(c)}, {"a_max_mps2", a}, {"v_mps", v},
+                            {"head_on_wcert_s", head_on}, {"worst_wcert_s", worst},
+                            {"worst_theta_over_theta_c", worst_th / th_c}});
         std::printf("  %-8s a %4.1f v %5.1f: head-on WCERT %.2f s, worst over the boundary %.2f s at th = %.2f th_c\n",
                     hs::ConfigurationName(c), a, v, head_on, worst, worst_th / th_c);
       }
     }
   }
-  summary << "\n  ],\n  \"total_wall_time_s\": " << total_wall << ", \"threads\": " << threads << "\n}\n";
+  summary["boundary_grid_worst_case"] = boundary;
+  summary["total_wall_time_s"] = total_wall;
+  summary["threads"] = threads;
+  out.Open("summary.json") << summary.dump(2) << '\n';
   out.Commit();
 
   std::ofstream& gp = out.Open("maps.gp");
