@@ -250,7 +250,14 @@ ha::Transition HybridController::WithModeSemantics(ha::Transition tr) {
       avoided_.reset();
       log_.push_back({t, "safety off: by transition '" + name + "'"});
     }
-    if (to_position) controller_.Reset(x, controller_.disturbance_estimate());
+    if (to_position) {
+      // Out of a maneuver as "clear" does (with the wind drag learned before it, for the
+      // compensating maneuver); out of a user's mode with what the controller has learned.
+      const Eigen::Vector2d learned = !from_safety ? controller_.disturbance_estimate()
+                                      : params_.safety.compensate_drag ? Eigen::Vector2d(d.segment<2>(kWindDrag))
+                                                                       : Eigen::Vector2d::Zero();
+      controller_.Reset(x, learned);
+    }
     if (to_safety) {
       if (!from_safety) d.segment<2>(kWindDrag) = controller_.disturbance_estimate();
       BeginManeuver(t, post, d);

@@ -113,7 +113,8 @@ using ControllerSetup = std::function<void(HybridController&)>;
 /// maneuver up as "conflict" does (theta*, range, altitude held, the wind drag learned, the
 /// record in activations() and the log); every transition out of it ends the maneuver (the
 /// avoided set is no longer frozen); every transition into "position" from another mode
-/// restarts the waypoint controller bumplessly, with the wind drag it had learned.
+/// restarts the waypoint controller bumplessly, with the wind drag it had learned (out of
+/// "safety": as "clear" does).
 class HybridController {
  public:
   /// Indices of the discrete variables.
