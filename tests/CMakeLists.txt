@@ -48,6 +48,9 @@ heliguard_test(safety_hybrid_test LIBS heliguard::safety)
 heliguard_test(safety_controller_test LIBS heliguard::safety)
 heliguard_test(safety_avoid_set_model_test LIBS heliguard::safety)
 heliguard_test(safety_clone_test LIBS heliguard::safety)
+heliguard_test(safety_runner_test LIBS heliguard::safety)
+target_compile_definitions(safety_runner_test PRIVATE
+  HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json")
 heliguard_test(safety_scenario_file_test LIBS heliguard::safety)
 target_compile_definitions(safety_scenario_file_test PRIVATE
   HELIGUARD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")

@@ -587,6 +587,23 @@ TEST(SimulatorTest, LevelGuardsNeedASideAndAnUrgentTransition) {
   }
 }
 
+TEST(SimulatorTest, RebindTakesOnlyTheSameShapeAndLeavesTheRunAsItWasOtherwise) {
+  Simulator sim(BouncingBall(0.8));
+  sim.AddPeriodicUpdate("tick", 0.1, 0.0, [](double, const Vector&, Vector&) {});
+  sim.Initialize("flight", 0.0, Vector{{5.0, 0.0}});
+  sim.AdvanceTo(0.5);
+  const Vector before = sim.state().x;
+  auto noop = [](double, ModeId, const Vector&, Vector&) {};
+  EXPECT_THROW(sim.Rebind(ThreatAutomaton(false), {noop}), SpecificationError);  // other modes
+  EXPECT_THROW(sim.Rebind(BouncingBall(0.8), {}), std::invalid_argument);         // no tick
+  EXPECT_TRUE(sim.state().x == before);
+  // The same shape: the run goes on, with the new functions (a ball that bounces harder).
+  sim.Rebind(BouncingBall(1.0), {noop});
+  sim.AdvanceTo(3.0);
+  ASSERT_GE(sim.events().size(), 1u);
+  EXPECT_NEAR(sim.events().post_state(0)[1], -sim.events().pre_state(0)[1], 1e-12);
+}
+
 std::string BallRunCsv() {
   Simulator sim(BouncingBall(0.8));
   sim.AddPeriodicUpdate("tick", 0.05, 0.0, [](double, const Vector&, Vector&) {});

@@ -212,12 +212,6 @@ void Simulator::Rebind(HybridAutomaton automaton, std::vector<ModeAwareUpdate> p
   scheduled_.clear();
 }
 
-std::vector<double> Simulator::PendingEventTimes() const {
-  std::vector<double> times;
-  for (const auto& [t, input] : scheduled_) times.push_back(t);
-  return times;
-}
-
 Simulator::~Simulator() = default;
 Simulator::Simulator(Simulator&&) noexcept = default;
 Simulator& Simulator::operator=(Simulator&&) noexcept = default;

@@ -167,8 +167,6 @@ class Simulator {
   /// Scheduled events are dropped (their functions are bound too): schedule them again.
   /// Throws SpecificationError or std::invalid_argument, leaving the simulator as it was.
   void Rebind(HybridAutomaton automaton, std::vector<ModeAwareUpdate> periodic);
-  /// The times of the scheduled events not yet applied, in the order they will be.
-  std::vector<double> PendingEventTimes() const;
 
   /// Starts a run in mode `mode` at time `t0` (s). Throws UnknownModeError,
   /// StateSizeMismatchError (x0 of the wrong size) or InvariantViolationError (x0 outside the
