@@ -100,11 +100,12 @@ using ControllerSetup = std::function<void(HybridController&)>;
 /// "clear" (safety -> position) when the ownship is past the closest approach to that intruder
 /// (relative position . relative velocity > 0) and its range exceeds the range at activation
 /// (the paper's rule, with the first condition added: with 5 m GPS noise a fix can jump the
-/// range above its activation value right after activation); the waypoint controller then
-/// restarts bumplessly.
+/// range above its activation value right after activation), and it is outside every guarded
+/// set (else "position" would be entered inside one); the waypoint controller then restarts
+/// bumplessly.
 ///
 /// "retarget" (safety -> safety) when another intruder's set is reached during a maneuver: the
-/// most urgent intruder then gives a new theta*; "clear" waits while any other set is entered.
+/// most urgent intruder then gives a new theta*.
 ///
 /// Users may add modes (with their own control law, entry and exit hooks and discrete slots) and
 /// transitions before Start(), without touching this class: see AddMode(). The conflict guard
@@ -203,7 +204,8 @@ class HybridController {
   void Schedule(std::size_t i);
   // A user's transition with the semantics of the modes it leaves and enters (class comment).
   automaton::Transition WithModeSemantics(automaton::Transition transition);
-  // The reset into safety mode (from "conflict" or "retarget"): theta*, range, intruder, altitude.
+  // The maneuver's set-up, for every transition into safety: theta*, range, intruder, altitude,
+  // the record and the log line.
   void BeginManeuver(double t, const automaton::Vector& x, automaton::Vector& discrete);
 
   HybridParams params_;
