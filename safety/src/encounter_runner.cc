@@ -162,8 +162,12 @@ double ReactionTimeFromTable(const WcertTable& table, const Scenario& sc, double
 double FarRange(const Scenario& sc) {
   const SafetyParams& s = sc.hybrid.safety;
   const double v = sc.WorstClosingSpeed();
-  const double reach = AvoidSetOf(s)->Extent(v) + v * (s.EffectiveReactionTime() + 2.0 * sc.link.latency + 1.0) +
-                       s.inflation + 10.0 * sc.link.position_sigma;
+  // The set's top (its WCMMD) plus r across bounds every point's range; Extent() is looser
+  // (conservative for put-off rebuilds), and a larger range here only flies longer.
+  const std::shared_ptr<const reach::AvoidSetModel> avoid = AvoidSetOf(s);
+  const double reach = avoid->Wcmmd(v) + avoid->min_separation() +
+                       v * (s.EffectiveReactionTime() + 2.0 * sc.link.latency + 1.0) + s.inflation +
+                       10.0 * sc.link.position_sigma;
   return 2.0 * reach + 200.0;
 }
 

@@ -54,9 +54,9 @@ EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options
 
 /// How far (m) an intruder must stay from the quadrotor's remaining leg for no guarded set of
 /// the scenario to be reached: twice the largest extent a set can have at the worst closing
-/// speed v (the avoid set's AvoidSetModel::Extent, lifted by v times the reaction time, twice
-/// the latency and 1 s, plus the inflation and ten sigma of the link's position error), plus
-/// 200 m.
+/// speed v (the avoid set's top, AvoidSetModel::Wcmmd, plus r across, lifted by v times the
+/// reaction time, twice the latency and 1 s, plus the inflation and ten sigma of the link's
+/// position error), plus 200 m.
 double FarRange(const Scenario& scenario);
 
 /// The reaction time `table` gives `scenario`: at its a_max and worst closing speed and, for a
