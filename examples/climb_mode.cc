@@ -6,7 +6,8 @@
 // its own control law, entry and exit hooks and a discrete slot. The same set-up function
 // flies the paper's Fig. 6 through the encounter runner and a small in-assumption campaign
 // (with the shipped flight-condition WCERT table), and the program prints how long each spent
-// climbing and how close the helicopter came. The README's "Defining a mode" shows this file between its markers.
+// climbing and how close the helicopter came. The README's "Defining a mode" shows this file
+// between its markers.
 #include <heliguard/campaign/campaign.h>
 #include <heliguard/safety/encounter_runner.h>
 

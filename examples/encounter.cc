@@ -233,7 +233,7 @@ int Run(const ex::CommandLine& cli) {
               arrival(r.baseline_flight_time).c_str());
   if (r.separation_violated) {
     std::printf("  note: a WCERT of %.2f s is too short for this 6-DOF model in this encounter: give a larger\n"
-                "        --wcert, or --wcert-table with a table for this vehicle (README, 'The paper's encounters').\n",
+                "        --wcert, or --wcert-table with a table for this vehicle (docs/encounters.md).\n",
                 sc.hybrid.safety.reaction_time);
   }
   std::printf("  outputs in %s\n", cli.String("out").c_str());
