@@ -147,19 +147,13 @@ int Run(const ex::CommandLine& cli) {
   if (!cli.String("wcert-table").empty()) sc.wcert_table = cli.String("wcert-table");
   std::string wcert_source = "scenario";
   if (!sc.wcert_table.empty()) {
-    const hs::WcertTable table = hs::WcertTable::Read(sc.wcert_table);
-    const double airspeed = table.grid.s_max > 0.0 ? hs::LegAirspeed(sc) : 0.0;
-    try {
-      sc.hybrid.safety.reaction_time = hs::ReactionTimeFromTable(table, sc, airspeed);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(sc.wcert_table + ": " + e.what());
-    }
+    const std::string file = sc.wcert_table;
+    const hs::WcertTable table = hs::ApplyWcertTable(sc);  // the run then flies reaction_time (--wcert may override it)
     char text[256];
-    std::snprintf(text, sizeof text, "table %s (%s) at a_max %.1f m/s^2, v %.1f m/s, air speed %.1f m/s",
-                  sc.wcert_table.c_str(), hs::ConfigurationName(table.configuration),
-                  sc.hybrid.safety.max_acceleration, sc.WorstClosingSpeed(), airspeed);
+    std::snprintf(text, sizeof text, "table %s (%s) at a_max %.1f m/s^2, v %.1f m/s, air speed %.1f m/s", file.c_str(),
+                  hs::ConfigurationName(table.configuration), sc.hybrid.safety.max_acceleration, sc.WorstClosingSpeed(),
+                  table.grid.s_max > 0.0 ? hs::LegAirspeed(sc) : 0.0);
     wcert_source = text;
-    sc.wcert_table.clear();  // looked up: the run flies reaction_time (which --wcert may override)
   }
   if (!cli.String("wcert").empty()) {
     sc.hybrid.safety.reaction_time = cli.Number("wcert", 0.0, 100.0);

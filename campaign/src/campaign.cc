@@ -246,8 +246,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   } else {
     // The air speed is at most the cruise speed plus the wind's; a table of the paper's case (at
     // rest alone) is used as the paper uses it, whatever the cruise.
-    const safety::WcertTable& t = *params.wcert_table;
-    d.wcert = t.Lookup(d.max_acceleration, sc.WorstClosingSpeed(), t.grid.s_max > 0.0 ? d.quad_speed + d.wind_speed : 0.0);
+    d.wcert = safety::ReactionTimeFromTable(*params.wcert_table, sc, d.quad_speed + d.wind_speed);
   }
   sc.hybrid.safety.reaction_time = d.wcert;
   e.setup = params.setup;

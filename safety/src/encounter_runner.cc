@@ -159,6 +159,17 @@ double ReactionTimeFromTable(const WcertTable& table, const Scenario& sc, double
   }
 }
 
+WcertTable ApplyWcertTable(Scenario& sc) {
+  WcertTable table = WcertTable::Read(sc.wcert_table);
+  try {
+    sc.hybrid.safety.reaction_time = ReactionTimeFromTable(table, sc, LegAirspeed(sc));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(sc.wcert_table + ": " + e.what());
+  }
+  sc.wcert_table.clear();
+  return table;
+}
+
 double FarRange(const Scenario& sc) {
   const SafetyParams& s = sc.hybrid.safety;
   const double v = sc.WorstClosingSpeed();
@@ -179,12 +190,7 @@ EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options
   Scenario with_table;
   if (!scenario.wcert_table.empty()) {
     with_table = scenario;
-    const WcertTable table = WcertTable::Read(scenario.wcert_table);
-    try {
-      with_table.hybrid.safety.reaction_time = ReactionTimeFromTable(table, scenario, LegAirspeed(scenario));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(scenario.wcert_table + ": " + e.what());
-    }
+    ApplyWcertTable(with_table);
     flown = &with_table;
   }
   const Scenario& sc = *flown;

@@ -67,5 +67,10 @@ double FarRange(const Scenario& scenario);
 double ReactionTimeFromTable(const WcertTable& table, const Scenario& scenario, double airspeed);
 /// The largest air speed of a scenario's leg: its cruise speed plus the wind's, m/s.
 double LegAirspeed(const Scenario& scenario);
+/// Reads the table `scenario` names (Scenario::wcert_table, not empty), sets its reaction time
+/// from it (ReactionTimeFromTable at LegAirspeed) and clears the name, so that the scenario flies
+/// that reaction time. Returns the table (for a description of where the time came from). Errors
+/// name the table's file.
+WcertTable ApplyWcertTable(Scenario& scenario);
 
 }  // namespace heliguard::safety
