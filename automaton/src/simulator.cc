@@ -113,22 +113,22 @@ Simulator::Simulator(HybridAutomaton automaton, SimulatorOptions options)
   automaton_.Validate();
   std::size_t most_urgent = 0;
   for (ModeId id = 0; id < automaton_.mode_count(); ++id) {
-    auto data = std::make_unique<ModeData>();
-    data->mode = &automaton_.mode(id);
-    data->size = data->mode->state_size();
+    ModeData data;
+    data.mode = &automaton_.mode(id);
+    data.size = data.mode->state_size();
     const auto& trs = automaton_.transitions();
     for (std::size_t k = 0; k < trs.size(); ++k) {
       if (automaton_.FindMode(trs[k].source) != id) continue;
-      (trs[k].kind == TransitionKind::kUrgent ? data->urgent : data->permissive).push_back(k);
+      (trs[k].kind == TransitionKind::kUrgent ? data.urgent : data.permissive).push_back(k);
     }
-    most_urgent = std::max(most_urgent, data->urgent.size());
+    most_urgent = std::max(most_urgent, data.urgent.size());
     if (options_.integrator == SimulatorOptions::Integrator::kDormandPrince) {
-      data->dp.emplace(options_.dormand_prince, data->size);
+      data.dp.emplace(options_.dormand_prince, data.size);
     } else {
-      data->rk4.emplace(data->size);
+      data.rk4.emplace(data.size);
     }
-    for (Vector* v : {&data->x1, &data->x_at, &data->f0, &data->f1, &data->x_post}) {
-      v->setZero(data->size);
+    for (Vector* v : {&data.x1, &data.x_at, &data.f0, &data.f1, &data.x_post}) {
+      v->setZero(data.size);
     }
     modes_.push_back(std::move(data));
   }
@@ -140,39 +140,7 @@ Simulator::Simulator(HybridAutomaton automaton, SimulatorOptions options)
   recent_jumps_.assign(static_cast<std::size_t>(options_.zeno_max_jumps) + 1, -kInf);
 }
 
-Simulator::Simulator(const Simulator& o)
-    : automaton_(o.automaton_),
-      options_(o.options_),
-      state_(o.state_),
-      initialized_(o.initialized_),
-      h_(o.h_),
-      step_t0_(o.step_t0_),
-      step_t1_(o.step_t1_),
-      periodic_(o.periodic_),
-      scheduled_(o.scheduled_),
-      guard_prev_(o.guard_prev_),
-      guard_armed_(o.guard_armed_),
-      guard_end_(o.guard_end_),
-      invariant_prev_(o.invariant_prev_),
-      level_pending_(o.level_pending_),
-      target_of_(o.target_of_),
-      candidates_(o.candidates_),
-      discrete_scratch_(o.discrete_scratch_),
-      recent_jumps_(o.recent_jumps_),
-      recent_next_(o.recent_next_),
-      trajectory_(o.trajectory_),
-      events_(o.events_),
-      inputs_(o.inputs_),
-      log_order_(o.log_order_),
-      accepted_steps_(o.accepted_steps_),
-      rejected_steps_(o.rejected_steps_),
-      guard_evaluations_(o.guard_evaluations_) {
-  candidates_.reserve(o.candidates_.capacity());
-  for (ModeId id = 0; id < o.modes_.size(); ++id) {
-    modes_.push_back(std::make_unique<ModeData>(*o.modes_[id]));
-    modes_.back()->mode = &automaton_.mode(id);
-  }
-}
+Simulator::Simulator(const Simulator&) = default;
 
 void Simulator::Rebind(HybridAutomaton automaton, std::vector<ModeAwareUpdate> periodic) {
   automaton.Validate();
@@ -207,7 +175,7 @@ void Simulator::Rebind(HybridAutomaton automaton, std::vector<ModeAwareUpdate> p
     if (!periodic[i]) throw std::invalid_argument("Simulator::Rebind: periodic update " + std::to_string(i) + " is empty");
   }
   automaton_ = std::move(automaton);
-  for (ModeId id = 0; id < modes_.size(); ++id) modes_[id]->mode = &automaton_.mode(id);
+  for (ModeId id = 0; id < modes_.size(); ++id) modes_[id].mode = &automaton_.mode(id);
   for (std::size_t i = 0; i < periodic.size(); ++i) periodic_[i].update = std::move(periodic[i]);
   scheduled_.clear();
 }
@@ -219,7 +187,7 @@ Simulator& Simulator::operator=(Simulator&&) noexcept = default;
 void Simulator::Initialize(std::string_view mode_name, double t0, const Vector& x0,
                            const Vector& discrete) {
   const ModeId id = automaton_.FindMode(mode_name);
-  const ModeData& m = *modes_[id];
+  const ModeData& m = modes_[id];
   if (!std::isfinite(t0)) {
     throw std::invalid_argument("Simulator::Initialize: t0 = " + Num(t0) + " s is not finite");
   }
@@ -361,7 +329,7 @@ void Simulator::ProcessInputsAt(double t) {
 }
 
 void Simulator::ReevaluateAfterDiscreteChange(double t) {
-  ModeData& m = *modes_[state_.mode];
+  ModeData& m = modes_[state_.mode];
   // The flow may depend on the discrete variables: forget cached derivatives.
   if (m.dp) m.dp->Reset();
   m.f0_valid = false;
@@ -396,7 +364,7 @@ void Simulator::ReevaluateAfterDiscreteChange(double t) {
 }
 
 void Simulator::EnterMode(ModeId id, double t) {
-  ModeData& m = *modes_[id];
+  ModeData& m = modes_[id];
   if (m.dp) m.dp->Reset();
   m.f0_valid = false;
   const auto& trs = automaton_.transitions();
@@ -426,7 +394,7 @@ void Simulator::EnterMode(ModeId id, double t) {
 
 // Re-arming rule (see the class comment): a guard arms only strictly on its pre-crossing side.
 bool Simulator::StrictlyPreCrossing(std::size_t i, double g) const {
-  const ModeData& m = *modes_[state_.mode];
+  const ModeData& m = modes_[state_.mode];
   switch (automaton_.transitions()[m.urgent[i]].guard.direction) {
     case TriggerDirection::kPositiveToNonPositive: return g > 0.0;
     case TriggerDirection::kNonPositiveToPositive: return g < 0.0;
@@ -436,7 +404,7 @@ bool Simulator::StrictlyPreCrossing(std::size_t i, double g) const {
 }
 
 bool Simulator::PastCrossing(std::size_t i, double g) const {
-  const ModeData& m = *modes_[state_.mode];
+  const ModeData& m = modes_[state_.mode];
   switch (automaton_.transitions()[m.urgent[i]].guard.direction) {
     case TriggerDirection::kPositiveToNonPositive: return g <= 0.0;
     case TriggerDirection::kNonPositiveToPositive: return g > 0.0;
@@ -448,7 +416,7 @@ bool Simulator::PastCrossing(std::size_t i, double g) const {
 // ---- one step -----------------------------------------------------------------------------
 
 void Simulator::InterpolateStep(double t, Vector& out) const {
-  const ModeData& m = *modes_[state_.mode];
+  const ModeData& m = modes_[state_.mode];
   if (m.dp) {
     m.dp->Interpolate(t, out);
     return;
@@ -463,14 +431,14 @@ void Simulator::InterpolateStep(double t, Vector& out) const {
 }
 
 double Simulator::Evaluate(WitnessRef w, double t, const Vector& x) {
-  const ModeData& m = *modes_[state_.mode];
+  const ModeData& m = modes_[state_.mode];
   if (w.invariant) return m.mode->Invariant(t, x, state_.discrete);
   ++guard_evaluations_;
   return automaton_.transitions()[m.urgent[w.index]].guard.function(t, x, state_.discrete);
 }
 
 double Simulator::EvaluateInStep(WitnessRef w, double t) {
-  ModeData& m = *modes_[state_.mode];
+  ModeData& m = modes_[state_.mode];
   InterpolateStep(t, m.x_at);
   return Evaluate(w, t, m.x_at);
 }
@@ -481,7 +449,7 @@ bool Simulator::Side(WitnessRef w, double g) const {
 
 bool Simulator::Crossed(WitnessRef w, double g_prev, double g_now) const {
   if (w.invariant) return g_prev >= 0.0 && g_now < 0.0;
-  const ModeData& m = *modes_[state_.mode];
+  const ModeData& m = modes_[state_.mode];
   switch (automaton_.transitions()[m.urgent[w.index]].guard.direction) {
     case TriggerDirection::kPositiveToNonPositive: return g_prev > 0.0 && g_now <= 0.0;
     case TriggerDirection::kNonPositiveToPositive: return g_prev <= 0.0 && g_now > 0.0;
@@ -495,7 +463,7 @@ bool Simulator::Crossed(WitnessRef w, double g_prev, double g_now) const {
 // (|ga| + |gb| - L (b - a)) / 2 is positive. Depth-first, left first, so the earliest is found.
 bool Simulator::FindHidden(WitnessRef w, double a, double ga, double b, double gb, int depth,
                            double& lo, double& glo, double& hi, double& ghi) {
-  const ModeData& m = *modes_[state_.mode];
+  const ModeData& m = modes_[state_.mode];
   const double rate = automaton_.transitions()[m.urgent[w.index]].guard.max_rate;
   if (0.5 * (std::abs(ga) + std::abs(gb) - rate * (b - a)) > 0.0) return false;
   if (b - a <= options_.event_time_tolerance || depth > 60) return false;
@@ -546,7 +514,7 @@ double Simulator::EarliestCrossing(WitnessRef w, double a, double ga, double b, 
   double lo = a;
   double t = Localize(w, a, ga, b, gb, lo);
   const bool bounded = !w.invariant &&
-                       std::isfinite(automaton_.transitions()[modes_[state_.mode]->urgent[w.index]]
+                       std::isfinite(automaton_.transitions()[modes_[state_.mode].urgent[w.index]]
                                          .guard.max_rate);
   while (bounded && lo > a) {
     const double g_lo = EvaluateInStep(w, lo);
@@ -558,7 +526,7 @@ double Simulator::EarliestCrossing(WitnessRef w, double a, double ga, double b, 
 }
 
 void Simulator::StepOnce(double t_stop) {
-  ModeData& m = *modes_[state_.mode];
+  ModeData& m = modes_[state_.mode];
   const Mode& mode = *m.mode;
   const Vector& discrete = state_.discrete;
   auto flow = [&mode, &discrete](double t, const Vector& x, Vector& xdot) {
@@ -691,7 +659,7 @@ void Simulator::StepOnce(double t_stop) {
 // ---- jumps --------------------------------------------------------------------------------
 
 void Simulator::FireAtInvariantBoundary(double t, const Vector& x) {
-  const ModeData& m = *modes_[state_.mode];
+  const ModeData& m = modes_[state_.mode];
   const auto& trs = automaton_.transitions();
   std::optional<std::size_t> choice;
   for (std::size_t k : m.permissive) {
@@ -714,7 +682,7 @@ void Simulator::Fire(std::size_t k, double t, const Vector& x_pre) {
   const Transition& tr = automaton_.transitions()[k];
   const ModeId from = state_.mode;
   const ModeId to = target_of_[k];
-  ModeData& target = *modes_[to];
+  ModeData& target = modes_[to];
   // The reset works on copies: if it throws, the simulator is left as it was before the jump.
   if (tr.reset) {
     discrete_scratch_ = state_.discrete;
@@ -789,7 +757,7 @@ void WriteState(std::ostream& out, const Eigen::Map<const Vector>& x, char sep) 
 
 void Simulator::WriteTrajectoryCsv(std::ostream& out) const {
   Eigen::Index width = 0;
-  for (const auto& m : modes_) width = std::max(width, m->size);
+  for (const ModeData& m : modes_) width = std::max(width, m.size);
   const auto precision = out.precision(17);
   out << "t_s,mode,kind";
   for (Eigen::Index i = 0; i < width; ++i) out << ",x" << i;

@@ -261,7 +261,7 @@ class Simulator {
 
   HybridAutomaton automaton_;
   SimulatorOptions options_;
-  std::vector<std::unique_ptr<ModeData>> modes_;
+  std::vector<ModeData> modes_;  // by mode id; each points at its mode, shared with copies
   HybridState state_;
   bool initialized_ = false;
   double h_ = 0.0;  // proposed adaptive step
@@ -278,7 +278,19 @@ class Simulator {
   // A level guard found past its crossing on entering the mode: its transition fires next.
   std::optional<std::size_t> level_pending_;
   std::vector<ModeId> target_of_;      // target mode of each transition
-  std::vector<Candidate> candidates_;  // events found in the current step
+  // Events found in the current step: reserved for every urgent transition of a mode, and its
+  // copies keep that capacity, so that a step (of a copied run too) never allocates.
+  struct Candidates : std::vector<Candidate> {
+    Candidates() = default;
+    Candidates(const Candidates& o) : std::vector<Candidate>() {
+      reserve(o.capacity());
+      assign(o.begin(), o.end());
+    }
+    Candidates(Candidates&&) noexcept = default;
+    Candidates& operator=(Candidates&&) noexcept = default;
+    Candidates& operator=(const Candidates&) = delete;
+  };
+  Candidates candidates_;
   Vector discrete_scratch_;            // a reset works on this copy until it succeeds
   std::vector<double> recent_jumps_;  // ring buffer for Zeno detection
   std::size_t recent_next_ = 0;
