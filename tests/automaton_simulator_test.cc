@@ -486,12 +486,11 @@ TEST(SimulatorTest, LevelGuardFiresWhenItsModeIsEnteredWithTheConditionHolding) 
     sim.Initialize("cruise", 0.0, Vector{{0.0}}, Vector{{0.0}});
     sim.ScheduleEvent("report", 1.0, [](double, const Vector&, Vector& d) { d[0] = 1.0; });
     sim.AdvanceTo(5.0);
-    const auto& trs = sim.automaton().transitions();
     // Both: the report fires "threat" at 1 s (a crossing at a discrete input), "give_up" at 2 s.
     ASSERT_GE(sim.events().size(), 2u) << "level " << level;
-    EXPECT_EQ(trs[sim.events().transition(0)].name, "threat");
+    EXPECT_EQ(sim.TransitionName(0), "threat");
     EXPECT_DOUBLE_EQ(sim.events().time(0), 1.0);
-    EXPECT_EQ(trs[sim.events().transition(1)].name, "give_up");
+    EXPECT_EQ(sim.TransitionName(1), "give_up");
     EXPECT_NEAR(sim.events().time(1), 2.0, 1e-8);
     if (!level) {
       // Edge: cruise was entered with the threat holding, so it never fires again.
@@ -501,7 +500,7 @@ TEST(SimulatorTest, LevelGuardFiresWhenItsModeIsEnteredWithTheConditionHolding) 
       // Level: "threat" fires at the instant cruise is entered; then "give_up" cannot fire
       // again (the clock is past 2 s and its edge guard is disarmed on entry).
       ASSERT_EQ(sim.events().size(), 3u);
-      EXPECT_EQ(trs[sim.events().transition(2)].name, "threat");
+      EXPECT_EQ(sim.TransitionName(2), "threat");
       EXPECT_EQ(sim.events().time(2), sim.events().time(1));
       EXPECT_EQ(sim.automaton().mode(sim.state().mode).name(), "avoid");
     }

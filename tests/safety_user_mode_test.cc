@@ -20,9 +20,7 @@ constexpr double kWcertFig6 = 0.7;
 std::vector<std::string> EventNames(const HybridController& hc) {
   std::vector<std::string> names;
   const ha::Simulator& sim = hc.simulator();
-  for (std::size_t e = 0; e < sim.events().size(); ++e) {
-    names.push_back(sim.automaton().transitions()[sim.events().transition(e)].name);
-  }
+  for (std::size_t e = 0; e < sim.events().size(); ++e) names.push_back(sim.TransitionName(e));
   return names;
 }
 
