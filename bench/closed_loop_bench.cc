@@ -4,10 +4,10 @@
 // one core). Baselines measured in the same run: the bare plant derivative and a bare RK4 step
 // of the plant, so that the share of the controllers is visible whatever the machine's speed.
 #include <heliguard/automaton/rk4.h>
-#include <heliguard/dynamics/flight_controller.h>
+#include <heliguard/control/flight_controller.h>
 #include <heliguard/dynamics/quadrotor_plant.h>
 #include <heliguard/dynamics/wind.h>
-#include <heliguard/safety/closed_loop.h>
+#include <heliguard/sim/closed_loop.h>
 
 #include <benchmark/benchmark.h>
 
@@ -16,9 +16,10 @@
 namespace {
 
 namespace hd = heliguard::dynamics;
+namespace hctl = heliguard::control;
 
 void BM_ClosedLoopStep(benchmark::State& state) {
-  heliguard::safety::ClosedLoopQuadrotor sim(
+  heliguard::sim::ClosedLoopQuadrotor sim(
       hd::QuadrotorParams{}, {}, 1e-3,
       std::make_shared<hd::ConstantWind>(Eigen::Vector3d(-10, -10, 0)));
   sim.Reset(hd::RestState());
@@ -66,7 +67,7 @@ BENCHMARK(BM_PlantDerivative);
 
 void BM_FlightControllerTick(benchmark::State& state) {
   const hd::QuadrotorParams quad;
-  hd::FlightController fc(quad);
+  hctl::FlightController fc(quad);
   hd::QuadrotorState x = hd::RestState();
   fc.Reset(x);
   fc.SetWaypoint({500, 500, -100});

@@ -1,7 +1,7 @@
 // Safety-controller speed: the decision for 1 and 50 intruders, and the whole Fig. 6 run.
 #include <heliguard/dynamics/intruder.h>
 #include <heliguard/safety/safety_controller.h>
-#include <heliguard/safety/scenario.h>
+#include <heliguard/sim/scenario.h>
 
 #include <benchmark/benchmark.h>
 
@@ -12,6 +12,7 @@ namespace {
 
 namespace hs = heliguard::safety;
 namespace hd = heliguard::dynamics;
+namespace hsim = heliguard::sim;
 
 const Eigen::Vector2d kOwnVelocity(20.0, 20.0);
 
@@ -50,10 +51,10 @@ void Margin(benchmark::State& state) {
 BENCHMARK(Margin)->Arg(1)->Arg(50);
 
 void Fig6Run(benchmark::State& state) {
-  hs::Scenario s = hs::Fig6Scenario();
+  hsim::Scenario s = hsim::Fig6Scenario();
   for (auto _ : state) {
-    std::unique_ptr<hs::HybridController> hc;
-    benchmark::DoNotOptimize(hs::RunScenario(s, hc, false).min_separation);
+    std::unique_ptr<hsim::HybridController> hc;
+    benchmark::DoNotOptimize(hsim::RunScenario(s, hc, false).min_separation);
   }
   state.counters["rtf"] = benchmark::Counter(s.duration * static_cast<double>(state.iterations()),
                                              benchmark::Counter::kIsRate);

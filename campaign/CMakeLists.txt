@@ -1,7 +1,7 @@
 # heliguard::campaign: Monte Carlo encounter campaigns (encounter generation from the paper's
 # assumption or the MIT LL rotorcraft encounter model, one row per encounter, statistics).
 # Its results files (the row format from one field list, resume, identity), the parallel loop
-# with its progress bar, and the report (summary.json, plots). Depends on heliguard::safety
+# with its progress bar, and the report (summary.json, plots). Depends on heliguard::sim
 # and heliguard::common; MPI stays in the campaign program.
 heliguard_library(campaign
   SOURCES
@@ -13,7 +13,7 @@ heliguard_library(campaign
     src/statistics.cc
   DEPENDS
     heliguard::common
-    heliguard::safety)
+    heliguard::sim)
 
 # nlohmann-json (header-only, Debian nlohmann-json3-dev) for summary.json, private to report.cc.
 find_package(nlohmann_json REQUIRED)

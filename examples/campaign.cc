@@ -19,6 +19,7 @@
 #include <heliguard/campaign/results.h>
 #include <heliguard/common/parallel.h>
 #include <heliguard/safety/wcert_table.h>
+#include <heliguard/wcert/compute_table.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -35,6 +36,8 @@ namespace {
 namespace hc = heliguard::campaign;
 namespace hs = heliguard::safety;
 namespace ex = heliguard::examples;
+namespace hsim = heliguard::sim;
+namespace hwcert = heliguard::wcert;
 namespace fs = std::filesystem;
 using ex::World;
 
@@ -81,7 +84,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
       grid.v_max = 115.0;
       std::fprintf(stderr, "campaign: computing the WCERT table (RI + drag, a_max 5..15, v 5..115 m/s) into %s\n",
                    json.string().c_str());
-      const hs::WcertTable t = hs::ComputeWcertTable(hs::WcertConfiguration::kRotationalInertiaDrag, grid, 0.05, 0.0,
+      const hs::WcertTable t = hwcert::ComputeWcertTable(hs::WcertConfiguration::kRotationalInertiaDrag, grid, 0.05, 0.0,
                                                      static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
       t.Write(out / "wcert_table.csv.partial", out / "wcert_table.json.partial", "wcert_table.csv");
       fs::rename(out / "wcert_table.csv.partial", out / "wcert_table.csv");
@@ -112,8 +115,8 @@ void PrintSummary(const hc::Summary& s, const Setup& setup, const fs::path& dir)
 int Replay(const ex::CommandLine& cli, const Setup& setup) {
   const long index = cli.Integer("replay", 0, 2000000000);
   const hc::Encounter e = hc::MakeEncounter(setup.params, index);
-  std::unique_ptr<hs::HybridController> controller;
-  const hs::EncounterResult r = hs::RunScenario(e.scenario, controller, true);
+  std::unique_ptr<hsim::HybridController> controller;
+  const hsim::EncounterResult r = hsim::RunScenario(e.scenario, controller, true);
   ex::OutputDir out(cli.String("out") + "/replay-" + std::to_string(index));
   ex::WriteEncounterOutputs(out, e.scenario, r, *controller);
   const hc::EncounterRow row = hc::Fly(e);

@@ -9,7 +9,7 @@
 // climbing and how close the helicopter came. The README's "Defining a mode" shows this file
 // between its markers.
 #include <heliguard/campaign/campaign.h>
-#include <heliguard/safety/encounter_runner.h>
+#include <heliguard/sim/encounter_runner.h>
 
 #include <cstdio>
 #include <memory>
@@ -27,21 +27,23 @@ constexpr const char* kShippedTable = HELIGUARD_DEFAULT_WCERT_TABLE;
 namespace ha = heliguard::automaton;
 namespace hd = heliguard::dynamics;
 namespace hs = heliguard::safety;
+namespace hctl = heliguard::control;
+namespace hsim = heliguard::sim;
 
-void AddClimbMode(hs::HybridController& hc) {
+void AddClimbMode(hsim::HybridController& hc) {
   const Eigen::Index target = hc.AddDiscrete("climb_target_z_m");  // a slot the simulator owns
-  const hs::HybridController* self = &hc;
-  hs::HybridController::ModeHooks hooks;
-  hooks.on_enter = [target](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
+  const hsim::HybridController* self = &hc;
+  hsim::HybridController::ModeHooks hooks;
+  hooks.on_enter = [target](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::Vector& d) {
     d[target] = x[2] - 20.0;  // NED: up is negative z
     fc.SetWaypoint({x[0], x[1], d[target]});
   };
-  hooks.on_exit = [self](double, const hd::QuadrotorState&, hd::FlightController& fc, ha::Vector&) {
+  hooks.on_exit = [self](double, const hd::QuadrotorState&, hctl::FlightController& fc, ha::Vector&) {
     fc.SetWaypoint(self->mission_waypoint());  // back to the mission
   };
   hc.AddMode("climb",
-             [](double, const hd::QuadrotorState& x, hd::FlightController& fc, ha::Vector& d) {
-               hs::HybridController::SetMotors(fc.Update(x).motors, d);  // the waypoint controller
+             [](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::Vector& d) {
+               hsim::HybridController::SetMotors(fc.Update(x).motors, d);  // the waypoint controller
              },
              hooks);
   // Entered on the first report (a discrete input), left once within 0.5 m of the target.
@@ -59,11 +61,11 @@ void AddClimbMode(hs::HybridController& hc) {
 int Run(const ex::CommandLine& cli) {
   const long n = cli.Integer("encounters", 1, 100000);
   // [readme: climb flown]
-  hs::Scenario fig6 = hs::Fig6Scenario();
+  hsim::Scenario fig6 = hsim::Fig6Scenario();
   fig6.hybrid.safety.reaction_time = 0.6;  // what this 6-DOF model needs for Fig. 6
-  hs::RunOptions options;
+  hsim::RunOptions options;
   options.setup = AddClimbMode;
-  const hs::EncounterResult r = hs::RunEncounter(fig6, options);
+  const hsim::EncounterResult r = hsim::RunEncounter(fig6, options);
   std::printf("Fig. 6: %.1f s climbing, separation %.1f m, flight time %.1f s\n", r.time_in_mode.at("climb"),
               r.min_separation, r.flight_time);
 

@@ -4,8 +4,8 @@
 //             [--seed N] [--traffic FILE [--format gdl90|mavlink|opensky] [--reference LAT,LON,H]
 //             [--traffic-start S] [--max-gap S]] [--out DIR]
 //
-// With no arguments it flies the paper's Fig. 6 (hs::Fig6Scenario()); --scenario flies a file (see
-// examples/scenarios/ and safety/include/heliguard/safety/scenario_file.h); the other flags
+// With no arguments it flies the paper's Fig. 6 (hsim::Fig6Scenario()); --scenario flies a file (see
+// examples/scenarios/ and safety/include/heliguard/sim/scenario_file.h); the other flags
 // override the scenario's values. With recorded traffic (--traffic, or the scenario's
 // [traffic] table) the file's aircraft replace the scenario's intruders: each flies its
 // recorded track (heliguard::traffic::BuildTracks) and is heard through the scenario's ADS-B
@@ -15,10 +15,10 @@
 // log.txt, summary.json, paths.png (horizontal paths with the guarded set at activation) and
 // history.png (X, Y, Z, roll, pitch, U1 against time, like the paper's Fig. 6b).
 #include <heliguard/dynamics/intruder.h>
-#include <heliguard/safety/encounter_runner.h>
-#include <heliguard/safety/scenario.h>
-#include <heliguard/safety/scenario_file.h>
 #include <heliguard/safety/wcert_table.h>
+#include <heliguard/sim/encounter_runner.h>
+#include <heliguard/sim/scenario.h>
+#include <heliguard/sim/scenario_file.h>
 #include <heliguard/traffic/traffic_log.h>
 
 #include <algorithm>
@@ -39,12 +39,13 @@ namespace hs = heliguard::safety;
 namespace hd = heliguard::dynamics;
 namespace ht = heliguard::traffic;
 namespace ex = heliguard::examples;
+namespace hsim = heliguard::sim;
 
 // Reads the scenario's recorded traffic (after the command line's overrides) into its
 // recorded intruders, which replace the constant-velocity ones. Returns what it found, for
 // the console.
-std::string LoadTraffic(hs::Scenario& sc) {
-  const hs::TrafficSource& src = sc.traffic;
+std::string LoadTraffic(hsim::Scenario& sc) {
+  const hsim::TrafficSource& src = sc.traffic;
   const ht::Format format = ex::ChooseFormat(src.format, src.file);
   const ht::TrafficLog log = ht::ReadTrafficFile(src.file, format);
   std::optional<ht::Geodetic> reference;
@@ -72,7 +73,7 @@ std::string LoadTraffic(hs::Scenario& sc) {
     // The safety controller keys tracks by the 24 bits: a self-assigned address that equals
     // an ICAO one (sorted first) cannot be told apart and is left out.
     const bool taken = std::any_of(sc.recorded_intruders.begin(), sc.recorded_intruders.end(),
-                                   [&a](const hs::RecordedIntruderSpec& r) { return r.address == a.address; });
+                                   [&a](const hsim::RecordedIntruderSpec& r) { return r.address == a.address; });
     if (taken) {
       ++clashes;
       continue;
@@ -113,7 +114,7 @@ std::string LoadTraffic(hs::Scenario& sc) {
 }
 
 int Run(const ex::CommandLine& cli) {
-  hs::Scenario sc = cli.String("scenario").empty() ? hs::Fig6Scenario() : hs::LoadScenario(cli.String("scenario"));
+  hsim::Scenario sc = cli.String("scenario").empty() ? hsim::Fig6Scenario() : hsim::LoadScenario(cli.String("scenario"));
   if (!cli.String("traffic").empty()) {
     // Another file: the scenario's format and start time were its file's; its reference
     // point is its mission's origin and stays.
@@ -148,11 +149,11 @@ int Run(const ex::CommandLine& cli) {
   std::string wcert_source = "scenario";
   if (!sc.wcert_table.empty()) {
     const std::string file = sc.wcert_table;
-    const hs::WcertTable table = hs::ApplyWcertTable(sc);  // the run then flies reaction_time (--wcert may override it)
+    const hs::WcertTable table = hsim::ApplyWcertTable(sc);  // the run then flies reaction_time (--wcert may override it)
     char text[256];
     std::snprintf(text, sizeof text, "table %s (%s) at a_max %.1f m/s^2, v %.1f m/s, air speed %.1f m/s", file.c_str(),
                   hs::ConfigurationName(table.configuration), sc.hybrid.safety.max_acceleration, sc.WorstClosingSpeed(),
-                  table.grid.s_max > 0.0 ? hs::LegAirspeed(sc) : 0.0);
+                  table.grid.s_max > 0.0 ? hsim::LegAirspeed(sc) : 0.0);
     wcert_source = text;
   }
   if (!cli.String("wcert").empty()) {
@@ -186,8 +187,8 @@ int Run(const ex::CommandLine& cli) {
   }
   sc.Validate();
 
-  std::unique_ptr<hs::HybridController> hc;
-  const hs::EncounterResult r = hs::RunScenario(sc, hc);
+  std::unique_ptr<hsim::HybridController> hc;
+  const hsim::EncounterResult r = hsim::RunScenario(sc, hc);
   ex::OutputDir out(cli.String("out"));
   ex::WriteEncounterOutputs(out, sc, r, *hc);
 

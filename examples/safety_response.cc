@@ -10,8 +10,8 @@
 // reaction time (ERT) that restores r_min (bisection to 0.005 s). Writes DIR/response.csv,
 // DIR/summary.csv, DIR/summary.json and DIR/response.png (desired and actual roll and pitch).
 #include <heliguard/reach/avoid_set.h>
-#include <heliguard/safety/closed_loop.h>
 #include <heliguard/safety/safety_controller.h>
+#include <heliguard/sim/closed_loop.h>
 
 #include <cmath>
 #include <cstdio>
@@ -30,6 +30,8 @@ namespace hd = heliguard::dynamics;
 namespace hr = heliguard::reach;
 namespace hs = heliguard::safety;
 namespace ex = heliguard::examples;
+namespace hctl = heliguard::control;
+namespace hsim = heliguard::sim;
 
 constexpr double kV = 70.0, kR = 20.0, kAltitude = -50.0;
 
@@ -50,7 +52,7 @@ Response Fly(double a, bool drag, double early, bool record) {
   sp.max_acceleration = a;
   const hs::SafetyController safety(sp);
   const hr::AvoidSet avoid(a, kR);
-  hs::ClosedLoopQuadrotor sim(quad);
+  hsim::ClosedLoopQuadrotor sim(quad);
   sim.Reset(hd::RestState({0.0, 0.0, kAltitude}));
   // Head-on: the boundary point straight ahead is the apex, at WCMMD (+ v * early).
   const double d0 = avoid.Wcmmd(kV) + kV * early;
@@ -58,7 +60,7 @@ Response Fly(double a, bool drag, double early, bool record) {
   // Relative state (own - heli); nudged 1 mm east so that the heading is the right branch's.
   const hr::RelativeState rel{{-d0, 1e-3}, -heli_v};
   const double heading = avoid.OptimalHeading(rel);
-  const hd::AttitudeReference ref = safety.AttitudeFor(heading, a, 0.0, 0.0);
+  const hctl::AttitudeReference ref = safety.AttitudeFor(heading, a, 0.0, 0.0);
   sim.HoldAttitude(ref, {kAltitude, 0.0, 0.0});
   const double tilt_cmd = std::acos(std::cos(ref.angles[0]) * std::cos(ref.angles[1]));
   Response r;

@@ -5,7 +5,7 @@
 // out/waypoint_flight/trajectory.csv (or to the folder given as the only argument).
 #include <heliguard/dynamics/quadrotor_params.h>
 #include <heliguard/dynamics/wind.h>
-#include <heliguard/safety/closed_loop.h>
+#include <heliguard/sim/closed_loop.h>
 
 #include <cmath>
 #include <cstdio>
@@ -18,7 +18,7 @@
 namespace {
 
 namespace hd = heliguard::dynamics;
-using heliguard::safety::ClosedLoopQuadrotor;
+using heliguard::sim::ClosedLoopQuadrotor;
 
 constexpr double kArrivalRadius = 1.0;  // m: "arrived" once within this of the waypoint ...
 constexpr double kSettleSpeed = 0.5;    // m/s: ... and slower than this

@@ -15,6 +15,8 @@
 #include <heliguard/common/parallel.h>
 #include <heliguard/reach/avoid_set.h>
 #include <heliguard/safety/wcert_table.h>
+#include <heliguard/wcert/compute_table.h>
+#include <heliguard/wcert/wcert.h>
 
 #include <algorithm>
 #include <chrono>
@@ -31,6 +33,7 @@ namespace {
 
 namespace hs = heliguard::safety;
 namespace ex = heliguard::examples;
+namespace hwcert = heliguard::wcert;
 
 // The table as gnuplot grid data: one block per a_max, blank lines between (v, a, WCERT, WCMMD),
 // the worst over the air speeds.
@@ -64,7 +67,7 @@ int Run(const ex::CommandLine& cli) {
                      cli.Number("v-max", 0.0, 1000.0, true), cli.Number("v-step", 0.0, 1000.0, true),
                      0.0, cli.Number("airspeed-max", 0.0, 200.0), cli.Number("airspeed-step", 0.0, 200.0, true)};
   grid.Validate();
-  const hs::WcertCoverage coverage{grid.s_max > 0.0 ? cli.Integer("directions", 2, 360) : 1,
+  const hwcert::WcertCoverage coverage{grid.s_max > 0.0 ? cli.Integer("directions", 2, 360) : 1,
                                    cli.Integer("boundary-points", 1, 1000), cli.Switch("compensate-drag"),
                                    cli.Number("max-wcert", 0.0, 60.0, true)};
   const double delay = cli.Number("delay", 0.0, 60.0);
@@ -92,8 +95,8 @@ int Run(const ex::CommandLine& cli) {
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     heliguard::common::Progress progress(name, grid.a_count() * grid.v_count() * grid.s_count(), 0, "cells");
-    const hs::WcertTable table = hs::ComputeWcertTable(
-        c, grid, dt, delay, threads, [&](int done, int) { progress.Update(done); }, hs::WcertMethod::kFast, coverage);
+    const hs::WcertTable table = hwcert::ComputeWcertTable(
+        c, grid, dt, delay, threads, [&](int done, int) { progress.Update(done); }, hwcert::WcertMethod::kFast, coverage);
     const double wall = elapsed();
     total_wall += wall;
     const std::string stem = std::string("wcert_") + name;
@@ -114,7 +117,7 @@ int Run(const ex::CommandLine& cli) {
   nlohmann::ordered_json boundary = nlohmann::ordered_json::array();
   for (hs::WcertConfiguration c : configs) {
     if (c != hs::WcertConfiguration::kRotationalInertia && c != hs::WcertConfiguration::kRotationalInertiaDrag) continue;
-    const hs::WcertSearch search(c);
+    const hwcert::WcertSearch search(c);
     const double dt = c == hs::WcertConfiguration::kRotationalInertia ? 0.02 : 0.05;
     for (double a : {grid.a_min, grid.a_max}) {
       for (double v : {grid.v_min, grid.v_max}) {

@@ -3,6 +3,7 @@
 #include <heliguard/campaign/campaign.h>
 #include <heliguard/campaign/results.h>
 #include <heliguard/reach/avoid_set.h>
+#include <heliguard/wcert/compute_table.h>
 
 #include <gtest/gtest.h>
 
@@ -35,7 +36,7 @@ std::shared_ptr<const safety::WcertTable> PaperTable() {
     g.v_max = 115.0;
     g.v_step = 10.0;
     return std::make_shared<const safety::WcertTable>(
-        safety::ComputeWcertTable(safety::WcertConfiguration::kRotationalInertiaDrag, g, 0.05, 0.0, 2));
+        wcert::ComputeWcertTable(safety::WcertConfiguration::kRotationalInertiaDrag, g, 0.05, 0.0, 2));
   }();
   return table;
 }
@@ -82,7 +83,7 @@ TEST(CampaignTest, TheAssumptionGeometryIsAsDrawn) {
     const Encounter e = MakeEncounter(p, i);
     const EncounterDraw& d = e.draw;
     ASSERT_EQ(e.scenario.intruders.size(), 1u);
-    const safety::IntruderSpec& h = e.scenario.intruders[0];
+    const sim::IntruderSpec& h = e.scenario.intruders[0];
     const Eigen::Vector2d own = e.scenario.start_velocity_ned.head<2>();
     const Eigen::Vector2d rel_p = e.scenario.start_ned.head<2>() - h.position_ned.head<2>();
     const Eigen::Vector2d rel_v = own - h.velocity_ned.head<2>();
@@ -188,7 +189,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   changed[8].gps_correlation_time = 0.0;
   changed[9].step = 0.001;
   changed[10].speed_quantum = 1.0;
-  changed[11].setup = [](safety::HybridController&) {};
+  changed[11].setup = [](sim::HybridController&) {};
   for (std::size_t i = 0; i < changed.size(); ++i) EXPECT_NE(CampaignIdentity(changed[i], "", ""), id) << i;
   EXPECT_NE(id.find(RowHeader()), std::string::npos);  // a new column is a new campaign
 }
@@ -205,8 +206,8 @@ TEST(CampaignTest, FlyAgreesWithTheFullRun) {
     for (long i = 0; i < 12; ++i) {
       const Encounter e = MakeEncounter(p, i);
       const EncounterRow row = Fly(e);
-      std::unique_ptr<safety::HybridController> hc;
-      const safety::EncounterResult full = safety::RunScenario(e.scenario, hc, false);
+      std::unique_ptr<sim::HybridController> hc;
+      const sim::EncounterResult full = sim::RunScenario(e.scenario, hc, false);
       SCOPED_TRACE(std::string(ModelName(model)) + " encounter " + std::to_string(i));
       EXPECT_EQ(row.violation, full.separation_violated);
       EXPECT_EQ(row.activations, static_cast<int>(full.activations.size()));
@@ -254,13 +255,13 @@ TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
       const Encounter e = MakeEncounter(p, i);
       FlightDetails details;
       violations += Fly(e, details).violation ? 1 : 0;
-      const std::vector<safety::ActivationRecord>& records = details.activations;
+      const std::vector<sim::ActivationRecord>& records = details.activations;
       const safety::SafetyParams& sp = e.scenario.hybrid.safety;
       ASSERT_EQ(sp.track.latency_mode, safety::LatencyMode::kPropagateByAge);  // tau is the WCERT alone
       const reach::AvoidSet avoid(sp.max_acceleration, sp.min_separation);
       const double tau = e.draw.wcert, rho = sp.inflation;
       const double C = 2.0 * std::sqrt(2.0 * sp.min_separation / sp.max_acceleration);
-      for (const safety::ActivationRecord& on : records) {
+      for (const sim::ActivationRecord& on : records) {
         ++activations;
         const double v = on.relative.velocity.norm();
         const double d = std::max(v - on.confirmed_speed, 0.0);
@@ -321,7 +322,7 @@ TEST(CampaignTest, TheShippedTableIsWhatTheCodeComputes) {
     g.a_min = g.a_max = shipped.grid.a(i);
     g.v_min = g.v_max = shipped.grid.v(j);
     const safety::WcertTable t =
-        safety::ComputeWcertTable(shipped.configuration, g, shipped.dt, shipped.delay, 2, {}, safety::WcertMethod::kFast,
+        wcert::ComputeWcertTable(shipped.configuration, g, shipped.dt, shipped.delay, 2, {}, wcert::WcertMethod::kFast,
                                   {shipped.directions, shipped.boundary_points, shipped.compensate_drag, shipped.max_wcert});
     // One-sided: a shipped value below what the code computes is a reaction time too short. One
     // search step above is tolerated (a table left conservative), no more.

@@ -2,8 +2,8 @@
 // built from its boundary, the safety controller decides with its heading and puts rebuilds off
 // by its extent, and the campaign's far-range test grows with its top.
 #include <heliguard/reach/guarded_set.h>
-#include <heliguard/safety/encounter_runner.h>
 #include <heliguard/safety/safety_controller.h>
+#include <heliguard/sim/encounter_runner.h>
 
 #include <gtest/gtest.h>
 
@@ -75,12 +75,12 @@ TEST(AvoidSetModelTest, AModelForOtherParametersIsRefused) {
 }
 
 TEST(AvoidSetModelTest, TheFarRangeGrowsWithTheModelsTop) {
-  Scenario sc = Fig6Scenario();
-  const double closed_form = FarRange(sc);
+  sim::Scenario sc = sim::Fig6Scenario();
+  const double closed_form = sim::FarRange(sc);
   sc.hybrid.safety.avoid_set = std::make_shared<SquareSet>(sc.hybrid.safety.max_acceleration,
                                                            sc.hybrid.safety.min_separation, 2000.0, 0.0);
-  const double square = FarRange(sc);
-  const auto closed = AvoidSetOf(Fig6Scenario().hybrid.safety);
+  const double square = sim::FarRange(sc);
+  const auto closed = AvoidSetOf(sim::Fig6Scenario().hybrid.safety);
   // The square's top is 2000 m (its WCMMD); the closed form's is its WCMMD; both plus r.
   EXPECT_NEAR(square - closed_form, 2.0 * (2000.0 - closed->Wcmmd(sc.WorstClosingSpeed())), 1e-9);
 }

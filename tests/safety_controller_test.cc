@@ -1,7 +1,7 @@
 // The safety controller's guarded-set upkeep (rebuilds put off while the intruder is far, kept
 // during the maneuver that avoids it) and the ownship's correlated GPS error.
-#include <heliguard/safety/hybrid_controller.h>
 #include <heliguard/safety/safety_controller.h>
+#include <heliguard/sim/hybrid_controller.h>
 
 #include <gtest/gtest.h>
 
@@ -108,17 +108,17 @@ TEST(SafetyControllerTest, AFrozenSetWaitsForTheManeuversEnd) {
 // (tau = 0), the lag-one correlation is 0 within 4 / sqrt(2000) = 0.09.
 TEST(SafetyControllerTest, TheGpsErrorIsGaussMarkovWithItsSigma) {
   for (double tau : {1.0, 0.0}) {
-    HybridParams p;
+    sim::HybridParams p;
     p.gps_sigma = 3.0;
     p.gps_correlation_time = tau;
     p.seed = 7;
     p.record_steps = false;
-    HybridController hc(p, {0.0, 0.0, -50.0});
+    sim::HybridController hc(p, {0.0, 0.0, -50.0});
     hc.Start(dynamics::RestState({0.0, 0.0, -50.0}));
     std::vector<double> e;
     for (int k = 1; k <= 2000; ++k) {
       hc.AdvanceTo(0.2 * k + 0.1);  // between fixes: the error of fix k
-      e.push_back(hc.simulator().state().discrete[HybridController::kGpsError]);
+      e.push_back(hc.simulator().state().discrete[sim::HybridController::kGpsError]);
     }
     double mean = 0.0;
     for (double v : e) mean += v / e.size();

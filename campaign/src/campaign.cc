@@ -2,10 +2,10 @@
 #include <heliguard/campaign/campaign.h>
 
 #include <heliguard/campaign/statistics.h>
-#include <heliguard/safety/encounter_runner.h>
 #include <heliguard/dynamics/intruder.h>
 #include <heliguard/dynamics/random.h>
 #include <heliguard/dynamics/wind.h>
+#include <heliguard/sim/encounter_runner.h>
 
 #include <Eigen/Geometry>
 
@@ -162,7 +162,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   const double wind_course = 360.0 * rng.Uniform();
   const std::uint64_t noise_seed = Mix(d.seed ^ 0x5EEDull);
 
-  safety::Scenario& sc = e.scenario;
+  sim::Scenario& sc = e.scenario;
   sc.name = std::string(ModelName(params.model)) + " encounter " + std::to_string(index);
   const Eigen::Vector2d own = d.quad_speed * Unit(d.quad_course);
   sc.start_ned = {0.0, 0.0, -params.altitude};
@@ -246,7 +246,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   } else {
     // The air speed is at most the cruise speed plus the wind's; a table of the paper's case (at
     // rest alone) is used as the paper uses it, whatever the cruise.
-    d.wcert = safety::ReactionTimeFromTable(*params.wcert_table, sc, d.quad_speed + d.wind_speed);
+    d.wcert = sim::ReactionTimeFromTable(*params.wcert_table, sc, d.quad_speed + d.wind_speed);
   }
   sc.hybrid.safety.reaction_time = d.wcert;
   e.setup = params.setup;
@@ -259,13 +259,13 @@ EncounterRow Fly(const Encounter& e) {
 }
 
 EncounterRow Fly(const Encounter& e, FlightDetails& details) {
-  safety::RunOptions options;
+  sim::RunOptions options;
   options.setup = e.setup;
-  options.baseline = safety::Baseline::kIfActivated;
+  options.baseline = sim::Baseline::kIfActivated;
   options.sample_period = kSamplePeriod;
   options.stop_early = true;
-  std::unique_ptr<safety::HybridController> hc;
-  const safety::EncounterResult r = safety::RunEncounter(e.scenario, options, &hc);
+  std::unique_ptr<sim::HybridController> hc;
+  const sim::EncounterResult r = sim::RunEncounter(e.scenario, options, &hc);
   details.activations = hc->activations();
   details.time_in_mode = r.time_in_mode;
   EncounterRow row;

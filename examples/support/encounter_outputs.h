@@ -4,7 +4,7 @@
 // their callsigns; summary.json gives the separation per intruder and the time in each mode.
 #pragma once
 
-#include <heliguard/safety/scenario.h>
+#include <heliguard/sim/scenario.h>
 
 #include <nlohmann/json.hpp>
 
@@ -23,9 +23,9 @@ namespace heliguard::examples {
 /// Column-name stems for the intruders of a trajectory file: each callsign with anything but
 /// letters, digits and '_' replaced by '_', its address in hexadecimal when it has none or
 /// shares it with an earlier intruder.
-inline std::vector<std::string> IntruderColumnNames(const std::vector<safety::IntruderTruth>& truth) {
+inline std::vector<std::string> IntruderColumnNames(const std::vector<sim::IntruderTruth>& truth) {
   std::vector<std::string> names;
-  for (const safety::IntruderTruth& h : truth) {
+  for (const sim::IntruderTruth& h : truth) {
     std::string name;
     for (char c : h.callsign) name += std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? c : '_';
     char address[8];
@@ -40,14 +40,14 @@ inline std::vector<std::string> IntruderColumnNames(const std::vector<safety::In
   return names;
 }
 
-inline void WriteEncounterOutputs(OutputDir& out, const safety::Scenario& sc, const safety::EncounterResult& r,
-                                  const safety::HybridController& hc) {
-  namespace hs = heliguard::safety;
+inline void WriteEncounterOutputs(OutputDir& out, const sim::Scenario& sc, const sim::EncounterResult& r,
+                                  const sim::HybridController& hc) {
   namespace ex = heliguard::examples;
+  namespace hsim = heliguard::sim;
   constexpr double kDeg = 180.0 / std::numbers::pi;
   const auto& sim = hc.simulator();
   const auto& tr = sim.trajectory();
-  const std::vector<hs::IntruderTruth> truth = sc.Intruders();
+  const std::vector<hsim::IntruderTruth> truth = sc.Intruders();
 
   // The plot shows the mission with a margin, and the intruders within 1 km of the quadrotor.
   Eigen::Vector2d lo = sc.start_ned.head<2>().cwiseMin(sc.waypoint_ned.head<2>()).array() - 150.0;

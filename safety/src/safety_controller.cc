@@ -186,12 +186,12 @@ ManeuverForce ManeuverForceFor(double heading, double acceleration, bool compens
   return {std::atan2(f.y(), f.x()), std::min(f.norm(), max_force)};
 }
 
-dynamics::AttitudeReference SafetyController::AttitudeFor(double heading, double acceleration, double yaw,
+control::AttitudeReference SafetyController::AttitudeFor(double heading, double acceleration, double yaw,
                                                           double yaw_reference, bool exact) const {
   constexpr double g = dynamics::kGravity;
   const double ax = acceleration * std::cos(heading - yaw);
   const double ay = acceleration * std::sin(heading - yaw);
-  dynamics::AttitudeReference ref;
+  control::AttitudeReference ref;
   if (exact) {
     const double theta = std::atan2(-ax, g);
     ref.angles << std::atan2(ay * std::cos(theta), g), theta, yaw_reference;

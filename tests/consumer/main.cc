@@ -3,14 +3,14 @@
 // private dependency of the static libraries is linked through the package's imported targets.
 #include <heliguard/campaign/campaign.h>
 #include <heliguard/reach/guarded_set.h>
-#include <heliguard/safety/closed_loop.h>
+#include <heliguard/sim/closed_loop.h>
 #include <heliguard/traffic/geodesy.h>
 
 #include <cmath>
 #include <cstdio>
 
 int main() {
-  heliguard::safety::ClosedLoopQuadrotor sim{heliguard::dynamics::QuadrotorParams{}};
+  heliguard::sim::ClosedLoopQuadrotor sim{heliguard::dynamics::QuadrotorParams{}};
   sim.Reset(heliguard::dynamics::RestState({0, 0, -10}));
   sim.SetWaypoint({0, 0, -10});
   sim.AdvanceTo(1.0);

@@ -3,9 +3,9 @@
 #pragma once
 
 #include <heliguard/campaign/encounter_model.h>
-#include <heliguard/safety/encounter_runner.h>
-#include <heliguard/safety/scenario.h>
 #include <heliguard/safety/wcert_table.h>
+#include <heliguard/sim/encounter_runner.h>
+#include <heliguard/sim/scenario.h>
 
 #include <cstdint>
 #include <map>
@@ -69,7 +69,7 @@ struct CampaignParams {
   double inflation = 5.0;
   double inflation_sigmas = 3.0 * 1.4142135623730951;
   /// s: the ownship's GPS error is a Gauss-Markov process of this correlation time
-  /// (safety::HybridParams::gps_correlation_time; 0: white, a new error each fix).
+  /// (sim::HybridParams::gps_correlation_time; 0: white, a new error each fix).
   double gps_correlation_time = 60.0;
   /// s, the RK4 step of the 6-DOF plant: one per 500 Hz controller tick (the motor speeds are
   /// held over it anyway). Against 1 ms, the first 400 encounters' separations differ by at most
@@ -85,9 +85,9 @@ struct CampaignParams {
   bool compensate_drag = true;
   std::shared_ptr<const EncounterModel> rotorcraft;  ///< required for kRotorcraft
   /// The user's modes and transitions, added to every controller the campaign flies (see
-  /// safety::ControllerSetup). Code, not data: the results file's resume identity does not
+  /// sim::ControllerSetup). Code, not data: the results file's resume identity does not
   /// cover it, so a campaign with a set-up needs its own output directory.
-  safety::ControllerSetup setup{};
+  sim::ControllerSetup setup{};
 
   /// Throws std::invalid_argument naming a range that is empty, reversed or out of bounds, a
   /// missing table or model, or a range the table does not cover.
@@ -122,8 +122,8 @@ struct EncounterDraw {
 /// Encounter i of a campaign: what was drawn, the scenario to fly, the user's set-up.
 struct Encounter {
   EncounterDraw draw;
-  safety::Scenario scenario;
-  safety::ControllerSetup setup{};
+  sim::Scenario scenario;
+  sim::ControllerSetup setup{};
 };
 /// Pure in (params, i): the same encounter on every machine, rank and thread.
 Encounter MakeEncounter(const CampaignParams& params, long index);
@@ -148,13 +148,13 @@ struct EncounterRow {
 /// (half a sample spacing of at most 1.2 m, squared, over 2 r_min).
 inline constexpr double kSamplePeriod = 0.01;
 
-/// Flies encounter `e` with safety::RunEncounter, sampled every kSamplePeriod and stopped early
-/// once no intruder can come near again (safety::FarRange); after an activation the same leg
+/// Flies encounter `e` with sim::RunEncounter, sampled every kSamplePeriod and stopped early
+/// once no intruder can come near again (sim::FarRange); after an activation the same leg
 /// is flown alone, to its arrival, for the navigation delay.
 EncounterRow Fly(const Encounter& e);
 /// What a row leaves out, of the encounter's run (not of the baseline).
 struct FlightDetails {
-  std::vector<safety::ActivationRecord> activations;
+  std::vector<sim::ActivationRecord> activations;
   std::map<std::string, double> time_in_mode;  ///< s in each mode, by name
 };
 /// The same, also handing back the details.

@@ -2,8 +2,8 @@
 // (inside or not, the optimal heading and acceleration), and the control conversion of eq. 9.
 #pragma once
 
+#include <heliguard/control/sliding_mode.h>
 #include <heliguard/dynamics/adsb_link.h>
-#include <heliguard/dynamics/sliding_mode.h>
 #include <heliguard/reach/avoid_set.h>
 #include <heliguard/reach/guarded_set.h>
 #include <heliguard/safety/intruder_track.h>
@@ -147,7 +147,7 @@ class SafetyController {
   /// (as the waypoint controller does): theta_d = atan2(-a_x, g), phi_d = atan2(a_y cos(theta_d), g).
   /// Eq. 9 treats the axes separately, so its force is off in heading and size when both angles
   /// are large (at 45 deg of heading and 14 m/s^2: 9.9 deg and 23 %, at vertical equilibrium).
-  dynamics::AttitudeReference AttitudeFor(double heading, double acceleration, double yaw,
+  control::AttitudeReference AttitudeFor(double heading, double acceleration, double yaw,
                                           double yaw_reference, bool exact = false) const;
 
   /// Index of the track of `address`, -1 if there is none.

@@ -1,8 +1,8 @@
-// WCERT tables over (a_max, v): computed in parallel, written as CSV plus JSON metadata, read
-// back with every field checked, and looked up conservatively.
+// WCERT tables over (a_max, v, air speed): the data the safety logic reads its reaction time
+// from, written as CSV plus JSON metadata, read back with every field checked, and looked up
+// conservatively. wcert/compute_table.h computes them.
 #pragma once
 
-#include <heliguard/safety/wcert.h>
 
 #include <filesystem>
 #include <functional>
@@ -11,6 +11,14 @@
 #include <vector>
 
 namespace heliguard::safety {
+
+/// The four configurations of the paper's Figs. 4 and 5.
+enum class WcertConfiguration {
+  kKinematic,              ///< the relative kinematics the closed form assumes (WCERT must be 0)
+  kRotationalInertia,      ///< 6-DOF quadrotor, no translational drag (ct = 0)
+  kRotationalInertiaDrag,  ///< 6-DOF quadrotor with the paper's drag
+  kRotationalInertiaDragDelay,  ///< same WCERT as with drag; the ADS-B delay adds to the WCMMD
+};
 
 /// The table's grid. Defaults: a_max 5..15 m/s^2 step 0.5, v 50..100 m/s step 2.5 (the paper's),
 /// the ownship at rest (air speed 0 only).
@@ -80,26 +88,5 @@ class WcertTable {
   /// value, or a CSV whose checksum differs (truncated or edited) with WcertTableError.
   static WcertTable Read(const std::filesystem::path& json);
 };
-
-/// How each cell is searched: one simulation per cell (the default), or Algorithm 1 literally
-/// (a simulation per candidate; the benchmark's baseline). Both give the same table.
-enum class WcertMethod { kFast, kLinear };
-
-/// What a flight-condition table takes the worst of (see WcertTable); the defaults are the
-/// paper's case.
-struct WcertCoverage {
-  int directions = 1;
-  int boundary_points = 1;
-  bool compensate_drag = false;
-  double max_wcert = 5.0;  ///< s: a node that needs more fails the computation
-};
-
-/// Computes a table on `threads` threads (>= 1). `progress(done, total)` is called from the
-/// calling thread as cells finish (may be empty). Throws std::invalid_argument for a grid with
-/// air speeds above 0 and one direction (the heading would not be covered).
-WcertTable ComputeWcertTable(WcertConfiguration configuration, const WcertGrid& grid, double dt,
-                             double delay, int threads,
-                             const std::function<void(int, int)>& progress = {},
-                             WcertMethod method = WcertMethod::kFast, const WcertCoverage& coverage = {});
 
 }  // namespace heliguard::safety

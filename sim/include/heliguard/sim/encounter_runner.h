@@ -1,0 +1,76 @@
+// One runner for every program that flies the whole system: the encounter program, the
+// campaign and the tests fly a Scenario through RunEncounter, with the user's modes if any.
+#pragma once
+
+#include <heliguard/safety/wcert_table.h>
+#include <heliguard/sim/scenario.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace heliguard::sim {
+
+/// When the mission is also flown alone, for the baseline flight time.
+enum class Baseline {
+  kNone,
+  kAlways,         ///< the encounter program's: always
+  kIfActivated,    ///< the campaign's: only when the safety mode was used (the delay is 0 otherwise)
+};
+
+/// How RunEncounter flies and measures.
+struct RunOptions {
+  Baseline baseline = Baseline::kAlways;
+  /// 0: the trajectory is recorded step by step and the separation and the arrival are measured
+  /// at every integration step (the plots' source). Above 0 (s): nothing is recorded per step;
+  /// the run is sampled at this period instead (a campaign's 10 ms).
+  double sample_period = 0.0;
+  /// With sample_period > 0: end the run early once nothing can happen any more (see
+  /// RunEncounter), and end a baseline at its arrival.
+  bool stop_early = false;
+  /// The user's modes (ControllerSetup), for every controller the run builds, the baseline's
+  /// included: the same vehicle flies both.
+  ControllerSetup setup{};
+
+  /// Throws std::invalid_argument naming a field out of range.
+  void Validate() const;
+};
+
+/// Flies `scenario` with the hybrid controller: its reaction time from its WCERT table when it
+/// names one (ReactionTimeFromTable), else its own. Measures the smallest horizontal
+/// separation to any intruder while its motion is known, the first arrival at the waypoint
+/// (Arrived), the activations (a re-target closes one and opens the next) and, per `options`,
+/// the baseline flight time. `keep`, if given, receives the controller at the end of the run
+/// (for the caller's outputs).
+///
+/// With `stop_early` the run ends before the scenario's end only when nothing can happen any
+/// more: outside the safety mode the quadrotor stays on the straight line from where it is to
+/// its waypoint (and hovers there) unless an activation takes it off, which needs an intruder
+/// inside a guarded set. So it ends once, for the rest of the scenario, every intruder's known
+/// motion (every 0.5 s) stays farther from that line than FarRange(), checked once a second
+/// outside a maneuver; after an activation, only once the quadrotor has also arrived.
+EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options = {},
+                             std::unique_ptr<HybridController>* keep = nullptr);
+
+/// How far (m) an intruder must stay from the quadrotor's remaining leg for no guarded set of
+/// the scenario to be reached: twice the largest extent a set can have at the worst closing
+/// speed v (the avoid set's top, AvoidSetModel::Wcmmd, plus r across, lifted by v times the
+/// reaction time, twice the latency and 1 s, plus the inflation and ten sigma of the link's
+/// position error), plus 200 m.
+double FarRange(const Scenario& scenario);
+
+/// The reaction time `table` gives `scenario`: at its a_max and worst closing speed and, for a
+/// flight-condition table, at `airspeed` (m/s; the paper's tables, at rest alone, are read at
+/// rest whatever the cruise, as the paper uses them). Throws std::invalid_argument naming the
+/// table if it was computed for the other maneuver (safety.compensate_drag) or does not cover
+/// the point.
+double ReactionTimeFromTable(const safety::WcertTable& table, const Scenario& scenario, double airspeed);
+/// The largest air speed of a scenario's leg: its cruise speed plus the wind's, m/s.
+double LegAirspeed(const Scenario& scenario);
+/// Reads the table `scenario` names (Scenario::wcert_table, not empty), sets its reaction time
+/// from it (ReactionTimeFromTable at LegAirspeed) and clears the name, so that the scenario flies
+/// that reaction time. Returns the table (for a description of where the time came from). Errors
+/// name the table's file.
+safety::WcertTable ApplyWcertTable(Scenario& scenario);
+
+}  // namespace heliguard::sim

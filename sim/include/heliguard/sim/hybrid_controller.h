@@ -1,0 +1,242 @@
+// The hybrid controller of the paper's Fig. 2 on the automaton engine: position mode flies the
+// waypoint, safety mode flies the optimal avoidance, with ADS-B reports as discrete inputs.
+#pragma once
+
+#include <heliguard/automaton/simulator.h>
+#include <heliguard/control/flight_controller.h>
+#include <heliguard/dynamics/adsb_link.h>
+#include <heliguard/dynamics/quadrotor_plant.h>
+#include <heliguard/dynamics/random.h>
+#include <heliguard/dynamics/wind.h>
+#include <heliguard/safety/safety_controller.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace heliguard::sim {
+
+/// Parameters of the hybrid controller and its simulation.
+struct HybridParams {
+  dynamics::QuadrotorParams quad;
+  control::FlightControllerParams control;  ///< 500 Hz by default, zero-order hold
+  safety::SafetyParams safety;
+  double step = 1e-3;             ///< RK4 step, s, > 0, dividing the controller period
+  double gps_rate = 5.0;          ///< ownship GPS fixes used by the safety logic, Hz, > 0
+  double gps_sigma = 5.0;         ///< their horizontal error, m, >= 0
+  /// The error's correlation time, s, >= 0: 0, a new independent error each fix (white); above
+  /// 0, a first-order Gauss-Markov process of standard deviation gps_sigma (GNSS errors from the
+  /// atmosphere and multipath drift over tens of seconds: the ownship is "about 5 m off" for a
+  /// whole encounter rather than jumping 5 m five times a second).
+  double gps_correlation_time = 0.0;
+  double track_check_period = 0.5;  ///< how often stale tracks are dropped, s, > 0
+  double telemetry_period = 0.02;   ///< commanded attitude and thrust log, s, > 0
+  std::uint64_t seed = 1;          ///< GPS noise
+  /// A trajectory point per integration step (the plots' and RunScenario's separation source);
+  /// off, only jumps are recorded and the caller samples the state itself (a campaign).
+  bool record_steps = true;
+
+  /// Throws std::invalid_argument naming the first field out of range.
+  void Validate() const;
+};
+
+/// One sample of the commanded attitude and thrust (for the Fig. 6b plots).
+struct TelemetrySample {
+  double time = 0.0;  ///< s
+  automaton::ModeId mode = 0;
+  Eigen::Vector3d attitude_command = Eigen::Vector3d::Zero();  ///< roll, pitch, yaw, rad
+  double thrust = 0.0;  ///< applied U1, N
+};
+
+/// A safety activation, with the guarded set that was entered, in world coordinates (N, E).
+struct ActivationRecord {
+  double time = 0.0;          ///< s
+  std::uint32_t intruder = 0;  ///< ICAO address
+  double heading = 0.0;       ///< theta*, rad from north
+  double range = 0.0;         ///< m
+  std::vector<Eigen::Vector2d> guarded_set;  ///< outer ring, m
+  /// The relative speed (m/s) the set of the intruder avoided was built for, rounded up to
+  /// SafetyParams::speed_quantum ...
+  double set_speed = 0.0;
+  /// ... from the estimate at its last build or confirmation (SafetyController::confirmed_speed), m/s.
+  double confirmed_speed = 0.0;
+  /// How far below that set's upper boundary (encounter frame) the activation came, m: about 0
+  /// when the guard crossed it continuously, more when a discrete update (a report, a GPS fix, a
+  /// rebuilt set) put the ownship inside at once; 0 beside the set.
+  double depth = 0.0;
+  /// The relative state the controller estimated at activation (GPS fix and true velocity of
+  /// the ownship, less the track's), m and m/s.
+  reach::RelativeState relative;
+};
+
+/// A line of the controller's log (activations, returns, dropped tracks).
+struct LogEntry {
+  double time = 0.0;  ///< s
+  std::string text;
+};
+
+class HybridController;
+/// Adds a user's modes, transitions and discrete slots to a controller before it starts
+/// (HybridController::AddMode, AddTransition, AddDiscrete). Given to the constructor, it is run
+/// there and again for every Clone(), so its closures may refer to the controller they are
+/// given; the encounter runner calls it for every controller it builds.
+using ControllerSetup = std::function<void(HybridController&)>;
+
+/// Position and safety modes share one flow, the 6-DOF plant with the held motor speeds; what
+/// differs is the control law the 500 Hz controller update applies in each:
+///   position: the DSC waypoint controller;
+///   safety:   full acceleration a_max along the heading theta* fixed at activation (Pontryagin:
+///             a constant direction), through eq. 9 to roll and pitch, altitude held (the thrust
+///             saturates at full when drag demands it). With SafetyParams::compensate_drag it
+///             also cancels the drag of the air velocity (ManeuverForceFor: the ground velocity's,
+///             plus the wind drag the waypoint controller had learned at activation, kWindDrag)
+///             through the exact tilt inverse; the waypoint controller resumes with that estimate.
+/// Transitions: "conflict" (position -> safety) when the smallest guarded-set margin over all
+/// intruders reaches zero (SafetyController::Margin, with the ownship's GPS fix and its true
+/// velocity); the most urgent intruder gives theta*, and its range at activation is kept.
+/// "clear" (safety -> position) when the ownship is past the closest approach to that intruder
+/// (relative position . relative velocity > 0) and its range exceeds the range at activation
+/// (the paper's rule, with the first condition added: with 5 m GPS noise a fix can jump the
+/// range above its activation value right after activation), and it is outside every guarded
+/// set (else "position" would be entered inside one); the waypoint controller then restarts
+/// bumplessly.
+///
+/// "retarget" (safety -> safety) when another intruder's set is reached during a maneuver: the
+/// most urgent intruder then gives a new theta*.
+///
+/// Users may add modes (with their own control law, entry and exit hooks and discrete slots) and
+/// transitions before Start(), without touching this class: see AddMode(). The conflict guard
+/// is a level (Witness::level): "position" entered inside a guarded set, by any transition,
+/// starts the maneuver at once. Every transition into "safety", a user's included, sets the
+/// maneuver up as "conflict" does (theta*, range, altitude held, the wind drag learned, the
+/// record in activations() and the log); every transition out of it ends the maneuver (the
+/// avoided set is no longer frozen); every transition into "position" from another mode
+/// restarts the waypoint controller bumplessly, with the wind drag it had learned (out of
+/// "safety": as "clear" does).
+class HybridController {
+ public:
+  /// Indices of the discrete variables.
+  static constexpr Eigen::Index kMotors = 0;       // 4 held motor speeds, rad/s
+  static constexpr Eigen::Index kHeading = 4;      // theta* of the maneuver, rad
+  static constexpr Eigen::Index kRange = 5;        // range at activation, m
+  static constexpr Eigen::Index kAltitude = 6;     // altitude held in safety mode, m (NED z)
+  static constexpr Eigen::Index kGpsError = 7;     // 2: the current GPS fix error, m
+  static constexpr Eigen::Index kWindDrag = 9;     // 2: the wind drag the waypoint controller had learned at activation, m/s^2 NE
+  static constexpr Eigen::Index kDiscreteSize = 11;  // the user's slots (AddDiscrete) follow
+
+  /// A mode's control law: at each controller tick it writes the held motor speeds into
+  /// discrete[kMotors..kMotors+3] (SetMotors() helps).
+  using ControlLaw = std::function<void(double t, const dynamics::QuadrotorState& x,
+                                        control::FlightController& controller,
+                                        automaton::Vector& discrete)>;
+
+  /// What a user mode does when it is entered and left, at the jump (after the transition's own
+  /// reset): for example point the flight controller at a climb target and back at the mission
+  /// (mission_waypoint()). Either may be empty.
+  struct ModeHooks {
+    ControlLaw on_enter{};
+    ControlLaw on_exit{};
+  };
+
+  HybridController(const HybridParams& params, const Eigen::Vector3d& waypoint_ned,
+                   std::shared_ptr<const dynamics::WindModel> wind = nullptr, ControllerSetup setup = {});
+  // Its modes and transitions refer back to it: it stays where it was built.
+  HybridController(const HybridController&) = delete;
+  HybridController& operator=(const HybridController&) = delete;
+
+  /// Adds a user mode (same plant flow) with its control law and hooks. Before Start().
+  void AddMode(const std::string& name, ControlLaw law, ModeHooks hooks);
+  void AddMode(const std::string& name, ControlLaw law) { AddMode(name, std::move(law), ModeHooks{}); }
+  /// Adds a transition between any modes (names "position", "safety" or the user's). Before
+  /// Start(). Its reset (empty: the identity) runs first, then what the class comment says of
+  /// the modes it leaves and enters.
+  void AddTransition(automaton::Transition transition);
+  /// Reserves `size` discrete variables for a user's mode or transitions (a timer, a target
+  /// altitude...), set to `initial` at Start(), and returns the index of the first; the
+  /// simulator owns them like the others, so resets and updates change them. Before Start().
+  Eigen::Index AddDiscrete(const std::string& name, Eigen::Index size = 1, double initial = 0.0);
+  /// The waypoint the controller was built for, m NED.
+  const Eigen::Vector3d& mission_waypoint() const { return waypoint_; }
+
+  /// Builds and validates the automaton and starts in position mode at `x0`, time `t0`.
+  void Start(const dynamics::QuadrotorState& x0, double t0 = 0.0);
+  /// Delivers an ADS-B report at its time of receipt (after Start(), not in the past).
+  void Deliver(const dynamics::AdsbReport& report);
+  /// A copy of the run at this instant (after Start()): the simulator's state, the flight and
+  /// safety controllers' (integrators, filters, tracks, sets), the GPS noise generator, the
+  /// reports still to come, the logs. The copy and this one then continue identically. The
+  /// user's modes come from the constructor's set-up, run again for the copy; modes and
+  /// transitions added without one are copied as they are, so their closures must not refer
+  /// to this controller.
+  std::unique_ptr<HybridController> Clone() const;
+  void AdvanceTo(double t);
+  /// Makes room in the trajectory for a run up to time `t` (s), so that AdvanceTo(t) does not
+  /// reallocate as it records (after Start()).
+  void ReserveUntil(double t);
+
+  const automaton::Simulator& simulator() const { return *sim_; }
+  const safety::SafetyController& safety() const { return safety_; }
+  const std::vector<TelemetrySample>& telemetry() const { return telemetry_; }
+  const std::vector<LogEntry>& log() const { return log_; }
+  const std::vector<ActivationRecord>& activations() const { return activations_; }
+  const HybridParams& params() const { return params_; }
+  dynamics::QuadrotorState state() const { return sim_->state().x; }
+  /// The ICAO address of the intruder the maneuver avoids; empty outside a maneuver (or when a
+  /// user's transition into "safety" found no track).
+  std::optional<std::uint32_t> avoided() const { return avoided_; }
+  /// The ownship's horizontal GPS fix as the safety logic sees it, m.
+  static Eigen::Vector2d OwnFix(const automaton::Vector& x, const automaton::Vector& discrete);
+
+  static void SetMotors(const dynamics::MotorCommand& command, automaton::Vector& discrete);
+
+ private:
+  void Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& discrete);
+  safety::PutOff PutOffAt(const automaton::Vector& x, const automaton::Vector& d) const;
+  // The automaton the simulator runs: the built-in modes and transitions, the user's, and
+  // the user's transitions wrapped by WithModeSemantics.
+  automaton::HybridAutomaton BuildAutomaton();
+  // The tracks check, the GPS fix and the controller tick, in the order Start() adds them.
+  std::vector<automaton::ModeAwareUpdate> PeriodicUpdates();
+  // Schedules deliveries_[i] at its time of receipt.
+  void Schedule(std::size_t i);
+  // A user's transition with the semantics of the modes it leaves and enters (class comment).
+  automaton::Transition WithModeSemantics(automaton::Transition transition);
+  // The maneuver's set-up, for every transition into safety: theta*, range, intruder, altitude,
+  // the record and the log line.
+  void BeginManeuver(double t, const automaton::Vector& x, automaton::Vector& discrete);
+
+  HybridParams params_;
+  Eigen::Vector3d waypoint_;
+  std::shared_ptr<const dynamics::WindModel> wind_;
+  dynamics::QuadrotorPlant plant_;
+  control::FlightController controller_;
+  safety::SafetyController safety_;
+  dynamics::GaussianNoise gps_noise_;
+  automaton::HybridAutomaton automaton_;
+  std::vector<ControlLaw> laws_;  // by mode id
+  std::vector<ModeHooks> hooks_;  // by mode id
+  std::vector<automaton::Transition> user_transitions_;  // wrapped and added at Start()
+  std::vector<std::pair<std::string, double>> user_discrete_;  // name and initial value, in order
+  std::unique_ptr<automaton::Simulator> sim_;
+  std::vector<TelemetrySample> telemetry_;
+  std::vector<LogEntry> log_;
+  std::vector<ActivationRecord> activations_;
+  std::vector<std::uint32_t> dropped_;
+  struct Delivery {
+    dynamics::AdsbReport report;
+    bool done = false;  // processed by the simulator
+  };
+  std::vector<Delivery> deliveries_;
+  ControllerSetup setup_;
+  std::optional<std::uint32_t> avoided_;  // set by BeginManeuver, cleared when the maneuver ends
+  long ticks_ = 0;
+  bool gps_started_ = false;  // the first fix draws the error from its stationary distribution
+  automaton::ModeId safety_mode_ = 0;
+  double max_force_ = 0.0;  // MaxManeuverForce(params_.quad), m/s^2
+  long telemetry_every_ = 1;
+};
+
+}  // namespace heliguard::sim

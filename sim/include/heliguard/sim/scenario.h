@@ -1,0 +1,143 @@
+// Encounter scenarios: the mission, the air, the intruders, the link and the safety settings,
+// and running one (with its no-helicopter baseline).
+#pragma once
+
+#include <heliguard/dynamics/adsb_link.h>
+#include <heliguard/dynamics/intruder.h>
+#include <heliguard/sim/hybrid_controller.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include <string>
+#include <vector>
+
+namespace heliguard::sim {
+
+/// One intruder on a straight line at constant speed (the paper's assumption).
+struct IntruderSpec {
+  std::string callsign = "HELI1";
+  std::uint32_t address = 0xA00001;
+  Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  ///< at t = 0, m
+  Eigen::Vector3d velocity_ned = Eigen::Vector3d::Zero();  ///< m/s
+};
+
+/// An intruder flying a recorded track (from a traffic file: see heliguard::traffic and
+/// examples/encounter --traffic). Shared, so that copies of a scenario do not copy the track.
+struct RecordedIntruderSpec {
+  std::string callsign;
+  std::uint32_t address = 0;
+  std::shared_ptr<const dynamics::RecordedTrack> track;
+};
+
+/// Recorded traffic a scenario names; the scenario itself does not read it (the encounter
+/// program does, with heliguard::traffic, into Scenario::recorded_intruders).
+struct TrafficSource {
+  std::string file;    ///< empty: none; relative paths are relative to the scenario file
+  std::string format;  ///< "gdl90", "mavlink" or "opensky"; empty: from the file name
+  /// NED origin: latitude (deg), longitude (deg), height (m); empty: the first report.
+  std::optional<Eigen::Vector3d> reference;
+  std::optional<double> start_time;  ///< file time (s) that becomes t = 0; empty: the earliest report
+  double max_gap = 30.0;             ///< s; a longer silence breaks a track
+};
+
+/// One intruder's true motion, whichever kind it is.
+struct IntruderTruth {
+  std::uint32_t address = 0;
+  std::string callsign;
+  std::shared_ptr<const dynamics::Intruder> motion;
+};
+
+/// A whole encounter, SI units. Fig6Scenario() gives the paper's Fig. 6.
+struct Scenario {
+  std::string name = "custom";
+  Eigen::Vector3d start_ned = Eigen::Vector3d::Zero();     ///< m
+  /// Ground velocity at t = 0 (level attitude), m/s: zero is a start from rest (Fig. 6); a
+  /// campaign starts its quadrotor already on its delivery leg.
+  Eigen::Vector3d start_velocity_ned = Eigen::Vector3d::Zero();
+  Eigen::Vector3d waypoint_ned = Eigen::Vector3d::Zero();  ///< m
+  Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();      ///< m/s
+  double duration = 60.0;  ///< simulated time, s, > 0
+  HybridParams hybrid;     ///< vehicle, controllers, safety (a_max, r_min, WCERT, ...), GPS
+  dynamics::AdsbLinkParams link;
+  std::vector<IntruderSpec> intruders;
+  std::vector<RecordedIntruderSpec> recorded_intruders;
+  TrafficSource traffic;
+  /// Optional WCERT table (its .json file, from wcert_table): the reaction time is then looked
+  /// up at (a_max, worst head-on closing speed = cruise speed + fastest intruder).
+  std::string wcert_table;
+
+  /// The closing speed the table is looked up at, m/s: cruise speed plus the fastest
+  /// intruder's horizontal speed (for a recorded one, its fastest segment within the run).
+  double WorstClosingSpeed() const;
+
+  /// Every intruder: the constant-velocity ones, then the recorded ones.
+  std::vector<IntruderTruth> Intruders() const;
+
+  /// Throws std::invalid_argument naming the first field out of range.
+  void Validate() const;
+};
+
+/// The paper's Fig. 6: take-off at the origin for (500, 500, -100) m at up to 28.3 m/s, a
+/// helicopter at 70 m/s head-on along the same diagonal, a_max 14 m/s^2, wind (-10, -10, 0) m/s,
+/// 5 m GPS error on both vehicles, WCERT 0.1 s and no link delay (the paper's 21.8 m case).
+/// The helicopter starts at (550, 550) m: the conflict then begins 6.8 s into the flight with the
+/// 0.6 s WCERT this model needs (7.3 s at the paper's 0.1 s), near the paper's 6.7 s.
+Scenario Fig6Scenario();
+
+/// What happened in a run.
+struct EncounterResult {
+  /// Smallest horizontal distance to any intruder while its motion is known, m (infinite if
+  /// no intruder was ever in the air during the run).
+  double min_separation = 0.0;
+  double min_separation_time = 0.0;  ///< s
+  double min_separation_3d = 0.0;    ///< smallest 3-D distance, m
+  struct Activation {
+    double on = 0.0, off = -1.0;  ///< s; off < 0: still active at the end
+  };
+  std::vector<Activation> activations;
+  double flight_time = -1.0;           ///< first time within 1 m of the waypoint and below 0.5 m/s, s (-1: never)
+  double baseline_flight_time = -1.0;  ///< same mission without intruders, s
+  bool separation_violated = false;    ///< min_separation < r_min
+  long reports_delivered = 0;
+  /// Seconds spent in each mode (by name) during the run, the user's modes included.
+  std::map<std::string, double> time_in_mode;
+  /// The smallest horizontal separation to each intruder, in Scenario::Intruders() order.
+  struct IntruderSeparation {
+    std::uint32_t address = 0;
+    std::string callsign;
+    double min_separation = std::numeric_limits<double>::infinity();  ///< m (infinite: never in the air)
+    double min_separation_time = 0.0;                                   ///< s
+  };
+  std::vector<IntruderSeparation> per_intruder;
+};
+
+/// RunEncounter (encounter_runner.h) with the trajectory recorded step by step and, if
+/// `with_baseline`, the baseline flown. The controller is left at the end of the run for the
+/// caller's outputs.
+EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller,
+                            bool with_baseline = true);
+
+/// The quadrotor's state at t = 0: at start_ned, level, moving at start_velocity_ned.
+dynamics::QuadrotorState StartState(const Scenario& scenario);
+
+/// Hears every intruder of `truth` through the scenario's ADS-B link (independent noise per
+/// aircraft) for the whole run and delivers the reports to `controller` (after Start()).
+/// Returns how many were delivered.
+long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& truth, HybridController& controller);
+
+/// Whether the quadrotor is arrived: within `radius` m of `waypoint` and slower than `speed` m/s.
+bool Arrived(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, const Eigen::Vector3d& waypoint,
+             double radius = 1.0, double speed = 0.5);
+
+/// The time at which a trajectory first arrives (within `radius` m of `waypoint`, slower than
+/// `speed` m/s), or -1.
+double ArrivalTime(const automaton::Trajectory& trajectory, const Eigen::Vector3d& waypoint,
+                   double radius = 1.0, double speed = 0.5);
+
+}  // namespace heliguard::sim

@@ -1,0 +1,45 @@
+// Scenario files (TOML): every key carries its unit in its name, every value is checked.
+#pragma once
+
+#include <heliguard/sim/scenario.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace heliguard::sim {
+
+/// A scenario file that cannot be used: the message names the file, the key, its value and the
+/// valid range (or the TOML syntax error with its line).
+class ScenarioError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Parses a scenario; keys left out keep the values of Fig6Scenario(). Unknown keys are errors.
+/// Layout (all optional):
+///   name = "..."                 duration_s = 60.0
+///   [mission]  start_ned_m = [x, y, z]   waypoint_ned_m = [x, y, z]   cruise_speed_mps = 28.3
+///   [air]      wind_ned_mps = [x, y, z]
+///   [sensors]  gps_sigma_m = 5.0   gps_rate_hz = 5.0   gps_correlation_time_s = 0 (white)   seed = 1
+///   [adsb]     rate_hz = 2.0   latency_s = 0.0   drop_probability = 0.0   position_sigma_m = 5.0
+///              latency_mode = "propagate" | "add"   seed = 7
+///              (with "add", latency_s above [safety] max_latency_s is an error: only
+///              max_latency_s is added to the reaction time)
+///   [safety]   max_acceleration_mps2 = 14.0   min_separation_m = 20.0   wcert_s = 0.1
+///              max_latency_s = 2.0   inflation_m = 5.0   stale_after_s = 5.0   compensate_drag = false
+///              wcert_table = "wcert_ri_drag.json"   (relative to this file; overrides wcert_s)
+///   [traffic]  file = "recorded.tlog"   (relative to this file)   format = "gdl90" | "mavlink" | "opensky"
+///              reference_latitude_deg = 48.35   reference_longitude_deg = 11.78   reference_height_m = 450
+///              (all three or none: the NED origin)   start_time_s = 1.7e9   max_gap_s = 30
+///              (see TrafficSource; examples/encounter reads the file)
+///   [[intruder]]  callsign = "HELI1"   address = 0xA00001   position_ned_m = [...]
+///                 velocity_ned_mps = [...]      (any number; if present they replace Fig. 6's;
+///                 address, position and velocity are required, the callsign defaults to the
+///                 address in six hexadecimal digits, "A00001")
+Scenario ParseScenario(std::string_view toml_text, const std::string& source_name);
+/// Reads and parses a file; throws ScenarioError if it cannot be read.
+Scenario LoadScenario(const std::filesystem::path& path);
+
+}  // namespace heliguard::sim

@@ -1,0 +1,249 @@
+// TOML scenario files, checked key by key. The only translation unit that includes toml++.
+#include <heliguard/sim/scenario_file.h>
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace heliguard::sim {
+namespace {
+
+class Reader {
+ public:
+  Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw ScenarioError(source_ + ": key '" + key + "' " + what);
+  }
+
+  const toml::node* Find(const std::string& table, const std::string& key) {
+    const toml::table* t = table.empty() ? &root_ : root_[table].as_table();
+    if (!t) return nullptr;
+    used_.insert(table.empty() ? key : table + "." + key);
+    return t->get(key);
+  }
+
+  void Number(const std::string& table, const std::string& key, double& out, double lo, double hi,
+              bool open_lo = false) {
+    const toml::node* n = Find(table, key);
+    if (!n) return;
+    const std::string path = table.empty() ? key : table + "." + key;
+    const std::optional<double> v = n->value<double>();
+    if (!v) Fail(path, "must be a number");
+    if (!std::isfinite(*v) || *v > hi || (open_lo ? *v <= lo : *v < lo)) {
+      std::ostringstream msg;
+      msg << "= " << *v << " is out of range: must be in " << (open_lo ? "(" : "[") << lo << ", " << hi << "]";
+      Fail(path, msg.str());
+    }
+    out = *v;
+  }
+
+  void Integer(const std::string& table, const std::string& key, std::uint64_t& out, std::uint64_t hi) {
+    const toml::node* n = Find(table, key);
+    if (!n) return;
+    const std::string path = table.empty() ? key : table + "." + key;
+    const std::optional<std::int64_t> v = n->value_exact<std::int64_t>();
+    if (!v || *v < 0 || static_cast<std::uint64_t>(*v) > hi) {
+      Fail(path, "must be an integer in [0, " + std::to_string(hi) + "]");
+    }
+    out = static_cast<std::uint64_t>(*v);
+  }
+
+  void Vector(const toml::node* n, const std::string& path, Eigen::Vector3d& out) const {
+    const toml::array* a = n ? n->as_array() : nullptr;
+    if (!a || a->size() != 3) Fail(path, "must be an array of 3 numbers");
+    for (std::size_t i = 0; i < 3; ++i) {
+      const std::optional<double> v = (*a)[i].value<double>();
+      if (!v || !std::isfinite(*v)) Fail(path, "must be an array of 3 finite numbers");
+      out[static_cast<Eigen::Index>(i)] = *v;
+    }
+  }
+  void Vector(const std::string& table, const std::string& key, Eigen::Vector3d& out) {
+    if (const toml::node* n = Find(table, key)) Vector(n, table.empty() ? key : table + "." + key, out);
+  }
+
+  void String(const std::string& table, const std::string& key, std::string& out) {
+    const toml::node* n = Find(table, key);
+    if (!n) return;
+    const std::optional<std::string> v = n->value<std::string>();
+    if (!v) Fail(table.empty() ? key : table + "." + key, "must be a string");
+    out = *v;
+  }
+
+  void Bool(const std::string& table, const std::string& key, bool& out) {
+    const toml::node* n = Find(table, key);
+    if (!n) return;
+    const std::optional<bool> v = n->value_exact<bool>();
+    if (!v) Fail(table.empty() ? key : table + "." + key, "must be true or false");
+    out = *v;
+  }
+
+  // Every key of the file must have been read.
+  void CheckUnknown() const {
+    for (const auto& [key, node] : root_) {
+      const std::string k(key.str());
+      if (k == "intruder") continue;
+      if (const toml::table* t = node.as_table()) {
+        for (const auto& [sub, unused] : *t) {
+          (void)unused;
+          const std::string path = k + "." + std::string(sub.str());
+          if (!used_.count(path)) Fail(path, "is not a known scenario key");
+        }
+      } else if (!used_.count(k)) {
+        Fail(k, "is not a known scenario key");
+      }
+    }
+  }
+
+ private:
+  const toml::table& root_;
+  std::string source_;
+  std::set<std::string> used_;
+};
+
+}  // namespace
+
+Scenario ParseScenario(std::string_view text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source << ":" << e.source().begin.line << ": " << e.description();
+    throw ScenarioError(msg.str());
+  }
+  Scenario s = Fig6Scenario();
+  Reader r(root, source);
+  r.String("", "name", s.name);
+  r.Number("", "duration_s", s.duration, 0.0, 1e6, true);
+  r.Vector("mission", "start_ned_m", s.start_ned);
+  r.Vector("mission", "waypoint_ned_m", s.waypoint_ned);
+  r.Number("mission", "cruise_speed_mps", s.hybrid.control.position.cruise_speed, 0.0, 200.0, true);
+  r.Vector("air", "wind_ned_mps", s.wind_ned);
+  r.Number("sensors", "gps_sigma_m", s.hybrid.gps_sigma, 0.0, 1e3);
+  r.Number("sensors", "gps_rate_hz", s.hybrid.gps_rate, 0.0, 1e3, true);
+  r.Number("sensors", "gps_correlation_time_s", s.hybrid.gps_correlation_time, 0.0, 1e5);
+  r.Integer("sensors", "seed", s.hybrid.seed, 1ull << 62);
+  r.Number("adsb", "rate_hz", s.link.report_rate, 0.0, 100.0, true);
+  r.Number("adsb", "latency_s", s.link.latency, 0.0, 60.0);
+  r.Number("adsb", "drop_probability", s.link.drop_probability, 0.0, 1.0);
+  r.Number("adsb", "position_sigma_m", s.link.position_sigma, 0.0, 1e3);
+  r.Integer("adsb", "seed", s.link.seed, 1ull << 62);
+  std::string mode = s.hybrid.safety.track.latency_mode == safety::LatencyMode::kAddToReactionTime ? "add" : "propagate";
+  r.String("adsb", "latency_mode", mode);
+  if (mode == "propagate") {
+    s.hybrid.safety.track.latency_mode = safety::LatencyMode::kPropagateByAge;
+  } else if (mode == "add") {
+    s.hybrid.safety.track.latency_mode = safety::LatencyMode::kAddToReactionTime;
+  } else {
+    r.Fail("adsb.latency_mode", "= \"" + mode + "\" is out of range: must be \"propagate\" or \"add\"");
+  }
+  r.Number("safety", "max_acceleration_mps2", s.hybrid.safety.max_acceleration, 0.0, 100.0, true);
+  r.Number("safety", "min_separation_m", s.hybrid.safety.min_separation, 0.0, 1e4, true);
+  r.Number("safety", "wcert_s", s.hybrid.safety.reaction_time, 0.0, 60.0);
+  r.Number("safety", "max_latency_s", s.hybrid.safety.max_latency, 0.0, 60.0);
+  if (s.hybrid.safety.track.latency_mode == safety::LatencyMode::kAddToReactionTime &&
+      s.link.latency > s.hybrid.safety.max_latency) {
+    std::ostringstream msg;
+    msg << "= " << s.link.latency << " s is above safety.max_latency_s = " << s.hybrid.safety.max_latency
+        << " s: with adsb.latency_mode = \"add\" only max_latency_s is added to the reaction time, so it must "
+           "cover the link's latency";
+    r.Fail("adsb.latency_s", msg.str());
+  }
+  r.Number("safety", "inflation_m", s.hybrid.safety.inflation, 0.0, 1e3);
+  r.Number("safety", "stale_after_s", s.hybrid.safety.track.stale_after, 0.0, 3600.0, true);
+  r.Bool("safety", "compensate_drag", s.hybrid.safety.compensate_drag);
+  r.String("safety", "wcert_table", s.wcert_table);
+  if (!s.wcert_table.empty() && std::filesystem::path(s.wcert_table).is_relative()) {
+    // Relative to the scenario file.
+    s.wcert_table = (std::filesystem::path(source).parent_path() / s.wcert_table).string();
+  }
+  r.String("traffic", "file", s.traffic.file);
+  if (!s.traffic.file.empty() && std::filesystem::path(s.traffic.file).is_relative()) {
+    s.traffic.file = (std::filesystem::path(source).parent_path() / s.traffic.file).lexically_normal().string();
+  }
+  r.String("traffic", "format", s.traffic.format);
+  if (!s.traffic.format.empty() && s.traffic.format != "gdl90" && s.traffic.format != "mavlink" &&
+      s.traffic.format != "opensky") {
+    r.Fail("traffic.format", "= \"" + s.traffic.format + "\" is out of range: must be \"gdl90\", \"mavlink\" or \"opensky\"");
+  }
+  {
+    constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+    Eigen::Vector3d ref(kUnset, kUnset, kUnset);
+    r.Number("traffic", "reference_latitude_deg", ref.x(), -90.0, 90.0);
+    r.Number("traffic", "reference_longitude_deg", ref.y(), -180.0, 180.0);
+    r.Number("traffic", "reference_height_m", ref.z(), -1e4, 1e5);
+    const int given = std::isfinite(ref.x()) + std::isfinite(ref.y()) + std::isfinite(ref.z());
+    if (given == 3) {
+      s.traffic.reference = ref;
+    } else if (given != 0) {
+      r.Fail("traffic.reference_*", "must be given all three (latitude, longitude, height) or none");
+    }
+    double start = kUnset;
+    r.Number("traffic", "start_time_s", start, 0.0, 1e11);
+    if (std::isfinite(start)) s.traffic.start_time = start;
+    r.Number("traffic", "max_gap_s", s.traffic.max_gap, 0.0, 3600.0, true);
+  }
+  if (const toml::node* list = root.get("intruder")) {
+    const toml::array* a = list->as_array();
+    if (!a) r.Fail("intruder", "must be an array of tables ([[intruder]])");
+    s.intruders.clear();
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const std::string path = "intruder[" + std::to_string(i) + "]";
+      const toml::table* t = (*a)[i].as_table();
+      if (!t) r.Fail(path, "must be a table");
+      IntruderSpec spec;
+      spec.callsign.clear();
+      for (const char* required : {"address", "position_ned_m", "velocity_ned_mps"}) {
+        if (!t->contains(required)) r.Fail(path + "." + required, "is required");
+      }
+      for (const auto& [key, node] : *t) {
+        const std::string k(key.str());
+        if (k == "callsign") {
+          const auto v = node.value<std::string>();
+          if (!v || v->size() > 8) r.Fail(path + ".callsign", "must be a string of at most 8 characters");
+          spec.callsign = *v;
+        } else if (k == "address") {
+          const auto v = node.value_exact<std::int64_t>();
+          if (!v || *v < 0 || *v > 0xFFFFFF) r.Fail(path + ".address", "must be a 24-bit ICAO address");
+          spec.address = static_cast<std::uint32_t>(*v);
+        } else if (k == "position_ned_m") {
+          r.Vector(&node, path + "." + k, spec.position_ned);
+        } else if (k == "velocity_ned_mps") {
+          r.Vector(&node, path + "." + k, spec.velocity_ned);
+        } else {
+          r.Fail(path + "." + k, "is not a known intruder key");
+        }
+      }
+      // Without a callsign the aircraft is named by its address, as traffic displays do.
+      if (spec.callsign.empty()) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "%06X", static_cast<unsigned>(spec.address));
+        spec.callsign = hex;
+      }
+      s.intruders.push_back(spec);
+    }
+  }
+  r.CheckUnknown();
+  try {
+    s.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(source + ": " + e.what());
+  }
+  return s;
+}
+
+Scenario LoadScenario(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path.string() + ": cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseScenario(text.str(), path.string());
+}
+
+}  // namespace heliguard::sim
