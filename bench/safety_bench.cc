@@ -1,6 +1,7 @@
 // Safety-controller speed: the decision for 1 and 50 intruders, and the whole Fig. 6 run.
 #include <heliguard/dynamics/intruder.h>
 #include <heliguard/safety/safety_controller.h>
+#include <heliguard/sim/encounter_runner.h>
 #include <heliguard/sim/scenario.h>
 
 #include <benchmark/benchmark.h>
@@ -54,7 +55,7 @@ void Fig6Run(benchmark::State& state) {
   hsim::Scenario s = hsim::Fig6Scenario();
   for (auto _ : state) {
     std::unique_ptr<hsim::HybridController> hc;
-    benchmark::DoNotOptimize(hsim::RunScenario(s, hc, false).min_separation);
+    benchmark::DoNotOptimize(hsim::RunEncounter(s, {.baseline = hsim::Baseline::kNone}, nullptr, &hc).min_separation);
   }
   state.counters["rtf"] = benchmark::Counter(s.duration * static_cast<double>(state.iterations()),
                                              benchmark::Counter::kIsRate);

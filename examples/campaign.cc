@@ -115,10 +115,11 @@ void PrintSummary(const hc::Summary& s, const Setup& setup, const fs::path& dir)
 int Replay(const ex::CommandLine& cli, const Setup& setup) {
   const long index = cli.Integer("replay", 0, 2000000000);
   const hc::Encounter e = hc::MakeEncounter(setup.params, index);
-  std::unique_ptr<hsim::HybridController> controller;
-  const hsim::EncounterResult r = hsim::RunScenario(e.scenario, controller, true);
   ex::OutputDir out(cli.String("out") + "/replay-" + std::to_string(index));
-  ex::WriteEncounterOutputs(out, e.scenario, r, *controller);
+  ex::EncounterWriter writer(out, e.scenario);
+  std::unique_ptr<hsim::HybridController> controller;
+  const hsim::EncounterResult r = hsim::RunEncounter(e.scenario, {}, &writer, &controller);
+  writer.Finish(r, *controller);
   const hc::EncounterRow row = hc::Fly(e);
   std::printf("heliguard campaign --replay %ld (%s model, seed %llu)\n  %s\n  %s\n", index,
               hc::ModelName(setup.params.model), static_cast<unsigned long long>(setup.params.seed),

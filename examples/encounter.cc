@@ -187,10 +187,11 @@ int Run(const ex::CommandLine& cli) {
   }
   sc.Validate();
 
-  std::unique_ptr<hsim::HybridController> hc;
-  const hsim::EncounterResult r = hsim::RunScenario(sc, hc);
   ex::OutputDir out(cli.String("out"));
-  ex::WriteEncounterOutputs(out, sc, r, *hc);
+  ex::EncounterWriter writer(out, sc);
+  std::unique_ptr<hsim::HybridController> hc;
+  const hsim::EncounterResult r = hsim::RunEncounter(sc, {}, &writer, &hc);
+  writer.Finish(r, *hc);
 
   std::printf("heliguard encounter: %s\n", sc.name.c_str());
   std::printf("  WCERT from %s\n", wcert_source.c_str());

@@ -614,6 +614,64 @@ std::string BallRunCsv() {
   return out.str();
 }
 
+// Records what a simulator reports, for comparison with its own trajectory and event log.
+struct PointRecorder : SimulatorObserver {
+  int starts = 0;
+  Trajectory points;
+  std::vector<std::size_t> jumps;
+  void OnStart(const Simulator&) override { ++starts; }
+  void OnPoint(double t, ModeId mode, PointKind kind, const Vector& x) override { points.Append(t, mode, kind, x); }
+  void OnJump(double, std::size_t transition, ModeId, ModeId) override { jumps.push_back(transition); }
+};
+
+void ExpectSamePoints(const Trajectory& a, const Trajectory& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.time(i), b.time(i)) << i;
+    EXPECT_EQ(a.kind(i), b.kind(i)) << i;
+    EXPECT_EQ(a.mode(i), b.mode(i)) << i;
+    EXPECT_EQ(a.state(i), b.state(i)) << i;
+  }
+}
+
+// An observer sees every point of the trajectory and every jump, in order; the steps too when
+// the trajectory does not keep them; a copy of the run reports to nobody, and a removed
+// observer hears nothing more.
+TEST(SimulatorTest, ObserversSeeEveryPointAndJumpAndAreNotCopied) {
+  Simulator sim(BouncingBall(0.8), Tight(Integrator::kRk4));
+  PointRecorder seen;
+  sim.AddObserver(seen);
+  sim.Initialize("flight", 0.0, Vector{{10.0, 0.0}});
+  sim.ScheduleEvent("nudge", 0.5, [](double, const Vector&, Vector&) {});
+  sim.AdvanceTo(2.0);
+  EXPECT_EQ(seen.starts, 1);
+  ExpectSamePoints(seen.points, sim.trajectory());
+  ASSERT_EQ(seen.jumps.size(), sim.events().size());
+  ASSERT_FALSE(seen.jumps.empty());
+  for (std::size_t i = 0; i < seen.jumps.size(); ++i) EXPECT_EQ(seen.jumps[i], sim.events().transition(i));
+
+  const std::size_t before = seen.points.size();
+  Simulator copy(sim);
+  copy.AdvanceTo(3.0);
+  EXPECT_EQ(seen.points.size(), before);  // the copy's points are its own
+  sim.RemoveObserver(seen);
+  sim.AdvanceTo(3.0);
+  EXPECT_EQ(seen.points.size(), before);
+
+  // Without record_steps the observer still sees every step: the points a recording run keeps.
+  SimulatorOptions sparse = Tight(Integrator::kRk4);
+  sparse.record_steps = false;
+  Simulator quiet(BouncingBall(0.8), sparse), full(BouncingBall(0.8), Tight(Integrator::kRk4));
+  PointRecorder all;
+  quiet.AddObserver(all);
+  quiet.Initialize("flight", 0.0, Vector{{10.0, 0.0}});
+  full.Initialize("flight", 0.0, Vector{{10.0, 0.0}});
+  quiet.AdvanceTo(2.0);
+  full.AdvanceTo(2.0);
+  ExpectSamePoints(all.points, full.trajectory());
+  EXPECT_LT(quiet.trajectory().size() * 10, all.points.size());  // jumps only, against ~2000 steps
+}
+
 TEST(SimulatorTest, SameInputsSameBits) {
   const std::string a = BallRunCsv(), b = BallRunCsv();
   EXPECT_EQ(a, b);

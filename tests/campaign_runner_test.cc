@@ -195,7 +195,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
 }
 
 // Fly samples every 10 ms and stops early once nothing can come near: it must tell the same
-// story as the full recorded run to the scenario's end (RunScenario, every integration step):
+// story as the full recorded run to the scenario's end (RunEncounter, every integration step):
 // the same violation verdict and activations, and the separation within what 10 ms of closing
 // can hide at a closest approach.
 TEST(CampaignTest, FlyAgreesWithTheFullRun) {
@@ -207,7 +207,7 @@ TEST(CampaignTest, FlyAgreesWithTheFullRun) {
       const Encounter e = MakeEncounter(p, i);
       const EncounterRow row = Fly(e);
       std::unique_ptr<sim::HybridController> hc;
-      const sim::EncounterResult full = sim::RunScenario(e.scenario, hc, false);
+      const sim::EncounterResult full = sim::RunEncounter(e.scenario, {.baseline = sim::Baseline::kNone}, nullptr, &hc);
       SCOPED_TRACE(std::string(ModelName(model)) + " encounter " + std::to_string(i));
       EXPECT_EQ(row.violation, full.separation_violated);
       EXPECT_EQ(row.activations, static_cast<int>(full.activations.size()));

@@ -36,16 +36,29 @@ void ExpectSameRun(const HybridController& a, const HybridController& b) {
     EXPECT_EQ(a.activations()[i].time, b.activations()[i].time);
     EXPECT_EQ(a.activations()[i].heading, b.activations()[i].heading);
   }
-  ASSERT_EQ(a.log().size(), b.log().size());
-  ASSERT_EQ(a.telemetry().size(), b.telemetry().size());
-  for (std::size_t i = 0; i < a.telemetry().size(); ++i) EXPECT_EQ(a.telemetry()[i].thrust, b.telemetry()[i].thrust);
 }
 
-std::unique_ptr<HybridController> StartFig6(const ControllerSetup& setup = {}) {
+// What two observers heard, as exact values.
+void ExpectSameReports(const RunRecorder& a, const RunRecorder& b) {
+  ASSERT_EQ(a.log.size(), b.log.size());
+  for (std::size_t i = 0; i < a.log.size(); ++i) {
+    EXPECT_EQ(a.log[i].time, b.log[i].time);
+    EXPECT_EQ(a.log[i].text, b.log[i].text);
+  }
+  ASSERT_EQ(a.telemetry.size(), b.telemetry.size());
+  for (std::size_t i = 0; i < a.telemetry.size(); ++i) {
+    EXPECT_EQ(a.telemetry[i].time, b.telemetry[i].time);
+    EXPECT_EQ(a.telemetry[i].thrust, b.telemetry[i].thrust);
+    EXPECT_TRUE(a.telemetry[i].attitude_command == b.telemetry[i].attitude_command);
+  }
+}
+
+std::unique_ptr<HybridController> StartFig6(const ControllerSetup& setup = {}, RunObserver* observer = nullptr) {
   Scenario s = Fig6Scenario();
   s.hybrid.safety.reaction_time = 0.7;
   auto hc = std::make_unique<HybridController>(s.hybrid, s.waypoint_ned,
                                                std::make_shared<hd::ConstantWind>(s.wind_ned), setup);
+  if (observer) hc->AddObserver(*observer);
   hc->Start(StartState(s));
   DeliverReports(s, s.Intruders(), *hc);
   return hc;
@@ -55,21 +68,33 @@ TEST(CloneTest, ACopiedRunContinuesIdentically) {
   // 5 s: before the conflict (6.7 s); 7.3 s: in the maneuver.
   for (double at : {5.0, 7.3}) {
     SCOPED_TRACE("copied at " + std::to_string(at) + " s");
-    std::unique_ptr<HybridController> original = StartFig6();
+    RunRecorder whole;
+    std::unique_ptr<HybridController> original = StartFig6({}, &whole);
     original->AdvanceTo(at);
     if (at > 7.0) {
       ASSERT_EQ(original->simulator().automaton().mode(original->simulator().state().mode).name(), "safety");
     }
     std::unique_ptr<HybridController> copy = original->Clone();
     ExpectSameRun(*original, *copy);  // the copy holds the past too
+    const std::size_t heard_before = whole.telemetry.size();
+    RunRecorder original_after, copy_after;
+    original->AddObserver(original_after);
+    copy->AddObserver(copy_after);
     original->AdvanceTo(30.0);
     copy->AdvanceTo(30.0);
     ExpectSameRun(*original, *copy);
+    ExpectSameReports(original_after, copy_after);
+    EXPECT_GT(copy_after.telemetry.size(), 1000u);  // 50 Hz for more than 20 s
+    EXPECT_FALSE(copy_after.log.empty());           // the maneuver's end at least
+    // The copy reports to its own observers only.
+    EXPECT_EQ(whole.telemetry.size(), heard_before + original_after.telemetry.size());
     EXPECT_GE(original->activations().size(), 1u);
     // And the copy did not share the original's state: an uncopied run from scratch agrees.
-    std::unique_ptr<HybridController> fresh = StartFig6();
+    RunRecorder fresh_heard;
+    std::unique_ptr<HybridController> fresh = StartFig6({}, &fresh_heard);
     fresh->AdvanceTo(30.0);
     ExpectSameRun(*fresh, *copy);
+    ExpectSameReports(fresh_heard, whole);
   }
 }
 

@@ -3,6 +3,7 @@
 // helicopters, a user mode, determinism.
 #include <heliguard/dynamics/intruder.h>
 #include <heliguard/reach/avoid_set.h>
+#include <heliguard/sim/encounter_runner.h>
 #include <heliguard/sim/scenario.h>
 
 #include <gtest/gtest.h>
@@ -22,7 +23,7 @@ constexpr double kWcertFig6 = 0.7;
 
 EncounterResult Fly(const Scenario& s, std::unique_ptr<HybridController>* keep = nullptr) {
   std::unique_ptr<HybridController> hc;
-  EncounterResult r = RunScenario(s, hc, false);
+  EncounterResult r = RunEncounter(s, {.baseline = Baseline::kNone}, nullptr, &hc);
   if (keep) *keep = std::move(hc);
   return r;
 }
@@ -103,6 +104,8 @@ TEST(HybridControllerTest, BothLatencyModesAreSafeAtTwoSecondsOfLatency) {
 TEST(HybridControllerTest, StaleTracksAreDropped) {
   HybridParams p;
   HybridController hc(p, {0.0, 0.0, -50.0});
+  RunRecorder recorder;
+  hc.AddObserver(recorder);
   hc.Start(hd::RestState({0.0, 0.0, -50.0}));
   // A distant helicopter heard for 2 s only.
   const hd::ConstantVelocityIntruder heli({3000.0, 0.0, -50.0}, {-50.0, 0.0, 0.0});
@@ -116,9 +119,9 @@ TEST(HybridControllerTest, StaleTracksAreDropped) {
   EXPECT_EQ(hc.safety().track_count(), 1u);
   hc.AdvanceTo(8.0);  // last report at 2 s, stale after 5 s, checked every 0.5 s
   EXPECT_EQ(hc.safety().track_count(), 0u);
-  ASSERT_FALSE(hc.log().empty());
-  EXPECT_NE(hc.log().back().text.find("ABCDEF dropped"), std::string::npos) << hc.log().back().text;
-  EXPECT_GT(hc.log().back().time, 7.0);
+  ASSERT_FALSE(recorder.log.empty());
+  EXPECT_NE(recorder.log.back().text.find("ABCDEF dropped"), std::string::npos) << recorder.log.back().text;
+  EXPECT_GT(recorder.log.back().time, 7.0);
 }
 
 // Two helicopters: Fig. 6's, then a second one from the east that flies over the delivery

@@ -19,7 +19,7 @@ TEST(RunnerTest, AScenariosWcertTableGivesItsReactionTime) {
   RunOptions options;
   options.baseline = Baseline::kNone;
   std::unique_ptr<HybridController> hc;
-  RunEncounter(s, options, &hc);
+  RunEncounter(s, options, nullptr, &hc);
   const safety::WcertTable table = safety::WcertTable::Read(HELIGUARD_WCERT_TABLE);
   const double expected = table.Lookup(s.hybrid.safety.max_acceleration, s.WorstClosingSpeed(), LegAirspeed(s));
   EXPECT_EQ(hc->params().safety.reaction_time, expected);

@@ -47,7 +47,7 @@ TEST(UserModeTest, HandingBackInsideTheSetRestartsTheManeuver) {
                                 .direction = ha::TriggerDirection::kNonPositiveToPositive}});
   };
   std::unique_ptr<HybridController> hc;
-  const EncounterResult r = RunEncounter(s, options, &hc);
+  const EncounterResult r = RunEncounter(s, options, nullptr, &hc);
   const std::vector<std::string> names = EventNames(*hc);
   ASSERT_GE(names.size(), 3u);
   EXPECT_EQ(names[0], "conflict");
@@ -101,7 +101,7 @@ TEST(UserModeTest, ClimbModeFliesThroughTheEncounterRunner) {
   RunOptions options;
   options.setup = AddClimbMode;
   std::unique_ptr<HybridController> hc;
-  const EncounterResult r = RunEncounter(s, options, &hc);
+  const EncounterResult r = RunEncounter(s, options, nullptr, &hc);
   const std::vector<std::string> names = EventNames(*hc);
   ASSERT_GE(names.size(), 2u);
   EXPECT_EQ(names[0], "reported");

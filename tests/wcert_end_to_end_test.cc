@@ -1,6 +1,7 @@
 // The WCERT search against an independent reference: the full hybrid controller, started at the
 // searched WCERT, keeps r_min in the paper's head-on encounter from rest; one step earlier it does not.
 #include <heliguard/reach/avoid_set.h>
+#include <heliguard/sim/encounter_runner.h>
 #include <heliguard/sim/scenario.h>
 #include <heliguard/wcert/wcert.h>
 
@@ -16,7 +17,7 @@ namespace {
 
 // The reference shares nothing with the search but the models (plant, flight controller, avoid
 // set): no WcertSearch helper (MinDistance, Duration, Heading, Respond, WorstCase) is called. It
-// flies the encounter through HybridController (RunScenario): ADS-B reports into the track
+// flies the encounter through HybridController (RunEncounter): ADS-B reports into the track
 // filter, the guarded set, the conflict guard localized by the simulator's root finder, the
 // safety mode's control law at 500 Hz with zero-order hold, and it measures the separation
 // itself, from the recorded trajectory and the helicopter's known straight line.
@@ -126,7 +127,7 @@ Encounter FlyHeadOn(safety::WcertConfiguration configuration, const Cell& cell, 
   s.intruders.push_back({"HELI1", 0xA00001, {d0, -kLateralOffset, kAltitude}, {-v, 0.0, 0.0}});
 
   std::unique_ptr<sim::HybridController> hc;
-  const sim::EncounterResult result = sim::RunScenario(s, hc, /*with_baseline=*/false);
+  const sim::EncounterResult result = sim::RunEncounter(s, {.baseline = sim::Baseline::kNone}, nullptr, &hc);
   for (const sim::EncounterResult::Activation& on : result.activations) e.activations.push_back(on.on);
   if (!hc->activations().empty()) e.heading = hc->activations().front().heading;
   // The set is frozen from the activation on: this is the one the guard crossed.

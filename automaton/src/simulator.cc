@@ -220,7 +220,8 @@ void Simulator::Initialize(std::string_view mode_name, double t0, const Vector& 
   for (Input& p : periodic_) p.count = FirstCount(p, t0);
   h_ = 0.0;
   initialized_ = true;
-  trajectory_.Append(t0, id, PointKind::kInitial, state_.x);
+  for (SimulatorObserver* o : observers_) o->OnStart(*this);
+  Record(t0, id, PointKind::kInitial, state_.x);
   EnterMode(id, t0);
 }
 
@@ -270,6 +271,15 @@ void Simulator::ScheduleEvent(std::string name, double time, DiscreteUpdate upda
                                  [u = std::move(update)](double t, ModeId, const Vector& x, Vector& d) {
                                    u(t, x, d);
                                  }});
+}
+
+void Simulator::RemoveObserver(const SimulatorObserver& observer) {
+  std::erase(observers_, &observer);
+}
+
+void Simulator::Record(double t, ModeId mode, PointKind kind, const Vector& x, bool keep) {
+  if (keep) trajectory_.Append(t, mode, kind, x);
+  for (SimulatorObserver* o : observers_) o->OnPoint(t, mode, kind, x);
 }
 
 void Simulator::CheckInitialized() const {
@@ -324,7 +334,7 @@ void Simulator::ProcessInputsAt(double t) {
     any = true;
   }
   if (!any) return;
-  trajectory_.Append(t, state_.mode, PointKind::kInput, state_.x);
+  Record(t, state_.mode, PointKind::kInput, state_.x);
   ReevaluateAfterDiscreteChange(t);
 }
 
@@ -653,7 +663,7 @@ void Simulator::StepOnce(double t_stop) {
     if (!guard_armed_[i]) guard_armed_[i] = StrictlyPreCrossing(i, g);
   }
   invariant_prev_ = inv1;
-  if (options_.record_steps) trajectory_.Append(t1, state_.mode, PointKind::kStep, state_.x);
+  Record(t1, state_.mode, PointKind::kStep, state_.x, options_.record_steps);
 }
 
 // ---- jumps --------------------------------------------------------------------------------
@@ -698,7 +708,7 @@ void Simulator::Fire(std::size_t k, double t, const Vector& x_pre) {
   } else {
     target.x_post = x_pre;
   }
-  trajectory_.Append(t, from, PointKind::kPreJump, x_pre);
+  Record(t, from, PointKind::kPreJump, x_pre);
   events_.Append(t, k, from, to, x_pre, target.x_post);
   log_order_.emplace_back(false, events_.size() - 1);
   state_.mode = to;
@@ -708,7 +718,8 @@ void Simulator::Fire(std::size_t k, double t, const Vector& x_pre) {
   // A jump is a discontinuity: let the adaptive integrator pick its first step afresh
   // (Hairer's heuristic), small enough for the re-armed guards to be seen again.
   h_ = 0.0;
-  trajectory_.Append(t, to, PointKind::kPostJump, state_.x);
+  Record(t, to, PointKind::kPostJump, state_.x);
+  for (SimulatorObserver* o : observers_) o->OnJump(t, k, from, to);
   // Enter first, so that after a ZenoError the simulator is consistent (in the target mode).
   EnterMode(to, t);
   CheckZeno(t, k);

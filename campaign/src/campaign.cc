@@ -265,7 +265,7 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
   options.sample_period = kSamplePeriod;
   options.stop_early = true;
   std::unique_ptr<sim::HybridController> hc;
-  const sim::EncounterResult r = sim::RunEncounter(e.scenario, options, &hc);
+  const sim::EncounterResult r = sim::RunEncounter(e.scenario, options, nullptr, &hc);
   details.activations = hc->activations();
   details.time_in_mode = r.time_in_mode;
   EncounterRow row;

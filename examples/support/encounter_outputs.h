@@ -1,9 +1,11 @@
-// The files an encounter run writes (the encounter program's, and campaign --replay's):
-// trajectory.csv, telemetry.csv, events.csv, log.txt, guarded_sets.csv, summary.json,
-// paths.png and history.png (gnuplot, from those CSVs). The trajectory's intruder columns carry
-// their callsigns; summary.json gives the separation per intruder and the time in each mode.
+// The files an encounter run writes (the encounter program's, and campaign --replay's), by an
+// observer of the run: trajectory.csv, telemetry.csv, events.csv, log.txt, guarded_sets.csv,
+// summary.json, paths.png and history.png (gnuplot, from those CSVs). The trajectory's intruder
+// columns carry their callsigns; summary.json gives the separation per intruder and the time in
+// each mode.
 #pragma once
 
+#include <heliguard/automaton/simulator.h>
 #include <heliguard/sim/scenario.h>
 
 #include <nlohmann/json.hpp>
@@ -40,58 +42,94 @@ inline std::vector<std::string> IntruderColumnNames(const std::vector<sim::Intru
   return names;
 }
 
-inline void WriteEncounterOutputs(OutputDir& out, const sim::Scenario& sc, const sim::EncounterResult& r,
-                                  const sim::HybridController& hc) {
-  namespace ex = heliguard::examples;
-  namespace hsim = heliguard::sim;
-  constexpr double kDeg = 180.0 / std::numbers::pi;
-  const auto& sim = hc.simulator();
-  const auto& tr = sim.trajectory();
-  const std::vector<hsim::IntruderTruth> truth = sc.Intruders();
+/// Writes an encounter's files as it flies: give it to sim::RunEncounter as the observer (it
+/// streams the trajectory at 50 Hz plus every jump and input, the telemetry, the log and the
+/// guarded set of each activation), then call Finish() with the result and the controller
+/// RunEncounter kept (the event log, summary.json and the plots). Nothing is published before
+/// Finish(): a run that throws leaves no file.
+class EncounterWriter : public sim::RunObserver {
+ public:
+  EncounterWriter(OutputDir& out, const sim::Scenario& sc)
+      : out_(out), sc_(sc), truth_(sc.Intruders()),
+        lo_(sc.start_ned.head<2>().cwiseMin(sc.waypoint_ned.head<2>()).array() - 150.0),
+        hi_(sc.start_ned.head<2>().cwiseMax(sc.waypoint_ned.head<2>()).array() + 150.0),
+        trajectory_(out.Open("trajectory.csv")), telemetry_(out.Open("telemetry.csv")), log_(out.Open("log.txt")),
+        sets_(out.Open("guarded_sets.csv")) {
+    trajectory_ << "t_s,mode,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,vx_mps,vy_mps,vz_mps";
+    for (const std::string& name : IntruderColumnNames(truth_)) trajectory_ << ',' << name << "_x_m," << name << "_y_m";
+    trajectory_ << '\n';
+    telemetry_ << "t_s,mode,roll_cmd_rad,pitch_cmd_rad,yaw_cmd_rad,u1_n\n";
+    sets_ << "activation,x_m,y_m\n";
+  }
+
+  void OnStart(const automaton::Simulator& simulator) override {
+    modes_.clear();
+    for (automaton::ModeId m = 0; m < simulator.automaton().mode_count(); ++m) {
+      modes_.emplace_back(simulator.automaton().mode(m).name());
+    }
+  }
 
   // The plot shows the mission with a margin, and the intruders within 1 km of the quadrotor.
-  Eigen::Vector2d lo = sc.start_ned.head<2>().cwiseMin(sc.waypoint_ned.head<2>()).array() - 150.0;
-  Eigen::Vector2d hi = sc.start_ned.head<2>().cwiseMax(sc.waypoint_ned.head<2>()).array() + 150.0;
-  std::ofstream& csv = out.Open("trajectory.csv");
-  csv << "t_s,mode,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,vx_mps,vy_mps,vz_mps";
-  for (const std::string& name : IntruderColumnNames(truth)) csv << ',' << name << "_x_m," << name << "_y_m";
-  csv << '\n';
-  for (std::size_t p = 0; p < tr.size(); ++p) {
-    const bool jump = tr.kind(p) != heliguard::automaton::PointKind::kStep;
-    if (!jump && p % 20 != 0) continue;  // 50 Hz, plus every jump
-    const auto x = tr.state(p);
-    csv << tr.time(p) << ',' << sim.automaton().mode(tr.mode(p)).name();
-    for (int k = 0; k < 9; ++k) csv << ',' << x[k];
-    for (const auto& h : truth) {
-      if (!h.motion->Covers(tr.time(p))) {  // a recorded aircraft not known then: empty fields
-        csv << ",,";
+  void OnPoint(double t, automaton::ModeId mode, automaton::PointKind kind, const automaton::Vector& x) override {
+    const bool jump = kind != automaton::PointKind::kStep;
+    if (!jump && points_++ % 20 != 0) return;  // 50 Hz, plus every jump and input
+    if (jump) ++points_;
+    trajectory_ << t << ',' << modes_[mode];
+    for (int k = 0; k < 9; ++k) trajectory_ << ',' << x[k];
+    for (const sim::IntruderTruth& h : truth_) {
+      if (!h.motion->Covers(t)) {  // a recorded aircraft not known then: empty fields
+        trajectory_ << ",,";
         continue;
       }
-      const Eigen::Vector3d q = h.motion->StateAt(tr.time(p)).position_ned;
-      csv << ',' << q.x() << ',' << q.y();
+      const Eigen::Vector3d q = h.motion->StateAt(t).position_ned;
+      trajectory_ << ',' << q.x() << ',' << q.y();
       if ((q - x.head<3>()).head<2>().norm() < 1000.0) {  // far traffic would only shrink the picture
-        lo = lo.cwiseMin(q.head<2>());
-        hi = hi.cwiseMax(q.head<2>());
+        lo_ = lo_.cwiseMin(q.head<2>());
+        hi_ = hi_.cwiseMax(q.head<2>());
       }
     }
-    csv << '\n';
+    trajectory_ << '\n';
   }
-  std::ofstream& tel = out.Open("telemetry.csv");
-  tel << "t_s,mode,roll_cmd_rad,pitch_cmd_rad,yaw_cmd_rad,u1_n\n";
-  for (const auto& s : hc.telemetry()) {
-    tel << s.time << ',' << sim.automaton().mode(s.mode).name() << ',' << s.attitude_command.x() << ','
-        << s.attitude_command.y() << ',' << s.attitude_command.z() << ',' << s.thrust << '\n';
+
+  void OnTelemetry(const sim::TelemetrySample& s) override {
+    telemetry_ << s.time << ',' << modes_[s.mode] << ',' << s.attitude_command.x() << ',' << s.attitude_command.y()
+               << ',' << s.attitude_command.z() << ',' << s.thrust << '\n';
   }
-  sim.WriteEventsCsv(out.Open("events.csv"));
-  std::ofstream& log = out.Open("log.txt");
-  for (const auto& l : hc.log()) log << l.time << " s: " << l.text << '\n';
-  std::ofstream& sets = out.Open("guarded_sets.csv");
-  sets << "activation,x_m,y_m\n";
-  for (std::size_t a = 0; a < hc.activations().size(); ++a) {
-    const auto& ring = hc.activations()[a].guarded_set;
-    for (const auto& p : ring) sets << a << ',' << p.x() << ',' << p.y() << '\n';
-    if (!ring.empty()) sets << a << ',' << ring.front().x() << ',' << ring.front().y() << "\n\n\n";
+
+  void OnLog(const sim::LogEntry& l) override { log_ << l.time << " s: " << l.text << '\n'; }
+
+  void OnActivation(const sim::ActivationRecord& record) override {
+    const std::vector<Eigen::Vector2d>& ring = record.guarded_set;
+    for (const Eigen::Vector2d& p : ring) sets_ << activations_ << ',' << p.x() << ',' << p.y() << '\n';
+    if (!ring.empty()) sets_ << activations_ << ',' << ring.front().x() << ',' << ring.front().y() << "\n\n\n";
+    ++activations_;
   }
+
+  /// The event log, summary.json and the plots; publishes every file.
+  void Finish(const sim::EncounterResult& r, const sim::HybridController& hc);
+
+ private:
+  OutputDir& out_;
+  const sim::Scenario& sc_;
+  const std::vector<sim::IntruderTruth> truth_;
+  Eigen::Vector2d lo_, hi_;
+  std::ofstream& trajectory_;
+  std::ofstream& telemetry_;
+  std::ofstream& log_;
+  std::ofstream& sets_;
+  std::vector<std::string> modes_;
+  std::size_t points_ = 0;       // trajectory points seen
+  std::size_t activations_ = 0;  // activations seen
+};
+
+inline void EncounterWriter::Finish(const sim::EncounterResult& r, const sim::HybridController& hc) {
+  namespace ex = heliguard::examples;
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  OutputDir& out = out_;
+  const sim::Scenario& sc = sc_;
+  const std::vector<sim::IntruderTruth>& truth = truth_;
+  const Eigen::Vector2d lo = lo_, hi = hi_;
+  hc.simulator().WriteEventsCsv(out.Open("events.csv"));
   auto number = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
   nlohmann::ordered_json activations = nlohmann::ordered_json::array();
   for (const auto& a : r.activations) {

@@ -182,7 +182,7 @@ double FarRange(const Scenario& sc) {
   return 2.0 * reach + 200.0;
 }
 
-EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options,
+EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options, RunObserver* observer,
                              std::unique_ptr<HybridController>* keep) {
   options.Validate();
   scenario.Validate();
@@ -197,6 +197,7 @@ EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options
   EncounterResult result;
   if (options.baseline == Baseline::kAlways) result.baseline_flight_time = FlyAlone(sc, options);
   std::unique_ptr<HybridController> hc = Build(sc, options);
+  if (observer) hc->AddObserver(*observer);
   FlyOnce(sc, options, false, *hc, result);
   if (options.baseline == Baseline::kIfActivated && !result.activations.empty()) {
     result.baseline_flight_time = FlyAlone(sc, options);

@@ -160,8 +160,8 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
     safety_.Freeze(-1);
     const bool gone = !avoided_ || safety_.FindTrack(*avoided_) < 0;
     avoided_.reset();
-    log_.push_back({t, gone ? "safety off: the intruder's track was dropped"
-                            : "safety off: past the closest approach, range above its value at activation"});
+    Log(t, gone ? "safety off: the intruder's track was dropped"
+                : "safety off: past the closest approach, range above its value at activation");
   };
   automaton_.AddTransition(clear);
   setup_ = std::move(setup);
@@ -179,7 +179,7 @@ void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector
   std::snprintf(text, sizeof text, "safety on: intruder %06X, heading %.1f deg, range %.1f m",
                 static_cast<unsigned>(avoided_.value_or(0)), decision.heading * 180.0 / 3.141592653589793,
                 decision.range);
-  log_.push_back({t, text});
+  Log(t, text);
   ActivationRecord record{t, avoided_.value_or(0), decision.heading,
                           decision.range, {}, 0.0, 0.0, 0.0, {}};
   if (decision.intruder >= 0) {
@@ -200,6 +200,7 @@ void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector
     if (set->polygon().VerticalExtent(p.x(), lo, hi)) record.depth = std::max(hi - p.y(), 0.0);
   }
   activations_.push_back(std::move(record));
+  for (RunObserver* o : observers_) o->OnActivation(activations_.back());
   safety_.Freeze(avoided_ ? static_cast<std::int64_t>(*avoided_) : -1);
 }
 
@@ -249,7 +250,7 @@ ha::Transition HybridController::WithModeSemantics(ha::Transition tr) {
     if (from_safety && !to_safety) {
       safety_.Freeze(-1);
       avoided_.reset();
-      log_.push_back({t, "safety off: by transition '" + name + "'"});
+      Log(t, "safety off: by transition '" + name + "'");
     }
     if (to_position) {
       // Out of a maneuver as "clear" does (with the wind drag learned before it, for the
@@ -284,9 +285,21 @@ safety::PutOff HybridController::PutOffAt(const automaton::Vector& x, const auto
 void HybridController::Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& d) {
   const hd::QuadrotorState s = x;
   laws_[mode](t, s, controller_, d);
-  if (ticks_++ % telemetry_every_ == 0) {
-    telemetry_.push_back({t, mode, controller_.output().attitude.angles, controller_.output().motors.applied[0]});
+  if (ticks_++ % telemetry_every_ == 0 && !observers_.empty()) {
+    const TelemetrySample sample{t, mode, controller_.output().attitude.angles, controller_.output().motors.applied[0]};
+    for (RunObserver* o : observers_) o->OnTelemetry(sample);
   }
+}
+
+void HybridController::Log(double t, std::string text) {
+  if (observers_.empty()) return;
+  const LogEntry entry{t, std::move(text)};
+  for (RunObserver* o : observers_) o->OnLog(entry);
+}
+
+void HybridController::AddObserver(RunObserver& observer) {
+  observers_.push_back(&observer);
+  if (sim_) sim_->AddObserver(observer);
 }
 
 ha::HybridAutomaton HybridController::BuildAutomaton() {
@@ -304,7 +317,7 @@ std::vector<ha::ModeAwareUpdate> HybridController::PeriodicUpdates() {
     for (std::uint32_t a : dropped_) {
       char text[96];
       std::snprintf(text, sizeof text, "track %06X dropped: no report for %.1f s", a, params_.safety.track.stale_after);
-      log_.push_back({t, text});
+      Log(t, text);
     }
   });
   // e_k = phi e_{k-1} + sigma sqrt(1 - phi^2) n_k keeps the variance sigma^2 at every fix.
@@ -328,6 +341,7 @@ void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
   options.rk4_step = params_.step;
   options.record_steps = params_.record_steps;
   sim_ = std::make_unique<ha::Simulator>(BuildAutomaton(), options);
+  for (RunObserver* o : observers_) sim_->AddObserver(*o);
   controller_.Reset(x0);
   ha::Vector d = ha::Vector::Zero(kDiscreteSize + static_cast<Eigen::Index>(user_discrete_.size()));
   avoided_.reset();
@@ -368,8 +382,6 @@ std::unique_ptr<HybridController> HybridController::Clone() const {
   c->controller_ = controller_;
   c->safety_ = safety_;
   c->gps_noise_ = gps_noise_;
-  c->telemetry_ = telemetry_;
-  c->log_ = log_;
   c->activations_ = activations_;
   c->ticks_ = ticks_;
   c->gps_started_ = gps_started_;

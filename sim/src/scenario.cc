@@ -1,7 +1,6 @@
 // Scenario validation, the Fig. 6 default, and running an encounter.
 #include <heliguard/sim/scenario.h>
 
-#include <heliguard/sim/encounter_runner.h>
 
 #include <heliguard/dynamics/intruder.h>
 
@@ -161,13 +160,6 @@ double ArrivalTime(const automaton::Trajectory& tr, const Eigen::Vector3d& waypo
     }
   }
   return -1.0;
-}
-
-EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller,
-                            bool with_baseline) {
-  RunOptions options;
-  options.baseline = with_baseline ? Baseline::kAlways : Baseline::kNone;
-  return RunEncounter(scenario, options, &controller);
 }
 
 }  // namespace heliguard::sim

@@ -125,6 +125,24 @@ class InputLog {
   Trajectory states_;  // reused for its flat storage
 };
 
+class Simulator;
+
+/// What a Simulator reports as it runs, to whatever records or forwards it (files, telemetry, a
+/// live display). Called on the simulating thread, in time order; every method does nothing
+/// unless overridden. An observer is not owned: it must outlive its simulator or be removed.
+class SimulatorObserver {
+ public:
+  virtual ~SimulatorObserver() = default;
+  /// At Initialize(), before the initial point (for the automaton's mode and transition names).
+  virtual void OnStart(const Simulator& /*simulator*/) {}
+  /// Every point of the run as Simulator::trajectory() has it, in the same order (the steps too,
+  /// whether or not SimulatorOptions::record_steps keeps them): time (s), mode, kind and the
+  /// continuous state.
+  virtual void OnPoint(double /*t*/, ModeId /*mode*/, PointKind /*kind*/, const Vector& /*x*/) {}
+  /// Every fired transition (its index in the automaton), after its pre- and post-jump points.
+  virtual void OnJump(double /*t*/, std::size_t /*transition*/, ModeId /*from*/, ModeId /*to*/) {}
+};
+
 /// Runs a HybridAutomaton (copied at construction; its modes are shared).
 ///
 /// Each AdvanceTo() integrates the current mode step by step. Steps never cross the time of a
@@ -157,6 +175,7 @@ class Simulator {
   /// A copy of the run at this instant: both continue identically. The copy shares the
   /// automaton's modes and the inputs' functions; when those refer to an object of the caller's
   /// (a controller whose state they change), copy that object too and Rebind() the copy to it.
+  /// The copy reports to no observer (a branch of a run is not the run its observers follow).
   Simulator(const Simulator& other);
   Simulator& operator=(const Simulator&) = delete;
 
@@ -184,6 +203,11 @@ class Simulator {
   /// time run in the order they were scheduled. Events belong to a run: schedule them after
   /// Initialize() (which clears them); before it, or at a time already past, throws.
   void ScheduleEvent(std::string name, double time, DiscreteUpdate update);
+
+  /// Reports the run to `observer` from now on (an observer added twice reports twice).
+  void AddObserver(SimulatorObserver& observer) { observers_.push_back(&observer); }
+  /// Stops reporting to `observer`.
+  void RemoveObserver(const SimulatorObserver& observer);
 
   /// Runs until `t_final` (s). Throws ZenoError, BlockedError, or the errors of user functions.
   /// After a ZenoError or a BlockedError the state is the one just after the offending jump (or
@@ -238,6 +262,8 @@ class Simulator {
   };
 
   void CheckInitialized() const;
+  // Appends a point to the trajectory (unless `keep` is false) and reports it to the observers.
+  void Record(double t, ModeId mode, PointKind kind, const Vector& x, bool keep = true);
   static long FirstCount(const Input& p, double t);
   double NextInputTime() const;
   void ProcessInputsAt(double t);
@@ -294,6 +320,16 @@ class Simulator {
   Vector discrete_scratch_;            // a reset works on this copy until it succeeds
   std::vector<double> recent_jumps_;  // ring buffer for Zeno detection
   std::size_t recent_next_ = 0;
+
+  // Observers: not copied with the run.
+  struct Observers : std::vector<SimulatorObserver*> {
+    Observers() = default;
+    Observers(const Observers&) : std::vector<SimulatorObserver*>() {}
+    Observers(Observers&&) noexcept = default;
+    Observers& operator=(Observers&&) noexcept = default;
+    Observers& operator=(const Observers&) = delete;
+  };
+  Observers observers_;
 
   Trajectory trajectory_;
   EventLog events_;

@@ -40,8 +40,10 @@ struct RunOptions {
 /// names one (ReactionTimeFromTable), else its own. Measures the smallest horizontal
 /// separation to any intruder while its motion is known, the first arrival at the waypoint
 /// (Arrived), the activations (a re-target closes one and opens the next) and, per `options`,
-/// the baseline flight time. `keep`, if given, receives the controller at the end of the run
-/// (for the caller's outputs).
+/// the baseline flight time. `observer`, if given, follows the encounter's flight (not the
+/// baseline's): its points, jumps, telemetry, log lines and activations, as they happen (the
+/// encounter program's output files are written so). `keep`, if given, receives the
+/// controller at the end of the run.
 ///
 /// With `stop_early` the run ends before the scenario's end only when nothing can happen any
 /// more: outside the safety mode the quadrotor stays on the straight line from where it is to
@@ -50,7 +52,7 @@ struct RunOptions {
 /// motion (every 0.5 s) stays farther from that line than FarRange(), checked once a second
 /// outside a maneuver; after an activation, only once the quadrotor has also arrived.
 EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options = {},
-                             std::unique_ptr<HybridController>* keep = nullptr);
+                             RunObserver* observer = nullptr, std::unique_ptr<HybridController>* keep = nullptr);
 
 /// How far (m) an intruder must stay from the quadrotor's remaining leg for no guarded set of
 /// the scenario to be reached: twice the largest extent a set can have at the worst closing

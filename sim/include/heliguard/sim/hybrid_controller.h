@@ -35,7 +35,7 @@ struct HybridParams {
   double track_check_period = 0.5;  ///< how often stale tracks are dropped, s, > 0
   double telemetry_period = 0.02;   ///< commanded attitude and thrust log, s, > 0
   std::uint64_t seed = 1;          ///< GPS noise
-  /// A trajectory point per integration step (the plots' and RunScenario's separation source);
+  /// A trajectory point per integration step (the plots' and RunEncounter's separation source, without a sample period);
   /// off, only jumps are recorded and the caller samples the state itself (a campaign).
   bool record_steps = true;
 
@@ -76,6 +76,28 @@ struct ActivationRecord {
 struct LogEntry {
   double time = 0.0;  ///< s
   std::string text;
+};
+
+/// What a hybrid controller reports as it flies, beside the simulator's points and jumps
+/// (automaton::SimulatorObserver): the commanded attitude and thrust every telemetry_period, its
+/// log lines (activations, returns, dropped tracks) and each activation. For output files, a
+/// telemetry link, a live display; RunRecorder keeps them. Called on the simulating thread;
+/// every method does nothing unless overridden.
+class RunObserver : public automaton::SimulatorObserver {
+ public:
+  virtual void OnTelemetry(const TelemetrySample& /*sample*/) {}
+  virtual void OnLog(const LogEntry& /*entry*/) {}
+  virtual void OnActivation(const ActivationRecord& /*record*/) {}
+};
+
+/// A RunObserver that keeps the telemetry and the log lines, in order.
+class RunRecorder : public RunObserver {
+ public:
+  void OnTelemetry(const TelemetrySample& sample) override { telemetry.push_back(sample); }
+  void OnLog(const LogEntry& entry) override { log.push_back(entry); }
+
+  std::vector<TelemetrySample> telemetry;
+  std::vector<LogEntry> log;
 };
 
 class HybridController;
@@ -167,20 +189,21 @@ class HybridController {
   void Deliver(const dynamics::AdsbReport& report);
   /// A copy of the run at this instant (after Start()): the simulator's state, the flight and
   /// safety controllers' (integrators, filters, tracks, sets), the GPS noise generator, the
-  /// reports still to come, the logs. The copy and this one then continue identically. The
+  /// reports still to come, the activations. The copy and this one then continue identically. The
   /// user's modes come from the constructor's set-up, run again for the copy; modes and
   /// transitions added without one are copied as they are, so their closures must not refer
   /// to this controller.
   std::unique_ptr<HybridController> Clone() const;
   void AdvanceTo(double t);
+  /// Reports the run to `observer` (not owned: it must outlive the run or the controller) from
+  /// now on, or from Start() when called before it. A Clone() reports to no observer.
+  void AddObserver(RunObserver& observer);
   /// Makes room in the trajectory for a run up to time `t` (s), so that AdvanceTo(t) does not
   /// reallocate as it records (after Start()).
   void ReserveUntil(double t);
 
   const automaton::Simulator& simulator() const { return *sim_; }
   const safety::SafetyController& safety() const { return safety_; }
-  const std::vector<TelemetrySample>& telemetry() const { return telemetry_; }
-  const std::vector<LogEntry>& log() const { return log_; }
   const std::vector<ActivationRecord>& activations() const { return activations_; }
   const HybridParams& params() const { return params_; }
   dynamics::QuadrotorState state() const { return sim_->state().x; }
@@ -207,6 +230,8 @@ class HybridController {
   // The maneuver's set-up, for every transition into safety: theta*, range, intruder, altitude,
   // the record and the log line.
   void BeginManeuver(double t, const automaton::Vector& x, automaton::Vector& discrete);
+  // A log line, to the observers.
+  void Log(double t, std::string text);
 
   HybridParams params_;
   Eigen::Vector3d waypoint_;
@@ -221,8 +246,7 @@ class HybridController {
   std::vector<automaton::Transition> user_transitions_;  // wrapped and added at Start()
   std::vector<std::pair<std::string, double>> user_discrete_;  // name and initial value, in order
   std::unique_ptr<automaton::Simulator> sim_;
-  std::vector<TelemetrySample> telemetry_;
-  std::vector<LogEntry> log_;
+  std::vector<RunObserver*> observers_;  // not copied by Clone()
   std::vector<ActivationRecord> activations_;
   std::vector<std::uint32_t> dropped_;
   struct Delivery {

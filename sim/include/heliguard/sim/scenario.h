@@ -117,12 +117,6 @@ struct EncounterResult {
   std::vector<IntruderSeparation> per_intruder;
 };
 
-/// RunEncounter (encounter_runner.h) with the trajectory recorded step by step and, if
-/// `with_baseline`, the baseline flown. The controller is left at the end of the run for the
-/// caller's outputs.
-EncounterResult RunScenario(const Scenario& scenario, std::unique_ptr<HybridController>& controller,
-                            bool with_baseline = true);
-
 /// The quadrotor's state at t = 0: at start_ned, level, moving at start_velocity_ned.
 dynamics::QuadrotorState StartState(const Scenario& scenario);
 
