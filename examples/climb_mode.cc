@@ -32,14 +32,14 @@ namespace hsim = heliguard::sim;
 
 void AddClimbMode(hsim::HybridController& hc) {
   const Eigen::Index target = hc.AddDiscrete("climb_target_z_m");  // a slot the simulator owns
-  const hsim::HybridController* self = &hc;
+  const Eigen::Vector3d mission = hc.mission_waypoint();
   hsim::HybridController::ModeHooks hooks;
   hooks.on_enter = [target](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::Vector& d) {
     d[target] = x[2] - 20.0;  // NED: up is negative z
     fc.SetWaypoint({x[0], x[1], d[target]});
   };
-  hooks.on_exit = [self](double, const hd::QuadrotorState&, hctl::FlightController& fc, ha::Vector&) {
-    fc.SetWaypoint(self->mission_waypoint());  // back to the mission
+  hooks.on_exit = [mission](double, const hd::QuadrotorState&, hctl::FlightController& fc, ha::Vector&) {
+    fc.SetWaypoint(mission);  // back to the mission
   };
   hc.AddMode("climb",
              [](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::Vector& d) {
@@ -48,8 +48,8 @@ void AddClimbMode(hsim::HybridController& hc) {
              hooks);
   // Entered on the first report (a discrete input), left once within 0.5 m of the target.
   hc.AddTransition({.name = "reported", .source = "position", .target = "climb",
-                    .guard = {.function = [self](double, const ha::Vector&, const ha::Vector&) {
-                      return 0.5 - static_cast<double>(self->safety().track_count());
+                    .guard = {.function = [](double, const ha::Vector&, const ha::DiscreteState& d) {
+                      return 0.5 - static_cast<double>(hsim::HybridController::Run(d).safety.track_count());
                     }}});
   hc.AddTransition({.name = "climbed", .source = "climb", .target = "position",
                     .guard = {.function = [target](double, const ha::Vector& x, const ha::Vector& d) {

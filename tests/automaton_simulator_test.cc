@@ -332,15 +332,79 @@ HybridAutomaton PermissiveClock(double enabled_from) {
 }
 
 TEST(SimulatorTest, FailedInitializeLeavesNoRunAndPeriodicInputsStartAtTheRun) {
-  Simulator sim(PermissiveClock(1.0));
+  int calls = 0;
+  HybridAutomaton a = PermissiveClock(1.0);
+  a.AddPeriodicInput({"fast", 1e-3, 0.0, [&calls](double, ModeId, const Vector&, DiscreteState&) { ++calls; }});
+  Simulator sim(a);
   EXPECT_THROW(sim.Initialize("a", 0.0, Vector{{6.0}}), InvariantViolationError);
   EXPECT_THROW(sim.AdvanceTo(1.0), std::logic_error);
   EXPECT_THROW(sim.ScheduleEvent("early", 1.0, [](double, const Vector&, Vector&) {}), std::logic_error);
-  int calls = 0;
-  sim.AddPeriodicUpdate("fast", 1e-3, 0.0, [&calls](double, const Vector&, Vector&) { ++calls; });
-  sim.Initialize("a", 100.0, Vector{{0.0}});  // the samples before t0 = 100 s are not replayed
+  EXPECT_EQ(calls, 0);
+  sim.Initialize("a", 100.0, Vector{{0.0}});  // from the run's start
   sim.AdvanceTo(100.0105);
   EXPECT_EQ(calls, 11);  // 100.000, 100.001, ..., 100.010
+}
+
+TEST(SimulatorTest, PeriodicInputsNameWhatIsWrong) {
+  HybridAutomaton a = PermissiveClock(1.0);
+  auto noop = [](double, ModeId, const Vector&, DiscreteState&) {};
+  for (const PeriodicInput& bad : {PeriodicInput{"zero", 0.0, 0.0, noop}, PeriodicInput{"late", 0.1, -1.0, noop},
+                                   PeriodicInput{"none", 0.1, 0.0, {}}}) {
+    try {
+      a.AddPeriodicInput(bad);
+      ADD_FAILURE() << bad.name << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + bad.name + "'"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(a.periodic_inputs().empty());
+}
+
+// The run's own data, kept by the simulator: a periodic input's counter and the times it saw.
+struct Counter {
+  int ticks = 0;
+  std::vector<double> seen;
+};
+
+// The data is part of the run: a copy of the simulator continues with its own copy (and the same
+// results), a reset that throws leaves it as it was, and asking for another type says so.
+TEST(SimulatorTest, TheRunsDataIsCopiedWithTheRunAndLeftAsItWasByAThrowingReset) {
+  HybridAutomaton a = BouncingBall(0.8);
+  a.AddPeriodicInput({"tick", 0.1, 0.0, [](double t, ModeId, const Vector&, DiscreteState& d) {
+                        Counter& c = d.Get<Counter>();
+                        ++c.ticks;
+                        c.seen.push_back(t);
+                      }});
+  Simulator sim(a);
+  sim.Initialize("flight", 0.0, Vector{{5.0, 0.0}}, Vector(), Counter{});
+  sim.AdvanceTo(0.55);
+  EXPECT_EQ(sim.state().discrete.Get<Counter>().ticks, 6);  // 0, 0.1, ..., 0.5
+  Simulator copy(sim);
+  copy.AdvanceTo(2.0);
+  EXPECT_EQ(sim.state().discrete.Get<Counter>().ticks, 6);  // the copy's ticks are its own
+  sim.AdvanceTo(2.0);
+  EXPECT_EQ(copy.state().discrete.Get<Counter>().ticks, 21);
+  EXPECT_EQ(sim.state().discrete.Get<Counter>().seen, copy.state().discrete.Get<Counter>().seen);
+  EXPECT_THROW(sim.state().discrete.Get<int>(), std::logic_error);
+
+  HybridAutomaton b;
+  b.AddMode(std::make_shared<LambdaMode>("flight", 2, [](double, const Vector& x, const Vector&, Vector& xd) {
+    xd[0] = x[1];
+    xd[1] = -kG;
+  }));
+  Transition bounce{.name = "bounce", .source = "flight", .target = "flight"};
+  bounce.guard.function = [](double, const Vector& x, const DiscreteState&) { return x[0]; };
+  bounce.reset = [](double, const Vector&, DiscreteState& d, Vector&) {
+    ++d.Get<Counter>().ticks;
+    d[0] = 99.0;
+    throw std::runtime_error("no bounce");
+  };
+  b.AddTransition(bounce);
+  Simulator fails(b);
+  fails.Initialize("flight", 0.0, Vector{{1.0, 0.0}}, Vector{{1.0}}, Counter{});
+  EXPECT_THROW(fails.AdvanceTo(1.0), std::runtime_error);
+  EXPECT_EQ(fails.state().discrete.Get<Counter>().ticks, 0);
+  EXPECT_EQ(fails.state().discrete[0], 1.0);
 }
 
 TEST(SimulatorTest, PermissiveTransitionIsNotTakenWhileTheInvariantHolds) {
@@ -378,11 +442,11 @@ TEST(SimulatorTest, PeriodicAndExternalInputsChangeDiscreteVariables) {
   t.guard.function = [](double, const Vector&, const Vector& d) { return d[1] - 0.5; };
   t.guard.direction = TriggerDirection::kNonPositiveToPositive;
   a.AddTransition(t);
-  Simulator sim(a, Tight(Integrator::kRk4));
   int ticks = 0;
-  sim.AddPeriodicUpdate("controller", 0.1, 0.0, [&ticks](double, const Vector&, Vector& d) {
-    d[0] = (ticks++ % 2 == 0) ? 1.0 : 2.0;
-  });
+  a.AddPeriodicInput({"controller", 0.1, 0.0, [&ticks](double, ModeId, const Vector&, DiscreteState& d) {
+                        d[0] = (ticks++ % 2 == 0) ? 1.0 : 2.0;
+                      }});
+  Simulator sim(a, Tight(Integrator::kRk4));
   sim.Initialize("wait", 0.0, Vector{{0.0}}, Vector{{0.0, 0.0}});
   sim.ScheduleEvent("report", 0.55, [](double, const Vector&, Vector& d) { d[1] = 1.0; });
   sim.AdvanceTo(1.0);
@@ -508,8 +572,9 @@ TEST(SimulatorTest, LevelGuardFiresWhenItsModeIsEnteredWithTheConditionHolding) 
 }
 
 TEST(SimulatorTest, TheEventLogNamesJumpsAndScheduledInputsInTheirOrder) {
-  Simulator sim(ThreatAutomaton(true), Tight(Integrator::kRk4));
-  sim.AddPeriodicUpdate("tick", 0.5, 0.0, [](double, const Vector&, Vector&) {});  // not logged
+  HybridAutomaton a = ThreatAutomaton(true);
+  a.AddPeriodicInput({"tick", 0.5, 0.0, [](double, ModeId, const Vector&, DiscreteState&) {}});  // not logged
+  Simulator sim(a, Tight(Integrator::kRk4));
   sim.Initialize("cruise", 0.0, Vector{{0.0}}, Vector{{0.0}});
   sim.ScheduleEvent("report", 1.0, [](double, const Vector&, Vector& d) { d[0] = 1.0; });
   sim.AdvanceTo(3.0);
@@ -586,26 +651,10 @@ TEST(SimulatorTest, LevelGuardsNeedASideAndAnUrgentTransition) {
   }
 }
 
-TEST(SimulatorTest, RebindTakesOnlyTheSameShapeAndLeavesTheRunAsItWasOtherwise) {
-  Simulator sim(BouncingBall(0.8));
-  sim.AddPeriodicUpdate("tick", 0.1, 0.0, [](double, const Vector&, Vector&) {});
-  sim.Initialize("flight", 0.0, Vector{{5.0, 0.0}});
-  sim.AdvanceTo(0.5);
-  const Vector before = sim.state().x;
-  auto noop = [](double, ModeId, const Vector&, Vector&) {};
-  EXPECT_THROW(sim.Rebind(ThreatAutomaton(false), {noop}), SpecificationError);  // other modes
-  EXPECT_THROW(sim.Rebind(BouncingBall(0.8), {}), std::invalid_argument);         // no tick
-  EXPECT_TRUE(sim.state().x == before);
-  // The same shape: the run goes on, with the new functions (a ball that bounces harder).
-  sim.Rebind(BouncingBall(1.0), {noop});
-  sim.AdvanceTo(3.0);
-  ASSERT_GE(sim.events().size(), 1u);
-  EXPECT_NEAR(sim.events().post_state(0)[1], -sim.events().pre_state(0)[1], 1e-12);
-}
-
 std::string BallRunCsv() {
-  Simulator sim(BouncingBall(0.8));
-  sim.AddPeriodicUpdate("tick", 0.05, 0.0, [](double, const Vector&, Vector&) {});
+  HybridAutomaton a = BouncingBall(0.8);
+  a.AddPeriodicInput({"tick", 0.05, 0.0, [](double, ModeId, const Vector&, DiscreteState&) {}});
+  Simulator sim(a);
   sim.Initialize("flight", 0.0, Vector{{5.0, 1.0}});
   sim.AdvanceTo(4.0);
   std::ostringstream out;

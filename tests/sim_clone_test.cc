@@ -30,7 +30,7 @@ void ExpectSameRun(const HybridController& a, const HybridController& b) {
     EXPECT_EQ(ea.time(i), eb.time(i));
     EXPECT_EQ(ea.transition(i), eb.transition(i));
   }
-  EXPECT_TRUE(a.simulator().state().discrete == b.simulator().state().discrete);
+  EXPECT_TRUE(a.simulator().state().discrete.values() == b.simulator().state().discrete.values());
   ASSERT_EQ(a.activations().size(), b.activations().size());
   for (std::size_t i = 0; i < a.activations().size(); ++i) {
     EXPECT_EQ(a.activations()[i].time, b.activations()[i].time);
@@ -116,18 +116,17 @@ TEST(CloneTest, ACopyCanBranch) {
   EXPECT_FALSE(original->simulator().state().x == copy->simulator().state().x);
 }
 
-TEST(CloneTest, AUsersModeIsSetUpAgainForTheCopy) {
-  // A set-up whose guard reads the controller it was given: the copy's reads the copy.
+TEST(CloneTest, AUsersGuardReadsTheRunItIsEvaluatedIn) {
+  // A user's guard that reads the run's safety controller: the copy's run for the copy.
   const ControllerSetup setup = [](HybridController& hc) {
-    const HybridController* self = &hc;
     hc.AddMode("hold", [](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::Vector& d) {
       hctl::AttitudeReference level;
       level.angles << 0.0, 0.0, 0.0;
       HybridController::SetMotors(fc.TrackAttitudeHoldingAltitude(x, level, x[2]).motors, d);
     });
     hc.AddTransition({.name = "heard", .source = "position", .target = "hold",
-                      .guard = {.function = [self](double, const ha::Vector&, const ha::Vector&) {
-                        return 1.5 - static_cast<double>(self->safety().track_count());
+                      .guard = {.function = [](double, const ha::Vector&, const ha::DiscreteState& d) {
+                        return 1.5 - static_cast<double>(HybridController::Run(d).safety.track_count());
                       }}});
   };
   std::unique_ptr<HybridController> original = StartFig6(setup);

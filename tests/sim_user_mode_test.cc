@@ -36,13 +36,12 @@ TEST(UserModeTest, HandingBackInsideTheSetRestartsTheManeuver) {
   RunOptions options;
   options.baseline = Baseline::kNone;
   options.setup = [](HybridController& hc) {
-    const HybridController* self = &hc;
     hc.AddTransition({.name = "hand_back",
                       .source = "safety",
                       .target = "position",
                       .guard = {.function =
-                                    [self](double t, const ha::Vector&, const ha::Vector&) {
-                                      return t - (self->activations().back().time + 0.5);
+                                    [](double t, const ha::Vector&, const ha::DiscreteState& d) {
+                                      return t - (HybridController::Run(d).activations.back().time + 0.5);
                                     },
                                 .direction = ha::TriggerDirection::kNonPositiveToPositive}});
   };
@@ -67,14 +66,14 @@ TEST(UserModeTest, HandingBackInsideTheSetRestartsTheManeuver) {
 // for "position" once within 0.5 m of the target.
 void AddClimbMode(HybridController& hc) {
   const Eigen::Index target = hc.AddDiscrete("climb_target_z_m");
-  const HybridController* self = &hc;
+  const Eigen::Vector3d mission = hc.mission_waypoint();
   HybridController::ModeHooks hooks;
   hooks.on_enter = [target](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::Vector& d) {
     d[target] = x[2] - 20.0;  // NED: up is negative z
     fc.SetWaypoint({x[0], x[1], d[target]});
   };
-  hooks.on_exit = [self](double, const hd::QuadrotorState&, hctl::FlightController& fc, ha::Vector&) {
-    fc.SetWaypoint(self->mission_waypoint());
+  hooks.on_exit = [mission](double, const hd::QuadrotorState&, hctl::FlightController& fc, ha::Vector&) {
+    fc.SetWaypoint(mission);
   };
   hc.AddMode("climb",
              [](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::Vector& d) {
@@ -84,8 +83,8 @@ void AddClimbMode(HybridController& hc) {
   hc.AddTransition({.name = "reported",
                     .source = "position",
                     .target = "climb",
-                    .guard = {.function = [self](double, const ha::Vector&, const ha::Vector&) {
-                      return 0.5 - static_cast<double>(self->safety().track_count());
+                    .guard = {.function = [](double, const ha::Vector&, const ha::DiscreteState& d) {
+                      return 0.5 - static_cast<double>(HybridController::Run(d).safety.track_count());
                     }}});
   hc.AddTransition({.name = "climbed",
                     .source = "climb",

@@ -2,6 +2,7 @@
 #include <heliguard/automaton/hybrid_automaton.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace heliguard::automaton {
@@ -25,6 +26,20 @@ ModeId HybridAutomaton::AddMode(std::shared_ptr<const Mode> mode) {
 
 void HybridAutomaton::AddTransition(Transition transition) {
   transitions_.push_back(std::move(transition));
+}
+
+void HybridAutomaton::AddPeriodicInput(PeriodicInput input) {
+  const std::string who = "HybridAutomaton::AddPeriodicInput('" + input.name + "'): ";
+  if (!(std::isfinite(input.period) && input.period > 0.0)) {
+    throw std::invalid_argument(who + "period = " + std::to_string(input.period) +
+                                " s is out of range: must be finite and > 0");
+  }
+  if (!(std::isfinite(input.offset) && input.offset >= 0.0)) {
+    throw std::invalid_argument(who + "offset = " + std::to_string(input.offset) +
+                                " s is out of range: must be finite and >= 0");
+  }
+  if (!input.update) throw std::invalid_argument(who + "empty update");
+  periodic_.push_back(std::move(input));
 }
 
 ModeId HybridAutomaton::FindMode(std::string_view name) const {

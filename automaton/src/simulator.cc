@@ -111,6 +111,9 @@ Simulator::Simulator(HybridAutomaton automaton, SimulatorOptions options)
     : automaton_(std::move(automaton)), options_(options) {
   options_.Validate();
   automaton_.Validate();
+  for (const PeriodicInput& p : automaton_.periodic_inputs()) {
+    periodic_.push_back(Input{p.name, p.period, p.offset, p.offset, 0, p.update});
+  }
   std::size_t most_urgent = 0;
   for (ModeId id = 0; id < automaton_.mode_count(); ++id) {
     ModeData data;
@@ -142,50 +145,12 @@ Simulator::Simulator(HybridAutomaton automaton, SimulatorOptions options)
 
 Simulator::Simulator(const Simulator&) = default;
 
-void Simulator::Rebind(HybridAutomaton automaton, std::vector<ModeAwareUpdate> periodic) {
-  automaton.Validate();
-  if (automaton.mode_count() != automaton_.mode_count() ||
-      automaton.transitions().size() != automaton_.transitions().size()) {
-    throw SpecificationError("Simulator::Rebind: the automaton has " + std::to_string(automaton.mode_count()) +
-                             " modes and " + std::to_string(automaton.transitions().size()) +
-                             " transitions, the run's has " + std::to_string(automaton_.mode_count()) + " and " +
-                             std::to_string(automaton_.transitions().size()));
-  }
-  for (ModeId id = 0; id < automaton.mode_count(); ++id) {
-    if (automaton.mode(id).name() != automaton_.mode(id).name() ||
-        automaton.mode(id).state_size() != automaton_.mode(id).state_size()) {
-      throw SpecificationError("Simulator::Rebind: mode " + std::to_string(id) + " is '" +
-                               std::string(automaton.mode(id).name()) + "', the run's is '" +
-                               std::string(automaton_.mode(id).name()) + "' (or their state sizes differ)");
-    }
-  }
-  for (std::size_t k = 0; k < automaton.transitions().size(); ++k) {
-    const Transition& a = automaton.transitions()[k];
-    const Transition& b = automaton_.transitions()[k];
-    if (a.name != b.name || a.source != b.source || a.target != b.target || a.kind != b.kind) {
-      throw SpecificationError("Simulator::Rebind: transition " + std::to_string(k) + " is '" + a.name +
-                               "', the run's is '" + b.name + "' (or their modes or kinds differ)");
-    }
-  }
-  if (periodic.size() != periodic_.size()) {
-    throw std::invalid_argument("Simulator::Rebind: " + std::to_string(periodic.size()) + " periodic updates, the run has " +
-                                std::to_string(periodic_.size()));
-  }
-  for (std::size_t i = 0; i < periodic.size(); ++i) {
-    if (!periodic[i]) throw std::invalid_argument("Simulator::Rebind: periodic update " + std::to_string(i) + " is empty");
-  }
-  automaton_ = std::move(automaton);
-  for (ModeId id = 0; id < modes_.size(); ++id) modes_[id].mode = &automaton_.mode(id);
-  for (std::size_t i = 0; i < periodic.size(); ++i) periodic_[i].update = std::move(periodic[i]);
-  scheduled_.clear();
-}
-
 Simulator::~Simulator() = default;
 Simulator::Simulator(Simulator&&) noexcept = default;
 Simulator& Simulator::operator=(Simulator&&) noexcept = default;
 
-void Simulator::Initialize(std::string_view mode_name, double t0, const Vector& x0,
-                           const Vector& discrete) {
+void Simulator::Initialize(std::string_view mode_name, double t0, const Vector& x0, const Vector& discrete,
+                           std::any data) {
   const ModeId id = automaton_.FindMode(mode_name);
   const ModeData& m = modes_[id];
   if (!std::isfinite(t0)) {
@@ -207,8 +172,8 @@ void Simulator::Initialize(std::string_view mode_name, double t0, const Vector& 
                                     "' (invariant = " + Num(inv) + " < 0)");
     }
   }
-  state_ = HybridState{id, t0, 0, x0, discrete};
-  discrete_scratch_ = discrete;
+  state_ = HybridState{id, t0, 0, x0, DiscreteState(discrete, std::move(data))};
+  discrete_scratch_ = state_.discrete;
   trajectory_.Clear();
   events_.Clear();
   inputs_.Clear();
@@ -217,44 +182,15 @@ void Simulator::Initialize(std::string_view mode_name, double t0, const Vector& 
   std::fill(recent_jumps_.begin(), recent_jumps_.end(), -kInf);
   recent_next_ = 0;
   accepted_steps_ = rejected_steps_ = guard_evaluations_ = 0;
-  for (Input& p : periodic_) p.count = FirstCount(p, t0);
+  for (Input& p : periodic_) {
+    p.first = t0 + p.offset;
+    p.count = 0;
+  }
   h_ = 0.0;
   initialized_ = true;
   for (SimulatorObserver* o : observers_) o->OnStart(*this);
   Record(t0, id, PointKind::kInitial, state_.x);
   EnterMode(id, t0);
-}
-
-void Simulator::AddPeriodicUpdate(std::string name, double period, double first_time,
-                                  DiscreteUpdate update) {
-  if (!update) throw std::invalid_argument("Simulator::AddPeriodicUpdate('" + name + "'): empty update");
-  AddPeriodicUpdate(std::move(name), period, first_time,
-                    [u = std::move(update)](double t, ModeId, const Vector& x, Vector& d) { u(t, x, d); });
-}
-
-void Simulator::AddPeriodicUpdate(std::string name, double period, double first_time,
-                                  ModeAwareUpdate update) {
-  if (!(std::isfinite(period) && period > 0.0)) {
-    throw std::invalid_argument("Simulator::AddPeriodicUpdate('" + name + "'): period = " +
-                                Num(period) + " s is out of range: must be finite and > 0");
-  }
-  if (!std::isfinite(first_time)) {
-    throw std::invalid_argument("Simulator::AddPeriodicUpdate('" + name + "'): first_time = " +
-                                Num(first_time) + " s is not finite");
-  }
-  if (!update) throw std::invalid_argument("Simulator::AddPeriodicUpdate('" + name + "'): empty update");
-  Input input{std::move(name), period, first_time, 0, std::move(update)};
-  if (initialized_) input.count = FirstCount(input, state_.time);
-  periodic_.push_back(std::move(input));
-}
-
-// Index of the first sample at or after t: a periodic input does not replay the samples it
-// would have had before the run started.
-long Simulator::FirstCount(const Input& p, double t) {
-  if (t <= p.first) return 0;
-  long k = static_cast<long>(std::ceil((t - p.first) / p.period));
-  while (k > 0 && p.first + static_cast<double>(k - 1) * p.period >= t) --k;
-  return k;
 }
 
 void Simulator::ScheduleEvent(std::string name, double time, DiscreteUpdate update) {
@@ -267,8 +203,8 @@ void Simulator::ScheduleEvent(std::string name, double time, DiscreteUpdate upda
                                 " s is not finite or already past (now " + Num(state_.time) + " s)");
   }
   if (!update) throw std::invalid_argument("Simulator::ScheduleEvent('" + name + "'): empty update");
-  scheduled_.emplace(time, Input{std::move(name), 0.0, time, 0,
-                                 [u = std::move(update)](double t, ModeId, const Vector& x, Vector& d) {
+  scheduled_.emplace(time, Input{std::move(name), 0.0, 0.0, time, 0,
+                                 [u = std::move(update)](double t, ModeId, const Vector& x, DiscreteState& d) {
                                    u(t, x, d);
                                  }});
 }

@@ -44,6 +44,12 @@ class PlantMode final : public ha::Mode {
 
 Eigen::Vector2d Velocity2(const ha::Vector& x) { return x.segment<2>(hd::kVelocityIndex); }
 
+void Log(const HybridRun& run, double t, std::string text) {
+  if (run.observers == nullptr || run.observers->empty()) return;
+  const LogEntry entry{t, std::move(text)};
+  for (RunObserver* o : *run.observers) o->OnLog(entry);
+}
+
 }  // namespace
 
 void HybridParams::Validate() const {
@@ -61,81 +67,122 @@ void HybridParams::Validate() const {
           "finite and > 0 s");
 }
 
+// The controller's description. Every function of its automaton refers to it (never to a
+// HybridController, whose clones share it) and finds the run in the discrete state.
+struct HybridController::System {
+  System(const HybridParams& p, const Eigen::Vector3d& waypoint_ned, std::shared_ptr<const dynamics::WindModel> w)
+      : params((p.Validate(), p)),
+        waypoint(waypoint_ned),
+        wind(std::move(w)),
+        plant(p.quad),
+        max_force(safety::MaxManeuverForce(p.quad)) {}
+
+  // The built-in modes, transitions and periodic inputs.
+  void AddBuiltIns();
+  // The automaton a run flies: the built-ins, the user's modes, and the user's transitions with
+  // the semantics of the modes they leave and enter (WithModeSemantics).
+  ha::HybridAutomaton BuildAutomaton() const;
+  ha::Transition WithModeSemantics(ha::Transition transition) const;
+  // A fresh run: flight controller at the mission waypoint, reset at x0; safety controller; GPS noise.
+  HybridRun NewRun(const hd::QuadrotorState& x0, const std::vector<RunObserver*>* observers) const;
+  // The maneuver's set-up, for every transition into safety: theta*, range, intruder, altitude,
+  // the record and the log line.
+  void BeginManeuver(HybridRun& run, double t, const ha::Vector& x, ha::DiscreteState& d) const;
+  // The 500 Hz controller tick: the current mode's law, and the telemetry.
+  void Tick(HybridRun& run, double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) const;
+  safety::PutOff PutOffAt(const ha::Vector& x, const ha::Vector& d) const;
+
+  HybridParams params;
+  Eigen::Vector3d waypoint;
+  std::shared_ptr<const dynamics::WindModel> wind;
+  dynamics::QuadrotorPlant plant;
+  double max_force;  // MaxManeuverForce(params.quad), m/s^2
+  long telemetry_every = 1;
+  ha::HybridAutomaton automaton;  // the built-ins and the user's modes
+  std::vector<ControlLaw> laws;   // by mode id
+  std::vector<ModeHooks> hooks;   // by mode id
+  std::vector<ha::Transition> user_transitions;                // wrapped at Start()
+  std::vector<std::pair<std::string, double>> user_discrete;  // name and initial value, in order
+};
+
 HybridController::HybridController(const HybridParams& params, const Eigen::Vector3d& waypoint_ned,
                                    std::shared_ptr<const dynamics::WindModel> wind, ControllerSetup setup)
-    : params_((params.Validate(), params)),
-      waypoint_(waypoint_ned),
-      wind_(std::move(wind)),
-      plant_(params.quad),
-      controller_(params.quad, params.control),
-      safety_(params.safety),
-      gps_noise_(params.seed) {
-  controller_.SetWaypoint(waypoint_);
-  telemetry_every_ = std::max(1L, std::lround(params_.telemetry_period / controller_.period()));
+    : system_(std::make_shared<System>(params, waypoint_ned, std::move(wind))) {
+  system_->AddBuiltIns();
+  if (setup) setup(*this);
+}
 
-  automaton_.AddMode(std::make_shared<PlantMode>("position", plant_, wind_.get()));
-  hooks_.resize(2);  // "position" and "safety" have none: their transitions are this class's
-  laws_.push_back([](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::Vector& d) {
+HybridController::~HybridController() = default;
+
+void HybridController::System::AddBuiltIns() {
+  const System* sys = this;
+  telemetry_every = std::max(1L, std::lround(params.telemetry_period / (1.0 / params.control.rate_hz)));
+  automaton.AddMode(std::make_shared<PlantMode>("position", plant, wind.get()));
+  hooks.resize(2);  // "position" and "safety" have none: their transitions are this class's
+  laws.push_back([](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::DiscreteState& d) {
     SetMotors(fc.Update(x).motors, d);
   });
-  safety_mode_ = automaton_.AddMode(std::make_shared<PlantMode>("safety", plant_, wind_.get()));
-  max_force_ = safety::MaxManeuverForce(params_.quad);
-  laws_.push_back([this](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::Vector& d) {
+  automaton.AddMode(std::make_shared<PlantMode>("safety", plant, wind.get()));
+  laws.push_back([sys](double, const hd::QuadrotorState& x, hctl::FlightController& fc, ha::DiscreteState& ds) {
+    const ha::Vector& d = ds;
     // With compensate_drag, the drag of the air velocity: (ct/m) v of the ground velocity,
     // plus the wind's share that the waypoint controller had learned when the maneuver began.
-    const safety::ManeuverForce f = safety::ManeuverForceFor(d[kHeading], params_.safety.max_acceleration,
-                                             params_.safety.compensate_drag,
-                                             params_.quad.translational_drag / params_.quad.mass,
+    const HybridParams& p = sys->params;
+    const safety::ManeuverForce f = safety::ManeuverForceFor(d[kHeading], p.safety.max_acceleration,
+                                             p.safety.compensate_drag,
+                                             p.quad.translational_drag / p.quad.mass,
                                              x.segment<2>(hd::kVelocityIndex), d.segment<2>(kWindDrag),
-                                             max_force_);
-    const hctl::AttitudeReference ref = safety_.AttitudeFor(f.heading, f.acceleration, x[hd::kAttitudeIndex + 2],
-                                                          fc.target_yaw(), params_.safety.compensate_drag);
-    SetMotors(fc.TrackAttitudeHoldingAltitude(x, ref, d[kAltitude]).motors, d);
+                                             sys->max_force);
+    const hctl::AttitudeReference ref = Run(ds).safety.AttitudeFor(f.heading, f.acceleration, x[hd::kAttitudeIndex + 2],
+                                                          fc.target_yaw(), p.safety.compensate_drag);
+    SetMotors(fc.TrackAttitudeHoldingAltitude(x, ref, d[kAltitude]).motors, ds);
   });
 
   ha::Transition conflict;
   conflict.name = "conflict";
   conflict.source = "position";
   conflict.target = "safety";
-  conflict.guard.function = [this](double t, const ha::Vector& x, const ha::Vector& d) {
-    return safety_.Margin(t, OwnFix(x, d), Velocity2(x));
+  conflict.guard.function = [](double t, const ha::Vector& x, const ha::DiscreteState& d) {
+    return Run(d).safety.Margin(t, OwnFix(x, d), Velocity2(x));
   };
   conflict.guard.direction = ha::TriggerDirection::kPositiveToNonPositive;
   // A level: "position" entered already inside a set (a user's transition, a GPS fix) fires it.
   conflict.guard.level = true;
-  conflict.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
+  conflict.reset = [sys](double t, const ha::Vector& pre, ha::DiscreteState& d, ha::Vector& post) {
     post = pre;
-    d.segment<2>(kWindDrag) = controller_.disturbance_estimate();
-    BeginManeuver(t, pre, d);
+    HybridRun& run = Run(d);
+    d.values().segment<2>(kWindDrag) = run.controller.disturbance_estimate();
+    sys->BeginManeuver(run, t, pre, d);
   };
-  automaton_.AddTransition(conflict);
+  automaton.AddTransition(conflict);
 
   // Another helicopter's set entered during a maneuver: re-aim at the most urgent intruder.
   ha::Transition retarget;
   retarget.name = "retarget";
   retarget.source = "safety";
   retarget.target = "safety";
-  retarget.guard.function = [this](double t, const ha::Vector& x, const ha::Vector& d) {
-    return safety_.MarginExcept(avoided_.value_or(0), t, OwnFix(x, d),
-                                Velocity2(x));
+  retarget.guard.function = [](double t, const ha::Vector& x, const ha::DiscreteState& d) {
+    const HybridRun& run = Run(d);
+    return run.safety.MarginExcept(run.avoided.value_or(0), t, OwnFix(x, d), Velocity2(x));
   };
   retarget.guard.direction = ha::TriggerDirection::kPositiveToNonPositive;
   // The maneuver goes on: the wind drag learned before it is kept (the waypoint controller's
   // integral has since been fed the maneuver's velocity errors).
-  retarget.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
+  retarget.reset = [sys](double t, const ha::Vector& pre, ha::DiscreteState& d, ha::Vector& post) {
     post = pre;
-    BeginManeuver(t, pre, d);
+    sys->BeginManeuver(Run(d), t, pre, d);
   };
-  automaton_.AddTransition(retarget);
+  automaton.AddTransition(retarget);
 
   ha::Transition clear;
   clear.name = "clear";
   clear.source = "safety";
   clear.target = "position";
-  clear.guard.function = [this](double t, const ha::Vector& x, const ha::Vector& d) {
-    const int i = avoided_ ? safety_.FindTrack(*avoided_) : -1;
+  clear.guard.function = [](double t, const ha::Vector& x, const ha::DiscreteState& d) {
+    const HybridRun& run = Run(d);
+    const int i = run.avoided ? run.safety.FindTrack(*run.avoided) : -1;
     if (i < 0) return 1.0;  // no track (or it is gone): nothing left to avoid (logged as such below)
-    const safety::IntruderTrack& track = safety_.track(static_cast<std::size_t>(i));
+    const safety::IntruderTrack& track = run.safety.track(static_cast<std::size_t>(i));
     const Eigen::Vector2d rel = OwnFix(x, d) - track.PositionAt(t);
     const Eigen::Vector2d rel_v = Velocity2(x) - track.velocity();
     // Past the closest approach (the along-track coordinate x . v / |v| is positive) and the
@@ -144,48 +191,81 @@ HybridController::HybridController(const HybridParams& params, const Eigen::Vect
     const double along = rel.dot(rel_v) / std::max(rel_v.norm(), 1e-6);
     // And not while inside any set: another intruder's re-targets the maneuver instead, and
     // "position" entered inside the avoided one's would fire the (level) conflict guard at once.
-    const double sets = safety_.Margin(t, OwnFix(x, d), Velocity2(x));
+    const double sets = run.safety.Margin(t, OwnFix(x, d), Velocity2(x));
     return std::min({rel.norm() - d[kRange], along, sets});
   };
   clear.guard.direction = ha::TriggerDirection::kNonPositiveToPositive;
-  clear.reset = [this](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
+  clear.reset = [sys](double t, const ha::Vector& pre, ha::DiscreteState& d, ha::Vector& post) {
     post = pre;
+    HybridRun& run = Run(d);
     // With the compensating maneuver, the waypoint controller takes over with the wind drag it
     // had learned before it (the paper's maneuver: from zero, as the paper's controller would).
-    controller_.Reset(hd::QuadrotorState(pre), params_.safety.compensate_drag ? Eigen::Vector2d(d.segment<2>(kWindDrag))
-                                                                              : Eigen::Vector2d::Zero());
+    run.controller.Reset(hd::QuadrotorState(pre), sys->params.safety.compensate_drag
+                                                       ? Eigen::Vector2d(d.values().segment<2>(kWindDrag))
+                                                       : Eigen::Vector2d::Zero());
     // The avoided intruder's set is brought up to date by the next report or track check: a
     // discrete update, where a jump of the conflict guard is seen (a rebuild here, inside the
     // jump, would only arm the guard if the ownship were outside the new set).
-    safety_.Freeze(-1);
-    const bool gone = !avoided_ || safety_.FindTrack(*avoided_) < 0;
-    avoided_.reset();
-    Log(t, gone ? "safety off: the intruder's track was dropped"
-                : "safety off: past the closest approach, range above its value at activation");
+    run.safety.Freeze(-1);
+    const bool gone = !run.avoided || run.safety.FindTrack(*run.avoided) < 0;
+    run.avoided.reset();
+    Log(run, t, gone ? "safety off: the intruder's track was dropped"
+                     : "safety off: past the closest approach, range above its value at activation");
   };
-  automaton_.AddTransition(clear);
-  setup_ = std::move(setup);
-  if (setup_) setup_(*this);
+  automaton.AddTransition(clear);
+
+  // The periodic inputs, in this order: the tracks check, the GPS fix and the controller tick.
+  automaton.AddPeriodicInput({"tracks", params.track_check_period, 0.0,
+                              [sys](double t, ha::ModeId, const ha::Vector& x, ha::DiscreteState& d) {
+                                HybridRun& run = Run(d);
+                                run.dropped.clear();
+                                run.safety.DropStale(t, run.dropped);
+                                run.safety.Maintain(t, Velocity2(x), sys->PutOffAt(x, d));
+                                for (std::uint32_t a : run.dropped) {
+                                  char text[96];
+                                  std::snprintf(text, sizeof text, "track %06X dropped: no report for %.1f s", a,
+                                                sys->params.safety.track.stale_after);
+                                  Log(run, t, text);
+                                }
+                              }});
+  // e_k = phi e_{k-1} + sigma sqrt(1 - phi^2) n_k keeps the variance sigma^2 at every fix.
+  const double phi = params.gps_correlation_time > 0.0
+                         ? std::exp(-1.0 / (params.gps_rate * params.gps_correlation_time))
+                         : 0.0;
+  automaton.AddPeriodicInput({"gps", 1.0 / params.gps_rate, 0.0,
+                              [sys, phi](double, ha::ModeId, const ha::Vector&, ha::DiscreteState& d) {
+                                HybridRun& run = Run(d);
+                                const double keep = run.gps_started ? phi : 0.0;
+                                const double fresh = sys->params.gps_sigma * std::sqrt(1.0 - keep * keep);
+                                d[kGpsError] = keep * d[kGpsError] + fresh * run.gps_noise.Next();
+                                d[kGpsError + 1] = keep * d[kGpsError + 1] + fresh * run.gps_noise.Next();
+                                run.gps_started = true;
+                              }});
+  automaton.AddPeriodicInput({"controller", 1.0 / params.control.rate_hz, 0.0,
+                              [sys](double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) {
+                                sys->Tick(Run(d), t, mode, x, d);
+                              }});
 }
 
-void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector& d) {
-  const safety::SafetyDecision decision = safety_.Decide(t, OwnFix(pre, d), Velocity2(pre));
+void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha::Vector& pre,
+                                             ha::DiscreteState& d) const {
+  const safety::SafetyDecision decision = run.safety.Decide(t, OwnFix(pre, d), Velocity2(pre));
   d[kHeading] = decision.heading;
   d[kRange] = decision.range;
-  avoided_.reset();
-  if (decision.intruder >= 0) avoided_ = safety_.track(static_cast<std::size_t>(decision.intruder)).address();
+  run.avoided.reset();
+  if (decision.intruder >= 0) run.avoided = run.safety.track(static_cast<std::size_t>(decision.intruder)).address();
   d[kAltitude] = pre[hd::kPositionIndex + 2];
   char text[128];
   std::snprintf(text, sizeof text, "safety on: intruder %06X, heading %.1f deg, range %.1f m",
-                static_cast<unsigned>(avoided_.value_or(0)), decision.heading * 180.0 / 3.141592653589793,
+                static_cast<unsigned>(run.avoided.value_or(0)), decision.heading * 180.0 / 3.141592653589793,
                 decision.range);
-  Log(t, text);
-  ActivationRecord record{t, avoided_.value_or(0), decision.heading,
+  Log(run, t, text);
+  ActivationRecord record{t, run.avoided.value_or(0), decision.heading,
                           decision.range, {}, 0.0, 0.0, 0.0, {}};
   if (decision.intruder >= 0) {
     const std::size_t i = static_cast<std::size_t>(decision.intruder);
-    const safety::IntruderTrack& track = safety_.track(i);
-    const reach::GuardedSet* set = safety_.guarded_set(i);
+    const safety::IntruderTrack& track = run.safety.track(i);
+    const reach::GuardedSet* set = run.safety.guarded_set(i);
     const Eigen::Vector2d rel_v = Velocity2(pre) - track.velocity();
     const reach::EncounterFrame frame = reach::EncounterFrame::For(rel_v);
     const Eigen::Vector2d heli = track.PositionAt(t);
@@ -193,28 +273,31 @@ void HybridController::BeginManeuver(double t, const ha::Vector& pre, ha::Vector
       record.guarded_set.push_back(heli + frame.ToWorld(p));
     }
     record.set_speed = set->speed();
-    record.confirmed_speed = safety_.confirmed_speed(i);
+    record.confirmed_speed = run.safety.confirmed_speed(i);
     record.relative = {OwnFix(pre, d) - heli, rel_v};
     const Eigen::Vector2d p = reach::GuardedSet::ToEncounter(record.relative);
     double lo = 0.0, hi = 0.0;
     if (set->polygon().VerticalExtent(p.x(), lo, hi)) record.depth = std::max(hi - p.y(), 0.0);
   }
-  activations_.push_back(std::move(record));
-  for (RunObserver* o : observers_) o->OnActivation(activations_.back());
-  safety_.Freeze(avoided_ ? static_cast<std::int64_t>(*avoided_) : -1);
+  run.activations.push_back(std::move(record));
+  if (run.observers != nullptr) {
+    for (RunObserver* o : *run.observers) o->OnActivation(run.activations.back());
+  }
+  run.safety.Freeze(run.avoided ? static_cast<std::int64_t>(*run.avoided) : -1);
 }
 
 void HybridController::AddMode(const std::string& name, ControlLaw law, ModeHooks hooks) {
   if (sim_) throw std::logic_error("HybridController::AddMode('" + name + "'): after Start()");
   if (!law) throw std::invalid_argument("HybridController::AddMode('" + name + "'): empty control law");
-  automaton_.AddMode(std::make_shared<PlantMode>(name, plant_, wind_.get()));
-  laws_.push_back(std::move(law));
-  hooks_.push_back(std::move(hooks));
+  System& sys = *system_;
+  sys.automaton.AddMode(std::make_shared<PlantMode>(name, sys.plant, sys.wind.get()));
+  sys.laws.push_back(std::move(law));
+  sys.hooks.push_back(std::move(hooks));
 }
 
 void HybridController::AddTransition(automaton::Transition transition) {
   if (sim_) throw std::logic_error("HybridController::AddTransition('" + transition.name + "'): after Start()");
-  user_transitions_.push_back(std::move(transition));
+  system_->user_transitions.push_back(std::move(transition));
 }
 
 Eigen::Index HybridController::AddDiscrete(const std::string& name, Eigen::Index size, double initial) {
@@ -223,48 +306,59 @@ Eigen::Index HybridController::AddDiscrete(const std::string& name, Eigen::Index
     throw std::invalid_argument("HybridController::AddDiscrete('" + name + "'): size = " + std::to_string(size) +
                                 " must be > 0");
   }
-  const Eigen::Index first = kDiscreteSize + static_cast<Eigen::Index>(user_discrete_.size());
-  for (Eigen::Index i = 0; i < size; ++i) user_discrete_.emplace_back(name, initial);
+  std::vector<std::pair<std::string, double>>& slots = system_->user_discrete;
+  const Eigen::Index first = kDiscreteSize + static_cast<Eigen::Index>(slots.size());
+  for (Eigen::Index i = 0; i < size; ++i) slots.emplace_back(name, initial);
   return first;
 }
 
-ha::Transition HybridController::WithModeSemantics(ha::Transition tr) {
+const Eigen::Vector3d& HybridController::mission_waypoint() const { return system_->waypoint; }
+const HybridParams& HybridController::params() const { return system_->params; }
+
+const automaton::Simulator& HybridController::simulator() const {
+  if (!sim_) throw std::logic_error("HybridController: call Start() first");
+  return *sim_;
+}
+
+ha::Transition HybridController::System::WithModeSemantics(ha::Transition tr) const {
   // Resolved here, not in the reset: the names are checked by the automaton's Validate().
   const bool from_safety = tr.source == "safety", to_safety = tr.target == "safety";
   const bool to_position = tr.target == "position" && tr.source != "position";
   const ModeHooks* exit_hooks = nullptr;
   const ModeHooks* enter_hooks = nullptr;
-  for (ha::ModeId id = 2; id < automaton_.mode_count(); ++id) {
-    if (automaton_.mode(id).name() == tr.source) exit_hooks = &hooks_[id];
-    if (automaton_.mode(id).name() == tr.target) enter_hooks = &hooks_[id];
+  for (ha::ModeId id = 2; id < automaton.mode_count(); ++id) {
+    if (automaton.mode(id).name() == tr.source) exit_hooks = &hooks[id];
+    if (automaton.mode(id).name() == tr.target) enter_hooks = &hooks[id];
   }
-  tr.reset = [this, user = std::move(tr.reset), name = tr.name, from_safety, to_safety, to_position, exit_hooks,
-              enter_hooks](double t, const ha::Vector& pre, ha::Vector& d, ha::Vector& post) {
+  tr.reset = [sys = this, user = std::move(tr.reset), name = tr.name, from_safety, to_safety, to_position,
+              exit_hooks, enter_hooks](double t, const ha::Vector& pre, ha::DiscreteState& d, ha::Vector& post) {
     if (user) {
       user(t, pre, d, post);
     } else {
       post = pre;
     }
+    HybridRun& run = Run(d);
     const hd::QuadrotorState x = post;
-    if (exit_hooks && exit_hooks->on_exit) exit_hooks->on_exit(t, x, controller_, d);
+    if (exit_hooks && exit_hooks->on_exit) exit_hooks->on_exit(t, x, run.controller, d);
     if (from_safety && !to_safety) {
-      safety_.Freeze(-1);
-      avoided_.reset();
-      Log(t, "safety off: by transition '" + name + "'");
+      run.safety.Freeze(-1);
+      run.avoided.reset();
+      Log(run, t, "safety off: by transition '" + name + "'");
     }
     if (to_position) {
       // Out of a maneuver as "clear" does (with the wind drag learned before it, for the
       // compensating maneuver); out of a user's mode with what the controller has learned.
-      const Eigen::Vector2d learned = !from_safety ? controller_.disturbance_estimate()
-                                      : params_.safety.compensate_drag ? Eigen::Vector2d(d.segment<2>(kWindDrag))
-                                                                       : Eigen::Vector2d::Zero();
-      controller_.Reset(x, learned);
+      const Eigen::Vector2d learned = !from_safety ? run.controller.disturbance_estimate()
+                                      : sys->params.safety.compensate_drag
+                                          ? Eigen::Vector2d(d.values().segment<2>(kWindDrag))
+                                          : Eigen::Vector2d::Zero();
+      run.controller.Reset(x, learned);
     }
     if (to_safety) {
-      if (!from_safety) d.segment<2>(kWindDrag) = controller_.disturbance_estimate();
-      BeginManeuver(t, post, d);
+      if (!from_safety) d.values().segment<2>(kWindDrag) = run.controller.disturbance_estimate();
+      sys->BeginManeuver(run, t, post, d);
     }
-    if (enter_hooks && enter_hooks->on_enter) enter_hooks->on_enter(t, x, controller_, d);
+    if (enter_hooks && enter_hooks->on_enter) enter_hooks->on_enter(t, x, run.controller, d);
   };
   return tr;
 }
@@ -277,24 +371,20 @@ Eigen::Vector2d HybridController::OwnFix(const automaton::Vector& x, const autom
   return x.segment<2>(hd::kPositionIndex) + d.segment<2>(kGpsError);
 }
 
-safety::PutOff HybridController::PutOffAt(const automaton::Vector& x, const automaton::Vector& d) const {
+safety::PutOff HybridController::System::PutOffAt(const ha::Vector& x, const ha::Vector& d) const {
   // Until the next track check; two fixes differ by 6 sigma sqrt(2) at most, all but surely.
-  return {OwnFix(x, d), params_.track_check_period, 6.0 * std::sqrt(2.0) * params_.gps_sigma};
+  return {OwnFix(x, d), params.track_check_period, 6.0 * std::sqrt(2.0) * params.gps_sigma};
 }
 
-void HybridController::Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& d) {
+void HybridController::System::Tick(HybridRun& run, double t, ha::ModeId mode, const ha::Vector& x,
+                                    ha::DiscreteState& d) const {
   const hd::QuadrotorState s = x;
-  laws_[mode](t, s, controller_, d);
-  if (ticks_++ % telemetry_every_ == 0 && !observers_.empty()) {
-    const TelemetrySample sample{t, mode, controller_.output().attitude.angles, controller_.output().motors.applied[0]};
-    for (RunObserver* o : observers_) o->OnTelemetry(sample);
+  laws[mode](t, s, run.controller, d);
+  if (run.ticks++ % telemetry_every == 0 && run.observers != nullptr && !run.observers->empty()) {
+    const TelemetrySample sample{t, mode, run.controller.output().attitude.angles,
+                                 run.controller.output().motors.applied[0]};
+    for (RunObserver* o : *run.observers) o->OnTelemetry(sample);
   }
-}
-
-void HybridController::Log(double t, std::string text) {
-  if (observers_.empty()) return;
-  const LogEntry entry{t, std::move(text)};
-  for (RunObserver* o : observers_) o->OnLog(entry);
 }
 
 void HybridController::AddObserver(RunObserver& observer) {
@@ -302,96 +392,51 @@ void HybridController::AddObserver(RunObserver& observer) {
   if (sim_) sim_->AddObserver(observer);
 }
 
-ha::HybridAutomaton HybridController::BuildAutomaton() {
-  ha::HybridAutomaton automaton = automaton_;
-  for (const ha::Transition& tr : user_transitions_) automaton.AddTransition(WithModeSemantics(tr));
-  return automaton;
+ha::HybridAutomaton HybridController::System::BuildAutomaton() const {
+  ha::HybridAutomaton built = automaton;
+  for (const ha::Transition& tr : user_transitions) built.AddTransition(WithModeSemantics(tr));
+  return built;
 }
 
-std::vector<ha::ModeAwareUpdate> HybridController::PeriodicUpdates() {
-  std::vector<ha::ModeAwareUpdate> updates;
-  updates.push_back([this](double t, ha::ModeId, const ha::Vector& x, ha::Vector& dv) {
-    dropped_.clear();
-    safety_.DropStale(t, dropped_);
-    safety_.Maintain(t, Velocity2(x), PutOffAt(x, dv));
-    for (std::uint32_t a : dropped_) {
-      char text[96];
-      std::snprintf(text, sizeof text, "track %06X dropped: no report for %.1f s", a, params_.safety.track.stale_after);
-      Log(t, text);
-    }
-  });
-  // e_k = phi e_{k-1} + sigma sqrt(1 - phi^2) n_k keeps the variance sigma^2 at every fix.
-  const double phi = params_.gps_correlation_time > 0.0
-                         ? std::exp(-1.0 / (params_.gps_rate * params_.gps_correlation_time))
-                         : 0.0;
-  updates.push_back([this, phi](double, ha::ModeId, const ha::Vector&, ha::Vector& dv) {
-    const double keep = gps_started_ ? phi : 0.0;
-    const double fresh = params_.gps_sigma * std::sqrt(1.0 - keep * keep);
-    dv[kGpsError] = keep * dv[kGpsError] + fresh * gps_noise_.Next();
-    dv[kGpsError + 1] = keep * dv[kGpsError + 1] + fresh * gps_noise_.Next();
-    gps_started_ = true;
-  });
-  updates.push_back([this](double t, ha::ModeId mode, const ha::Vector& x, ha::Vector& dv) { Tick(t, mode, x, dv); });
-  return updates;
+HybridRun HybridController::System::NewRun(const hd::QuadrotorState& x0,
+                                           const std::vector<RunObserver*>* observers) const {
+  HybridRun run{hctl::FlightController(params.quad, params.control), safety::SafetyController(params.safety),
+                dynamics::GaussianNoise(params.seed), {}, std::nullopt, 0, false, {}, observers};
+  run.controller.SetWaypoint(waypoint);
+  run.controller.Reset(x0);
+  return run;
 }
 
 void HybridController::Start(const dynamics::QuadrotorState& x0, double t0) {
+  const System& sys = *system_;
   ha::SimulatorOptions options;
   options.integrator = ha::SimulatorOptions::Integrator::kRk4;
-  options.rk4_step = params_.step;
-  options.record_steps = params_.record_steps;
-  sim_ = std::make_unique<ha::Simulator>(BuildAutomaton(), options);
-  for (RunObserver* o : observers_) sim_->AddObserver(*o);
-  controller_.Reset(x0);
-  ha::Vector d = ha::Vector::Zero(kDiscreteSize + static_cast<Eigen::Index>(user_discrete_.size()));
-  avoided_.reset();
-  for (std::size_t i = 0; i < user_discrete_.size(); ++i) d[kDiscreteSize + static_cast<Eigen::Index>(i)] = user_discrete_[i].second;
-  gps_started_ = false;
-  std::vector<ha::ModeAwareUpdate> updates = PeriodicUpdates();
-  // In this order: PeriodicUpdates() and Rebind() in Clone() rely on it.
-  sim_->AddPeriodicUpdate("tracks", params_.track_check_period, t0, std::move(updates[0]));
-  sim_->AddPeriodicUpdate("gps", 1.0 / params_.gps_rate, t0, std::move(updates[1]));
-  sim_->AddPeriodicUpdate("controller", controller_.period(), t0, std::move(updates[2]));
-  sim_->Initialize("position", t0, x0, d);
+  options.rk4_step = sys.params.step;
+  options.record_steps = sys.params.record_steps;
+  auto sim = std::make_unique<ha::Simulator>(sys.BuildAutomaton(), options);
+  for (RunObserver* o : observers_) sim->AddObserver(*o);
+  ha::Vector d = ha::Vector::Zero(kDiscreteSize + static_cast<Eigen::Index>(sys.user_discrete.size()));
+  for (std::size_t i = 0; i < sys.user_discrete.size(); ++i) {
+    d[kDiscreteSize + static_cast<Eigen::Index>(i)] = sys.user_discrete[i].second;
+  }
+  sim->Initialize("position", t0, x0, d, sys.NewRun(x0, &observers_));
+  sim_ = std::move(sim);
 }
 
 void HybridController::Deliver(const dynamics::AdsbReport& report) {
   if (!sim_) throw std::logic_error("HybridController::Deliver: call Start() first");
-  deliveries_.push_back({report, false});
-  Schedule(deliveries_.size() - 1);
-}
-
-void HybridController::Schedule(std::size_t i) {
-  sim_->ScheduleEvent("adsb", deliveries_[i].report.time_of_receipt,
-                      [this, i](double, const ha::Vector& x, ha::Vector& dv) {
-                        deliveries_[i].done = true;
-                        safety_.OnReport(deliveries_[i].report, Velocity2(x), PutOffAt(x, dv));
+  const System* sys = system_.get();
+  sim_->ScheduleEvent("adsb", report.time_of_receipt,
+                      [sys, report](double, const ha::Vector& x, ha::DiscreteState& d) {
+                        Run(d).safety.OnReport(report, Velocity2(x), sys->PutOffAt(x, d));
                       });
 }
 
 std::unique_ptr<HybridController> HybridController::Clone() const {
   if (!sim_) throw std::logic_error("HybridController::Clone: call Start() first");
-  auto c = std::make_unique<HybridController>(params_, waypoint_, wind_, setup_);
-  if (!setup_) {
-    for (ha::ModeId id = 2; id < automaton_.mode_count(); ++id) {
-      c->AddMode(std::string(automaton_.mode(id).name()), laws_[id], hooks_[id]);
-    }
-    c->user_transitions_ = user_transitions_;
-    c->user_discrete_ = user_discrete_;
-  }
-  c->controller_ = controller_;
-  c->safety_ = safety_;
-  c->gps_noise_ = gps_noise_;
-  c->activations_ = activations_;
-  c->ticks_ = ticks_;
-  c->gps_started_ = gps_started_;
-  c->avoided_ = avoided_;
+  std::unique_ptr<HybridController> c(new HybridController(system_));
   c->sim_ = std::make_unique<ha::Simulator>(*sim_);
-  c->sim_->Rebind(c->BuildAutomaton(), c->PeriodicUpdates());
-  c->deliveries_ = deliveries_;
-  for (std::size_t i = 0; i < deliveries_.size(); ++i) {
-    if (!deliveries_[i].done) c->Schedule(i);
-  }
+  std::any_cast<HybridRun&>(c->sim_->data()).observers = &c->observers_;
   return c;
 }
 
@@ -399,7 +444,7 @@ void HybridController::ReserveUntil(double t) {
   if (!sim_) throw std::logic_error("HybridController::ReserveUntil: call Start() first");
   const double span = std::max(0.0, t - sim_->state().time);
   // One point per step, plus jumps and event points (a few per second).
-  const auto points = static_cast<std::size_t>(span / params_.step) + 16 * static_cast<std::size_t>(span + 1.0);
+  const auto points = static_cast<std::size_t>(span / system_->params.step) + 16 * static_cast<std::size_t>(span + 1.0);
   sim_->ReserveTrajectory(points, 12);
 }
 

@@ -6,7 +6,9 @@
 #include <heliguard/automaton/transition.h>
 
 #include <cstddef>
+#include <functional>
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -15,8 +17,24 @@ namespace heliguard::automaton {
 /// Index of a mode in its automaton.
 using ModeId = std::size_t;
 
-/// A description, built once and not changed by runs. Modes are shared (const), so one mode
-/// object may serve several automata.
+/// A discrete input: may change the discrete state (not the continuous state); guards and the
+/// invariant are re-evaluated right after it.
+using DiscreteUpdate = std::function<void(double t, const Vector& x, DiscreteState& discrete)>;
+/// A discrete input that also sees the current mode (a controller whose law depends on it).
+using ModeAwareUpdate = std::function<void(double t, ModeId mode, const Vector& x, DiscreteState& discrete)>;
+
+/// An input sampled by the system itself: every `period` s from `offset` s after the start of
+/// a run (a controller with zero-order hold writes its held output into the discrete state; a
+/// sensor its reading). Inputs due at the same time run in the order they were added.
+struct PeriodicInput {
+  std::string name{};
+  double period = 0.0;  ///< s, finite and > 0
+  double offset = 0.0;  ///< s after the run's start, finite and >= 0
+  ModeAwareUpdate update{};
+};
+
+/// A description, built once and not changed by runs: modes, the transitions between them and
+/// the periodic inputs. Modes are shared (const), so one mode object may serve several automata.
 class HybridAutomaton {
  public:
   /// Adds a mode and returns its id. Throws InvalidModeError for a null mode, an empty or
@@ -24,6 +42,9 @@ class HybridAutomaton {
   ModeId AddMode(std::shared_ptr<const Mode> mode);
   /// Adds a transition. Its modes are resolved by Validate().
   void AddTransition(Transition transition);
+  /// Adds a periodic input. Throws std::invalid_argument naming it for a period or offset out
+  /// of range or an empty update.
+  void AddPeriodicInput(PeriodicInput input);
 
   /// Throws EmptyAutomatonError, UnknownModeError, InvalidTransitionError or
   /// StateSizeMismatchError (an identity reset between modes of different sizes), each naming
@@ -35,10 +56,12 @@ class HybridAutomaton {
   /// Throws UnknownModeError if there is no such mode.
   ModeId FindMode(std::string_view name) const;
   const std::vector<Transition>& transitions() const { return transitions_; }
+  const std::vector<PeriodicInput>& periodic_inputs() const { return periodic_; }
 
  private:
   std::vector<std::shared_ptr<const Mode>> modes_;
   std::vector<Transition> transitions_;
+  std::vector<PeriodicInput> periodic_;
 };
 
 }  // namespace heliguard::automaton

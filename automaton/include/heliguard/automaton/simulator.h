@@ -3,6 +3,7 @@
 #pragma once
 
 #include <heliguard/automaton/dormand_prince.h>
+#include <heliguard/automaton/discrete_state.h>
 #include <heliguard/automaton/hybrid_automaton.h>
 #include <heliguard/automaton/rk4.h>
 
@@ -39,20 +40,13 @@ struct SimulatorOptions {
   void Validate() const;
 };
 
-/// A discrete input: may change the discrete variables (not the continuous state); guards and
-/// the invariant are re-evaluated right after it.
-using DiscreteUpdate = std::function<void(double t, const Vector& x, Vector& discrete)>;
-/// A discrete input that also sees the current mode (a controller whose law depends on it).
-using ModeAwareUpdate =
-    std::function<void(double t, ModeId mode, const Vector& x, Vector& discrete)>;
-
 /// What the simulator owns: the run's changing values.
 struct HybridState {
   ModeId mode = 0;
   double time = 0.0;  ///< s
   long jumps = 0;
-  Vector x;         ///< continuous state of `mode`
-  Vector discrete;  ///< discrete variables
+  Vector x;                ///< continuous state of `mode`
+  DiscreteState discrete;  ///< discrete variables and the run's data
 };
 
 /// Why a trajectory point was recorded.
@@ -172,33 +166,22 @@ class Simulator {
   ~Simulator();
   Simulator(Simulator&&) noexcept;
   Simulator& operator=(Simulator&&) noexcept;
-  /// A copy of the run at this instant: both continue identically. The copy shares the
-  /// automaton's modes and the inputs' functions; when those refer to an object of the caller's
-  /// (a controller whose state they change), copy that object too and Rebind() the copy to it.
-  /// The copy reports to no observer (a branch of a run is not the run its observers follow).
+  /// A copy of the run at this instant: both continue identically. Everything that changes
+  /// during a run is the simulator's (mode, time, continuous and discrete state with its data,
+  /// inputs to come, trajectory, logs); the copy shares the automaton, whose modes, guards,
+  /// resets and inputs must therefore keep no run state of their own (keep it in
+  /// DiscreteState::data()). The copy reports to no observer (a branch of a run is not the run
+  /// its observers follow).
   Simulator(const Simulator& other);
   Simulator& operator=(const Simulator&) = delete;
 
-  /// Replaces the automaton and the periodic inputs' functions with equivalents bound to other
-  /// objects, keeping the run (mode, time, state, input counts, trajectory, events): the
-  /// automaton must have the same modes (names and sizes) and transitions (names, ends), in the
-  /// same order, and `periodic` one update per periodic input, in the order they were added.
-  /// Scheduled events are dropped (their functions are bound too): schedule them again.
-  /// Throws SpecificationError or std::invalid_argument, leaving the simulator as it was.
-  void Rebind(HybridAutomaton automaton, std::vector<ModeAwareUpdate> periodic);
+  /// Starts a run in mode `mode` at time `t0` (s) with discrete variables `discrete` and the
+  /// run's `data` (DiscreteState); the automaton's periodic inputs run from t0 + offset. Throws
+  /// UnknownModeError, StateSizeMismatchError (x0 of the wrong size) or InvariantViolationError
+  /// (x0 outside the mode's invariant). Clears the trajectory and the logs.
+  void Initialize(std::string_view mode, double t0, const Vector& x0, const Vector& discrete = Vector(),
+                  std::any data = {});
 
-  /// Starts a run in mode `mode` at time `t0` (s). Throws UnknownModeError,
-  /// StateSizeMismatchError (x0 of the wrong size) or InvariantViolationError (x0 outside the
-  /// mode's invariant). Clears the trajectory and the event log.
-  void Initialize(std::string_view mode, double t0, const Vector& x0,
-                  const Vector& discrete = Vector());
-
-  /// A discrete input every `period` s at first_time + k period (a sampled controller with
-  /// zero-order hold: it writes its held output into the discrete variables). It persists across
-  /// runs; a run starting at t0 begins with the first sample at or after t0.
-  void AddPeriodicUpdate(std::string name, double period, double first_time, DiscreteUpdate update);
-  /// Same, for an update that depends on the current mode.
-  void AddPeriodicUpdate(std::string name, double period, double first_time, ModeAwareUpdate update);
   /// A time-stamped discrete input (e.g. an ADS-B report arriving at `time`). Events at the same
   /// time run in the order they were scheduled. Events belong to a run: schedule them after
   /// Initialize() (which clears them); before it, or at a time already past, throws.
@@ -217,6 +200,10 @@ class Simulator {
   void AdvanceTo(double t_final);
 
   const HybridState& state() const { return state_; }
+  /// The run's data (DiscreteState::data()), for the object that owns the run: to point a copy
+  /// of the run at resources of its own (its observers, say). Not an input: nothing re-evaluates
+  /// the guards after a change made here.
+  std::any& data() { return state_.discrete.data(); }
   const HybridAutomaton& automaton() const { return automaton_; }
   const SimulatorOptions& options() const { return options_; }
   const Trajectory& trajectory() const { return trajectory_; }
@@ -243,7 +230,8 @@ class Simulator {
   struct Input {
     std::string name;
     double period = 0.0;  // 0 for a one-off event
-    double first = 0.0;
+    double offset = 0.0;  // periodic: after the run's start
+    double first = 0.0;   // the first sample's time (the run's start plus the offset)
     long count = 0;       // periodic: how many have run
     ModeAwareUpdate update;
   };
@@ -264,7 +252,6 @@ class Simulator {
   void CheckInitialized() const;
   // Appends a point to the trajectory (unless `keep` is false) and reports it to the observers.
   void Record(double t, ModeId mode, PointKind kind, const Vector& x, bool keep = true);
-  static long FirstCount(const Input& p, double t);
   double NextInputTime() const;
   void ProcessInputsAt(double t);
   void StepOnce(double t_stop);
@@ -317,7 +304,7 @@ class Simulator {
     Candidates& operator=(const Candidates&) = delete;
   };
   Candidates candidates_;
-  Vector discrete_scratch_;            // a reset works on this copy until it succeeds
+  DiscreteState discrete_scratch_;  // a reset works on this copy until it succeeds
   std::vector<double> recent_jumps_;  // ring buffer for Zeno detection
   std::size_t recent_next_ = 0;
 

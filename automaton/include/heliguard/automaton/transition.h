@@ -1,6 +1,7 @@
 // Transitions of a hybrid automaton: a guard (witness function), a reset, a priority, a kind.
 #pragma once
 
+#include <heliguard/automaton/discrete_state.h>
 #include <heliguard/automaton/mode.h>
 
 #include <functional>
@@ -27,7 +28,7 @@ enum class TriggerDirection {
 /// subdivides any step over which g could have reached the other side. Without a bound, cap
 /// the step (SimulatorOptions::max_step, or the RK4 step) below the shortest excursion.
 struct Witness {
-  std::function<double(double t, const Vector& x, const Vector& discrete)> function{};
+  std::function<double(double t, const Vector& x, const DiscreteState& discrete)> function{};
   TriggerDirection direction = TriggerDirection::kPositiveToNonPositive;
   double max_rate = std::numeric_limits<double>::infinity();  ///< (unit of g)/s, > 0
   /// Edge semantics (false): the transition fires on a crossing in `direction`; a guard found
@@ -51,10 +52,10 @@ enum class TransitionKind {
 };
 
 /// Reset map applied at a jump: writes the target mode's state into `x_post` (already sized
-/// to the target's state_size()) and may change the discrete variables. An empty function is
-/// the identity (source and target must then have the same state size).
+/// to the target's state_size()) and may change the discrete state (its values and data). An
+/// empty function is the identity (source and target must then have the same state size).
 using ResetMap =
-    std::function<void(double t, const Vector& x_pre, Vector& discrete, Vector& x_post)>;
+    std::function<void(double t, const Vector& x_pre, DiscreteState& discrete, Vector& x_post)>;
 
 /// A transition from `source` to `target` (mode names).
 struct Transition {

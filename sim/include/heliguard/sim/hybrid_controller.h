@@ -35,8 +35,9 @@ struct HybridParams {
   double track_check_period = 0.5;  ///< how often stale tracks are dropped, s, > 0
   double telemetry_period = 0.02;   ///< commanded attitude and thrust log, s, > 0
   std::uint64_t seed = 1;          ///< GPS noise
-  /// A trajectory point per integration step (the plots' and RunEncounter's separation source, without a sample period);
-  /// off, only jumps are recorded and the caller samples the state itself (a campaign).
+  /// A trajectory point per integration step (RunEncounter's separation source without a sample
+  /// period, and the plots'); off, only jumps are recorded and the caller samples the state
+  /// itself (a campaign).
   bool record_steps = true;
 
   /// Throws std::invalid_argument naming the first field out of range.
@@ -100,11 +101,32 @@ class RunRecorder : public RunObserver {
   std::vector<LogEntry> log;
 };
 
+/// Everything of a hybrid controller's run besides the plant's state and the numeric discrete
+/// variables. The simulator holds it as the run's data (automaton::DiscreteState::data), so a
+/// copy of the simulator is a copy of the whole run, and a reset that throws leaves it as it
+/// was. Guards, resets, control laws and hooks read it with HybridController::Run(discrete).
+struct HybridRun {
+  control::FlightController controller;  ///< the flight controller: integrators, filters, output
+  safety::SafetyController safety;       ///< tracks, guarded sets, the frozen set
+  dynamics::GaussianNoise gps_noise;     ///< the GPS fixes' error
+  std::vector<ActivationRecord> activations;
+  /// The ICAO address of the intruder the maneuver avoids; empty outside a maneuver (or when a
+  /// user's transition into "safety" found no track).
+  std::optional<std::uint32_t> avoided;
+  long ticks = 0;            ///< controller ticks so far
+  bool gps_started = false;  ///< the first fix draws the error from its stationary distribution
+  std::vector<std::uint32_t> dropped;  ///< the track check's scratch
+  /// Where the run's log lines, telemetry and activations go: the observers of the controller
+  /// that owns the simulator (HybridController::Clone() points a copy at its own).
+  const std::vector<RunObserver*>* observers = nullptr;
+};
+
 class HybridController;
 /// Adds a user's modes, transitions and discrete slots to a controller before it starts
-/// (HybridController::AddMode, AddTransition, AddDiscrete). Given to the constructor, it is run
-/// there and again for every Clone(), so its closures may refer to the controller they are
-/// given; the encounter runner calls it for every controller it builds.
+/// (HybridController::AddMode, AddTransition, AddDiscrete); the encounter runner calls it for
+/// every controller it builds. The closures it adds are shared by the controller's Clone()s:
+/// they must not refer to the controller (read the run with HybridController::Run(discrete),
+/// and copy what they need of the controller, its mission_waypoint() say, by value).
 using ControllerSetup = std::function<void(HybridController&)>;
 
 /// Position and safety modes share one flow, the 6-DOF plant with the held motor speeds; what
@@ -138,6 +160,11 @@ using ControllerSetup = std::function<void(HybridController&)>;
 /// avoided set is no longer frozen); every transition into "position" from another mode
 /// restarts the waypoint controller bumplessly, with the wind drag it had learned (out of
 /// "safety": as "clear" does).
+///
+/// The controller is a description: its automaton declares the modes, the transitions and the
+/// three periodic inputs (the track check, the GPS fix, the 500 Hz flight controller), and it
+/// keeps nothing that changes during a run. The run is the simulator's: the plant's state, the
+/// discrete variables, and the HybridRun in its data; reports are scheduled inputs of the run.
 class HybridController {
  public:
   /// Indices of the discrete variables.
@@ -150,10 +177,10 @@ class HybridController {
   static constexpr Eigen::Index kDiscreteSize = 11;  // the user's slots (AddDiscrete) follow
 
   /// A mode's control law: at each controller tick it writes the held motor speeds into
-  /// discrete[kMotors..kMotors+3] (SetMotors() helps).
+  /// discrete[kMotors..kMotors+3] (SetMotors() helps), with the run's flight controller.
   using ControlLaw = std::function<void(double t, const dynamics::QuadrotorState& x,
                                         control::FlightController& controller,
-                                        automaton::Vector& discrete)>;
+                                        automaton::DiscreteState& discrete)>;
 
   /// What a user mode does when it is entered and left, at the jump (after the transition's own
   /// reset): for example point the flight controller at a climb target and back at the mission
@@ -165,7 +192,8 @@ class HybridController {
 
   HybridController(const HybridParams& params, const Eigen::Vector3d& waypoint_ned,
                    std::shared_ptr<const dynamics::WindModel> wind = nullptr, ControllerSetup setup = {});
-  // Its modes and transitions refer back to it: it stays where it was built.
+  ~HybridController();
+  // Its observers are its own (Clone() makes a copy of the run).
   HybridController(const HybridController&) = delete;
   HybridController& operator=(const HybridController&) = delete;
 
@@ -181,18 +209,18 @@ class HybridController {
   /// simulator owns them like the others, so resets and updates change them. Before Start().
   Eigen::Index AddDiscrete(const std::string& name, Eigen::Index size = 1, double initial = 0.0);
   /// The waypoint the controller was built for, m NED.
-  const Eigen::Vector3d& mission_waypoint() const { return waypoint_; }
+  const Eigen::Vector3d& mission_waypoint() const;
 
-  /// Builds and validates the automaton and starts in position mode at `x0`, time `t0`.
+  /// Builds and validates the automaton and starts a run in position mode at `x0`, time `t0`:
+  /// a fresh flight controller (at the mission waypoint), safety controller and GPS noise.
   void Start(const dynamics::QuadrotorState& x0, double t0 = 0.0);
   /// Delivers an ADS-B report at its time of receipt (after Start(), not in the past).
   void Deliver(const dynamics::AdsbReport& report);
-  /// A copy of the run at this instant (after Start()): the simulator's state, the flight and
-  /// safety controllers' (integrators, filters, tracks, sets), the GPS noise generator, the
-  /// reports still to come, the activations. The copy and this one then continue identically. The
-  /// user's modes come from the constructor's set-up, run again for the copy; modes and
-  /// transitions added without one are copied as they are, so their closures must not refer
-  /// to this controller.
+  /// A copy of the run at this instant (after Start()): a copy of the simulator, which holds the
+  /// whole run (HybridRun: the flight and safety controllers' state, the GPS noise generator,
+  /// the activations; the reports still to come). The copy and this one then continue
+  /// identically; they share the automaton, the user's modes included. The copy reports to no
+  /// observer until it is given its own.
   std::unique_ptr<HybridController> Clone() const;
   void AdvanceTo(double t);
   /// Reports the run to `observer` (not owned: it must outlive the run or the controller) from
@@ -202,65 +230,33 @@ class HybridController {
   /// reallocate as it records (after Start()).
   void ReserveUntil(double t);
 
-  const automaton::Simulator& simulator() const { return *sim_; }
-  const safety::SafetyController& safety() const { return safety_; }
-  const std::vector<ActivationRecord>& activations() const { return activations_; }
-  const HybridParams& params() const { return params_; }
-  dynamics::QuadrotorState state() const { return sim_->state().x; }
+  const automaton::Simulator& simulator() const;
+  /// The run (after Start()).
+  const HybridRun& run() const { return Run(simulator().state().discrete); }
+  const safety::SafetyController& safety() const { return run().safety; }
+  const std::vector<ActivationRecord>& activations() const { return run().activations; }
+  const HybridParams& params() const;
+  dynamics::QuadrotorState state() const { return simulator().state().x; }
   /// The ICAO address of the intruder the maneuver avoids; empty outside a maneuver (or when a
   /// user's transition into "safety" found no track).
-  std::optional<std::uint32_t> avoided() const { return avoided_; }
+  std::optional<std::uint32_t> avoided() const { return run().avoided; }
+
+  /// The run a discrete state holds: for a user's guards, resets and control laws.
+  static HybridRun& Run(automaton::DiscreteState& discrete) { return discrete.Get<HybridRun>(); }
+  static const HybridRun& Run(const automaton::DiscreteState& discrete) { return discrete.Get<HybridRun>(); }
   /// The ownship's horizontal GPS fix as the safety logic sees it, m.
   static Eigen::Vector2d OwnFix(const automaton::Vector& x, const automaton::Vector& discrete);
 
   static void SetMotors(const dynamics::MotorCommand& command, automaton::Vector& discrete);
 
  private:
-  void Tick(double t, automaton::ModeId mode, const automaton::Vector& x, automaton::Vector& discrete);
-  safety::PutOff PutOffAt(const automaton::Vector& x, const automaton::Vector& d) const;
-  // The automaton the simulator runs: the built-in modes and transitions, the user's, and
-  // the user's transitions wrapped by WithModeSemantics.
-  automaton::HybridAutomaton BuildAutomaton();
-  // The tracks check, the GPS fix and the controller tick, in the order Start() adds them.
-  std::vector<automaton::ModeAwareUpdate> PeriodicUpdates();
-  // Schedules deliveries_[i] at its time of receipt.
-  void Schedule(std::size_t i);
-  // A user's transition with the semantics of the modes it leaves and enters (class comment).
-  automaton::Transition WithModeSemantics(automaton::Transition transition);
-  // The maneuver's set-up, for every transition into safety: theta*, range, intruder, altitude,
-  // the record and the log line.
-  void BeginManeuver(double t, const automaton::Vector& x, automaton::Vector& discrete);
-  // A log line, to the observers.
-  void Log(double t, std::string text);
-
-  HybridParams params_;
-  Eigen::Vector3d waypoint_;
-  std::shared_ptr<const dynamics::WindModel> wind_;
-  dynamics::QuadrotorPlant plant_;
-  control::FlightController controller_;
-  safety::SafetyController safety_;
-  dynamics::GaussianNoise gps_noise_;
-  automaton::HybridAutomaton automaton_;
-  std::vector<ControlLaw> laws_;  // by mode id
-  std::vector<ModeHooks> hooks_;  // by mode id
-  std::vector<automaton::Transition> user_transitions_;  // wrapped and added at Start()
-  std::vector<std::pair<std::string, double>> user_discrete_;  // name and initial value, in order
+  // The controller's description, built before Start() and then shared, const, by its clones
+  // and by every function of its automaton (hybrid_controller.cc).
+  struct System;
+  explicit HybridController(std::shared_ptr<System> system) : system_(std::move(system)) {}
+  std::shared_ptr<System> system_;
   std::unique_ptr<automaton::Simulator> sim_;
-  std::vector<RunObserver*> observers_;  // not copied by Clone()
-  std::vector<ActivationRecord> activations_;
-  std::vector<std::uint32_t> dropped_;
-  struct Delivery {
-    dynamics::AdsbReport report;
-    bool done = false;  // processed by the simulator
-  };
-  std::vector<Delivery> deliveries_;
-  ControllerSetup setup_;
-  std::optional<std::uint32_t> avoided_;  // set by BeginManeuver, cleared when the maneuver ends
-  long ticks_ = 0;
-  bool gps_started_ = false;  // the first fix draws the error from its stationary distribution
-  automaton::ModeId safety_mode_ = 0;
-  double max_force_ = 0.0;  // MaxManeuverForce(params_.quad), m/s^2
-  long telemetry_every_ = 1;
+  std::vector<RunObserver*> observers_;
 };
 
 }  // namespace heliguard::sim
