@@ -94,6 +94,63 @@ void AddClimbMode(HybridController& hc) {
                     }}});
 }
 
+// A user's mode with typed data of its own in the run: a "pause" of 1 s at the first report
+// whose guard reads the entry time from the data, and whose hook counts the pauses. The data is
+// copied with the run and reads back only as its own type.
+struct PauseLog {
+  int pauses = 0;
+  double entered_at = -1.0;  // s
+};
+
+TEST(UserModeTest, AUsersTypedDataIsPartOfTheRun) {
+  Scenario s = Fig6Scenario();
+  DataSlot<PauseLog> slot;
+  HybridController hc(s.hybrid, s.waypoint_ned, std::make_shared<hd::ConstantWind>(s.wind_ned),
+                      [&slot](HybridController& c) {
+                        slot = c.AddData("pause_log", PauseLog{});
+                        HybridController::ModeHooks hooks;
+                        hooks.on_enter = [slot](double t, const hd::QuadrotorState&, hctl::FlightController&,
+                                                ha::DiscreteState& d) {
+                          PauseLog& log = HybridController::Run(d)[slot];
+                          ++log.pauses;
+                          log.entered_at = t;
+                        };
+                        c.AddMode("pause",
+                                  [](double, const hd::QuadrotorState& x, hctl::FlightController& fc,
+                                     ha::DiscreteState& d) { HybridController::SetMotors(fc.Update(x).motors, d); },
+                                  hooks);
+                        c.AddTransition({.name = "heard", .source = "position", .target = "pause",
+                                         .guard = {.function = [slot](double, const ha::Vector&,
+                                                                      const ha::DiscreteState& d) {
+                                           const HybridRun& run = HybridController::Run(d);
+                                           return run[slot].pauses > 0 ? 1.0 : 0.5 - static_cast<double>(run.safety.track_count());
+                                         }}});
+                        c.AddTransition({.name = "resume", .source = "pause", .target = "position",
+                                         .guard = {.function = [slot](double t, const ha::Vector&,
+                                                                      const ha::DiscreteState& d) {
+                                                     return t - (HybridController::Run(d)[slot].entered_at + 1.0);
+                                                   },
+                                                   .direction = ha::TriggerDirection::kNonPositiveToPositive}});
+                      });
+  hc.Start(StartState(s));
+  DeliverReports(s, s.Intruders(), hc);
+  hc.AdvanceTo(0.5);
+  ASSERT_EQ(hc.run()[slot].pauses, 1);
+  EXPECT_EQ(hc.run()[slot].entered_at, 0.0);  // the first report is received at once
+  std::unique_ptr<HybridController> copy = hc.Clone();
+  hc.AdvanceTo(3.0);
+  copy->AdvanceTo(3.0);
+  for (const HybridController* c : {&hc, copy.get()}) {
+    const std::vector<std::string> names = EventNames(*c);
+    ASSERT_EQ(names.size(), 2u);
+    EXPECT_EQ(names[1], "resume");
+    EXPECT_NEAR(c->simulator().events().time(1), 1.0, 1e-6);
+    EXPECT_EQ(c->run()[slot].pauses, 1);  // "heard" does not fire again: its guard reads the count
+  }
+  EXPECT_THROW(static_cast<void>(hc.run()[DataSlot<int>{slot.index}]), std::bad_any_cast);
+  EXPECT_THROW(hc.AddData("late", 0), std::logic_error);
+}
+
 TEST(UserModeTest, ClimbModeFliesThroughTheEncounterRunner) {
   Scenario s = Fig6Scenario();
   s.hybrid.safety.reaction_time = kWcertFig6;

@@ -103,6 +103,7 @@ struct HybridController::System {
   std::vector<ModeHooks> hooks;   // by mode id
   std::vector<ha::Transition> user_transitions;                // wrapped at Start()
   std::vector<std::pair<std::string, double>> user_discrete;  // name and initial value, in order
+  std::vector<std::pair<std::string, std::any>> user_data;    // name and initial value, in order
 };
 
 HybridController::HybridController(const HybridParams& params, const Eigen::Vector3d& waypoint_ned,
@@ -312,6 +313,12 @@ Eigen::Index HybridController::AddDiscrete(const std::string& name, Eigen::Index
   return first;
 }
 
+std::size_t HybridController::AddUserData(const std::string& name, std::any initial) {
+  if (sim_) throw std::logic_error("HybridController::AddData('" + name + "'): after Start()");
+  system_->user_data.emplace_back(name, std::move(initial));
+  return system_->user_data.size() - 1;
+}
+
 const Eigen::Vector3d& HybridController::mission_waypoint() const { return system_->waypoint; }
 const HybridParams& HybridController::params() const { return system_->params; }
 
@@ -400,10 +407,13 @@ ha::HybridAutomaton HybridController::System::BuildAutomaton() const {
 
 HybridRun HybridController::System::NewRun(const hd::QuadrotorState& x0,
                                            const std::vector<RunObserver*>* observers) const {
-  HybridRun run{hctl::FlightController(params.quad, params.control), safety::SafetyController(params.safety),
-                dynamics::GaussianNoise(params.seed), {}, std::nullopt, 0, false, {}, observers};
+  HybridRun run{.controller = hctl::FlightController(params.quad, params.control),
+                .safety = safety::SafetyController(params.safety),
+                .gps_noise = dynamics::GaussianNoise(params.seed),
+                .observers = observers};
   run.controller.SetWaypoint(waypoint);
   run.controller.Reset(x0);
+  for (const auto& [name, initial] : user_data) run.user_data.push_back(initial);
   return run;
 }
 

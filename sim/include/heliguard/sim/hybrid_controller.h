@@ -10,6 +10,7 @@
 #include <heliguard/dynamics/wind.h>
 #include <heliguard/safety/safety_controller.h>
 
+#include <any>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -101,6 +102,13 @@ class RunRecorder : public RunObserver {
   std::vector<LogEntry> log;
 };
 
+/// A slot of a user's typed data in a hybrid controller's run (HybridController::AddData): it
+/// reads back as a T, and only as a T.
+template <class T>
+struct DataSlot {
+  std::size_t index = 0;
+};
+
 /// Everything of a hybrid controller's run besides the plant's state and the numeric discrete
 /// variables. The simulator holds it as the run's data (automaton::DiscreteState::data), so a
 /// copy of the simulator is a copy of the whole run, and a reset that throws leaves it as it
@@ -109,13 +117,19 @@ struct HybridRun {
   control::FlightController controller;  ///< the flight controller: integrators, filters, output
   safety::SafetyController safety;       ///< tracks, guarded sets, the frozen set
   dynamics::GaussianNoise gps_noise;     ///< the GPS fixes' error
-  std::vector<ActivationRecord> activations;
+  std::vector<ActivationRecord> activations{};
   /// The ICAO address of the intruder the maneuver avoids; empty outside a maneuver (or when a
   /// user's transition into "safety" found no track).
-  std::optional<std::uint32_t> avoided;
+  std::optional<std::uint32_t> avoided{};
   long ticks = 0;            ///< controller ticks so far
   bool gps_started = false;  ///< the first fix draws the error from its stationary distribution
-  std::vector<std::uint32_t> dropped;  ///< the track check's scratch
+  std::vector<std::uint32_t> dropped{};  ///< the track check's scratch
+  std::vector<std::any> user_data{};     ///< the user's typed slots (AddData), by DataSlot
+
+  template <class T>
+  T& operator[](DataSlot<T> slot) { return std::any_cast<T&>(user_data.at(slot.index)); }
+  template <class T>
+  const T& operator[](DataSlot<T> slot) const { return std::any_cast<const T&>(user_data.at(slot.index)); }
   /// Where the run's log lines, telemetry and activations go: the observers of the controller
   /// that owns the simulator (HybridController::Clone() points a copy at its own).
   const std::vector<RunObserver*>* observers = nullptr;
@@ -208,6 +222,13 @@ class HybridController {
   /// altitude...), set to `initial` at Start(), and returns the index of the first; the
   /// simulator owns them like the others, so resets and updates change them. Before Start().
   Eigen::Index AddDiscrete(const std::string& name, Eigen::Index size = 1, double initial = 0.0);
+  /// Reserves a slot of any copyable type in the run (a mode's own state: a counter, a plan, a
+  /// filter), set to `initial` at Start(), copied with the run; read and written as
+  /// HybridController::Run(discrete)[slot]. Before Start().
+  template <class T>
+  DataSlot<T> AddData(const std::string& name, T initial) {
+    return {AddUserData(name, std::any(std::move(initial)))};
+  }
   /// The waypoint the controller was built for, m NED.
   const Eigen::Vector3d& mission_waypoint() const;
 
@@ -252,6 +273,8 @@ class HybridController {
  private:
   // The controller's description, built before Start() and then shared, const, by its clones
   // and by every function of its automaton (hybrid_controller.cc).
+  std::size_t AddUserData(const std::string& name, std::any initial);
+
   struct System;
   explicit HybridController(std::shared_ptr<System> system) : system_(std::move(system)) {}
   std::shared_ptr<System> system_;
