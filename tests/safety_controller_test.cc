@@ -94,7 +94,7 @@ TEST(SafetyControllerTest, AFrozenSetWaitsForTheManeuversEnd) {
   s.OnReport(Report(0.5, {175.0, 0.0}, {-50.0, 0.0}), {10.0, 0.0}, near);  // 60 m/s now
   s.Maintain(0.6, {10.0, 0.0}, near);
   EXPECT_EQ(s.guarded_set(0)->speed(), 50.0);
-  s.Freeze(-1);
+  s.Unfreeze();
   s.Maintain(0.7, {10.0, 0.0}, near);
   EXPECT_EQ(s.guarded_set(0)->speed(), 60.0);
 }

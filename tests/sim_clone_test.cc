@@ -111,8 +111,8 @@ TEST(CloneTest, ACopyCanBranch) {
   copy->Deliver(close);
   original->AdvanceTo(4.0);
   copy->AdvanceTo(4.0);
-  EXPECT_EQ(original->safety().FindTrack(0xB00002), -1);
-  EXPECT_GE(copy->safety().FindTrack(0xB00002), 0);
+  EXPECT_FALSE(original->safety().FindTrack(0xB00002).has_value());
+  EXPECT_TRUE(copy->safety().FindTrack(0xB00002).has_value());
   EXPECT_FALSE(original->simulator().state().x == copy->simulator().state().x);
 }
 

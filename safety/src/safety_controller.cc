@@ -74,7 +74,7 @@ double SafetyController::Extent(double v) const {
 }
 
 void SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off) {
-  if (e.set && static_cast<std::int64_t>(e.track.address()) == frozen_) return;
+  if (e.set && frozen_ == e.track.address()) return;
   const double speed = (own_velocity - e.track.velocity()).norm();
   const double q = params_.speed_quantum;
   const double rounded = std::ceil(speed / q) * q;
@@ -149,27 +149,27 @@ SafetyDecision SafetyController::Decide(double t, const Eigen::Vector2d& own_pos
     const double margin = e.set->VerticalMargin(rel);
     const double urgency = margin / std::max(rel.velocity.norm(), 1e-6);
     if (urgency < d.urgency) {
-      d.intruder = static_cast<int>(i);
+      d.intruder = i;
       d.margin = margin;
       d.urgency = urgency;
       d.range = rel.position.norm();
       d.heading = avoid_->OptimalHeading(rel);
     }
   }
-  d.inside = d.intruder >= 0 && d.margin <= 0.0;
+  d.inside = d.intruder.has_value() && d.margin <= 0.0;
   d.acceleration = d.inside ? params_.max_acceleration : 0.0;
   return d;
 }
 
-int SafetyController::FindTrack(std::uint32_t address) const {
+std::optional<std::size_t> SafetyController::FindTrack(std::uint32_t address) const {
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
-    if (tracks_[i].track.address() == address) return static_cast<int>(i);
+    if (tracks_[i].track.address() == address) return i;
   }
-  return -1;
+  return std::nullopt;
 }
 
-double SafetyController::RangeTo(int i, double t, const Eigen::Vector2d& own_position) const {
-  return (own_position - tracks_.at(static_cast<std::size_t>(i)).track.PositionAt(t)).norm();
+double SafetyController::RangeTo(std::size_t i, double t, const Eigen::Vector2d& own_position) const {
+  return (own_position - tracks_.at(i).track.PositionAt(t)).norm();
 }
 
 double MaxManeuverForce(const dynamics::QuadrotorParams& quad) {

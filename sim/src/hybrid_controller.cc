@@ -181,9 +181,9 @@ void HybridController::System::AddBuiltIns() {
   clear.target = "position";
   clear.guard.function = [](double t, const ha::Vector& x, const ha::DiscreteState& d) {
     const HybridRun& run = Run(d);
-    const int i = run.avoided ? run.safety.FindTrack(*run.avoided) : -1;
-    if (i < 0) return 1.0;  // no track (or it is gone): nothing left to avoid (logged as such below)
-    const safety::IntruderTrack& track = run.safety.track(static_cast<std::size_t>(i));
+    const std::optional<std::size_t> i = run.avoided ? run.safety.FindTrack(*run.avoided) : std::nullopt;
+    if (!i) return 1.0;  // no track (or it is gone): nothing left to avoid (logged as such below)
+    const safety::IntruderTrack& track = run.safety.track(*i);
     const Eigen::Vector2d rel = OwnFix(x, d) - track.PositionAt(t);
     const Eigen::Vector2d rel_v = Velocity2(x) - track.velocity();
     // Past the closest approach (the along-track coordinate x . v / |v| is positive) and the
@@ -207,8 +207,8 @@ void HybridController::System::AddBuiltIns() {
     // The avoided intruder's set is brought up to date by the next report or track check: a
     // discrete update, where a jump of the conflict guard is seen (a rebuild here, inside the
     // jump, would only arm the guard if the ownship were outside the new set).
-    run.safety.Freeze(-1);
-    const bool gone = !run.avoided || run.safety.FindTrack(*run.avoided) < 0;
+    run.safety.Unfreeze();
+    const bool gone = !run.avoided || !run.safety.FindTrack(*run.avoided);
     run.avoided.reset();
     Log(run, t, gone ? "safety off: the intruder's track was dropped"
                      : "safety off: past the closest approach, range above its value at activation");
@@ -254,7 +254,7 @@ void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha:
   d[kHeading] = decision.heading;
   d[kRange] = decision.range;
   run.avoided.reset();
-  if (decision.intruder >= 0) run.avoided = run.safety.track(static_cast<std::size_t>(decision.intruder)).address();
+  if (decision.intruder) run.avoided = run.safety.track(*decision.intruder).address();
   d[kAltitude] = pre[hd::kPositionIndex + 2];
   char text[128];
   std::snprintf(text, sizeof text, "safety on: intruder %06X, heading %.1f deg, range %.1f m",
@@ -263,8 +263,8 @@ void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha:
   Log(run, t, text);
   ActivationRecord record{t, run.avoided.value_or(0), decision.heading,
                           decision.range, {}, 0.0, 0.0, 0.0, {}};
-  if (decision.intruder >= 0) {
-    const std::size_t i = static_cast<std::size_t>(decision.intruder);
+  if (decision.intruder) {
+    const std::size_t i = *decision.intruder;
     const safety::IntruderTrack& track = run.safety.track(i);
     const reach::GuardedSet* set = run.safety.guarded_set(i);
     const Eigen::Vector2d rel_v = Velocity2(pre) - track.velocity();
@@ -284,7 +284,11 @@ void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha:
   if (run.observers != nullptr) {
     for (RunObserver* o : *run.observers) o->OnActivation(run.activations.back());
   }
-  run.safety.Freeze(run.avoided ? static_cast<std::int64_t>(*run.avoided) : -1);
+  if (run.avoided) {
+    run.safety.Freeze(*run.avoided);
+  } else {
+    run.safety.Unfreeze();
+  }
 }
 
 void HybridController::AddMode(const std::string& name, ControlLaw law, ModeHooks hooks) {
@@ -348,7 +352,7 @@ ha::Transition HybridController::System::WithModeSemantics(ha::Transition tr) co
     const hd::QuadrotorState x = post;
     if (exit_hooks && exit_hooks->on_exit) exit_hooks->on_exit(t, x, run.controller, d);
     if (from_safety && !to_safety) {
-      run.safety.Freeze(-1);
+      run.safety.Unfreeze();
       run.avoided.reset();
       Log(run, t, "safety off: by transition '" + name + "'");
     }

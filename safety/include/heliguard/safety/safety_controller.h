@@ -12,8 +12,9 @@
 
 #include <cstdint>
 #include <limits>
-#include <memory>
 #include <map>
+#include <memory>
+#include <optional>
 #include <vector>
 
 namespace heliguard::safety {
@@ -56,7 +57,7 @@ std::shared_ptr<const reach::AvoidSetModel> AvoidSetOf(const SafetyParams& param
 /// What the safety controller decides for the ownship at one instant.
 struct SafetyDecision {
   bool inside = false;  ///< the ownship is in (or on) the most urgent intruder's guarded set
-  int intruder = -1;    ///< index of the most urgent track, -1 without tracks
+  std::optional<std::size_t> intruder{};  ///< index of the most urgent track; empty without a guarded set
   double margin = std::numeric_limits<double>::infinity();   ///< its GuardedSet::VerticalMargin, m
   double urgency = std::numeric_limits<double>::infinity();  ///< margin / relative speed, s
   double heading = 0.0;       ///< optimal acceleration heading theta*, rad from north toward east
@@ -118,11 +119,13 @@ class SafetyController {
   double Extent(double v) const;
   /// While a maneuver avoids `address`, its guarded set is kept as it is on reports: the maneuver
   /// sweeps the relative speed (a rebuild per speed_quantum), and no guard reads that set then
-  /// ("retarget" and "clear" look at the others'). -1: no maneuver; the next report or
-  /// Maintain() brings the set up to date (a discrete update, where the simulator sees a jump
-  /// of the guards).
-  void Freeze(std::int64_t address) { frozen_ = address; }
-  std::int64_t frozen() const { return frozen_; }
+  /// ("retarget" and "clear" look at the others').
+  void Freeze(std::uint32_t address) { frozen_ = address; }
+  /// No maneuver: the next report or Maintain() brings the frozen set up to date (a discrete
+  /// update, where the simulator sees a jump of the guards).
+  void Unfreeze() { frozen_.reset(); }
+  /// The address whose set is frozen; empty when none is.
+  std::optional<std::uint32_t> frozen() const { return frozen_; }
   /// Removes the tracks stale at `t` and appends their addresses to `dropped`.
   void DropStale(double t, std::vector<std::uint32_t>& dropped);
 
@@ -137,7 +140,7 @@ class SafetyController {
   double MarginExcept(std::uint32_t address, double t, const Eigen::Vector2d& own_position,
                       const Eigen::Vector2d& own_velocity) const;
   /// Horizontal range to track `i` at time t, m.
-  double RangeTo(int i, double t, const Eigen::Vector2d& own_position) const;
+  double RangeTo(std::size_t i, double t, const Eigen::Vector2d& own_position) const;
 
   /// Eq. 9: desired roll and pitch that give acceleration a along `heading` (rad from north) at
   /// the current yaw psi: a_x = a cos(theta* - psi), a_y = a sin(theta* - psi),
@@ -150,8 +153,8 @@ class SafetyController {
   control::AttitudeReference AttitudeFor(double heading, double acceleration, double yaw,
                                           double yaw_reference, bool exact = false) const;
 
-  /// Index of the track of `address`, -1 if there is none.
-  int FindTrack(std::uint32_t address) const;
+  /// Index of the track of `address`; empty if there is none.
+  std::optional<std::size_t> FindTrack(std::uint32_t address) const;
   std::size_t track_count() const { return tracks_.size(); }
   const IntruderTrack& track(std::size_t i) const { return tracks_[i].track; }
   const reach::GuardedSet* guarded_set(std::size_t i) const { return tracks_[i].set.get(); }
@@ -184,7 +187,7 @@ class SafetyController {
   std::shared_ptr<const reach::AvoidSetModel> avoid_;
   std::vector<Entry> tracks_;
   std::map<double, std::shared_ptr<const reach::GuardedSet>> cache_;
-  std::int64_t frozen_ = -1;
+  std::optional<std::uint32_t> frozen_;
 };
 
 }  // namespace heliguard::safety

@@ -125,19 +125,20 @@ struct HybridRun {
   bool gps_started = false;  ///< the first fix draws the error from its stationary distribution
   std::vector<std::uint32_t> dropped{};  ///< the track check's scratch
   std::vector<std::any> user_data{};     ///< the user's typed slots (AddData), by DataSlot
+  /// Where the run's log lines, telemetry and activations go: the observers of the controller
+  /// that owns the simulator (HybridController::Clone() points a copy at its own).
+  const std::vector<RunObserver*>* observers = nullptr;
 
+  /// A user's slot (HybridController::AddData); std::bad_any_cast if the slot is another type's.
   template <class T>
   T& operator[](DataSlot<T> slot) { return std::any_cast<T&>(user_data.at(slot.index)); }
   template <class T>
   const T& operator[](DataSlot<T> slot) const { return std::any_cast<const T&>(user_data.at(slot.index)); }
-  /// Where the run's log lines, telemetry and activations go: the observers of the controller
-  /// that owns the simulator (HybridController::Clone() points a copy at its own).
-  const std::vector<RunObserver*>* observers = nullptr;
 };
 
 class HybridController;
-/// Adds a user's modes, transitions and discrete slots to a controller before it starts
-/// (HybridController::AddMode, AddTransition, AddDiscrete); the encounter runner calls it for
+/// Adds a user's modes, transitions, discrete slots and typed data to a controller before it
+/// starts (HybridController::AddMode, AddTransition, AddDiscrete, AddData); the encounter runner calls it for
 /// every controller it builds. The closures it adds are shared by the controller's Clone()s:
 /// they must not refer to the controller (read the run with HybridController::Run(discrete),
 /// and copy what they need of the controller, its mission_waypoint() say, by value).
