@@ -215,6 +215,10 @@ void Simulator::RemoveObserver(const SimulatorObserver& observer) {
 
 void Simulator::Record(double t, ModeId mode, PointKind kind, const Vector& x, bool keep) {
   if (keep) trajectory_.Append(t, mode, kind, x);
+  if (!observers_.empty()) ReportPoint(t, mode, kind, x);
+}
+
+void Simulator::ReportPoint(double t, ModeId mode, PointKind kind, const Vector& x) const {
   for (SimulatorObserver* o : observers_) o->OnPoint(t, mode, kind, x);
 }
 

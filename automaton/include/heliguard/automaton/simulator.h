@@ -252,6 +252,8 @@ class Simulator {
   void CheckInitialized() const;
   // Appends a point to the trajectory (unless `keep` is false) and reports it to the observers.
   void Record(double t, ModeId mode, PointKind kind, const Vector& x, bool keep = true);
+  // Out of line, so that a run without observers pays one test per point.
+  [[gnu::noinline]] void ReportPoint(double t, ModeId mode, PointKind kind, const Vector& x) const;
   double NextInputTime() const;
   void ProcessInputsAt(double t);
   void StepOnce(double t_stop);
