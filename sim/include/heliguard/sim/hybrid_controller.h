@@ -252,6 +252,9 @@ class HybridController {
   /// reallocate as it records (after Start()).
   void ReserveUntil(double t);
 
+  /// The run (after Start()). Its functions refer to this controller's description and its data
+  /// to this controller's observers: copy a run with Clone(), which keeps both, not by copying
+  /// the simulator.
   const automaton::Simulator& simulator() const;
   /// The run (after Start()).
   const HybridRun& run() const { return Run(simulator().state().discrete); }
