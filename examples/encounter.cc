@@ -248,7 +248,7 @@ int main(int argc, char** argv) {
   cli.AddValue("max-latency", "", "s added to the reaction time with --latency-mode add; empty: the scenario's");
   cli.AddValue("seed", "", "noise seed; empty: the scenario's");
   cli.AddValue("traffic", "", "recorded traffic to fly against (GDL90 capture, MAVLink .tlog or OpenSky CSV)");
-  cli.AddValue("format", "", "gdl90, mavlink or opensky; empty: from the file name");
+  cli.AddValue("format", "", "gdl90, mavlink or opensky; empty: from the file name, else its first bytes");
   cli.AddValue("reference", "", "NED origin LAT,LON,H (deg, deg, m); empty: the scenario's, else the first report");
   cli.AddValue("traffic-start", "", "file time (s) that becomes t = 0; empty: the scenario's, else the earliest report");
   cli.AddValue("max-gap", "", "s without reports that breaks a recorded track; empty: the scenario's (30 s)");

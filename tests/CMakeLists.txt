@@ -76,6 +76,10 @@ if(HELIGUARD_BUILD_EXAMPLES)
       ${traffic_dir}/${file})
   endforeach()
   heliguard_program_test(adsb_dump_missing_file adsb_dump 1 "no/such/file.csv: cannot open" no/such/file.csv)
+  # A name that does not tell the format: the first bytes do.
+  configure_file(${traffic_dir}/heli_turn.tlog ${PROJECT_BINARY_DIR}/program-tests/heli_turn_tlog.bin COPYONLY)
+  heliguard_program_test(adsb_dump_format_from_content adsb_dump 0 "# decoded 120 \\(position reports 120\\)\n${no_skips}"
+    ${PROJECT_BINARY_DIR}/program-tests/heli_turn_tlog.bin)
   heliguard_program_test(adsb_dump_unknown_format adsb_dump 2 "give --format" ${traffic_dir}/../scenarios/fig6.toml)
   heliguard_program_test(adsb_dump_bad_format adsb_dump 2 "'asterix' is not known" ${traffic_dir}/heli_turn.csv
     --format asterix)

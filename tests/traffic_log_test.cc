@@ -2,6 +2,7 @@
 // (sorted, duplicates dropped, gaps broken), geodesy, and a recorded track replayed through the
 // ADS-B link model at zero latency and noise is the track itself.
 #include <heliguard/dynamics/adsb_link.h>
+#include <heliguard/traffic/mavlink.h>
 #include <heliguard/traffic/traffic_log.h>
 #include <heliguard/traffic/wire_format.h>
 
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <random>
 
 namespace heliguard::traffic {
 namespace {
@@ -312,6 +314,54 @@ TEST(TrafficLogTest, AProgramsOwnFormatPlugsIn) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("gdl90, mavlink, opensky or tsv"), std::string::npos) << e.what();
   }
+}
+
+// Each shipped format is recognized from its first bytes alone, whatever the file is called: a
+// GDL90 capture, a MAVLink telemetry log and a raw MAVLink stream, OpenSky state vectors, from
+// their first kSniffBytes or all of a shorter stream. Text of another kind, a CSV without the
+// state vectors' columns or with its header cut off, noise and nothing are not recognized.
+TEST(TrafficLogTest, FormatsAreRecognizedFromTheirFirstBytes) {
+  const Flight f = TurningHelicopter();
+  for (const Format format : {Format::kGdl90, Format::kMavlink, Format::kOpenSky}) {
+    SCOPED_TRACE(FormatName(format));
+    const std::vector<std::uint8_t> all = EncodeTraffic(f.records, format);
+    ASSERT_GT(all.size(), kSniffBytes);
+    EXPECT_EQ(FormatFromContent(all), format);
+    const std::vector<std::uint8_t> one = EncodeTraffic({f.records.front()}, format);
+    EXPECT_EQ(FormatFromContent(one), format);
+  }
+  std::vector<std::uint8_t> raw;
+  for (int i = 0; i < 3; ++i) {
+    mavlink::AdsbVehicle v;
+    v.icao_address = 0xABC000u + static_cast<std::uint32_t>(i);
+    const std::vector<std::uint8_t> frame = mavlink::EncodeAdsbVehicle(v);
+    raw.insert(raw.end(), frame.begin(), frame.end());
+  }
+  EXPECT_EQ(FormatFromContent(raw), Format::kMavlink);
+
+  auto text = [](const std::string& t) { return std::vector<std::uint8_t>(t.begin(), t.end()); };
+  EXPECT_FALSE(FormatFromContent(text("name = \"fig6\"\n[mission]\nwaypoint_ned_m = [500, 500, -100]\n")));
+  EXPECT_FALSE(FormatFromContent(text("time,speed,altitude\n1,2,3\n")));  // no icao24, lat, lon
+  EXPECT_FALSE(FormatFromContent(text("time,icao24,lat,lon")));             // the header cut off
+  EXPECT_FALSE(FormatFromContent({}));
+  std::mt19937 noise(7);
+  int recognized = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<std::uint8_t> bytes(kSniffBytes);
+    for (std::uint8_t& b : bytes) b = static_cast<std::uint8_t>(noise());
+    if (trial % 2 == 0) bytes[0] = mavlink::kStx;  // the likeliest confusion: a start marker first
+    recognized += FormatFromContent(bytes).has_value();
+  }
+  EXPECT_EQ(recognized, 0);
+
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "heliguard_traffic_sniff";
+  std::filesystem::create_directories(dir);
+  const std::vector<std::uint8_t> log = EncodeTraffic(f.records, Format::kMavlink);
+  std::ofstream(dir / "capture.bin", std::ios::binary).write(reinterpret_cast<const char*>(log.data()),
+                                                             static_cast<std::streamsize>(log.size()));
+  EXPECT_EQ(FormatFromFileContent((dir / "capture.bin").string()), Format::kMavlink);
+  EXPECT_THROW(FormatFromFileContent((dir / "missing.bin").string()), std::runtime_error);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(TrafficLogTest, FilesAndFormats) {

@@ -48,12 +48,20 @@ class Gdl90Encoder final : public StreamEncoder {
   std::optional<double> second_;  // the whole second of the last Heartbeat
 };
 
+// A capture starts with a flag and holds a frame whose CRC checks (40 bytes at most each).
+bool LooksLikeGdl90(std::span<const std::uint8_t> head) {
+  if (head.empty() || head[0] != 0x7E) return false;
+  gdl90::Decoder decoder;
+  decoder.Feed(head);
+  return decoder.decoded() > 0;
+}
+
 }  // namespace
 
 WireFormat Gdl90Format() {
   return {"gdl90", {".gdl90", ".gdl"},
           [] { return std::make_unique<RecordDecoder<gdl90::Decoder, &gdl90::Decoder::TakeTraffic>>(); },
-          [] { return std::make_unique<Gdl90Encoder>(); }};
+          [] { return std::make_unique<Gdl90Encoder>(); }, LooksLikeGdl90};
 }
 
 }  // namespace heliguard::traffic

@@ -17,8 +17,6 @@ constexpr std::size_t kChecksum = 2;
 constexpr std::size_t kSignature = 13;
 constexpr std::size_t kTlogTime = 8;
 // A .tlog time is accepted when it reads as 2000-01-01 .. 2099-12-31 (UNIX microseconds).
-constexpr std::uint64_t kTlogEarliest = 946684800ull * 1000000ull;
-constexpr std::uint64_t kTlogLatest = 4102444800ull * 1000000ull;
 
 template <typename T>
 T Read(const std::uint8_t* p) {  // little-endian, as MAVLink sends every field
@@ -191,7 +189,7 @@ std::optional<double> Decoder::TimeBefore(std::size_t p) const {
   if (p < kTlogTime) return std::nullopt;
   std::uint64_t us = 0;
   for (std::size_t i = 0; i < kTlogTime; ++i) us = us << 8 | buffer_[p - kTlogTime + i];
-  if (us >= kTlogEarliest && us < kTlogLatest) return static_cast<double>(us) * 1e-6;
+  if (us >= kTlogEarliestUs && us < kTlogLatestUs) return static_cast<double>(us) * 1e-6;
   return std::nullopt;
 }
 

@@ -65,12 +65,57 @@ class MavlinkEncoder final : public StreamEncoder {
   std::uint8_t sequence_ = 0;
 };
 
+// The length of the MAVLink frame at `at` (its start marker, header, payload, CRC and any
+// signature), or 0 when `at` holds no start marker or the header is cut off.
+std::size_t FrameLength(std::span<const std::uint8_t> b, std::size_t at) {
+  if (at + 3 > b.size()) return 0;
+  if (b[at] == mavlink::kStx) return 12 + b[at + 1] + ((b[at + 2] & 0x01) != 0 ? 13 : 0);
+  if (b[at] == mavlink::kStx1) return 8 + b[at + 1];
+  return 0;
+}
+
+bool PlausibleStamp(std::span<const std::uint8_t> b, std::size_t at, std::uint64_t& stamp) {
+  if (at + 8 > b.size()) return false;
+  stamp = 0;
+  for (std::size_t i = 0; i < 8; ++i) stamp = (stamp << 8) | b[at + i];
+  return stamp >= mavlink::kTlogEarliestUs && stamp < mavlink::kTlogLatestUs;
+}
+
+// A telemetry log: a big-endian time stamp (mavlink::kTlogEarliestUs to kTlogLatestUs) before
+// each frame, the next stamp no earlier and within a day; or a raw stream: frames back to back.
+// Either way each frame's length must lead to the next frame's start (or exactly to the end of
+// a shorter stream), which a chance pattern of bytes seldom does: a message whose CRC could be
+// checked may not come first (a log of a flight starts with HEARTBEATs, whose CRC extra this
+// reader does not know).
+bool LooksLikeMavlink(std::span<const std::uint8_t> head) {
+  std::uint64_t first = 0, second = 0;
+  if (PlausibleStamp(head, 0, first)) {
+    const std::size_t length = FrameLength(head, 8);
+    if (length == 0) return false;
+    const std::size_t next = 8 + length;
+    if (next == head.size()) return true;
+    return PlausibleStamp(head, next, second) && second >= first && second - first <= 86400000000ULL &&
+           FrameLength(head, next + 8) > 0;
+  }
+  // A raw stream: three frames, each where the one before it ends (or the stream ends there;
+  // or, after two, the bytes looked at do).
+  std::size_t at = 0;
+  for (int frame = 0; frame < 3; ++frame) {
+    if (frame > 0 && at >= head.size()) return at == head.size();
+    if (frame == 2 && at + 3 > head.size()) return true;
+    const std::size_t length = FrameLength(head, at);
+    if (length == 0) return false;
+    at += length;
+  }
+  return true;
+}
+
 }  // namespace
 
 WireFormat MavlinkFormat() {
   return {"mavlink", {".tlog", ".mavlink"},
           [] { return std::make_unique<RecordDecoder<mavlink::Decoder, &mavlink::Decoder::TakeVehicles>>(); },
-          [] { return std::make_unique<MavlinkEncoder>(); }};
+          [] { return std::make_unique<MavlinkEncoder>(); }, LooksLikeMavlink};
 }
 
 }  // namespace heliguard::traffic

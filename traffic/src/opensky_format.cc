@@ -2,6 +2,8 @@
 // the header and one row per record with lastposupdate = time.
 #include <heliguard/traffic/opensky.h>
 
+#include <algorithm>
+#include <span>
 #include <string>
 
 #include "record_decoder.h"
@@ -39,11 +41,20 @@ class OpenSkyEncoder final : public StreamEncoder {
   }
 };
 
+// A state-vector file starts with a complete header line that has the required columns.
+bool LooksLikeStateVectors(std::span<const std::uint8_t> head) {
+  const auto newline = std::find(head.begin(), head.end(), static_cast<std::uint8_t>('\n'));
+  if (newline == head.end()) return false;
+  opensky::Reader reader;
+  reader.Feed(std::span<const std::uint8_t>(head.begin(), newline + 1));
+  return reader.header_error().empty();
+}
+
 }  // namespace
 
 WireFormat OpenSkyFormat() {
   return {"opensky", {".csv"}, [] { return std::make_unique<OpenSkyDecoder>(); },
-          [] { return std::make_unique<OpenSkyEncoder>(); }};
+          [] { return std::make_unique<OpenSkyEncoder>(); }, LooksLikeStateVectors};
 }
 
 }  // namespace heliguard::traffic

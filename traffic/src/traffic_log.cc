@@ -65,6 +65,28 @@ std::optional<Format> FormatFromPath(const std::string& path) {
   return std::nullopt;
 }
 
+std::optional<Format> FormatFromContent(std::span<const std::uint8_t> head) {
+  head = head.first(std::min(head.size(), kSniffBytes));
+  std::optional<Format> found;
+  for (const std::string& name : WireFormatNames()) {
+    const WireFormat& wire = FindWireFormat(Format(name));
+    if (!wire.sniff || !wire.sniff(head)) continue;
+    if (found) return std::nullopt;  // two formats claim it: not recognized
+    found = Format(wire.name);
+  }
+  return found;
+}
+
+std::optional<Format> FormatFromFileContent(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open for reading");
+  std::vector<std::uint8_t> head(kSniffBytes);
+  in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+  if (in.bad()) throw std::runtime_error(path + ": read error");
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return FormatFromContent(head);
+}
+
 TrafficLog ReadTrafficFile(const std::string& path, Format format) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open for reading");

@@ -15,6 +15,10 @@ namespace heliguard::traffic::mavlink {
 
 inline constexpr std::uint8_t kStx = 0xFD;   ///< MAVLink 2 start-of-frame marker
 inline constexpr std::uint8_t kStx1 = 0xFE;  ///< MAVLink 1 start-of-frame marker
+/// The time stamps a telemetry log's records may carry: microseconds since 1970, from the year
+/// 2000 (inclusive) to 2100 (exclusive); anything else before a start marker is not a log's.
+inline constexpr std::uint64_t kTlogEarliestUs = 946684800ull * 1000000ull;
+inline constexpr std::uint64_t kTlogLatestUs = 4102444800ull * 1000000ull;
 inline constexpr std::uint32_t kAdsbVehicleId = 246;
 inline constexpr std::uint8_t kAdsbVehicleCrcExtra = 184;
 inline constexpr std::size_t kAdsbVehicleLength = 38;  ///< payload bytes before truncation

@@ -41,6 +41,13 @@ std::vector<std::uint8_t> EncodeTraffic(const std::vector<TrafficRecord>& record
 /// The format a file name suggests: .gdl90 / .gdl -> GDL90, .tlog / .mavlink -> MAVLink,
 /// .csv -> OpenSky; empty for anything else.
 std::optional<Format> FormatFromPath(const std::string& path);
+/// The format of a stream that starts with `head` (its first kSniffBytes, or all of a shorter
+/// stream), recognized from its content: the one registered format whose WireFormat::sniff
+/// accepts it; empty when none does, or more than one.
+std::optional<Format> FormatFromContent(std::span<const std::uint8_t> head);
+/// FormatFromContent() on the first bytes of the file at `path`; std::runtime_error naming it
+/// if it cannot be read.
+std::optional<Format> FormatFromFileContent(const std::string& path);
 
 /// Reads and decodes a file. Throws std::runtime_error naming the path if it cannot be read,
 /// and std::invalid_argument naming the path and the problem for an OpenSky header that

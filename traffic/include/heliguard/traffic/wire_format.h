@@ -48,7 +48,14 @@ struct WireFormat {
   std::vector<std::string> suffixes;  ///< file name endings that suggest it, lower case (".gdl90")
   std::function<std::unique_ptr<StreamDecoder>()> make_decoder;
   std::function<std::unique_ptr<StreamEncoder>()> make_encoder;  ///< empty: a read-only format
+  /// Whether a stream that starts with these bytes (up to kSniffBytes of them) is in this
+  /// format, from its content alone: a valid message or header, not a guess from one byte.
+  /// Empty: never recognized from content.
+  std::function<bool(std::span<const std::uint8_t> head)> sniff{};
 };
+
+/// How many of a stream's first bytes FormatFromContent() looks at.
+inline constexpr std::size_t kSniffBytes = 512;
 
 /// Adds a format to the registry (thread-safe). Throws std::invalid_argument for an empty or
 /// taken name, or no decoder.
