@@ -206,6 +206,10 @@ int Run(const ex::CommandLine& cli) {
   std::printf("  a_max %.1f m/s^2, r_min %.0f m, WCERT %.2f s, ADS-B latency %.1f s (%s), GPS error %.0f m\n",
               sc.hybrid.safety.max_acceleration, sc.hybrid.safety.min_separation, sc.hybrid.safety.reaction_time,
               sc.link.latency, latency, sc.hybrid.gps_sigma);
+  if (r.reports_rejected > 0 || r.track_restarts > 0) {
+    std::printf("  %ld report(s) rejected as inconsistent with their track, %ld track restart(s) (see log.txt)\n",
+                r.reports_rejected, r.track_restarts);
+  }
   for (const auto& a : r.activations) {
     if (a.off >= 0.0) {
       std::printf("  safety mode from t = %.2f s to %.2f s (%.2f s)\n", a.on, a.off, a.off - a.on);

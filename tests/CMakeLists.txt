@@ -46,6 +46,7 @@ heliguard_test(reach_guarded_set_test LIBS heliguard::reach heliguard_test_suppo
 heliguard_test(reach_ipopt_validation_test LIBS heliguard::reach)
 heliguard_test(sim_hybrid_test LIBS heliguard::sim)
 heliguard_test(safety_controller_test LIBS heliguard::sim)
+heliguard_test(safety_track_test LIBS heliguard::safety)
 heliguard_test(safety_avoid_set_model_test LIBS heliguard::sim)
 heliguard_test(sim_clone_test LIBS heliguard::sim)
 heliguard_test(sim_runner_test LIBS heliguard::sim)

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <tuple>
 
 namespace heliguard::sim {
 namespace {
@@ -122,6 +124,64 @@ TEST(HybridControllerTest, StaleTracksAreDropped) {
   ASSERT_FALSE(recorder.log.empty());
   EXPECT_NE(recorder.log.back().text.find("ABCDEF dropped"), std::string::npos) << recorder.log.back().text;
   EXPECT_GT(recorder.log.back().time, 7.0);
+}
+
+// Fig. 6 heard through a link that glitches: one report in eight is off by 1 km (in a direction
+// that turns from one glitch to the next). The glitches are rejected, counted and logged, no
+// track restarts, and the encounter flies as with clean reports: one activation, separation kept.
+// Without the innovation gate the same reports pull the track away and the helicopter passes
+// unavoided.
+TEST(HybridControllerTest, GlitchingReportsAreRejectedAndTheSeparationHolds) {
+  Scenario s = Fig6Scenario();
+  s.hybrid.safety.reaction_time = kWcertFig6;
+  const std::vector<IntruderTruth> truth = s.Intruders();
+  ASSERT_EQ(truth.size(), 1u);
+  auto fly = [&](bool glitch, RunRecorder& recorder) {
+    auto hc = std::make_unique<HybridController>(s.hybrid, s.waypoint_ned, std::make_shared<hd::ConstantWind>(s.wind_ned));
+    hc->AddObserver(recorder);
+    hc->Start(StartState(s));
+    dynamics::AdsbLinkParams link = s.link;
+    hd::AdsbLink adsb(link, {truth[0].address, truth[0].callsign});
+    std::vector<hd::AdsbReport> reports;
+    adsb.Poll(s.duration, *truth[0].motion, reports);
+    long glitches = 0;
+    for (std::size_t k = 0; k < reports.size(); ++k) {
+      hd::AdsbReport r = reports[k];
+      if (glitch && k % 8 == 3) {
+        const double a = 0.9 * static_cast<double>(k);
+        r.position_ned += Eigen::Vector3d(1000.0 * std::cos(a), 1000.0 * std::sin(a), 0.0);
+        ++glitches;
+      }
+      hc->Deliver(r);
+    }
+    hc->AdvanceTo(s.duration);
+    double separation = std::numeric_limits<double>::infinity();
+    const ha::Trajectory& tr = hc->simulator().trajectory();
+    for (std::size_t i = 0; i < tr.size(); ++i) {
+      const Eigen::Vector3d d = tr.state(i).head<3>() - truth[0].motion->StateAt(tr.time(i)).position_ned;
+      separation = std::min(separation, d.head<2>().norm());
+    }
+    return std::make_tuple(std::move(hc), glitches, separation);
+  };
+  RunRecorder clean_log, glitchy_log, ungated_log;
+  const auto [clean, none, clean_separation] = fly(false, clean_log);
+  const auto [hc, glitches, separation] = fly(true, glitchy_log);
+  ASSERT_GT(glitches, 5);
+  EXPECT_EQ(none, 0);
+  EXPECT_EQ(clean->run().reports_rejected, 0);
+  EXPECT_EQ(hc->run().reports_rejected, glitches);
+  EXPECT_EQ(hc->run().track_restarts, 0);
+  long logged = 0;
+  for (const LogEntry& l : glitchy_log.log) logged += l.text.find("A00001 rejected") != std::string::npos;
+  EXPECT_EQ(logged, glitches);
+  EXPECT_EQ(hc->activations().size(), 1u);
+  EXPECT_GE(separation, s.hybrid.safety.min_separation);
+  EXPECT_NEAR(separation, clean_separation, 2.0);  // the glitches' only effect: reports not used
+
+  s.hybrid.safety.track.innovation_gate = std::numeric_limits<double>::infinity();
+  const auto [ungated, also_glitches, ungated_separation] = fly(true, ungated_log);
+  EXPECT_EQ(ungated->run().reports_rejected, 0);
+  EXPECT_LT(ungated_separation, s.hybrid.safety.min_separation);
 }
 
 // Two helicopters: Fig. 6's, then a second one from the east that flies over the delivery

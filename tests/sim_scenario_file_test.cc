@@ -111,12 +111,13 @@ void ExpectSame(const std::string& what, const control::FlightControllerParams& 
 }
 
 void ExpectSame(const std::string& what, const safety::TrackParams& actual, const safety::TrackParams& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(position_sigma);
   HELIGUARD_EXPECT_SAME_FIELD(velocity_sigma);
   HELIGUARD_EXPECT_SAME_FIELD(acceleration_psd);
   HELIGUARD_EXPECT_SAME_FIELD(stale_after);
   HELIGUARD_EXPECT_SAME_FIELD(latency_mode);
+  HELIGUARD_EXPECT_SAME_FIELD(innovation_gate);
 }
 
 void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected, double tolerance) {
@@ -264,6 +265,7 @@ wcert_s = 0.8125
 max_latency_s = 1.625
 inflation_m = 4.75
 stale_after_s = 9.25
+innovation_gate = 50.5
 compensate_drag = true
 wcert_table = "tables/wcert.json"
 
@@ -312,6 +314,7 @@ velocity_ned_mps = [-18.5, 22.25, -0.5]
   expected.hybrid.safety.max_latency = 1.625;
   expected.hybrid.safety.inflation = 4.75;
   expected.hybrid.safety.track.stale_after = 9.25;
+  expected.hybrid.safety.track.innovation_gate = 50.5;
   expected.hybrid.safety.compensate_drag = true;
   expected.wcert_table = "tables/wcert.json";  // relative to test.toml's (empty) directory
   expected.traffic.file = "recordings/heli.tlog";
@@ -405,6 +408,7 @@ TEST(ScenarioFileTest, LatencyModeLeftOutKeepsTheDefaultsMode) {
 
 TEST(ScenarioFileTest, BadInputNamesTheKey) {
   ExpectError("[safety]\nwcert_s = -1\n", "key 'safety.wcert_s' = -1 is out of range: must be in [0, 60]");
+  ExpectError("[safety]\ninnovation_gate = 0\n", "key 'safety.innovation_gate' = 0 is out of range: must be in (0, 1e+09]");
   ExpectError("[safety]\nwcert = 1\n", "key 'safety.wcert' is not a known scenario key");
   ExpectError("durration_s = 3\n", "key 'durration_s' is not a known scenario key");
   ExpectError("[air]\nwind_ned_mps = [1, 2]\n", "key 'air.wind_ned_mps' must be an array of 3 numbers");

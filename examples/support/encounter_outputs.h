@@ -160,6 +160,8 @@ inline void EncounterWriter::Finish(const sim::EncounterResult& r, const sim::Hy
       {"effective_reaction_time_s", sc.hybrid.safety.EffectiveReactionTime()},
       {"adsb_latency_s", sc.link.latency},
       {"reports_delivered", r.reports_delivered},
+      {"reports_rejected", r.reports_rejected},
+      {"track_restarts", r.track_restarts},
   };
   out.Open("summary.json") << summary.dump(2) << '\n';
   out.Commit();

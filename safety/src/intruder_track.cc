@@ -24,6 +24,7 @@ void TrackParams::Validate() const {
   Require(std::isfinite(acceleration_psd) && acceleration_psd >= 0.0, "acceleration_psd", acceleration_psd,
           "finite and >= 0 m^2/s^3");
   Require(std::isfinite(stale_after) && stale_after > 0.0, "stale_after", stale_after, "finite and > 0 s");
+  Require(innovation_gate > 0.0, "innovation_gate", innovation_gate, "> 0 (infinity: no gate)");
 }
 
 IntruderTrack::IntruderTrack(const TrackParams& params, std::uint32_t address)
@@ -31,10 +32,10 @@ IntruderTrack::IntruderTrack(const TrackParams& params, std::uint32_t address)
   params_.Validate();
 }
 
-void IntruderTrack::Predict(double dt) {
+void IntruderTrack::Predict(Estimate& e, double dt) const {
   if (dt <= 0.0) return;
   // x <- F x, P <- F P F' + Q for F = [I dt I; 0 I] and white acceleration of density q.
-  x_.head<2>() += dt * x_.tail<2>();
+  e.x.head<2>() += dt * e.x.tail<2>();
   Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
   f(0, 2) = f(1, 3) = dt;
   const double q = params_.acceleration_psd;
@@ -44,49 +45,76 @@ void IntruderTrack::Predict(double dt) {
     noise(i, i + 2) = noise(i + 2, i) = q * dt * dt / 2.0;
     noise(i + 2, i + 2) = q * dt;
   }
-  p_ = f * p_ * f.transpose() + noise;
-  t_ += dt;
+  e.p = f * e.p * f.transpose() + noise;
+  e.t += dt;
 }
 
-bool IntruderTrack::Update(const dynamics::AdsbReport& r) {
+IntruderTrack::Estimate IntruderTrack::Start(const Eigen::Vector4d& z, double t) const {
+  const double sp2 = params_.position_sigma * params_.position_sigma;
+  const double sv2 = params_.velocity_sigma * params_.velocity_sigma;
+  return {t, z, Eigen::Vector4d(sp2, sp2, sv2, sv2).asDiagonal()};
+}
+
+bool IntruderTrack::Correct(Estimate& e, const Eigen::Vector4d& z) const {
+  const double sp2 = params_.position_sigma * params_.position_sigma;
+  const double sv2 = params_.velocity_sigma * params_.velocity_sigma;
+  // H = I: innovation y = z - x, S = P + R, K = P S^-1.
+  const Eigen::Matrix4d s_inv = (e.p + Eigen::Matrix4d(Eigen::Vector4d(sp2, sp2, sv2, sv2).asDiagonal())).inverse();
+  const Eigen::Vector4d y = z - e.x;
+  if (!(y.dot(s_inv * y) <= params_.innovation_gate)) return false;
+  const Eigen::Matrix4d k = e.p * s_inv;
+  e.x += k * y;
+  e.p = (Eigen::Matrix4d::Identity() - k) * e.p;
+  e.p = 0.5 * (e.p + e.p.transpose());
+  return true;
+}
+
+ReportOutcome IntruderTrack::Update(const dynamics::AdsbReport& r) {
   const double t_meas = params_.latency_mode == LatencyMode::kPropagateByAge ? r.time_of_applicability
                                                                               : r.time_of_receipt;
   const bool finite = std::isfinite(t_meas) && r.position_ned.allFinite() && r.velocity_ned.allFinite();
   if (r.address != address_ || !finite || t_meas <= last_measured_) {
     ++skipped_;
-    return false;
+    return ReportOutcome::kSkipped;
   }
   const Eigen::Vector4d z(r.position_ned.x(), r.position_ned.y(), r.velocity_ned.x(), r.velocity_ned.y());
-  const double sp2 = params_.position_sigma * params_.position_sigma;
-  const double sv2 = params_.velocity_sigma * params_.velocity_sigma;
-  const Eigen::Vector4d noise(sp2, sp2, sv2, sv2);
+  last_measured_ = t_meas;
   if (!initialized_) {
-    x_ = z;
-    p_ = noise.asDiagonal();
-    t_ = t_meas;
+    track_ = Start(z, t_meas);
     initialized_ = true;
   } else {
-    Predict(t_meas - t_);
-    // H = I: K = P (P + R)^-1.
-    const Eigen::Matrix4d s = p_ + Eigen::Matrix4d(noise.asDiagonal());
-    const Eigen::Matrix4d k = p_ * s.inverse();
-    x_ += k * (z - x_);
-    p_ = (Eigen::Matrix4d::Identity() - k) * p_;
-    p_ = 0.5 * (p_ + p_.transpose());
+    Predict(track_, t_meas - track_.t);
+    if (!Correct(track_, z)) {
+      ++rejected_;
+      if (has_candidate_) {
+        Predict(candidate_, t_meas - candidate_.t);
+        if (Correct(candidate_, z)) {
+          track_ = candidate_;
+          has_candidate_ = false;
+          ++restarts_;
+          last_receipt_ = r.time_of_receipt;
+          ++used_;
+          return ReportOutcome::kRestarted;
+        }
+      }
+      candidate_ = Start(z, t_meas);
+      has_candidate_ = true;
+      return ReportOutcome::kRejected;
+    }
   }
-  last_measured_ = t_meas;
+  has_candidate_ = false;
   last_receipt_ = r.time_of_receipt;
   ++used_;
-  return true;
+  return ReportOutcome::kUsed;
 }
 
 double IntruderTrack::PositionSigmaAt(double t) const {
-  const double dt = std::max(0.0, t - t_);
+  const double dt = std::max(0.0, t - track_.t);
   const double q = params_.acceleration_psd;
   // Trace of the position block of F P F' + Q, per axis, as a radius.
   double var = 0.0;
   for (int i = 0; i < 2; ++i) {
-    var += p_(i, i) + 2.0 * dt * p_(i, i + 2) + dt * dt * p_(i + 2, i + 2) + q * dt * dt * dt / 3.0;
+    var += track_.p(i, i) + 2.0 * dt * track_.p(i, i + 2) + dt * dt * track_.p(i + 2, i + 2) + q * dt * dt * dt / 3.0;
   }
   return std::sqrt(0.5 * var);
 }

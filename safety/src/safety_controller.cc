@@ -44,12 +44,12 @@ std::shared_ptr<const reach::AvoidSetModel> AvoidSetOf(const SafetyParams& param
   return std::make_shared<const reach::AvoidSet>(params.max_acceleration, params.min_separation);
 }
 
-void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity) {
-  OnReport(report, own_velocity, PutOff{Eigen::Vector2d::Constant(INFINITY), 0.0, 0.0});
+ReportOutcome SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity) {
+  return OnReport(report, own_velocity, PutOff{Eigen::Vector2d::Constant(INFINITY), 0.0, 0.0});
 }
 
-void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity,
-                                const PutOff& put_off) {
+ReportOutcome SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity,
+                                         const PutOff& put_off) {
   Entry* entry = nullptr;
   for (Entry& e : tracks_) {
     if (e.track.address() == report.address) entry = &e;
@@ -58,9 +58,11 @@ void SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen:
     tracks_.push_back(Entry{IntruderTrack(params_.track, report.address), nullptr, -1.0});
     entry = &tracks_.back();
   }
-  if (!entry->track.Update(report)) return;
+  const ReportOutcome outcome = entry->track.Update(report);
+  if (outcome != ReportOutcome::kUsed && outcome != ReportOutcome::kRestarted) return outcome;
   UpdateSet(*entry, own_velocity, (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm(),
             put_off);
+  return outcome;
 }
 
 void SafetyController::Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off) {

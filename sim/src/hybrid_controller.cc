@@ -441,8 +441,22 @@ void HybridController::Deliver(const dynamics::AdsbReport& report) {
   if (!sim_) throw std::logic_error("HybridController::Deliver: call Start() first");
   const System* sys = system_.get();
   sim_->ScheduleEvent("adsb", report.time_of_receipt,
-                      [sys, report](double, const ha::Vector& x, ha::DiscreteState& d) {
-                        Run(d).safety.OnReport(report, Velocity2(x), sys->PutOffAt(x, d));
+                      [sys, report](double t, const ha::Vector& x, ha::DiscreteState& d) {
+                        HybridRun& run = Run(d);
+                        const safety::ReportOutcome outcome = run.safety.OnReport(report, Velocity2(x), sys->PutOffAt(x, d));
+                        if (outcome == safety::ReportOutcome::kRejected) {
+                          ++run.reports_rejected;
+                          char text[96];
+                          std::snprintf(text, sizeof text, "report from %06X rejected: inconsistent with its track",
+                                        static_cast<unsigned>(report.address));
+                          Log(run, t, text);
+                        } else if (outcome == safety::ReportOutcome::kRestarted) {
+                          ++run.track_restarts;
+                          char text[96];
+                          std::snprintf(text, sizeof text, "track %06X restarted from its last two reports",
+                                        static_cast<unsigned>(report.address));
+                          Log(run, t, text);
+                        }
                       });
 }
 

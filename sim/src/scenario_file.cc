@@ -157,6 +157,7 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   }
   r.Number("safety", "inflation_m", s.hybrid.safety.inflation, 0.0, 1e3);
   r.Number("safety", "stale_after_s", s.hybrid.safety.track.stale_after, 0.0, 3600.0, true);
+  r.Number("safety", "innovation_gate", s.hybrid.safety.track.innovation_gate, 0.0, 1e9, true);
   r.Bool("safety", "compensate_drag", s.hybrid.safety.compensate_drag);
   r.String("safety", "wcert_table", s.wcert_table);
   if (!s.wcert_table.empty() && std::filesystem::path(s.wcert_table).is_relative()) {

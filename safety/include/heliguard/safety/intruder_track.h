@@ -28,21 +28,42 @@ struct TrackParams {
   double acceleration_psd = 1.0;  ///< m^2/s^3, >= 0
   double stale_after = 5.0;       ///< s without a report before the track is dropped, > 0
   LatencyMode latency_mode = LatencyMode::kPropagateByAge;
+  /// The innovation gate: a report whose normalized innovation squared y' S^-1 y (position and
+  /// velocity, 4 degrees of freedom) exceeds it is inconsistent with the track and not used. A
+  /// report that fits the filter's model exceeds 33.4 with probability 1e-6
+  /// (P(chi2_4 > x) = exp(-x/2) (1 + x/2)); a 1 km position glitch exceeds it by orders of
+  /// magnitude. > 0; infinity: no gate.
+  double innovation_gate = 33.4;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;
 };
 
+/// What became of a report given to a track.
+enum class ReportOutcome {
+  kUsed,       ///< filtered into the track
+  kRestarted,  ///< the track was inconsistent with this report and the one before it, which agree: restarted from them
+  kRejected,   ///< inconsistent with the track (the innovation gate): not used
+  kSkipped,    ///< not newer than the last one, another address's, or not finite
+};
+
 /// Horizontal track of one aircraft (north, east). State [p, v] with its covariance at the time
 /// of the last processed report. Out-of-order and duplicate reports (not newer than the last
 /// processed one) are skipped and counted; so are reports from another address.
+///
+/// Real reports glitch (a position off by a kilometre in one report): a report outside the
+/// innovation gate is rejected and counted, and the track coasts. A track that has become
+/// wrong (the aircraft turned harder than the filter's process noise allows) would reject
+/// every report from then on: so a rejected report also starts a candidate track, and when the
+/// next report is rejected by the track but fits the candidate, the candidate replaces the
+/// track (a restart, counted). Isolated glitches do not agree with each other and never
+/// restart it; the track's speed is the filter's, never a difference of raw positions.
 class IntruderTrack {
  public:
   IntruderTrack(const TrackParams& params, std::uint32_t address);
 
-  /// Processes a report (see LatencyMode for which time it is filtered at). Returns whether it
-  /// was used. Allocation-free.
-  bool Update(const dynamics::AdsbReport& report);
+  /// Processes a report (see LatencyMode for which time it is filtered at). Allocation-free.
+  ReportOutcome Update(const dynamics::AdsbReport& report);
 
   bool initialized() const { return initialized_; }
   std::uint32_t address() const { return address_; }
@@ -53,26 +74,39 @@ class IntruderTrack {
 
   /// Constant-velocity extrapolation to time t (s): position (m), velocity (m/s) and the 1-sigma
   /// radius of the position uncertainty (m), which grows while the track coasts.
-  Eigen::Vector2d PositionAt(double t) const { return x_.head<2>() + (t - t_) * x_.tail<2>(); }
-  Eigen::Vector2d velocity() const { return x_.tail<2>(); }
+  Eigen::Vector2d PositionAt(double t) const { return track_.x.head<2>() + (t - track_.t) * track_.x.tail<2>(); }
+  Eigen::Vector2d velocity() const { return track_.x.tail<2>(); }
   double PositionSigmaAt(double t) const;
 
   long used() const { return used_; }
   long skipped() const { return skipped_; }
+  long rejected() const { return rejected_; }
+  long restarts() const { return restarts_; }
   const TrackParams& params() const { return params_; }
 
  private:
-  void Predict(double dt);
+  // A constant-velocity estimate [p, v] with its covariance, at time t.
+  struct Estimate {
+    double t = 0.0;
+    Eigen::Vector4d x = Eigen::Vector4d::Zero();
+    Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  };
+  void Predict(Estimate& e, double dt) const;
+  // The estimate a report alone gives.
+  Estimate Start(const Eigen::Vector4d& z, double t) const;
+  // Filters z into `e` (already at z's time) if its normalized innovation squared is within
+  // the gate; returns whether it was.
+  bool Correct(Estimate& e, const Eigen::Vector4d& z) const;
 
   TrackParams params_;
   std::uint32_t address_;
   bool initialized_ = false;
-  double t_ = 0.0;             // time of the estimate
-  double last_receipt_ = 0.0;  // receipt time of the last used report
-  double last_measured_ = -1e300;  // time the last used report was filtered at
-  Eigen::Vector4d x_ = Eigen::Vector4d::Zero();
-  Eigen::Matrix4d p_ = Eigen::Matrix4d::Zero();
-  long used_ = 0, skipped_ = 0;
+  Estimate track_;
+  Estimate candidate_;            // from the last rejected report, while has_candidate_
+  bool has_candidate_ = false;
+  double last_receipt_ = 0.0;     // receipt time of the last used report
+  double last_measured_ = -1e300;  // time the last report not skipped was filtered at
+  long used_ = 0, skipped_ = 0, rejected_ = 0, restarts_ = 0;
 };
 
 }  // namespace heliguard::safety

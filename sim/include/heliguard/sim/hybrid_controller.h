@@ -122,6 +122,8 @@ struct HybridRun {
   /// user's transition into "safety" found no track).
   std::optional<std::uint32_t> avoided{};
   long ticks = 0;            ///< controller ticks so far
+  long reports_rejected = 0;  ///< reports inconsistent with their track (safety::ReportOutcome::kRejected)
+  long track_restarts = 0;    ///< tracks restarted from two reports that agree (kRestarted)
   bool gps_started = false;  ///< the first fix draws the error from its stationary distribution
   std::vector<std::uint32_t> dropped{};  ///< the track check's scratch
   std::vector<std::any> user_data{};     ///< the user's typed slots (AddData), by DataSlot

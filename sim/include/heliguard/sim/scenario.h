@@ -105,6 +105,8 @@ struct EncounterResult {
   double baseline_flight_time = -1.0;  ///< same mission without intruders, s
   bool separation_violated = false;    ///< min_separation < r_min
   long reports_delivered = 0;
+  long reports_rejected = 0;  ///< inconsistent with their track, not used (IntruderTrack)
+  long track_restarts = 0;    ///< tracks restarted from two reports that agree with each other
   /// Seconds spent in each mode (by name) during the run, the user's modes included.
   std::map<std::string, double> time_in_mode;
   /// The smallest horizontal separation to each intruder, in Scenario::Intruders() order.
