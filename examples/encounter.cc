@@ -5,7 +5,7 @@
 //             [--traffic-start S] [--max-gap S]] [--out DIR]
 //
 // With no arguments it flies the paper's Fig. 6 (hsim::Fig6Scenario()); --scenario flies a file (see
-// examples/scenarios/ and safety/include/heliguard/sim/scenario_file.h); the other flags
+// examples/scenarios/ and sim/include/heliguard/sim/scenario_file.h); the other flags
 // override the scenario's values. With recorded traffic (--traffic, or the scenario's
 // [traffic] table) the file's aircraft replace the scenario's intruders: each flies its
 // recorded track (heliguard::traffic::BuildTracks) and is heard through the scenario's ADS-B
