@@ -206,9 +206,9 @@ int Run(const ex::CommandLine& cli) {
   std::printf("  a_max %.1f m/s^2, r_min %.0f m, WCERT %.2f s, ADS-B latency %.1f s (%s), GPS error %.0f m\n",
               sc.hybrid.safety.max_acceleration, sc.hybrid.safety.min_separation, sc.hybrid.safety.reaction_time,
               sc.link.latency, latency, sc.hybrid.gps_sigma);
-  if (r.reports_rejected > 0 || r.track_restarts > 0) {
-    std::printf("  %ld report(s) rejected as inconsistent with their track, %ld track restart(s) (see log.txt)\n",
-                r.reports_rejected, r.track_restarts);
+  if (r.reports_rejected > 0 || r.track_restarts > 0 || r.velocity_flags > 0) {
+    std::printf("  %ld report(s) rejected as inconsistent with their track, %ld track restart(s), %ld velocity "
+                "flag(s) (see log.txt)\n", r.reports_rejected, r.track_restarts, r.velocity_flags);
   }
   for (const auto& a : r.activations) {
     if (a.off >= 0.0) {

@@ -1,6 +1,6 @@
 // Intruder tracks on real data: the innovation gate rejects glitches and counts them, a track
-// that has gone wrong restarts from two reports that agree, and reports that fit the filter's
-// model are not rejected.
+// that has gone wrong restarts from two reports that agree, reports that fit the filter's model
+// are not rejected, and a reported velocity at odds with the positions flags the track.
 #include <heliguard/safety/intruder_track.h>
 
 #include <gtest/gtest.h>
@@ -90,6 +90,46 @@ TEST(IntruderTrackTest, ATrackThatWentWrongRestartsFromTwoReportsThatAgree) {
   EXPECT_EQ(track.last_receipt(), 12.0);
 }
 
+// A transponder whose velocity field is wrong (it reports the aircraft 25 m/s faster than its
+// positions move) is flagged once the window holds enough reports, and the flag clears when
+// the reports agree again. Reports that fit the model, turning ones included, are not flagged.
+TEST(IntruderTrackTest, AReportedVelocityAtOddsWithThePositionsIsFlagged) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> position(0.0, 5.0), velocity(0.0, 1.0);
+  IntruderTrack track(TrackParams{}, 0xA00001);
+  Eigen::Vector2d p(6000.0, 0.0);
+  const Eigen::Vector2d v(-55.0, 0.0);
+  int first_flag = -1;
+  for (int k = 0; k < 40; ++k) {  // 2 Hz, as the link's reports
+    const double t = 0.5 * k;
+    const bool wrong = k >= 10 && k < 30;
+    const Eigen::Vector2d said = wrong ? Eigen::Vector2d(v + Eigen::Vector2d(-25.0, 0.0)) : v;
+    track.Update(Report(t, p + Eigen::Vector2d(position(rng), position(rng)), said));
+    if (track.velocity_inconsistent() && first_flag < 0) first_flag = k;
+    p += 0.5 * v;
+  }
+  ASSERT_GE(first_flag, 10);
+  EXPECT_LE(first_flag, 18);  // within 4 s of the first wrong report (the 5 s window must see them)
+  EXPECT_EQ(track.velocity_flags(), 1);
+  EXPECT_FALSE(track.velocity_inconsistent());  // 5 s of agreeing reports since
+
+  // 4 deg/s at 55 m/s (the recorded helicopter's turn, 3.8 m/s^2, more than the filter's white
+  // acceleration of 1 m^2/s^3 expects) for 1,000 s: never flagged, never restarted, and few
+  // reports (under 0.5 %) fall outside the gate, each followed by one that fits.
+  IntruderTrack turning(TrackParams{}, 0xA00001);
+  Eigen::Vector2d q(6000.0, 0.0);
+  for (int k = 0; k < 2000; ++k) {
+    const double heading = 0.5 * k * 4.0 * 3.141592653589793 / 180.0;
+    const Eigen::Vector2d w = 55.0 * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    turning.Update(Report(0.5 * k, q + Eigen::Vector2d(position(rng), position(rng)),
+                          w + Eigen::Vector2d(velocity(rng), velocity(rng))));
+    q += 0.5 * w;
+  }
+  EXPECT_EQ(turning.velocity_flags(), 0);
+  EXPECT_LE(turning.rejected(), 10);
+  EXPECT_EQ(turning.restarts(), 0);
+}
+
 TEST(IntruderTrackTest, TheGateIsAParameter) {
   TrackParams open;
   open.innovation_gate = std::numeric_limits<double>::infinity();
@@ -106,6 +146,9 @@ TEST(IntruderTrackTest, TheGateIsAParameter) {
   }
   bad.innovation_gate = std::nan("");
   EXPECT_THROW(IntruderTrack(bad, 1), std::invalid_argument);
+  TrackParams window;
+  window.velocity_window = 0.0;
+  EXPECT_THROW(IntruderTrack(window, 1), std::invalid_argument);
 }
 
 }  // namespace

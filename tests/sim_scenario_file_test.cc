@@ -111,13 +111,15 @@ void ExpectSame(const std::string& what, const control::FlightControllerParams& 
 }
 
 void ExpectSame(const std::string& what, const safety::TrackParams& actual, const safety::TrackParams& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(position_sigma);
   HELIGUARD_EXPECT_SAME_FIELD(velocity_sigma);
   HELIGUARD_EXPECT_SAME_FIELD(acceleration_psd);
   HELIGUARD_EXPECT_SAME_FIELD(stale_after);
   HELIGUARD_EXPECT_SAME_FIELD(latency_mode);
   HELIGUARD_EXPECT_SAME_FIELD(innovation_gate);
+  HELIGUARD_EXPECT_SAME_FIELD(velocity_tolerance);
+  HELIGUARD_EXPECT_SAME_FIELD(velocity_window);
 }
 
 void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected, double tolerance) {

@@ -162,6 +162,7 @@ inline void EncounterWriter::Finish(const sim::EncounterResult& r, const sim::Hy
       {"reports_delivered", r.reports_delivered},
       {"reports_rejected", r.reports_rejected},
       {"track_restarts", r.track_restarts},
+      {"velocity_flags", r.velocity_flags},
   };
   out.Open("summary.json") << summary.dump(2) << '\n';
   out.Commit();

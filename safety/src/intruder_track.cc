@@ -5,6 +5,7 @@
 
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -25,6 +26,10 @@ void TrackParams::Validate() const {
           "finite and >= 0 m^2/s^3");
   Require(std::isfinite(stale_after) && stale_after > 0.0, "stale_after", stale_after, "finite and > 0 s");
   Require(innovation_gate > 0.0, "innovation_gate", innovation_gate, "> 0 (infinity: no gate)");
+  Require(std::isfinite(velocity_tolerance) && velocity_tolerance > 0.0, "velocity_tolerance", velocity_tolerance,
+          "finite and > 0 m/s");
+  Require(std::isfinite(velocity_window) && velocity_window > 0.0, "velocity_window", velocity_window,
+          "finite and > 0 s");
 }
 
 IntruderTrack::IntruderTrack(const TrackParams& params, std::uint32_t address)
@@ -94,6 +99,7 @@ ReportOutcome IntruderTrack::Update(const dynamics::AdsbReport& r) {
           ++restarts_;
           last_receipt_ = r.time_of_receipt;
           ++used_;
+          CheckVelocity(t_meas, z);
           return ReportOutcome::kRestarted;
         }
       }
@@ -105,7 +111,36 @@ ReportOutcome IntruderTrack::Update(const dynamics::AdsbReport& r) {
   has_candidate_ = false;
   last_receipt_ = r.time_of_receipt;
   ++used_;
+  CheckVelocity(t_meas, z);
   return ReportOutcome::kUsed;
+}
+
+void IntruderTrack::CheckVelocity(double t, const Eigen::Vector4d& z) {
+  history_[static_cast<std::size_t>(history_next_)] = {t, z};
+  history_next_ = (history_next_ + 1) % kHistory;
+  history_size_ = std::min(history_size_ + 1, kHistory);
+  // Over the reports of the window, newest first: the reported velocity's mean (trapezoidal,
+  // exact for a velocity that changes linearly between reports) and the displacement.
+  int n = 1;
+  const Used* later = &history_[static_cast<std::size_t>((history_next_ - 1 + kHistory) % kHistory)];
+  Eigen::Vector2d integral = Eigen::Vector2d::Zero();
+  for (int k = 1; k < history_size_; ++k) {
+    const Used& u = history_[static_cast<std::size_t>((history_next_ - 1 - k + kHistory) % kHistory)];
+    if (t - u.t > params_.velocity_window) break;
+    integral += 0.5 * (later->t - u.t) * (later->z.tail<2>() + u.z.tail<2>());
+    later = &u;
+    ++n;
+  }
+  const double span = t - later->t;
+  if (n < 3 || span < 0.5 * params_.velocity_window) return;  // too little to tell: the flag stays
+  const Eigen::Vector2d mean = integral / span;
+  const Eigen::Vector2d moved = (z.head<2>() - later->z.head<2>()) / span;
+  const double noise = 6.0 * std::sqrt(2.0) * params_.position_sigma / span +
+                       6.0 * params_.velocity_sigma / std::sqrt(static_cast<double>(n));
+  velocity_mismatch_ = std::max(0.0, (moved - mean).norm() - noise);
+  const bool inconsistent = velocity_mismatch_ > params_.velocity_tolerance;
+  if (inconsistent && !velocity_inconsistent_) ++velocity_flags_;
+  velocity_inconsistent_ = inconsistent;
 }
 
 double IntruderTrack::PositionSigmaAt(double t) const {

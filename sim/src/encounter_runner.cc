@@ -111,6 +111,7 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
   r.separation_violated = r.min_separation < sc.hybrid.safety.min_separation;
   r.reports_rejected = hc.run().reports_rejected;
   r.track_restarts = hc.run().track_restarts;
+  r.velocity_flags = hc.run().velocity_flags;
   const automaton::HybridAutomaton& a = hc.simulator().automaton();
   for (automaton::ModeId m = 0; m < a.mode_count(); ++m) r.time_in_mode[std::string(a.mode(m).name())] = 0.0;
   double since = 0.0;

@@ -443,7 +443,19 @@ void HybridController::Deliver(const dynamics::AdsbReport& report) {
   sim_->ScheduleEvent("adsb", report.time_of_receipt,
                       [sys, report](double t, const ha::Vector& x, ha::DiscreteState& d) {
                         HybridRun& run = Run(d);
+                        const std::optional<std::size_t> before = run.safety.FindTrack(report.address);
+                        const long flags = before ? run.safety.track(*before).velocity_flags() : 0;
                         const safety::ReportOutcome outcome = run.safety.OnReport(report, Velocity2(x), sys->PutOffAt(x, d));
+                        const std::optional<std::size_t> after = run.safety.FindTrack(report.address);
+                        if (after && run.safety.track(*after).velocity_flags() > flags) {
+                          ++run.velocity_flags;
+                          char text[128];
+                          std::snprintf(text, sizeof text,
+                                        "track %06X flagged: its reported velocity is %.1f m/s beyond the tolerance "
+                                        "from where its positions went",
+                                        static_cast<unsigned>(report.address), run.safety.track(*after).velocity_mismatch());
+                          Log(run, t, text);
+                        }
                         if (outcome == safety::ReportOutcome::kRejected) {
                           ++run.reports_rejected;
                           char text[96];

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 
 namespace heliguard::safety {
@@ -34,6 +35,13 @@ struct TrackParams {
   /// (P(chi2_4 > x) = exp(-x/2) (1 + x/2)); a 1 km position glitch exceeds it by orders of
   /// magnitude. > 0; infinity: no gate.
   double innovation_gate = 33.4;
+  /// A report's velocity must agree with where its positions went: over the used reports of the
+  /// last velocity_window s (at least 3, spanning at least half the window), the mean reported
+  /// velocity and the displacement per second may differ by this much (m/s, > 0) beyond six
+  /// sigma of their noise (6 sqrt(2) position_sigma / span and 6 velocity_sigma / sqrt(n)),
+  /// else the track is flagged (IntruderTrack::velocity_inconsistent()).
+  double velocity_tolerance = 5.0;
+  double velocity_window = 5.0;  ///< s, > 0
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;
@@ -82,6 +90,12 @@ class IntruderTrack {
   long skipped() const { return skipped_; }
   long rejected() const { return rejected_; }
   long restarts() const { return restarts_; }
+  /// Whether the last check found the reported velocity at odds with the positions (see
+  /// TrackParams::velocity_tolerance), and by how much beyond the tolerance's noise bound, m/s.
+  bool velocity_inconsistent() const { return velocity_inconsistent_; }
+  double velocity_mismatch() const { return velocity_mismatch_; }
+  /// How many times the track has been flagged (each time the flag went up).
+  long velocity_flags() const { return velocity_flags_; }
   const TrackParams& params() const { return params_; }
 
  private:
@@ -97,6 +111,20 @@ class IntruderTrack {
   // Filters z into `e` (already at z's time) if its normalized innovation squared is within
   // the gate; returns whether it was.
   bool Correct(Estimate& e, const Eigen::Vector4d& z) const;
+  // Records a used report's position and velocity and checks them against each other.
+  void CheckVelocity(double t, const Eigen::Vector4d& z);
+
+  // The last used reports (a ring), for the velocity check.
+  static constexpr int kHistory = 32;
+  struct Used {
+    double t = 0.0;
+    Eigen::Vector4d z = Eigen::Vector4d::Zero();
+  };
+  std::array<Used, kHistory> history_{};
+  int history_size_ = 0, history_next_ = 0;
+  bool velocity_inconsistent_ = false;
+  double velocity_mismatch_ = 0.0;
+  long velocity_flags_ = 0;
 
   TrackParams params_;
   std::uint32_t address_;

@@ -124,6 +124,7 @@ struct HybridRun {
   long ticks = 0;            ///< controller ticks so far
   long reports_rejected = 0;  ///< reports inconsistent with their track (safety::ReportOutcome::kRejected)
   long track_restarts = 0;    ///< tracks restarted from two reports that agree (kRestarted)
+  long velocity_flags = 0;    ///< times a track's reported velocity was found at odds with its positions
   bool gps_started = false;  ///< the first fix draws the error from its stationary distribution
   std::vector<std::uint32_t> dropped{};  ///< the track check's scratch
   std::vector<std::any> user_data{};     ///< the user's typed slots (AddData), by DataSlot

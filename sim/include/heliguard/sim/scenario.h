@@ -107,6 +107,7 @@ struct EncounterResult {
   long reports_delivered = 0;
   long reports_rejected = 0;  ///< inconsistent with their track, not used (IntruderTrack)
   long track_restarts = 0;    ///< tracks restarted from two reports that agree with each other
+  long velocity_flags = 0;    ///< times a track's reported velocity disagreed with its positions
   /// Seconds spent in each mode (by name) during the run, the user's modes included.
   std::map<std::string, double> time_in_mode;
   /// The smallest horizontal separation to each intruder, in Scenario::Intruders() order.
