@@ -7,17 +7,12 @@
 
 #include <cmath>
 
+#include "support/adsb_report.h"
+
 namespace heliguard::safety {
 namespace {
 
-dynamics::AdsbReport Report(double t, const Eigen::Vector2d& position, const Eigen::Vector2d& velocity) {
-  dynamics::AdsbReport r;
-  r.address = 0xA00001;
-  r.time_of_applicability = r.time_of_receipt = t;
-  r.position_ned << position, -100.0;
-  r.velocity_ned << velocity, 0.0;
-  return r;
-}
+using test::Report;
 
 // A helicopter 3 km north, closing at 50 m/s on a hovering ownship: far beyond the set's reach
 // (Extent(50) plus what 0.5 s of closing takes, the fix's jump and 50 m), so its set is put

@@ -11,18 +11,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "support/adsb_report.h"
+
 namespace heliguard::safety {
 namespace {
 
-// A report of an aircraft at `position` (m NE) and `velocity` (m/s NE) at time t, no latency.
-dynamics::AdsbReport Report(double t, const Eigen::Vector2d& position, const Eigen::Vector2d& velocity) {
-  dynamics::AdsbReport r;
-  r.address = 0xA00001;
-  r.time_of_applicability = r.time_of_receipt = t;
-  r.position_ned = {position.x(), position.y(), -100.0};
-  r.velocity_ned = {velocity.x(), velocity.y(), 0.0};
-  return r;
-}
+using test::Report;
 
 // A helicopter at 60 m/s, reported once a second with the filter's own noise (5 m, 1 m/s): the
 // reports fit the model (which allows more acceleration than there is), so none is rejected in
