@@ -75,6 +75,7 @@ bool IntruderTrack::Correct(Estimate& e, const Eigen::Vector4d& z) const {
 }
 
 ReportOutcome IntruderTrack::Update(const dynamics::AdsbReport& r) {
+  velocity_flag_raised_ = false;
   const double t_meas = params_.latency_mode == LatencyMode::kPropagateByAge ? r.time_of_applicability
                                                                               : r.time_of_receipt;
   const bool finite = std::isfinite(t_meas) && r.position_ned.allFinite() && r.velocity_ned.allFinite();
@@ -139,7 +140,8 @@ void IntruderTrack::CheckVelocity(double t, const Eigen::Vector4d& z) {
                        6.0 * params_.velocity_sigma / std::sqrt(static_cast<double>(n));
   velocity_mismatch_ = std::max(0.0, (moved - mean).norm() - noise);
   const bool inconsistent = velocity_mismatch_ > params_.velocity_tolerance;
-  if (inconsistent && !velocity_inconsistent_) ++velocity_flags_;
+  velocity_flag_raised_ = inconsistent && !velocity_inconsistent_;
+  if (velocity_flag_raised_) ++velocity_flags_;
   velocity_inconsistent_ = inconsistent;
 }
 

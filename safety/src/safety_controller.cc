@@ -44,12 +44,12 @@ std::shared_ptr<const reach::AvoidSetModel> AvoidSetOf(const SafetyParams& param
   return std::make_shared<const reach::AvoidSet>(params.max_acceleration, params.min_separation);
 }
 
-ReportOutcome SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity) {
+ReportResult SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity) {
   return OnReport(report, own_velocity, PutOff{Eigen::Vector2d::Constant(INFINITY), 0.0, 0.0});
 }
 
-ReportOutcome SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity,
-                                         const PutOff& put_off) {
+ReportResult SafetyController::OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity,
+                                        const PutOff& put_off) {
   Entry* entry = nullptr;
   for (Entry& e : tracks_) {
     if (e.track.address() == report.address) entry = &e;
@@ -58,11 +58,11 @@ ReportOutcome SafetyController::OnReport(const dynamics::AdsbReport& report, con
     tracks_.push_back(Entry{IntruderTrack(params_.track, report.address), nullptr, -1.0});
     entry = &tracks_.back();
   }
-  const ReportOutcome outcome = entry->track.Update(report);
-  if (outcome != ReportOutcome::kUsed && outcome != ReportOutcome::kRestarted) return outcome;
+  const ReportResult result{entry->track.Update(report), static_cast<std::size_t>(entry - tracks_.data())};
+  if (result.outcome != ReportOutcome::kUsed && result.outcome != ReportOutcome::kRestarted) return result;
   UpdateSet(*entry, own_velocity, (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm(),
             put_off);
-  return outcome;
+  return result;
 }
 
 void SafetyController::Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off) {

@@ -4,6 +4,7 @@
 #include <heliguard/common/validate.h>
 
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -48,6 +49,17 @@ void Log(const HybridRun& run, double t, std::string text) {
   if (run.observers == nullptr || run.observers->empty()) return;
   const LogEntry entry{t, std::move(text)};
   for (RunObserver* o : *run.observers) o->OnLog(entry);
+}
+
+// Log() of a printf-formatted line (up to 160 characters).
+[[gnu::format(printf, 3, 4)]] void Logf(const HybridRun& run, double t, const char* format, ...) {
+  if (run.observers == nullptr || run.observers->empty()) return;
+  char text[160];
+  std::va_list args;
+  va_start(args, format);
+  std::vsnprintf(text, sizeof text, format, args);
+  va_end(args);
+  Log(run, t, text);
 }
 
 }  // namespace
@@ -223,10 +235,8 @@ void HybridController::System::AddBuiltIns() {
                                 run.safety.DropStale(t, run.dropped);
                                 run.safety.Maintain(t, Velocity2(x), sys->PutOffAt(x, d));
                                 for (std::uint32_t a : run.dropped) {
-                                  char text[96];
-                                  std::snprintf(text, sizeof text, "track %06X dropped: no report for %.1f s", a,
-                                                sys->params.safety.track.stale_after);
-                                  Log(run, t, text);
+                                  Logf(run, t, "track %06X dropped: no report for %.1f s", static_cast<unsigned>(a),
+                                       sys->params.safety.track.stale_after);
                                 }
                               }});
   // e_k = phi e_{k-1} + sigma sqrt(1 - phi^2) n_k keeps the variance sigma^2 at every fix.
@@ -256,11 +266,8 @@ void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha:
   run.avoided.reset();
   if (decision.intruder) run.avoided = run.safety.track(*decision.intruder).address();
   d[kAltitude] = pre[hd::kPositionIndex + 2];
-  char text[128];
-  std::snprintf(text, sizeof text, "safety on: intruder %06X, heading %.1f deg, range %.1f m",
-                static_cast<unsigned>(run.avoided.value_or(0)), decision.heading * 180.0 / 3.141592653589793,
-                decision.range);
-  Log(run, t, text);
+  Logf(run, t, "safety on: intruder %06X, heading %.1f deg, range %.1f m", static_cast<unsigned>(run.avoided.value_or(0)),
+       decision.heading * 180.0 / 3.141592653589793, decision.range);
   ActivationRecord record{t, run.avoided.value_or(0), decision.heading,
                           decision.range, {}, 0.0, 0.0, 0.0, {}};
   if (decision.intruder) {
@@ -443,31 +450,20 @@ void HybridController::Deliver(const dynamics::AdsbReport& report) {
   sim_->ScheduleEvent("adsb", report.time_of_receipt,
                       [sys, report](double t, const ha::Vector& x, ha::DiscreteState& d) {
                         HybridRun& run = Run(d);
-                        const std::optional<std::size_t> before = run.safety.FindTrack(report.address);
-                        const long flags = before ? run.safety.track(*before).velocity_flags() : 0;
-                        const safety::ReportOutcome outcome = run.safety.OnReport(report, Velocity2(x), sys->PutOffAt(x, d));
-                        const std::optional<std::size_t> after = run.safety.FindTrack(report.address);
-                        if (after && run.safety.track(*after).velocity_flags() > flags) {
+                        const unsigned address = report.address;
+                        const safety::ReportResult result = run.safety.OnReport(report, Velocity2(x), sys->PutOffAt(x, d));
+                        const safety::IntruderTrack& track = run.safety.track(result.track);
+                        if (track.velocity_flag_raised()) {
                           ++run.velocity_flags;
-                          char text[128];
-                          std::snprintf(text, sizeof text,
-                                        "track %06X flagged: its reported velocity is %.1f m/s beyond the tolerance "
-                                        "from where its positions went",
-                                        static_cast<unsigned>(report.address), run.safety.track(*after).velocity_mismatch());
-                          Log(run, t, text);
+                          Logf(run, t, "track %06X flagged: its reported velocity is %.1f m/s beyond the tolerance "
+                               "from where its positions went", address, track.velocity_mismatch());
                         }
-                        if (outcome == safety::ReportOutcome::kRejected) {
+                        if (result.outcome == safety::ReportOutcome::kRejected) {
                           ++run.reports_rejected;
-                          char text[96];
-                          std::snprintf(text, sizeof text, "report from %06X rejected: inconsistent with its track",
-                                        static_cast<unsigned>(report.address));
-                          Log(run, t, text);
-                        } else if (outcome == safety::ReportOutcome::kRestarted) {
+                          Logf(run, t, "report from %06X rejected: inconsistent with its track", address);
+                        } else if (result.outcome == safety::ReportOutcome::kRestarted) {
                           ++run.track_restarts;
-                          char text[96];
-                          std::snprintf(text, sizeof text, "track %06X restarted from its last two reports",
-                                        static_cast<unsigned>(report.address));
-                          Log(run, t, text);
+                          Logf(run, t, "track %06X restarted from its last two reports", address);
                         }
                       });
 }

@@ -178,19 +178,29 @@ void Decoder::Finish() {
   next_ = 0;
 }
 
+std::size_t ClaimedFrameLength(std::span<const std::uint8_t> head) {
+  if (head[0] == kStx1) return kHeader1 + head[1] + kChecksum;
+  return kHeader + head[1] + kChecksum + ((head[2] & kIncompatSigned) ? kSignature : 0);
+}
+
+std::optional<std::uint64_t> TlogStamp(std::span<const std::uint8_t> stamp) {
+  std::uint64_t us = 0;
+  for (std::size_t i = 0; i < kTlogTime; ++i) us = us << 8 | stamp[i];
+  if (us >= kTlogEarliestUs && us < kTlogLatestUs) return us;
+  return std::nullopt;
+}
+
 std::size_t Decoder::ClaimedLength(std::size_t p) const {
   const std::size_t n = buffer_.size();
   if (n - p < 3) return n - p;
-  if (buffer_[p] == kStx1) return kHeader1 + buffer_[p + 1] + kChecksum;
-  return kHeader + buffer_[p + 1] + kChecksum + ((buffer_[p + 2] & kIncompatSigned) ? kSignature : 0);
+  return ClaimedFrameLength(std::span<const std::uint8_t>(buffer_).subspan(p));
 }
 
 std::optional<double> Decoder::TimeBefore(std::size_t p) const {
   if (p < kTlogTime) return std::nullopt;
-  std::uint64_t us = 0;
-  for (std::size_t i = 0; i < kTlogTime; ++i) us = us << 8 | buffer_[p - kTlogTime + i];
-  if (us >= kTlogEarliestUs && us < kTlogLatestUs) return static_cast<double>(us) * 1e-6;
-  return std::nullopt;
+  const std::optional<std::uint64_t> us = TlogStamp(std::span<const std::uint8_t>(buffer_).subspan(p - kTlogTime, kTlogTime));
+  if (!us) return std::nullopt;
+  return static_cast<double>(*us) * 1e-6;
 }
 
 void Decoder::Parse() {

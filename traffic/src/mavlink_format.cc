@@ -3,6 +3,7 @@
 #include <heliguard/traffic/mavlink.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -65,20 +66,18 @@ class MavlinkEncoder final : public StreamEncoder {
   std::uint8_t sequence_ = 0;
 };
 
-// The length of the MAVLink frame at `at` (its start marker, header, payload, CRC and any
-// signature), or 0 when `at` holds no start marker or the header is cut off.
+// The length of the MAVLink frame at `at`, or 0 when `at` holds no start marker or its header
+// is cut off.
 std::size_t FrameLength(std::span<const std::uint8_t> b, std::size_t at) {
-  if (at + 3 > b.size()) return 0;
-  if (b[at] == mavlink::kStx) return 12 + b[at + 1] + ((b[at + 2] & 0x01) != 0 ? 13 : 0);
-  if (b[at] == mavlink::kStx1) return 8 + b[at + 1];
-  return 0;
+  if (at + 3 > b.size() || (b[at] != mavlink::kStx && b[at] != mavlink::kStx1)) return 0;
+  return mavlink::ClaimedFrameLength(b.subspan(at));
 }
 
 bool PlausibleStamp(std::span<const std::uint8_t> b, std::size_t at, std::uint64_t& stamp) {
   if (at + 8 > b.size()) return false;
-  stamp = 0;
-  for (std::size_t i = 0; i < 8; ++i) stamp = (stamp << 8) | b[at + i];
-  return stamp >= mavlink::kTlogEarliestUs && stamp < mavlink::kTlogLatestUs;
+  const std::optional<std::uint64_t> us = mavlink::TlogStamp(b.subspan(at, 8));
+  if (us) stamp = *us;
+  return us.has_value();
 }
 
 // A telemetry log: a big-endian time stamp (mavlink::kTlogEarliestUs to kTlogLatestUs) before

@@ -96,6 +96,8 @@ class IntruderTrack {
   double velocity_mismatch() const { return velocity_mismatch_; }
   /// How many times the track has been flagged (each time the flag went up).
   long velocity_flags() const { return velocity_flags_; }
+  /// Whether the last Update() raised the flag.
+  bool velocity_flag_raised() const { return velocity_flag_raised_; }
   const TrackParams& params() const { return params_; }
 
  private:
@@ -123,6 +125,7 @@ class IntruderTrack {
   std::array<Used, kHistory> history_{};
   int history_size_ = 0, history_next_ = 0;
   bool velocity_inconsistent_ = false;
+  bool velocity_flag_raised_ = false;
   double velocity_mismatch_ = 0.0;
   long velocity_flags_ = 0;
 

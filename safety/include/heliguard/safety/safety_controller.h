@@ -54,6 +54,12 @@ struct SafetyParams {
 /// The avoid set `params` fly: params.avoid_set, or the closed form for their a_max and r_min.
 std::shared_ptr<const reach::AvoidSetModel> AvoidSetOf(const SafetyParams& params);
 
+/// What became of a report (SafetyController::OnReport): its track's outcome, and which track.
+struct ReportResult {
+  ReportOutcome outcome = ReportOutcome::kSkipped;
+  std::size_t track = 0;  ///< index of the report's address's track (track())
+};
+
 /// What the safety controller decides for the ownship at one instant.
 struct SafetyDecision {
   bool inside = false;  ///< the ownship is in (or on) the most urgent intruder's guarded set
@@ -104,14 +110,14 @@ class SafetyController {
 
   /// Processes a report with the ownship velocity at its receipt (m/s, NE); the guarded set is
   /// rebuilt whenever the rounded relative speed changed. Returns what the report's track did
-  /// with it (a rejected or skipped report changes no set).
-  ReportOutcome OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity);
+  /// with it (a rejected or skipped report changes no set) and the track's index.
+  ReportResult OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity);
   /// The same, but a rebuild is put off while the intruder is too far from the ownship's fix to
   /// reach the old set or the new one before the next check (the range either set can span,
   /// Extent(), plus what the range can shrink by within put_off.horizon, plus the fix's jump,
   /// plus 50 m); Maintain(), called at least every horizon, builds it once it is near. Far away,
   /// both sets give a positive margin: the guards read the same sign either way.
-  ReportOutcome OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity, const PutOff& put_off);
+  ReportResult OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity, const PutOff& put_off);
   /// Builds the put-off sets of the intruders near enough at time t (s).
   void Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off);
   /// A bound on the range (m) from the intruder of any point of a guarded set for relative

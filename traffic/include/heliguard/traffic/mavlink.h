@@ -139,4 +139,11 @@ std::vector<std::uint8_t> EncodeAdsbVehicle(const AdsbVehicle& v);
 /// Appends `frame` to a telemetry log: its UNIX time in microseconds, big-endian, then the frame.
 void AppendTlog(std::vector<std::uint8_t>& log, std::uint64_t time_us, std::span<const std::uint8_t> frame);
 
+/// The bytes a frame whose first 3 bytes are `head` claims to take (marker, header, payload,
+/// CRC, and the signature when its flag is set): MAVLink 1 when head[0] is kStx1, else 2.
+std::size_t ClaimedFrameLength(std::span<const std::uint8_t> head);
+/// The time a telemetry log record's 8-byte big-endian stamp gives (us since 1970), when it is
+/// one a log may carry (kTlogEarliestUs to kTlogLatestUs); empty otherwise.
+std::optional<std::uint64_t> TlogStamp(std::span<const std::uint8_t> stamp);
+
 }  // namespace heliguard::traffic::mavlink
