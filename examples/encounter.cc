@@ -143,22 +143,29 @@ int Run(const ex::CommandLine& cli) {
   if (!cli.String("traffic-start").empty()) sc.traffic.start_time = cli.Number("traffic-start", 0.0, 1e11);
   if (!cli.String("max-gap").empty()) sc.traffic.max_gap = cli.Number("max-gap", 0.0, 3600.0, true);
   std::string traffic;
-  // Before the WCERT table: the recorded aircraft set the worst closing speed it is read at.
   if (!sc.traffic.file.empty()) traffic = LoadTraffic(sc);
-  if (!cli.String("wcert-table").empty()) sc.wcert_table = cli.String("wcert-table");
-  std::string wcert_source = "scenario";
-  if (!sc.wcert_table.empty()) {
-    const std::string file = sc.wcert_table;
-    const hs::WcertTable table = hsim::ApplyWcertTable(sc);  // the run then flies reaction_time (--wcert may override it)
-    char text[256];
-    std::snprintf(text, sizeof text, "table %s (%s) at a_max %.1f m/s^2, v %.1f m/s, air speed %.1f m/s", file.c_str(),
-                  hs::ConfigurationName(table.configuration), sc.hybrid.safety.max_acceleration, sc.WorstClosingSpeed(),
-                  table.grid.s_max > 0.0 ? hsim::LegAirspeed(sc) : 0.0);
-    wcert_source = text;
+  if (!cli.String("wcert-table").empty() && !cli.String("wcert").empty()) {
+    throw ex::UsageError("--wcert and --wcert-table exclude each other");
   }
+  if (!cli.String("wcert-table").empty()) sc.wcert_table = cli.String("wcert-table");
   if (!cli.String("wcert").empty()) {
     sc.hybrid.safety.reaction_time = cli.Number("wcert", 0.0, 100.0);
-    wcert_source = "--wcert";
+    sc.wcert_table.clear();  // a fixed reaction time instead of the scenario's table
+  }
+  if (!cli.String("wind-bound").empty()) sc.wind_bound = cli.Number("wind-bound", 0.0, 1e3);
+  std::string wcert_source = !cli.String("wcert").empty() ? "--wcert" : "scenario";
+  if (!sc.wcert_table.empty()) {
+    // Read now, for a clear error before anything flies; the run reads it again.
+    hsim::Scenario checked = sc;
+    checked.hybrid.safety.wind_bound = sc.wind_bound.value_or(sc.wind_ned.head<2>().norm());
+    const std::shared_ptr<const hs::WcertTable> table = hsim::ApplyWcertTable(checked);
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "table %s (%s), per guarded set at its relative speed and the air-speed bound (ground speed + "
+                  "%.1f m/s of wind)",
+                  sc.wcert_table.c_str(), hs::ConfigurationName(table->configuration),
+                  checked.hybrid.safety.wind_bound);
+    wcert_source = text;
   }
   if (!cli.String("latency").empty()) sc.link.latency = cli.Number("latency", 0.0, 100.0);
   const std::string mode = cli.String("latency-mode");
@@ -203,12 +210,24 @@ int Run(const ex::CommandLine& cli) {
   } else {
     std::snprintf(latency, sizeof latency, "reports propagated by age");
   }
-  std::printf("  a_max %.1f m/s^2, r_min %.0f m, WCERT %.2f s, ADS-B latency %.1f s (%s), GPS error %.0f m\n",
-              sc.hybrid.safety.max_acceleration, sc.hybrid.safety.min_separation, sc.hybrid.safety.reaction_time,
-              sc.link.latency, latency, sc.hybrid.gps_sigma);
+  char wcert[64];
+  if (sc.wcert_table.empty()) {
+    std::snprintf(wcert, sizeof wcert, "WCERT %.2f s", sc.hybrid.safety.reaction_time);
+  } else {
+    double largest = 0.0;
+    for (const hsim::ActivationRecord& a : hc->activations()) largest = std::max(largest, a.reaction_time);
+    std::snprintf(wcert, sizeof wcert, "WCERT per set (%.2f s at activation)", largest);
+  }
+  std::printf("  a_max %.1f m/s^2, r_min %.0f m, %s, ADS-B latency %.1f s (%s), GPS error %.0f m\n",
+              sc.hybrid.safety.max_acceleration, sc.hybrid.safety.min_separation, wcert, sc.link.latency, latency,
+              sc.hybrid.gps_sigma);
   if (r.reports_rejected > 0 || r.track_restarts > 0 || r.velocity_flags > 0) {
     std::printf("  %ld report(s) rejected as inconsistent with their track, %ld track restart(s), %ld velocity "
                 "flag(s) (see log.txt)\n", r.reports_rejected, r.track_restarts, r.velocity_flags);
+  }
+  if (r.outside_envelope > 0) {
+    std::printf("  %ld guarded set(s) built outside the WCERT table's grid, by the out-of-grid policy (see log.txt)\n",
+                r.outside_envelope);
   }
   for (const auto& a : r.activations) {
     if (a.off >= 0.0) {
@@ -231,7 +250,7 @@ int Run(const ex::CommandLine& cli) {
   };
   std::printf("  flight time %s, %s without the helicopter\n", arrival(r.flight_time).c_str(),
               arrival(r.baseline_flight_time).c_str());
-  if (r.separation_violated) {
+  if (r.separation_violated && sc.wcert_table.empty()) {
     std::printf("  note: a WCERT of %.2f s is too short for this 6-DOF model in this encounter: give a larger\n"
                 "        --wcert, or --wcert-table with a table for this vehicle (docs/encounters.md).\n",
                 sc.hybrid.safety.reaction_time);
@@ -246,7 +265,8 @@ int main(int argc, char** argv) {
   ex::CommandLine cli("encounter");
   cli.AddValue("scenario", "", "scenario file (TOML); empty: the paper's Fig. 6");
   cli.AddValue("wcert", "", "reaction time (WCERT), s; empty: the scenario's (Fig. 6: the paper's 0.1 s)");
-  cli.AddValue("wcert-table", "", "WCERT table (.json from wcert_table), looked up at a_max and the worst closing speed");
+  cli.AddValue("wcert-table", "", "WCERT table (.json from wcert_table): each guarded set takes its reaction time from it");
+  cli.AddValue("wind-bound", "", "the wind speed the safety logic assumes at most, m/s; empty: the scenario's wind");
   cli.AddValue("latency", "", "ADS-B latency, s; empty: the scenario's");
   cli.AddValue("latency-mode", "", "propagate (filter reports by age) or add (add the latency to WCERT)");
   cli.AddValue("max-latency", "", "s added to the reaction time with --latency-mode add; empty: the scenario's");

@@ -95,8 +95,12 @@ TEST(CampaignTest, TheAssumptionGeometryIsAsDrawn) {
     EXPECT_NEAR(h.velocity_ned.head<2>().norm(), d.helicopter_speed, 1e-9);
     const double course = std::atan2(h.velocity_ned.y(), h.velocity_ned.x()) - std::atan2(own.y(), own.x());
     EXPECT_NEAR(std::remainder(course * 180.0 / std::numbers::pi - d.relative_course, 360.0), 0.0, 1e-9);
-    EXPECT_EQ(e.scenario.hybrid.safety.reaction_time,
-              Table()->Lookup(d.max_acceleration, d.quad_speed + d.helicopter_speed, d.quad_speed + d.wind_speed));
+    // Each guarded set takes its reaction time from the table; the draw records the table's at
+    // the undisturbed closing speed and the leg's air-speed bound.
+    EXPECT_EQ(e.scenario.hybrid.safety.wcert_table, Table());
+    ASSERT_TRUE(e.scenario.wind_bound.has_value());
+    EXPECT_EQ(*e.scenario.wind_bound, d.wind_speed);
+    EXPECT_EQ(d.wcert, Table()->Bound(d.max_acceleration, d.closing_speed, d.quad_speed + d.wind_speed).wcert);
     EXPECT_EQ(e.scenario.hybrid.safety.inflation, std::max(5.0, 3.0 * std::sqrt(2.0) * d.position_sigma));
     EXPECT_TRUE(e.scenario.hybrid.safety.compensate_drag);
     EXPECT_EQ(e.scenario.hybrid.safety.max_acceleration, d.max_acceleration);
@@ -233,7 +237,7 @@ TEST(CampaignTest, FlyAgreesWithTheFullRun) {
 // set too small for the encounter (built for a lower speed, without the reaction time's lift or
 // without the inflation) breaks even where r_min is kept. The bound, from the controller's own
 // estimate at activation (relative state p in the encounter frame, speed v), with tau the
-// reaction time the set was lifted by and rho its inflation:
+// reaction time the set was lifted by (its own, from the table) and rho its inflation:
 //   T(p) >= tau + (rho - depth - (C + tau) d) / v
 // where T(p) = (y - Y_v(|x|)) / v is the closed form's time left before the maneuver must
 // start (AvoidSet::TimeToManeuver, infinite beside K_h). Derivation: the set was built for
@@ -259,10 +263,11 @@ TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
       const safety::SafetyParams& sp = e.scenario.hybrid.safety;
       ASSERT_EQ(sp.track.latency_mode, safety::LatencyMode::kPropagateByAge);  // tau is the WCERT alone
       const reach::AvoidSet avoid(sp.max_acceleration, sp.min_separation);
-      const double tau = e.draw.wcert, rho = sp.inflation;
+      const double rho = sp.inflation;
       const double C = 2.0 * std::sqrt(2.0 * sp.min_separation / sp.max_acceleration);
       for (const sim::ActivationRecord& on : records) {
         ++activations;
+        const double tau = on.reaction_time;  // the entered set's, from the table
         const double v = on.relative.velocity.norm();
         const double d = std::max(v - on.confirmed_speed, 0.0);
         const double bound = tau + (rho - on.depth - (C + tau) * d) / v;
@@ -335,6 +340,27 @@ TEST(CampaignTest, TheShippedTableIsWhatTheCodeComputes) {
   }
 }
 
+// Past the grid's 145 m/s of closing speed the out-of-grid policy flies the edge's value plus
+// one search step (WcertTable::Bound): the search itself at 175 m/s, for the smallest a_max
+// (where a column rises most) and the paper's, over every air speed, needs no more.
+TEST(CampaignTest, TheTablesPlateauHoldsBeyondItsGrid) {
+  const safety::WcertTable& shipped = *Table();
+  ASSERT_EQ(shipped.grid.v(shipped.grid.v_count() - 1), 145.0);
+  for (const double a : {5.0, 14.0}) {
+    safety::WcertGrid g = shipped.grid;
+    g.a_min = g.a_max = a;
+    g.v_min = g.v_max = 175.0;
+    const safety::WcertTable t =
+        wcert::ComputeWcertTable(shipped.configuration, g, shipped.dt, shipped.delay, 2, {}, wcert::WcertMethod::kFast,
+                                 {shipped.directions, shipped.boundary_points, shipped.compensate_drag, shipped.max_wcert});
+    for (int k = 0; k < g.s_count(); ++k) {
+      const safety::WcertBound b = shipped.Bound(a, 175.0, g.s(k));
+      EXPECT_TRUE(b.outside);
+      EXPECT_GE(b.wcert, t.At(0, 0, k) - 1e-9) << "a " << a << " air speed " << g.s(k);
+    }
+  }
+}
+
 TEST(CampaignTest, SummaryFigures) {
   std::vector<EncounterRow> rows(4);
   for (int i = 0; i < 4; ++i) {
@@ -366,7 +392,9 @@ TEST(CampaignTest, ParametersAreChecked) {
   p.quad_speed = {10.0, 5.0};
   EXPECT_THROW(p.Validate(), std::invalid_argument);
   p = Params();
-  p.helicopter_speed = {10.0, 140.0};  // beyond the table's 115 m/s of closing speed
+  p.helicopter_speed = {10.0, 140.0};  // beyond the table's 115 m/s of closing speed: flown by its policy
+  EXPECT_NO_THROW(p.Validate());
+  p.max_acceleration = {5.0, 16.0};  // beyond the table's 15 m/s^2: a setting it cannot serve
   try {
     p.Validate();
     ADD_FAILURE();

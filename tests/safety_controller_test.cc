@@ -77,6 +77,89 @@ TEST(SafetyControllerTest, SetsAreBuiltForTheRelativeSpeedRoundedUp) {
   }
 }
 
+// A table with an air-speed axis whose every node differs: a 5..15 by 5, v 50..100 by 25, air
+// speed 0..20 by 10 m/s; the WCERT rises with the air speed.
+std::shared_ptr<const WcertTable> GradedTable() {
+  auto t = std::make_shared<WcertTable>();
+  t->grid = {5.0, 15.0, 5.0, 50.0, 100.0, 25.0, 0.0, 20.0, 10.0};
+  t->directions = 12;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      for (int k = 0; k < 3; ++k) t->wcert.push_back(0.2 + 0.1 * i + 0.05 * j + 0.3 * k);
+    }
+  }
+  return t;
+}
+
+// With a table, each intruder's set takes its reaction time at its own rounded relative speed
+// and the ownship's air-speed bound (ground speed plus the wind bound) when it is built; a
+// change of the air speed alone rebuilds it; outside the grid it flies the policy's and says so.
+TEST(SafetyControllerTest, EachSetTakesItsReactionTimeFromTheTable) {
+  SafetyParams p;
+  p.wcert_table = GradedTable();
+  p.wind_bound = 1.0;
+  SafetyController s(p);
+  const Eigen::Vector2d heli_v(-50.0, 0.0), own_v(4.0, 0.0);  // relative 54 m/s, air speed up to 5 m/s
+  dynamics::AdsbReport slow = Report(0.0, {2000.0, 0.0}, heli_v);
+  dynamics::AdsbReport fast = Report(0.0, {0.0, 2000.0}, {0.0, -80.0});  // relative sqrt(80^2 + 4^2) m/s
+  fast.address = 0xA00002;
+  EXPECT_FALSE(s.OnReport(slow, own_v).outside_envelope);
+  s.OnReport(fast, own_v);
+  ASSERT_EQ(s.track_count(), 2u);
+  const WcertTable& t = *p.wcert_table;
+  EXPECT_EQ(s.guarded_set(0)->speed(), 54.0);
+  EXPECT_EQ(s.guarded_set(0)->reaction_time(), t.Lookup(14.0, 54.0, 5.0));
+  EXPECT_EQ(s.guarded_set(1)->reaction_time(), t.Lookup(14.0, s.guarded_set(1)->speed(), 5.0));
+  EXPECT_LT(s.guarded_set(0)->reaction_time(), s.guarded_set(1)->reaction_time());  // 50-75 against 75-100 m/s
+
+  // The same 54 m/s of relative speed at 11 m/s of ground speed (air speed up to 12 m/s): the
+  // set is rebuilt for the 20 m/s node.
+  const double phi = std::acos((2500.0 + 54.0 * 54.0 - 121.0) / (2.0 * 50.0 * 54.0));
+  const Eigen::Vector2d faster = heli_v + 54.0 * Eigen::Vector2d(std::cos(phi), std::sin(phi));
+  ASSERT_NEAR(faster.norm(), 11.0, 1e-9);
+  const PutOff anywhere{Eigen::Vector2d::Constant(INFINITY), 0.5, 0.0};
+  std::vector<std::uint32_t> outside;
+  s.Maintain(0.1, faster, anywhere, &outside);
+  EXPECT_EQ(s.guarded_set(0)->speed(), 54.0);
+  EXPECT_EQ(s.guarded_set(0)->reaction_time(), t.Lookup(14.0, 54.0, 12.0));
+  EXPECT_GT(s.guarded_set(0)->reaction_time(), t.Lookup(14.0, 54.0, 5.0));
+  EXPECT_TRUE(outside.empty());
+  EXPECT_EQ(s.outside_envelope_builds(), 0);
+
+  // Beyond the table's 20 m/s of air speed: built by the out-of-grid policy, counted, reported.
+  s.Maintain(0.2, Eigen::Vector2d(25.0, 0.0), anywhere, &outside);
+  EXPECT_EQ(s.outside_envelope_builds(), 2);
+  EXPECT_EQ(outside, (std::vector<std::uint32_t>{0xA00001, 0xA00002}));
+  EXPECT_TRUE(s.outside_envelope(0));
+  EXPECT_EQ(s.guarded_set(0)->reaction_time(), t.Bound(14.0, 75.0, 26.0).wcert);
+  EXPECT_GT(s.guarded_set(0)->reaction_time(), t.Lookup(14.0, 75.0, 20.0));
+
+  // The latency added in "add" mode comes on top of the table's.
+  SafetyParams added = p;
+  added.track.latency_mode = LatencyMode::kAddToReactionTime;
+  SafetyController a(added);
+  a.OnReport(slow, own_v);
+  EXPECT_EQ(a.guarded_set(0)->reaction_time(), t.Lookup(14.0, 54.0, 5.0) + added.max_latency);
+}
+
+// A table for another maneuver, r_min or a_max range is refused when the parameters are checked.
+TEST(SafetyControllerTest, ATableThatDoesNotFitIsRefused) {
+  SafetyParams p;
+  p.wcert_table = GradedTable();
+  EXPECT_NO_THROW(p.Validate());
+  p.compensate_drag = true;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  p.compensate_drag = false;
+  p.min_separation = 30.0;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  p.min_separation = 20.0;
+  p.max_acceleration = 16.0;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  p.max_acceleration = 14.0;
+  p.wind_bound = -1.0;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+}
+
 // While frozen (a maneuver avoids it), the set stays for the speed it had, whatever the reports
 // and checks say; unfrozen, the next check brings it to the current speed.
 TEST(SafetyControllerTest, AFrozenSetWaitsForTheManeuversEnd) {

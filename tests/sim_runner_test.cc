@@ -1,5 +1,6 @@
-// The encounter runner: a scenario's WCERT table is looked up (and a table for the other
-// maneuver refused), its options are checked, and the recorded and sampled modes agree.
+// The encounter runner: a scenario's WCERT table reaches the safety logic (a table for the other
+// maneuver refused, points outside it flown and counted), its options are checked, and the
+// recorded and sampled modes agree.
 #include <heliguard/sim/encounter_runner.h>
 
 #include <gtest/gtest.h>
@@ -9,23 +10,37 @@
 namespace heliguard::sim {
 namespace {
 
-TEST(RunnerTest, AScenariosWcertTableGivesItsReactionTime) {
+TEST(RunnerTest, AScenariosWcertTableGivesEachSetItsReactionTime) {
   Scenario s = Fig6Scenario();
   s.hybrid.safety.compensate_drag = true;  // the shipped table is for the compensating maneuver
-  s.hybrid.safety.reaction_time = 9.0;     // what the table must override
-  s.wind_ned = {-5.0, -5.0, 0.0};          // cruise plus wind within the table's air speeds
+  s.hybrid.safety.reaction_time = 9.0;     // what the table replaces
+  s.wind_ned = {-5.0, -5.0, 0.0};
   s.wcert_table = HELIGUARD_WCERT_TABLE;
-  s.duration = 2.0;
+  s.duration = 12.0;
   RunOptions options;
   options.baseline = Baseline::kNone;
   std::unique_ptr<HybridController> hc;
-  RunEncounter(s, options, nullptr, &hc);
+  const EncounterResult r = RunEncounter(s, options, nullptr, &hc);
+  const safety::SafetyParams& flown = hc->params().safety;
+  ASSERT_NE(flown.wcert_table, nullptr);
+  EXPECT_NEAR(flown.wind_bound, std::sqrt(50.0), 1e-12);  // the scenario's wind, without a bound of its own
+  ASSERT_FALSE(hc->activations().empty());
+  // The set entered took the table's time at its speed, for an air-speed bound between the
+  // hover's (the wind alone) and the cruise's plus the wind's.
+  const ActivationRecord& a = hc->activations().front();
   const safety::WcertTable table = safety::WcertTable::Read(HELIGUARD_WCERT_TABLE);
-  const double expected = table.Lookup(s.hybrid.safety.max_acceleration, s.WorstClosingSpeed(), LegAirspeed(s));
-  EXPECT_EQ(hc->params().safety.reaction_time, expected);
-  EXPECT_GT(expected, 0.0);
-  EXPECT_LT(expected, 9.0);
-  EXPECT_EQ(ReactionTimeFromTable(table, s, LegAirspeed(s)), expected);
+  const double amax = s.hybrid.safety.max_acceleration;
+  EXPECT_GE(a.reaction_time, table.Lookup(amax, a.set_speed, std::sqrt(50.0)));
+  EXPECT_LE(a.reaction_time, table.Lookup(amax, a.set_speed, 28.3 * 1.05 + std::sqrt(50.0)));
+  EXPECT_LT(a.reaction_time, 9.0);
+  EXPECT_EQ(r.outside_envelope, 0);
+  EXPECT_FALSE(r.separation_violated);
+
+  Scenario bounded = s;
+  bounded.wind_bound = 12.0;
+  std::unique_ptr<HybridController> hb;
+  RunEncounter(bounded, options, nullptr, &hb);
+  EXPECT_EQ(hb->params().safety.wind_bound, 12.0);
 
   s.hybrid.safety.compensate_drag = false;
   try {
@@ -34,17 +49,22 @@ TEST(RunnerTest, AScenariosWcertTableGivesItsReactionTime) {
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("wcert_ri_drag.json"), std::string::npos) << what;
-    EXPECT_NE(what.find("safety.compensate_drag"), std::string::npos) << what;
+    EXPECT_NE(what.find("compensate_drag"), std::string::npos) << what;
   }
-  // Beyond the table's air speeds: an error naming the table and the value, not a guess.
+}
+
+// Beyond the table's air speeds (cruise 28.3 plus 14.1 m/s of wind, over its 38.5 m/s) the run
+// flies, by the out-of-grid policy, and says so.
+TEST(RunnerTest, AirSpeedsBeyondTheTableFlyAndAreCounted) {
+  Scenario s = Fig6Scenario();
   s.hybrid.safety.compensate_drag = true;
-  s.wind_ned = {-10.0, -10.0, 0.0};
-  try {
-    RunEncounter(s, options);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("airspeed = 42.44"), std::string::npos) << e.what();
-  }
+  s.wcert_table = HELIGUARD_WCERT_TABLE;
+  s.duration = 20.0;  // the maneuver takes the ground speed to 65 m/s
+  RunOptions options;
+  options.baseline = Baseline::kNone;
+  const EncounterResult r = RunEncounter(s, options);
+  EXPECT_GT(r.outside_envelope, 0);
+  EXPECT_FALSE(r.activations.empty());
 }
 
 TEST(RunnerTest, OptionsAreChecked) {

@@ -123,10 +123,12 @@ void ExpectSame(const std::string& what, const safety::TrackParams& actual, cons
 }
 
 void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(max_acceleration);
   HELIGUARD_EXPECT_SAME_FIELD(min_separation);
   HELIGUARD_EXPECT_SAME_FIELD(reaction_time);
+  EXPECT_EQ(actual.wcert_table, expected.wcert_table) << what << ".wcert_table (the runner sets it, from Scenario::wcert_table)";
+  HELIGUARD_EXPECT_SAME_FIELD(wind_bound);
   HELIGUARD_EXPECT_SAME_FIELD(max_latency);
   HELIGUARD_EXPECT_SAME_FIELD(inflation);
   HELIGUARD_EXPECT_SAME_FIELD(speed_quantum);
@@ -198,7 +200,7 @@ void ExpectSame(const std::string& what, const TrafficSource& actual, const Traf
 }
 
 void ExpectSame(const std::string& what, const Scenario& actual, const Scenario& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(name);
   HELIGUARD_EXPECT_SAME_FIELD(start_ned);
   HELIGUARD_EXPECT_SAME_FIELD(start_velocity_ned);
@@ -211,6 +213,7 @@ void ExpectSame(const std::string& what, const Scenario& actual, const Scenario&
   HELIGUARD_EXPECT_SAME_FIELD(recorded_intruders);
   HELIGUARD_EXPECT_SAME_FIELD(traffic);
   HELIGUARD_EXPECT_SAME_FIELD(wcert_table);
+  HELIGUARD_EXPECT_SAME_FIELD(wind_bound);
 }
 
 #undef HELIGUARD_EXPECT_SAME_FIELD
@@ -269,6 +272,7 @@ inflation_m = 4.75
 stale_after_s = 9.25
 innovation_gate = 50.5
 compensate_drag = true
+wind_bound_mps = 9.375
 wcert_table = "tables/wcert.json"
 
 [traffic]
@@ -318,6 +322,7 @@ velocity_ned_mps = [-18.5, 22.25, -0.5]
   expected.hybrid.safety.track.stale_after = 9.25;
   expected.hybrid.safety.track.innovation_gate = 50.5;
   expected.hybrid.safety.compensate_drag = true;
+  expected.wind_bound = 9.375;
   expected.wcert_table = "tables/wcert.json";  // relative to test.toml's (empty) directory
   expected.traffic.file = "recordings/heli.tlog";
   expected.traffic.format = "opensky";

@@ -134,6 +134,43 @@ TEST(WcertTableTest, LookupIsConservativeAndRefusesToExtrapolate) {
   EXPECT_THROW(t.Lookup(NAN, 60.0), std::out_of_range);
 }
 
+// Outside the grid, what flies (WcertTable::Bound): the edge's value, grown by the table's own
+// rise over its last step toward that edge when it rises there, per step beyond, and by one
+// search step (dt = 0.05 s); inside, the lookup itself.
+TEST(WcertTableTest, OutsideTheGridTheBoundExtendsTheEdgesRise) {
+  const safety::WcertTable t = Synthetic();  // a 10: 0.4, 0.5, 0.6 at v 50, 75, 100
+  ASSERT_EQ(t.dt, 0.05);
+  const safety::WcertBound inside = t.Bound(10.0, 60.0);
+  EXPECT_EQ(inside.wcert, 0.5);
+  EXPECT_FALSE(inside.outside);
+  const safety::WcertBound above = t.Bound(10.0, 125.0);  // one step beyond: 0.6 + 0.1, + dt
+  EXPECT_NEAR(above.wcert, 0.75, 1e-12);
+  EXPECT_TRUE(above.outside);
+  EXPECT_NEAR(t.Bound(10.0, 112.5).wcert, 0.7, 1e-12);
+  // Below v_min the table falls toward the edge (0.5 at 75, 0.4 at 50): the edge's value, + dt.
+  const safety::WcertBound below = t.Bound(10.0, 20.0);
+  EXPECT_NEAR(below.wcert, 0.45, 1e-12);
+  EXPECT_TRUE(below.outside);
+  EXPECT_EQ(t.Bound(10.0, NAN).wcert, t.max_wcert);
+  EXPECT_TRUE(t.Bound(10.0, INFINITY).outside);
+  EXPECT_THROW(t.Bound(16.0, 60.0), std::out_of_range);  // a_max is a setting, not data
+
+  // The air-speed axis: values a-major, then v, then air speed (0, 10, 20 m/s).
+  safety::WcertTable s;
+  s.grid = {5.0, 15.0, 10.0, 50.0, 100.0, 50.0, 0.0, 20.0, 10.0};
+  s.directions = 12;
+  s.wcert = {0.1, 0.9, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0, 1.1, 1.2};
+  // v 100 at a 5: 0.3, 0.4, 0.5 (bounds 0.3, 0.4, 0.5); 5 m/s beyond: 0.5 + 0.1 / 2, + dt.
+  EXPECT_NEAR(s.Bound(5.0, 100.0, 25.0).wcert, 0.6, 1e-12);
+  EXPECT_TRUE(s.Bound(5.0, 100.0, 25.0).outside);
+  // v 50: the bound is 0.9 from 10 m/s on, no rise at the edge.
+  EXPECT_NEAR(s.Bound(5.0, 50.0, 40.0).wcert, 0.95, 1e-12);
+  // Beyond both: each axis's rise at the corner, added. In v the bound falls toward the edge
+  // (0.9 at 50 m/s, 0.5 at 100): none; in air speed 0.1 per 10 m/s, for 10 m/s.
+  EXPECT_NEAR(s.Bound(5.0, 150.0, 30.0).wcert, 0.5 + 0.1 + 0.05, 1e-12);
+  EXPECT_FALSE(s.Bound(5.0, 100.0, 20.0).outside);
+}
+
 class TableFile : public ::testing::Test {
  protected:
   void SetUp() override {

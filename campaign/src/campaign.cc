@@ -84,16 +84,13 @@ void CampaignParams::Validate() const {
   }
   if (!kinematic) {
     if (!wcert_table) throw std::invalid_argument("CampaignParams: a WCERT table is needed unless kinematic");
+    // Closing and air speeds outside the grid are flown by the out-of-grid policy and counted
+    // (EncounterRow::outside_envelope); a_max is a setting, and must be in the table.
     const safety::WcertGrid& g = wcert_table->grid;
-    const double fastest = quad_speed.hi + (model == ModelKind::kAssumption ? helicopter_speed.hi : kRotorcraftMaxSpeed);
-    const double airspeed = quad_speed.hi + wind_speed.hi;
-    if (max_acceleration.lo < g.a_min || max_acceleration.hi > g.a_max || quad_speed.lo < g.v_min || fastest > g.v_max ||
-        (g.s_max > 0.0 && (airspeed > g.s_max || g.s_min != 0.0))) {
+    if (max_acceleration.lo < g.a_min - 1e-9 || max_acceleration.hi > g.a(g.a_count() - 1) + 1e-9) {
       std::ostringstream msg;
-      msg << "CampaignParams: the WCERT table covers a_max [" << g.a_min << ", " << g.a_max << "], v [" << g.v_min
-          << ", " << g.v_max << "] and air speeds [" << g.s_min << ", " << g.s_max << "] m/s, the campaign needs a_max ["
-          << max_acceleration.lo << ", " << max_acceleration.hi << "], closing speeds [" << quad_speed.lo << ", "
-          << fastest << "] and air speeds up to " << airspeed << " m/s (cruise plus wind)";
+      msg << "CampaignParams: the WCERT table covers a_max [" << g.a_min << ", " << g.a(g.a_count() - 1)
+          << "] m/s^2, the campaign draws [" << max_acceleration.lo << ", " << max_acceleration.hi << "]";
       throw std::invalid_argument(msg.str());
     }
     if (wcert_table->compensate_drag != compensate_drag) {
@@ -242,13 +239,14 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
     if (heli_at_start.norm() >= kMinStartRange) break;
   }
   if (params.kinematic) {
-    d.wcert = 0.0;
+    sc.hybrid.safety.reaction_time = 0.0;
   } else {
-    // The air speed is at most the cruise speed plus the wind's; a table of the paper's case (at
-    // rest alone) is used as the paper uses it, whatever the cruise.
-    d.wcert = sim::ReactionTimeFromTable(*params.wcert_table, sc, d.quad_speed + d.wind_speed);
+    // Each guarded set takes its reaction time from the table as it is built; the draw records
+    // the table's at the undisturbed closing speed and the leg's air-speed bound.
+    sc.hybrid.safety.wcert_table = params.wcert_table;
+    sc.wind_bound = d.wind_speed;
   }
-  sc.hybrid.safety.reaction_time = d.wcert;
+  d.wcert = sc.hybrid.safety.ReactionTimeFor(d.closing_speed, d.quad_speed + d.wind_speed).wcert;
   e.setup = params.setup;
   return e;
 }
@@ -274,6 +272,8 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
   row.min_separation_time = r.min_separation_time;
   row.violation = r.separation_violated;
   row.activations = static_cast<int>(r.activations.size());
+  row.outside_envelope = static_cast<int>(r.outside_envelope);
+  for (const sim::ActivationRecord& a : details.activations) row.reaction_time = std::max(row.reaction_time, a.reaction_time);
   if (row.activations > 0) {
     row.flight_time = r.flight_time;
     row.baseline_flight_time = r.baseline_flight_time;

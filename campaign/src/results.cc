@@ -44,6 +44,8 @@ const std::vector<RowField> kFields = {
     HELIGUARD_FIELD("flight_time_s", Kind::kReal, flight_time),
     HELIGUARD_FIELD("baseline_flight_time_s", Kind::kReal, baseline_flight_time),
     HELIGUARD_FIELD("navigation_delay_s", Kind::kReal, navigation_delay),
+    HELIGUARD_FIELD("reaction_time_s", Kind::kReal, reaction_time),
+    HELIGUARD_FIELD("outside_envelope", Kind::kCount, outside_envelope),
 };
 #undef HELIGUARD_FIELD
 

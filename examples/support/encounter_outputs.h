@@ -132,8 +132,13 @@ inline void EncounterWriter::Finish(const sim::EncounterResult& r, const sim::Hy
   hc.simulator().WriteEventsCsv(out.Open("events.csv"));
   auto number = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
   nlohmann::ordered_json activations = nlohmann::ordered_json::array();
-  for (const auto& a : r.activations) {
-    activations.push_back({{"t_on_s", a.on}, {"t_off_s", a.off >= 0.0 ? nlohmann::ordered_json(a.off) : nlohmann::ordered_json(nullptr)}});
+  const std::vector<sim::ActivationRecord>& records = hc.activations();
+  for (std::size_t k = 0; k < r.activations.size(); ++k) {
+    const auto& a = r.activations[k];
+    activations.push_back({{"t_on_s", a.on},
+                           {"t_off_s", a.off >= 0.0 ? nlohmann::ordered_json(a.off) : nlohmann::ordered_json(nullptr)},
+                           {"reaction_time_s", k < records.size() ? nlohmann::ordered_json(records[k].reaction_time)
+                                                                  : nlohmann::ordered_json(nullptr)}});
   }
   nlohmann::ordered_json per_intruder = nlohmann::ordered_json::array();
   for (const auto& i : r.per_intruder) {
@@ -156,13 +161,16 @@ inline void EncounterWriter::Finish(const sim::EncounterResult& r, const sim::Hy
       {"baseline_flight_time_s", r.baseline_flight_time},
       {"separation_violated", r.separation_violated},
       {"r_min_m", sc.hybrid.safety.min_separation},
-      {"wcert_s", sc.hybrid.safety.reaction_time},
-      {"effective_reaction_time_s", sc.hybrid.safety.EffectiveReactionTime()},
+      {"wcert_table", sc.wcert_table.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(sc.wcert_table)},
+      {"wcert_s", sc.wcert_table.empty() ? nlohmann::ordered_json(sc.hybrid.safety.reaction_time) : nlohmann::ordered_json(nullptr)},
+      {"effective_reaction_time_s", sc.wcert_table.empty() ? nlohmann::ordered_json(sc.hybrid.safety.EffectiveReactionTime())
+                                                           : nlohmann::ordered_json(nullptr)},
       {"adsb_latency_s", sc.link.latency},
       {"reports_delivered", r.reports_delivered},
       {"reports_rejected", r.reports_rejected},
       {"track_restarts", r.track_restarts},
       {"velocity_flags", r.velocity_flags},
+      {"outside_envelope", r.outside_envelope},
   };
   out.Open("summary.json") << summary.dump(2) << '\n';
   out.Commit();

@@ -26,7 +26,22 @@ void SafetyParams::Validate() const {
   Require(std::isfinite(max_latency) && max_latency >= 0.0, "max_latency", max_latency, "finite and >= 0 s");
   Require(std::isfinite(inflation) && inflation >= 0.0, "inflation", inflation, "finite and >= 0 m");
   Require(std::isfinite(speed_quantum) && speed_quantum > 0.0, "speed_quantum", speed_quantum, "finite and > 0 m/s");
+  Require(std::isfinite(wind_bound) && wind_bound >= 0.0, "wind_bound", wind_bound, "finite and >= 0 m/s");
   track.Validate();
+  if (wcert_table) {
+    const WcertTable& t = *wcert_table;
+    std::ostringstream msg;
+    if (t.compensate_drag != compensate_drag) {
+      msg << "SafetyParams.wcert_table was computed for the " << (t.compensate_drag ? "drag-compensating" : "paper's")
+          << " maneuver; compensate_drag says the other";
+    } else if (t.r_min != min_separation) {
+      msg << "SafetyParams.wcert_table is for r_min " << t.r_min << " m, min_separation is " << min_separation << " m";
+    } else if (!(max_acceleration >= t.grid.a_min - 1e-9 && max_acceleration <= t.grid.a(t.grid.a_count() - 1) + 1e-9)) {
+      msg << "SafetyParams.wcert_table covers a_max " << t.grid.a_min << " to " << t.grid.a(t.grid.a_count() - 1)
+          << " m/s^2, max_acceleration is " << max_acceleration << " m/s^2";
+    }
+    if (!msg.str().empty()) throw std::invalid_argument(msg.str());
+  }
   if (avoid_set && (avoid_set->max_acceleration() != max_acceleration || avoid_set->min_separation() != min_separation)) {
     std::ostringstream msg;
     msg << "SafetyParams.avoid_set is for a_max " << avoid_set->max_acceleration() << " m/s^2 and r_min "
@@ -34,6 +49,14 @@ void SafetyParams::Validate() const {
         << min_separation << " m";
     throw std::invalid_argument(msg.str());
   }
+}
+
+WcertBound SafetyParams::ReactionTimeFor(double v, double airspeed) const {
+  if (!wcert_table) return {EffectiveReactionTime(), false};
+  // Tables at rest alone (the paper's) are read at rest whatever the air speed, as the paper uses them.
+  WcertBound b = wcert_table->Bound(max_acceleration, v, wcert_table->grid.s_max > 0.0 ? airspeed : 0.0);
+  b.wcert += AddedLatency();
+  return b;
 }
 
 SafetyController::SafetyController(const SafetyParams& params)
@@ -58,50 +81,59 @@ ReportResult SafetyController::OnReport(const dynamics::AdsbReport& report, cons
     tracks_.push_back(Entry{IntruderTrack(params_.track, report.address), nullptr, -1.0});
     entry = &tracks_.back();
   }
-  const ReportResult result{entry->track.Update(report), static_cast<std::size_t>(entry - tracks_.data())};
+  ReportResult result{entry->track.Update(report), static_cast<std::size_t>(entry - tracks_.data())};
   if (result.outcome != ReportOutcome::kUsed && result.outcome != ReportOutcome::kRestarted) return result;
-  UpdateSet(*entry, own_velocity, (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm(),
-            put_off);
+  result.outside_envelope = UpdateSet(
+      *entry, own_velocity, (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm(), put_off);
   return result;
 }
 
-void SafetyController::Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off) {
+void SafetyController::Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off,
+                                std::vector<std::uint32_t>* outside) {
   for (Entry& e : tracks_) {
-    if (e.track.initialized()) UpdateSet(e, own_velocity, (put_off.own_position - e.track.PositionAt(t)).norm(), put_off);
+    if (!e.track.initialized()) continue;
+    if (UpdateSet(e, own_velocity, (put_off.own_position - e.track.PositionAt(t)).norm(), put_off) && outside) {
+      outside->push_back(e.track.address());
+    }
   }
 }
 
-double SafetyController::Extent(double v) const {
-  return avoid_->Extent(v) + v * params_.EffectiveReactionTime() + params_.inflation;
+double SafetyController::Extent(double v, double reaction_time) const {
+  return avoid_->Extent(v) + v * reaction_time + params_.inflation;
 }
 
-void SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off) {
-  if (e.set && frozen_ == e.track.address()) return;
+bool SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off) {
+  if (e.set && frozen_ == e.track.address()) return false;
   const double speed = (own_velocity - e.track.velocity()).norm();
   const double q = params_.speed_quantum;
   const double rounded = std::ceil(speed / q) * q;
-  if (e.set && e.set_speed == rounded) {
+  const WcertBound reaction = params_.ReactionTimeFor(rounded, own_velocity.norm() + params_.wind_bound);
+  if (e.set && e.set_speed == rounded && e.set->reaction_time() == reaction.wcert) {
     e.confirmed_speed = speed;
-    return;
+    return false;
   }
   if (std::isfinite(range)) {
     // Within the horizon the range shrinks by at most the closing speed (below rounded) plus
     // what the ownship's acceleration (under 20 m/s^2) adds, and the fix may jump; 50 m to spare.
     const double h = put_off.horizon;
     const double shrink = (rounded + 20.0 * h) * h + put_off.fix_jump + 50.0;
-    if (range > Extent(std::max(rounded, e.set_speed)) + shrink) return;
+    const double old_reaction = e.set ? e.set->reaction_time() : 0.0;
+    if (range > Extent(std::max(rounded, e.set_speed), std::max(reaction.wcert, old_reaction)) + shrink) return false;
   }
-  e.set = SetFor(rounded);
+  e.set = SetFor(rounded, reaction.wcert);
   e.set_speed = rounded;
   e.confirmed_speed = speed;
+  e.outside = reaction.outside;
+  if (reaction.outside) ++outside_builds_;
+  return reaction.outside;
 }
 
-std::shared_ptr<const reach::GuardedSet> SafetyController::SetFor(double rounded_speed) {
-  if (auto it = cache_.find(rounded_speed); it != cache_.end()) return it->second;
+std::shared_ptr<const reach::GuardedSet> SafetyController::SetFor(double rounded_speed, double reaction_time) {
+  const std::pair<double, double> key{rounded_speed, reaction_time};
+  if (auto it = cache_.find(key); it != cache_.end()) return it->second;
   if (cache_.size() >= kCacheSize) cache_.clear();  // tracks keep theirs alive
-  auto set = std::make_shared<const reach::GuardedSet>(*avoid_, rounded_speed, params_.EffectiveReactionTime(),
-                                                       params_.inflation);
-  cache_.emplace(rounded_speed, set);
+  auto set = std::make_shared<const reach::GuardedSet>(*avoid_, rounded_speed, reaction_time, params_.inflation);
+  cache_.emplace(key, set);
   return set;
 }
 

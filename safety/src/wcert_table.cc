@@ -134,6 +134,31 @@ double WcertTable::Lookup(double a, double v, double airspeed) const {
   return worst;
 }
 
+WcertBound WcertTable::Bound(double a, double v, double airspeed) const {
+  if (!std::isfinite(v) || !std::isfinite(airspeed)) return {max_wcert, true};
+  const double v_top = grid.v(grid.v_count() - 1), s_top = grid.s(grid.s_count() - 1);
+  const double vc = std::clamp(v, grid.v_min, v_top), sc = std::clamp(airspeed, grid.s_min, s_top);
+  double wcert = Lookup(a, vc, sc);
+  const bool outside = vc != v || sc != airspeed;
+  // The outward rise of the last step at the edge crossed, per step beyond it.
+  auto extend = [&](double beyond, double step, double inward) {
+    const double rise = std::max(wcert - inward, 0.0);
+    return rise * beyond / step;
+  };
+  double extra = 0.0;
+  if (v != vc && grid.v_count() > 1) {
+    const double in = v > vc ? vc - grid.v_step : vc + grid.v_step;
+    extra += extend(std::abs(v - vc), grid.v_step, Lookup(a, in, sc));
+  }
+  if (airspeed > sc && grid.s_count() > 1) {
+    extra += extend(airspeed - sc, grid.s_step, Lookup(a, vc, sc - grid.s_step));
+  }
+  // And one search step: the most a column of the shipped table rises along v beyond 35 m/s.
+  wcert += extra;
+  if (outside) wcert += dt;
+  return {wcert, outside};
+}
+
 void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::path& json,
                        const std::string& csv_name) const {
   grid.Validate();

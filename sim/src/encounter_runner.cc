@@ -1,5 +1,5 @@
 // The encounter runner: builds the controller (with the user's modes), delivers the reports,
-// flies, and measures; the baseline; the far-range test; the WCERT-table lookup.
+// flies, and measures; the baseline; the far-range test; the WCERT table.
 #include <heliguard/sim/encounter_runner.h>
 
 #include <heliguard/dynamics/wind.h>
@@ -112,6 +112,7 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
   r.reports_rejected = hc.run().reports_rejected;
   r.track_restarts = hc.run().track_restarts;
   r.velocity_flags = hc.run().velocity_flags;
+  r.outside_envelope = hc.run().safety.outside_envelope_builds();
   const automaton::HybridAutomaton& a = hc.simulator().automaton();
   for (automaton::ModeId m = 0; m < a.mode_count(); ++m) r.time_in_mode[std::string(a.mode(m).name())] = 0.0;
   double since = 0.0;
@@ -144,28 +145,11 @@ void RunOptions::Validate() const {
   }
 }
 
-double LegAirspeed(const Scenario& sc) {
-  return sc.hybrid.control.position.cruise_speed + sc.wind_ned.head<2>().norm();
-}
-
-double ReactionTimeFromTable(const safety::WcertTable& table, const Scenario& sc, double airspeed) {
-  if (table.compensate_drag != sc.hybrid.safety.compensate_drag) {
-    throw std::invalid_argument(std::string("WCERT table: computed for the ") +
-                                (table.compensate_drag ? "drag-compensating" : "paper's") +
-                                " maneuver; the scenario flies the other (safety.compensate_drag)");
-  }
+std::shared_ptr<const safety::WcertTable> ApplyWcertTable(Scenario& sc) {
+  auto table = std::make_shared<const safety::WcertTable>(safety::WcertTable::Read(sc.wcert_table));
+  sc.hybrid.safety.wcert_table = table;
   try {
-    return table.Lookup(sc.hybrid.safety.max_acceleration, sc.WorstClosingSpeed(),
-                        table.grid.s_max > 0.0 ? airspeed : 0.0);
-  } catch (const std::out_of_range& e) {
-    throw std::invalid_argument(std::string("WCERT table: ") + e.what());
-  }
-}
-
-safety::WcertTable ApplyWcertTable(Scenario& sc) {
-  safety::WcertTable table = safety::WcertTable::Read(sc.wcert_table);
-  try {
-    sc.hybrid.safety.reaction_time = ReactionTimeFromTable(table, sc, LegAirspeed(sc));
+    sc.hybrid.safety.Validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(sc.wcert_table + ": " + e.what());
   }
@@ -176,11 +160,15 @@ safety::WcertTable ApplyWcertTable(Scenario& sc) {
 double FarRange(const Scenario& sc) {
   const safety::SafetyParams& s = sc.hybrid.safety;
   const double v = sc.WorstClosingSpeed();
+  // A table's reaction time at the leg's air speed, or at the table's top air speed if that is
+  // more (a maneuver's air speed is the table's to bound).
+  double reaction = s.ReactionTimeFor(v, sc.hybrid.control.position.cruise_speed + s.wind_bound).wcert;
+  if (s.wcert_table) reaction = std::max(reaction, s.ReactionTimeFor(v, s.wcert_table->grid.s_max).wcert);
   // The set's top (its WCMMD) plus r across bounds every point's range; Extent() is looser
   // (conservative for put-off rebuilds), and a larger range here only flies longer.
   const std::shared_ptr<const reach::AvoidSetModel> avoid = safety::AvoidSetOf(s);
   const double reach = avoid->Wcmmd(v) + avoid->min_separation() +
-                       v * (s.EffectiveReactionTime() + 2.0 * sc.link.latency + 1.0) + s.inflation +
+                       v * (reaction + 2.0 * sc.link.latency + 1.0) + s.inflation +
                        10.0 * sc.link.position_sigma;
   return 2.0 * reach + 200.0;
 }
@@ -189,14 +177,9 @@ EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options
                              std::unique_ptr<HybridController>* keep) {
   options.Validate();
   scenario.Validate();
-  const Scenario* flown = &scenario;
-  Scenario with_table;
-  if (!scenario.wcert_table.empty()) {
-    with_table = scenario;
-    ApplyWcertTable(with_table);
-    flown = &with_table;
-  }
-  const Scenario& sc = *flown;
+  Scenario sc = scenario;
+  sc.hybrid.safety.wind_bound = scenario.wind_bound.value_or(scenario.wind_ned.head<2>().norm());
+  if (!sc.wcert_table.empty()) ApplyWcertTable(sc);
   EncounterResult result;
   if (options.baseline == Baseline::kAlways) result.baseline_flight_time = FlyAlone(sc, options);
   std::unique_ptr<HybridController> hc = Build(sc, options);

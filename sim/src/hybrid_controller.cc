@@ -51,15 +51,27 @@ void Log(const HybridRun& run, double t, std::string text) {
   for (RunObserver* o : *run.observers) o->OnLog(entry);
 }
 
-// Log() of a printf-formatted line (up to 160 characters).
+// Log() of a printf-formatted line (up to 255 characters).
 [[gnu::format(printf, 3, 4)]] void Logf(const HybridRun& run, double t, const char* format, ...) {
   if (run.observers == nullptr || run.observers->empty()) return;
-  char text[160];
+  char text[256];
   std::va_list args;
   va_start(args, format);
   std::vsnprintf(text, sizeof text, format, args);
   va_end(args);
   Log(run, t, text);
+}
+
+// The log line of a guarded set built outside the WCERT table's grid (ReportResult::outside_envelope).
+void LogOutsideEnvelope(const HybridRun& run, double t, std::uint32_t address, const ha::Vector& x) {
+  const std::optional<std::size_t> i = run.safety.FindTrack(address);
+  if (!i || run.safety.guarded_set(*i) == nullptr) return;
+  const reach::GuardedSet& set = *run.safety.guarded_set(*i);
+  Logf(run, t,
+       "intruder %06X outside the WCERT table's grid (relative speed %.1f m/s, air speed up to %.1f m/s): "
+       "reaction time %.2f s by the out-of-grid policy",
+       static_cast<unsigned>(address), set.speed(), Velocity2(x).norm() + run.safety.params().wind_bound,
+       set.reaction_time());
 }
 
 }  // namespace
@@ -232,12 +244,14 @@ void HybridController::System::AddBuiltIns() {
                               [sys](double t, ha::ModeId, const ha::Vector& x, ha::DiscreteState& d) {
                                 HybridRun& run = Run(d);
                                 run.dropped.clear();
+                                run.outside.clear();
                                 run.safety.DropStale(t, run.dropped);
-                                run.safety.Maintain(t, Velocity2(x), sys->PutOffAt(x, d));
+                                run.safety.Maintain(t, Velocity2(x), sys->PutOffAt(x, d), &run.outside);
                                 for (std::uint32_t a : run.dropped) {
                                   Logf(run, t, "track %06X dropped: no report for %.1f s", static_cast<unsigned>(a),
                                        sys->params.safety.track.stale_after);
                                 }
+                                for (std::uint32_t a : run.outside) LogOutsideEnvelope(run, t, a, x);
                               }});
   // e_k = phi e_{k-1} + sigma sqrt(1 - phi^2) n_k keeps the variance sigma^2 at every fix.
   const double phi = params.gps_correlation_time > 0.0
@@ -282,6 +296,7 @@ void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha:
     }
     record.set_speed = set->speed();
     record.confirmed_speed = run.safety.confirmed_speed(i);
+    record.reaction_time = set->reaction_time();
     record.relative = {OwnFix(pre, d) - heli, rel_v};
     const Eigen::Vector2d p = reach::GuardedSet::ToEncounter(record.relative);
     double lo = 0.0, hi = 0.0;
@@ -458,6 +473,7 @@ void HybridController::Deliver(const dynamics::AdsbReport& report) {
                           Logf(run, t, "track %06X flagged: its reported velocity is %.1f m/s beyond the tolerance "
                                "from where its positions went", address, track.velocity_mismatch());
                         }
+                        if (result.outside_envelope) LogOutsideEnvelope(run, t, report.address, x);
                         if (result.outcome == safety::ReportOutcome::kRejected) {
                           ++run.reports_rejected;
                           Logf(run, t, "report from %06X rejected: inconsistent with its track", address);

@@ -60,6 +60,10 @@ void Scenario::Validate() const {
     throw std::invalid_argument("Scenario.duration = " + std::to_string(duration) +
                                 " s is out of range: must be finite and > 0");
   }
+  if (wind_bound && !(std::isfinite(*wind_bound) && *wind_bound >= 0.0)) {
+    throw std::invalid_argument("Scenario.wind_bound = " + std::to_string(*wind_bound) +
+                                " m/s is out of range: must be finite and >= 0");
+  }
   hybrid.Validate();
   link.Validate();
   if (hybrid.safety.track.latency_mode == safety::LatencyMode::kAddToReactionTime && hybrid.safety.max_latency < link.latency) {

@@ -159,6 +159,9 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   r.Number("safety", "stale_after_s", s.hybrid.safety.track.stale_after, 0.0, 3600.0, true);
   r.Number("safety", "innovation_gate", s.hybrid.safety.track.innovation_gate, 0.0, 1e9, true);
   r.Bool("safety", "compensate_drag", s.hybrid.safety.compensate_drag);
+  double wind_bound = std::numeric_limits<double>::quiet_NaN();
+  r.Number("safety", "wind_bound_mps", wind_bound, 0.0, 1e3);
+  if (std::isfinite(wind_bound)) s.wind_bound = wind_bound;
   r.String("safety", "wcert_table", s.wcert_table);
   if (!s.wcert_table.empty() && std::filesystem::path(s.wcert_table).is_relative()) {
     // Relative to the scenario file.

@@ -115,7 +115,9 @@ struct EncounterDraw {
   double latency = 0.0;            ///< s
   double position_sigma = 0.0;     ///< m
   double wind_speed = 0.0;         ///< m/s
-  double wcert = 0.0;              ///< s, the reaction time flown
+  /// s, the reaction time the table gives the undisturbed closing speed at the leg's air-speed
+  /// bound (cruise plus wind); each guarded set takes its own as it is built (EncounterRow::reaction_time)
+  double wcert = 0.0;
   double max_turn_rate = 0.0;      ///< deg/s, the helicopter's largest |turn rate| (0 in-assumption)
 };
 
@@ -142,6 +144,8 @@ struct EncounterRow {
   double flight_time = -1.0;
   double baseline_flight_time = -1.0;
   double navigation_delay = 0.0;     ///< s, flight_time - baseline_flight_time; 0 without activation (the route was never left)
+  double reaction_time = 0.0;  ///< s, the largest early-reaction time of a set that was entered (0: none)
+  int outside_envelope = 0;    ///< guarded sets built outside the WCERT table's grid
 };
 
 /// The campaign's sample period, s: the separation's error is below 1 cm at its closing speeds

@@ -7,6 +7,7 @@
 #include <heliguard/reach/avoid_set.h>
 #include <heliguard/reach/guarded_set.h>
 #include <heliguard/safety/intruder_track.h>
+#include <heliguard/safety/wcert_table.h>
 
 #include <Eigen/Core>
 
@@ -24,7 +25,16 @@ namespace heliguard::safety {
 struct SafetyParams {
   double max_acceleration = 14.0;  ///< a_max, m/s^2, > 0
   double min_separation = 20.0;    ///< r_min, m, > 0
-  double reaction_time = 0.1;      ///< WCERT, s, >= 0
+  double reaction_time = 0.1;      ///< WCERT, s, >= 0 (without wcert_table)
+  /// Optional: each guarded set then takes its WCERT from this table when it is built, at
+  /// a_max, the set's rounded relative speed and the ownship's air-speed bound (its ground
+  /// speed plus wind_bound), by WcertTable::Bound (which never refuses: a point outside the
+  /// grid is counted, SafetyController::outside_envelope_builds). The table must be for this
+  /// maneuver (compensate_drag), r_min, and cover a_max.
+  std::shared_ptr<const WcertTable> wcert_table;
+  /// What the wind can add to the ownship's ground speed to give its air speed, m/s, >= 0: the
+  /// wind the mission is flown in (forecast or measured), as a bound on its speed.
+  double wind_bound = 0.0;
   double max_latency = 2.0;        ///< worst ADS-B latency, s, >= 0 (added under kAddToReactionTime)
   double inflation = 5.0;          ///< position-uncertainty radius, m, >= 0
   /// Guarded sets are built for the relative speed rounded up to this step (m/s, > 0) and kept
@@ -45,10 +55,14 @@ struct SafetyParams {
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;
-  /// The early-reaction time the guarded sets use, s.
-  double EffectiveReactionTime() const {
-    return reaction_time + (track.latency_mode == LatencyMode::kAddToReactionTime ? max_latency : 0.0);
-  }
+  /// The latency the guarded sets add to the WCERT, s (max_latency under kAddToReactionTime).
+  double AddedLatency() const { return track.latency_mode == LatencyMode::kAddToReactionTime ? max_latency : 0.0; }
+  /// The early-reaction time the guarded sets use without a table, s.
+  double EffectiveReactionTime() const { return reaction_time + AddedLatency(); }
+  /// The early-reaction time a set for relative speed v (m/s) gets at air-speed bound
+  /// `airspeed` (m/s): the table's (WcertTable::Bound) plus the latency added, or
+  /// EffectiveReactionTime() without a table. `outside`: the table's grid did not hold the point.
+  WcertBound ReactionTimeFor(double v, double airspeed) const;
 };
 
 /// The avoid set `params` fly: params.avoid_set, or the closed form for their a_max and r_min.
@@ -58,6 +72,9 @@ std::shared_ptr<const reach::AvoidSetModel> AvoidSetOf(const SafetyParams& param
 struct ReportResult {
   ReportOutcome outcome = ReportOutcome::kSkipped;
   std::size_t track = 0;  ///< index of the report's address's track (track())
+  /// A guarded set was built for this report outside the WCERT table's grid (its reaction
+  /// time is the out-of-grid policy's, WcertTable::Bound).
+  bool outside_envelope = false;
 };
 
 /// What the safety controller decides for the ownship at one instant.
@@ -118,12 +135,17 @@ class SafetyController {
   /// plus 50 m); Maintain(), called at least every horizon, builds it once it is near. Far away,
   /// both sets give a positive margin: the guards read the same sign either way.
   ReportResult OnReport(const dynamics::AdsbReport& report, const Eigen::Vector2d& own_velocity, const PutOff& put_off);
-  /// Builds the put-off sets of the intruders near enough at time t (s).
-  void Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off);
+  /// Builds the put-off sets of the intruders near enough at time t (s), and those whose
+  /// reaction time the ownship's air speed has changed; appends to `outside` (when given) the
+  /// addresses whose new set was built outside the WCERT table's grid.
+  void Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off,
+                std::vector<std::uint32_t>* outside = nullptr);
   /// A bound on the range (m) from the intruder of any point of a guarded set for relative
-  /// speed v (m/s): the avoid set's (AvoidSetModel::Extent), plus v times the reaction time and
-  /// the inflation.
-  double Extent(double v) const;
+  /// speed v (m/s) and early-reaction time `reaction_time` (s): the avoid set's
+  /// (AvoidSetModel::Extent), plus v times the reaction time and the inflation.
+  double Extent(double v, double reaction_time) const;
+  /// The same at the fixed reaction time (SafetyParams::EffectiveReactionTime).
+  double Extent(double v) const { return Extent(v, params_.EffectiveReactionTime()); }
   /// While a maneuver avoids `address`, its guarded set is kept as it is on reports: the maneuver
   /// sweeps the relative speed (a rebuild per speed_quantum), and no guard reads that set then
   /// ("retarget" and "clear" look at the others').
@@ -169,6 +191,10 @@ class SafetyController {
   /// conservative (its rounded speed unchanged): the set's speed is at least this. A put-off or
   /// frozen update leaves it as it was. 0 before the set is built.
   double confirmed_speed(std::size_t i) const { return tracks_[i].confirmed_speed; }
+  /// Whether track i's current set was built outside the WCERT table's grid.
+  bool outside_envelope(std::size_t i) const { return tracks_[i].outside; }
+  /// How many sets were built outside the WCERT table's grid so far.
+  long outside_envelope_builds() const { return outside_builds_; }
   const reach::AvoidSetModel& avoid_set() const { return *avoid_; }
   const SafetyParams& params() const { return params_; }
 
@@ -178,23 +204,27 @@ class SafetyController {
     std::shared_ptr<const reach::GuardedSet> set;
     double set_speed = -1.0;  // the rounded speed the set was built for, m/s
     double confirmed_speed = 0.0;  // see confirmed_speed()
+    bool outside = false;          // see outside_envelope()
   };
-  // The set for a rounded speed, built once per controller: a track whose speed estimate
-  // wanders across a quantum boundary and back reuses what it had (at most kCacheSize sets).
-  std::shared_ptr<const reach::GuardedSet> SetFor(double rounded_speed);
+  // The set for a rounded speed and reaction time, built once per controller: a track whose
+  // speed estimate wanders across a quantum boundary and back reuses what it had (at most
+  // kCacheSize sets).
+  std::shared_ptr<const reach::GuardedSet> SetFor(double rounded_speed, double reaction_time);
   static constexpr std::size_t kCacheSize = 64;
-  // Rebuilds e's set if its rounded relative speed for `own_velocity` changed, unless it is
-  // frozen or the intruder at `range` (m; not finite: not known, build) is too far for either
-  // set (see PutOff).
-  void UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off);
+  // Rebuilds e's set if its rounded relative speed for `own_velocity`, or the reaction time
+  // for it, changed, unless it is frozen or the intruder at `range` (m; not finite: not known,
+  // build) is too far for either set (see PutOff). Returns whether a set was built outside the
+  // table's grid.
+  bool UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off);
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
 
   SafetyParams params_;
   std::shared_ptr<const reach::AvoidSetModel> avoid_;
   std::vector<Entry> tracks_;
-  std::map<double, std::shared_ptr<const reach::GuardedSet>> cache_;
+  std::map<std::pair<double, double>, std::shared_ptr<const reach::GuardedSet>> cache_;
   std::optional<std::uint32_t> frozen_;
+  long outside_builds_ = 0;
 };
 
 }  // namespace heliguard::safety

@@ -36,6 +36,12 @@ struct WcertGrid {
   void Validate() const;
 };
 
+/// What a table gives any point (WcertTable::Bound).
+struct WcertBound {
+  double wcert = 0.0;    ///< s
+  bool outside = false;  ///< v or the air speed was outside the grid: the value is the policy's
+};
+
 /// A table file that cannot be used: names the file and the reason.
 class WcertTableError : public std::invalid_argument {
  public:
@@ -75,6 +81,18 @@ class WcertTable {
   /// node up to the one at or above `airspeed`, a bound on the ownship's air speed (the WCERT is
   /// not monotone in it). Outside the grid: std::out_of_range naming the value and the range.
   double Lookup(double a, double v, double airspeed = 0.0) const;
+  /// The reaction time for any closing speed v and air-speed bound (a inside the grid, else
+  /// std::out_of_range as Lookup): inside the grid, Lookup(). Outside it, the policy flown in
+  /// flight, which never refuses: the point is brought onto the grid's edge, and for each axis
+  /// it was beyond (v, air speed) the edge's value grows by the table's own outward rise there,
+  /// Lookup at the edge less Lookup one step inward (when positive), per step beyond: a linear
+  /// extension of the last step's trend; then by one search step (dt). The shipped table
+  /// levels off in v beyond about 35 m/s (a column never rises by more than one search step
+  /// there, and a search at 175 m/s stays within this bound: CampaignTest), so past v_max
+  /// this is the edge's value plus dt; in air speed the rise is steep, and past s_max the
+  /// extension is a policy without a proof: the envelope protection keeps the air speed
+  /// inside. Not finite v or air speed: max_wcert. `outside` says the point was not in the grid.
+  WcertBound Bound(double a, double v, double airspeed = 0.0) const;
   /// What the table's nodes are the worst of, in words (for its metadata and the programs).
   std::string Case() const;
 

@@ -36,8 +36,9 @@ struct RunOptions {
   void Validate() const;
 };
 
-/// Flies `scenario` with the hybrid controller: its reaction time from its WCERT table when it
-/// names one (ReactionTimeFromTable), else its own. Measures the smallest horizontal
+/// Flies `scenario` with the hybrid controller: each guarded set's reaction time from its WCERT
+/// table when it names one (ApplyWcertTable), else its own; the safety logic's wind bound is
+/// Scenario::wind_bound. Measures the smallest horizontal
 /// separation to any intruder while its motion is known, the first arrival at the waypoint
 /// (Arrived), the activations (a re-target closes one and opens the next) and, per `options`,
 /// the baseline flight time. `observer`, if given, follows the encounter's flight (not the
@@ -61,18 +62,10 @@ EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options
 /// position error), plus 200 m.
 double FarRange(const Scenario& scenario);
 
-/// The reaction time `table` gives `scenario`: at its a_max and worst closing speed and, for a
-/// flight-condition table, at `airspeed` (m/s; the paper's tables, at rest alone, are read at
-/// rest whatever the cruise, as the paper uses them). Throws std::invalid_argument naming the
-/// table if it was computed for the other maneuver (safety.compensate_drag) or does not cover
-/// the point.
-double ReactionTimeFromTable(const safety::WcertTable& table, const Scenario& scenario, double airspeed);
-/// The largest air speed of a scenario's leg: its cruise speed plus the wind's, m/s.
-double LegAirspeed(const Scenario& scenario);
-/// Reads the table `scenario` names (Scenario::wcert_table, not empty), sets its reaction time
-/// from it (ReactionTimeFromTable at LegAirspeed) and clears the name, so that the scenario flies
-/// that reaction time. Returns the table (for a description of where the time came from). Errors
-/// name the table's file.
-safety::WcertTable ApplyWcertTable(Scenario& scenario);
+/// Reads the table `scenario` names (Scenario::wcert_table, not empty) into its safety
+/// parameters (SafetyParams::wcert_table: every guarded set takes its reaction time from it) and
+/// clears the name. Errors name the table's file: one that cannot be read, or that is for
+/// another maneuver, r_min or a_max (SafetyParams::Validate).
+std::shared_ptr<const safety::WcertTable> ApplyWcertTable(Scenario& scenario);
 
 }  // namespace heliguard::sim

@@ -72,6 +72,8 @@ struct ActivationRecord {
   /// The relative state the controller estimated at activation (GPS fix and true velocity of
   /// the ownship, less the track's), m and m/s.
   reach::RelativeState relative;
+  /// The early-reaction time that set was built with (the WCERT table's, or the fixed one), s.
+  double reaction_time = 0.0;
 };
 
 /// A line of the controller's log (activations, returns, dropped tracks).
@@ -127,6 +129,7 @@ struct HybridRun {
   long velocity_flags = 0;    ///< times a track's reported velocity was found at odds with its positions
   bool gps_started = false;  ///< the first fix draws the error from its stationary distribution
   std::vector<std::uint32_t> dropped{};  ///< the track check's scratch
+  std::vector<std::uint32_t> outside{};  ///< the track check's scratch: sets built outside the WCERT grid
   std::vector<std::any> user_data{};     ///< the user's typed slots (AddData), by DataSlot
   /// Where the run's log lines, telemetry and activations go: the observers of the controller
   /// that owns the simulator (HybridController::Clone() points a copy at its own).

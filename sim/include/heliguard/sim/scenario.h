@@ -68,12 +68,16 @@ struct Scenario {
   std::vector<IntruderSpec> intruders;
   std::vector<RecordedIntruderSpec> recorded_intruders;
   TrafficSource traffic;
-  /// Optional WCERT table (its .json file, from wcert_table): the reaction time is then looked
-  /// up at (a_max, worst head-on closing speed = cruise speed + fastest intruder).
+  /// Optional WCERT table (its .json file, from wcert_table): each guarded set then takes its
+  /// reaction time from it when it is built (SafetyParams::wcert_table).
   std::string wcert_table;
+  /// The wind speed the safety logic assumes at most (SafetyParams::wind_bound, which the
+  /// runner sets from this), m/s; empty: the scenario's own wind speed, as a forecast that is right.
+  std::optional<double> wind_bound;
 
-  /// The closing speed the table is looked up at, m/s: cruise speed plus the fastest
-  /// intruder's horizontal speed (for a recorded one, its fastest segment within the run).
+  /// A bound on the closing speed, m/s: cruise speed plus the fastest intruder's horizontal
+  /// speed (for a recorded one, its fastest segment within the run). For the far range of an
+  /// early stop (FarRange), not for the safety logic.
   double WorstClosingSpeed() const;
 
   /// Every intruder: the constant-velocity ones, then the recorded ones.
@@ -108,6 +112,7 @@ struct EncounterResult {
   long reports_rejected = 0;  ///< inconsistent with their track, not used (IntruderTrack)
   long track_restarts = 0;    ///< tracks restarted from two reports that agree with each other
   long velocity_flags = 0;    ///< times a track's reported velocity disagreed with its positions
+  long outside_envelope = 0;  ///< guarded sets built outside the WCERT table's grid (WcertTable::Bound)
   /// Seconds spent in each mode (by name) during the run, the user's modes included.
   std::map<std::string, double> time_in_mode;
   /// The smallest horizontal separation to each intruder, in Scenario::Intruders() order.

@@ -29,7 +29,9 @@ class ScenarioError : public std::invalid_argument {
 ///              max_latency_s is added to the reaction time)
 ///   [safety]   max_acceleration_mps2 = 14.0   min_separation_m = 20.0   wcert_s = 0.1
 ///              max_latency_s = 2.0   inflation_m = 5.0   stale_after_s = 5.0   compensate_drag = false
-///              wcert_table = "wcert_ri_drag.json"   (relative to this file; overrides wcert_s)
+///              wcert_table = "wcert_ri_drag.json"   (relative to this file; each guarded set
+///              then takes its reaction time from it, instead of wcert_s)
+///              wind_bound_mps = 14.1   (the wind the safety logic assumes at most; default: [air]'s)
 ///   [traffic]  file = "recorded.tlog"   (relative to this file)   format = "gdl90" | "mavlink" | "opensky"
 ///              reference_latitude_deg = 48.35   reference_longitude_deg = 11.78   reference_height_m = 450
 ///              (all three or none: the NED origin)   start_time_s = 1.7e9   max_gap_s = 30
