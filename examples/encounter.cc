@@ -79,7 +79,7 @@ std::string LoadTraffic(hsim::Scenario& sc) {
       continue;
     }
     sc.recorded_intruders.push_back({a.callsign.substr(0, 8), a.address,
-                                     std::make_shared<const hd::RecordedTrack>(a.track)});
+                                     std::make_shared<const hd::RecordedTrack>(a.track), a.outliers});
   }
   char line[512];
   std::string text;
@@ -95,10 +95,10 @@ std::string LoadTraffic(hsim::Scenario& sc) {
   std::snprintf(line, sizeof line,
                 "\n  reference %.6f, %.6f, %.1f m (%s); file time %.3f s is t = 0; %ld reports in %zu track(s)"
                 " (left out: ownship %ld, no time %ld, no altitude %ld, duplicates %ld, short tracks %ld;"
-                " reordered %ld)\n",
+                " reordered %ld; outliers %ld, heard but not flown)\n",
                 reference->latitude_deg, reference->longitude_deg, reference->height_m, reference_source.c_str(),
                 set.start_time, set.used, set.aircraft.size(), set.ownship, set.no_time, set.no_altitude,
-                set.duplicates, set.short_tracks, set.reordered);
+                set.duplicates, set.short_tracks, set.reordered, set.outliers);
   text += line;
   for (const ht::AircraftTrack& a : set.aircraft) {
     std::snprintf(line, sizeof line, "    %06X%s %-8s t = %.1f .. %.1f s, %zu reports\n", a.address,

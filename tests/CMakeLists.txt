@@ -49,7 +49,7 @@ heliguard_test(safety_controller_test LIBS heliguard::sim)
 heliguard_test(safety_track_test LIBS heliguard::safety)
 heliguard_test(safety_avoid_set_model_test LIBS heliguard::sim)
 heliguard_test(sim_clone_test LIBS heliguard::sim)
-heliguard_test(sim_runner_test LIBS heliguard::sim)
+heliguard_test(sim_runner_test LIBS heliguard::sim heliguard::traffic)
 target_compile_definitions(sim_runner_test PRIVATE
   HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json")
 heliguard_test(sim_scenario_file_test LIBS heliguard::sim)

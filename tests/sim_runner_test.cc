@@ -2,6 +2,7 @@
 // maneuver refused, points outside it flown and counted), its options are checked, and the
 // recorded and sampled modes agree.
 #include <heliguard/sim/encounter_runner.h>
+#include <heliguard/traffic/traffic_log.h>
 
 #include <gtest/gtest.h>
 
@@ -65,6 +66,48 @@ TEST(RunnerTest, AirSpeedsBeyondTheTableFlyAndAreCounted) {
   const EncounterResult r = RunEncounter(s, options);
   EXPECT_GT(r.outside_envelope, 0);
   EXPECT_FALSE(r.activations.empty());
+}
+
+// Recorded traffic with outliers: Fig. 6's helicopter written as 1 Hz reports with two of them
+// 1 km off, replayed as the encounter program does (BuildTracks, then the link). The run flies
+// with the table, the glitches are set apart from the motion, heard, rejected by the track's
+// gate and counted, and the separation holds.
+TEST(RunnerTest, RecordedTrafficWithGlitchesFliesAndRejectsThem) {
+  const traffic::LocalNed frame({48.3537, 11.7861, 450.0});
+  const Eigen::Vector3d start(550.0, 550.0, -100.0), velocity(-70.0 / std::sqrt(2.0), -70.0 / std::sqrt(2.0), 0.0);
+  std::vector<traffic::TrafficRecord> records;
+  for (int k = 0; k <= 30; ++k) {
+    Eigen::Vector3d p = start + k * velocity;
+    if (k == 3 || k == 6) p.x() += 1000.0;
+    const traffic::Geodetic g = frame.ToGeodetic(p);
+    traffic::TrafficRecord r;
+    r.time_s = 1000.0 + k;
+    r.address = 0xA00001;
+    r.callsign = "HELI1";
+    r.latitude_deg = g.latitude_deg;
+    r.longitude_deg = g.longitude_deg;
+    r.altitude_m = g.height_m;
+    records.push_back(r);
+  }
+  const traffic::TrackSet set = traffic::BuildTracks(records, frame);
+  ASSERT_EQ(set.aircraft.size(), 1u);
+  EXPECT_EQ(set.outliers, 2);
+  Scenario s = Fig6Scenario();
+  s.hybrid.safety.compensate_drag = true;
+  s.wcert_table = HELIGUARD_WCERT_TABLE;
+  s.wind_ned = {-5.0, -5.0, 0.0};
+  s.duration = 25.0;
+  s.intruders.clear();
+  const traffic::AircraftTrack& a = set.aircraft[0];
+  s.recorded_intruders.push_back({a.callsign, a.address, std::make_shared<const dynamics::RecordedTrack>(a.track), a.outliers});
+  RunOptions options;
+  options.baseline = Baseline::kNone;
+  const EncounterResult r = RunEncounter(s, options);
+  EXPECT_EQ(r.reports_rejected, 2);
+  EXPECT_EQ(r.track_restarts, 0);
+  ASSERT_FALSE(r.activations.empty());
+  EXPECT_FALSE(r.separation_violated);
+  EXPECT_GT(r.min_separation, 2.0 * s.hybrid.safety.min_separation);
 }
 
 TEST(RunnerTest, OptionsAreChecked) {

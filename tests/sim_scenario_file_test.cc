@@ -173,10 +173,15 @@ void ExpectSame(const std::string& what, const IntruderSpec& actual, const Intru
 
 void ExpectSame(const std::string& what, const RecordedIntruderSpec& actual, const RecordedIntruderSpec& expected,
                 double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(callsign);
   HELIGUARD_EXPECT_SAME_FIELD(address);
   EXPECT_EQ(actual.track.get(), expected.track.get()) << what << ".track";  // shared, so the same track
+  ASSERT_EQ(actual.outliers.size(), expected.outliers.size()) << what << ".outliers";
+  for (std::size_t i = 0; i < actual.outliers.size(); ++i) {
+    EXPECT_EQ(actual.outliers[i].t, expected.outliers[i].t) << what << ".outliers[" << i << "]";
+    EXPECT_EQ(actual.outliers[i].position_ned, expected.outliers[i].position_ned) << what << ".outliers[" << i << "]";
+  }
 }
 
 // After the element overloads, which it must see (they are not found by argument lookup here).

@@ -186,6 +186,41 @@ TEST(TrafficLogTest, TracksAreSortedDeduplicatedAndCounted) {
   EXPECT_THROW(BuildTracks(records, LocalNed(kReference), {0.0, std::nullopt}), std::invalid_argument);
 }
 
+// Glitches (a report 1 km off, the first one included) are set apart from the aircraft's
+// motion and kept as its outliers; a jump that lasts (the next report agrees with it) is motion.
+TEST(TrafficLogTest, OutliersAreSetApartFromTheMotion) {
+  const LocalNed frame(kReference);
+  std::vector<TrafficRecord> records;
+  for (int k = 0; k <= 10; ++k) {
+    double north = 10.0 * k + (k >= 7 ? 1500.0 : 0.0);  // 10 m/s, and a lasting 1.5 km jump at t = 7 s
+    if (k == 0 || k == 4) north += 1000.0;              // glitches
+    const Geodetic g = frame.ToGeodetic({north, 0.0, -100.0});
+    TrafficRecord r;
+    r.time_s = k;
+    r.address = 9;
+    r.latitude_deg = g.latitude_deg;
+    r.longitude_deg = g.longitude_deg;
+    r.altitude_m = g.height_m;
+    records.push_back(r);
+  }
+  const TrackSet set = BuildTracks(records, frame);
+  ASSERT_EQ(set.aircraft.size(), 1u);
+  const AircraftTrack& a = set.aircraft[0];
+  ASSERT_EQ(a.outliers.size(), 2u);
+  EXPECT_EQ(a.outliers[0].t, 0.0);
+  EXPECT_EQ(a.outliers[1].t, 4.0);
+  EXPECT_NEAR(a.outliers[1].position_ned.x(), 1040.0, 1e-6);
+  EXPECT_EQ(set.outliers, 2);
+  EXPECT_EQ(set.used, 9);
+  ASSERT_EQ(a.track.samples().size(), 9u);
+  EXPECT_EQ(a.track.start_time(), 1.0);
+  EXPECT_NEAR(a.track.StateAt(4.0).position_ned.x(), 40.0, 1e-6);  // interpolated across the glitch
+  EXPECT_NEAR(a.track.StateAt(7.0).position_ned.x(), 1570.0, 1e-6);  // the lasting jump stays
+  TrackOptions bad;
+  bad.max_speed = 0.0;
+  EXPECT_THROW(BuildTracks(records, frame, bad), std::invalid_argument);
+}
+
 TEST(TrafficLogTest, ASilenceLongerThanMaxGapBreaksTheTrack) {
   const LocalNed frame(kReference);
   std::vector<TrafficRecord> records;

@@ -40,6 +40,23 @@ long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& 
     dynamics::AdsbLink adsb(link, {truth[i].address, truth[i].callsign});
     reports.clear();
     adsb.Poll(scenario.duration, *truth[i].motion, reports);
+    for (const dynamics::TrackSample& o : truth[i].outliers) {
+      if (o.t < 0.0 || o.t + link.latency > scenario.duration) continue;
+      // The glitched report takes the place of the one the link gives at that time, if any.
+      auto same = std::find_if(reports.begin(), reports.end(), [&o](const dynamics::AdsbReport& r) {
+        return std::abs(r.time_of_applicability - o.t) < 1e-9;
+      });
+      if (same == reports.end()) {
+        dynamics::AdsbReport r;
+        r.address = truth[i].address;
+        truth[i].callsign.copy(r.callsign.data(), std::min<std::size_t>(truth[i].callsign.size(), 8));
+        r.time_of_applicability = o.t;
+        r.time_of_receipt = o.t + link.latency;
+        if (truth[i].motion->Covers(o.t)) r.velocity_ned = truth[i].motion->StateAt(o.t).velocity_ned;
+        same = reports.insert(reports.end(), r);
+      }
+      same->position_ned = o.position_ned;
+    }
     for (const dynamics::AdsbReport& r : reports) controller.Deliver(r);
     delivered += static_cast<long>(reports.size());
   }
@@ -131,7 +148,7 @@ std::vector<IntruderTruth> Scenario::Intruders() const {
   for (const IntruderSpec& i : intruders) {
     all.push_back({i.address, i.callsign, std::make_shared<dynamics::ConstantVelocityIntruder>(i.position_ned, i.velocity_ned)});
   }
-  for (const RecordedIntruderSpec& r : recorded_intruders) all.push_back({r.address, r.callsign, r.track});
+  for (const RecordedIntruderSpec& r : recorded_intruders) all.push_back({r.address, r.callsign, r.track, r.outliers});
   return all;
 }
 

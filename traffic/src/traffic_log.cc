@@ -107,8 +107,37 @@ std::optional<Geodetic> FirstPosition(const std::vector<TrafficRecord>& records)
   return Geodetic{first->latitude_deg, first->longitude_deg, *first->altitude_m};
 }
 
+namespace {
+
+// Moves the outliers of a time-ordered track out of `samples` (see TrackOptions::max_speed):
+// a sample too far from the last one kept, while the sample after it is not.
+std::vector<dynamics::TrackSample> SetOutliersApart(std::vector<dynamics::TrackSample>& samples, double max_speed) {
+  auto too_far = [max_speed](const dynamics::TrackSample& a, const dynamics::TrackSample& b) {
+    return (b.position_ned - a.position_ned).norm() > max_speed * (b.t - a.t);
+  };
+  std::vector<dynamics::TrackSample> kept, outliers;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const bool next_agrees = k + 1 < samples.size() && !kept.empty() && !too_far(kept.back(), samples[k + 1]);
+    if (!kept.empty() && too_far(kept.back(), samples[k]) && next_agrees) {
+      outliers.push_back(samples[k]);
+    } else {
+      kept.push_back(samples[k]);
+    }
+  }
+  // The first report has no predecessor: it is an outlier when the next two agree without it.
+  if (kept.size() >= 3 && too_far(kept[0], kept[1]) && !too_far(kept[1], kept[2])) {
+    outliers.insert(outliers.begin(), kept.front());
+    kept.erase(kept.begin());
+  }
+  samples = std::move(kept);
+  return outliers;
+}
+
+}  // namespace
+
 TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& frame, const TrackOptions& options) {
   if (!(options.max_gap > 0.0)) throw std::invalid_argument("TrackOptions.max_gap must be > 0 s");
+  if (!(options.max_speed > 0.0)) throw std::invalid_argument("TrackOptions.max_speed must be > 0 m/s");
   if (options.start_time && !std::isfinite(*options.start_time)) {
     throw std::invalid_argument("TrackOptions.start_time must be finite");
   }
@@ -147,12 +176,15 @@ TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& 
       samples.push_back({t, frame.ToNed({r->latitude_deg, r->longitude_deg, *r->altitude_m})});
       if (!r->callsign.empty()) callsign = r->callsign;
     }
+    std::vector<dynamics::TrackSample> outliers = SetOutliersApart(samples, options.max_speed);
     if (samples.size() < 2) {
       ++set.short_tracks;
       continue;
     }
     set.used += static_cast<long>(samples.size());
-    set.aircraft.push_back({key.second, key.first, callsign, dynamics::RecordedTrack(std::move(samples), options.max_gap)});
+    set.outliers += static_cast<long>(outliers.size());
+    set.aircraft.push_back({key.second, key.first, callsign, dynamics::RecordedTrack(std::move(samples), options.max_gap),
+                            std::move(outliers)});
   }
   return set;
 }

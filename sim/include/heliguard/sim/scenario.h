@@ -33,6 +33,9 @@ struct RecordedIntruderSpec {
   std::string callsign;
   std::uint32_t address = 0;
   std::shared_ptr<const dynamics::RecordedTrack> track;
+  /// Reports recorded off the aircraft's motion (traffic::AircraftTrack::outliers): heard by
+  /// the ownship at their time, with their recorded position (DeliverReports), but not flown.
+  std::vector<dynamics::TrackSample> outliers{};
 };
 
 /// Recorded traffic a scenario names; the scenario itself does not read it (the encounter
@@ -51,6 +54,7 @@ struct IntruderTruth {
   std::uint32_t address = 0;
   std::string callsign;
   std::shared_ptr<const dynamics::Intruder> motion;
+  std::vector<dynamics::TrackSample> outliers{};  ///< RecordedIntruderSpec::outliers
 };
 
 /// A whole encounter, SI units. Fig6Scenario() gives the paper's Fig. 6.
@@ -129,8 +133,10 @@ struct EncounterResult {
 dynamics::QuadrotorState StartState(const Scenario& scenario);
 
 /// Hears every intruder of `truth` through the scenario's ADS-B link (independent noise per
-/// aircraft) for the whole run and delivers the reports to `controller` (after Start()).
-/// Returns how many were delivered.
+/// aircraft) for the whole run and delivers the reports to `controller` (after Start()). Each
+/// recorded outlier within the run is heard at its time: the link's report of that time gets
+/// its recorded position, or, when the link gives none then, one more report is heard (the
+/// aircraft's velocity then, the link's latency). Returns how many were delivered.
 long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& truth, HybridController& controller);
 
 /// Whether the quadrotor is arrived: within `radius` m of `waypoint` and slower than `speed` m/s.

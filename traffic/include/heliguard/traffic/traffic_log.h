@@ -64,6 +64,12 @@ struct TrackOptions {
   double max_gap = 30.0;
   /// The file time (TrafficRecord::time_s) that becomes t = 0; empty: the earliest report.
   std::optional<double> start_time;
+  /// m/s, > 0: a report whose position is farther from the aircraft's last kept one than this
+  /// speed covers, while the next report is not, is an outlier (a glitch: a corrupted or
+  /// misdecoded position), not the aircraft's motion. 250 m/s is above any low-altitude
+  /// traffic (helicopters to 85 m/s, light aircraft to 80) and far below what a 1 km jump in a
+  /// second implies. A lasting jump (the next report agreeing with the new place) is kept.
+  double max_speed = 250.0;
 };
 
 /// One aircraft of a file.
@@ -71,7 +77,10 @@ struct AircraftTrack {
   std::uint32_t address = 0;
   bool self_assigned = false;  ///< see TrafficRecord::self_assigned
   std::string callsign;  ///< the last non-empty one reported
-  dynamics::RecordedTrack track;
+  dynamics::RecordedTrack track;  ///< the aircraft's motion, without the outliers
+  /// The reports found to be outliers (TrackOptions::max_speed), in time order: heard, but
+  /// not where the aircraft was. A replay delivers them as they were recorded.
+  std::vector<dynamics::TrackSample> outliers;
 };
 
 /// The aircraft of a file, with what was left out and why.
@@ -85,11 +94,12 @@ struct TrackSet {
   long duplicates = 0;      ///< a second report of an aircraft at the same time: the first is kept
   long reordered = 0;       ///< reports older than one already seen for the aircraft (sorted in, kept)
   long short_tracks = 0;    ///< aircraft with fewer than two usable reports (left out)
+  long outliers = 0;        ///< reports out of their aircraft's motion (AircraftTrack::outliers)
 };
 
 /// Groups `records` by address (an ICAO address apart from the same bits self-assigned), sorts
-/// each aircraft's reports by time (so out-of-order reports
-/// are used in their place), drops duplicates, and converts positions to `frame`. Throws
+/// each aircraft's reports by time (so out-of-order reports are used in their place), drops
+/// duplicates, converts positions to `frame` and sets the outliers apart. Throws
 /// std::invalid_argument for options out of range.
 TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& frame,
                      const TrackOptions& options = {});
