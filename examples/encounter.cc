@@ -113,6 +113,14 @@ std::string LoadTraffic(hsim::Scenario& sc) {
   return text;
 }
 
+// A flight time as text: "12.3 s", or "no arrival" for a negative one.
+std::string Seconds(double t) {
+  if (t < 0.0) return "no arrival";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f s", t);
+  return text;
+}
+
 int Run(const ex::CommandLine& cli) {
   hsim::Scenario sc = cli.String("scenario").empty() ? hsim::Fig6Scenario() : hsim::LoadScenario(cli.String("scenario"));
   if (!cli.String("traffic").empty()) {
@@ -198,7 +206,17 @@ int Run(const ex::CommandLine& cli) {
   ex::EncounterWriter writer(out, sc);
   std::unique_ptr<hsim::HybridController> hc;
   const hsim::EncounterResult r = hsim::RunEncounter(sc, {}, &writer, &hc);
-  writer.Finish(r, *hc);
+  const double cruise = sc.hybrid.control.position.cruise_speed, flown = hc->params().control.position.cruise_speed;
+  std::optional<double> uncapped;
+  if (flown < cruise) {
+    // What the cap costs: the same delivery alone, uncapped.
+    hsim::Scenario alone = sc;
+    alone.intruders.clear();
+    alone.recorded_intruders.clear();
+    alone.hybrid.safety.envelope_protection = false;
+    uncapped = hsim::RunEncounter(alone, {.baseline = hsim::Baseline::kNone}).flight_time;
+  }
+  writer.Finish(r, *hc, uncapped);
 
   std::printf("heliguard encounter: %s\n", sc.name.c_str());
   std::printf("  WCERT from %s\n", wcert_source.c_str());
@@ -225,6 +243,13 @@ int Run(const ex::CommandLine& cli) {
     std::printf("  %ld report(s) rejected as inconsistent with their track, %ld track restart(s), %ld velocity "
                 "flag(s) (see log.txt)\n", r.reports_rejected, r.track_restarts, r.velocity_flags);
   }
+  if (uncapped) {
+    const hs::SafetyParams& flown_safety = hc->params().safety;
+    std::printf("  envelope protection: cruise %.1f m/s (capped from %.1f) keeps cruise plus %.1f m/s of wind within "
+                "the table's %.1f m/s of air speed; alone, the delivery takes %s, %s uncapped\n",
+                flown, cruise, flown_safety.wind_bound, flown_safety.wcert_table->grid.s_max,
+                Seconds(r.baseline_flight_time).c_str(), Seconds(*uncapped).c_str());
+  }
   if (r.outside_envelope > 0) {
     std::printf("  %ld guarded set(s) built outside the WCERT table's grid, by the out-of-grid policy (see log.txt)\n",
                 r.outside_envelope);
@@ -242,14 +267,8 @@ int Run(const ex::CommandLine& cli) {
   } else {
     std::printf("  no intruder was in the air during the %.0f s flown\n", sc.duration);
   }
-  auto arrival = [](double t) {
-    char text[32];
-    if (t < 0.0) return std::string("no arrival");
-    std::snprintf(text, sizeof text, "%.1f s", t);
-    return std::string(text);
-  };
-  std::printf("  flight time %s, %s without the helicopter\n", arrival(r.flight_time).c_str(),
-              arrival(r.baseline_flight_time).c_str());
+  std::printf("  flight time %s, %s without the helicopter\n", Seconds(r.flight_time).c_str(),
+              Seconds(r.baseline_flight_time).c_str());
   if (r.separation_violated && sc.wcert_table.empty()) {
     std::printf("  note: a WCERT of %.2f s is too short for this 6-DOF model in this encounter: give a larger\n"
                 "        --wcert, or --wcert-table with a table for this vehicle (docs/encounters.md).\n",

@@ -68,6 +68,45 @@ TEST(RunnerTest, AirSpeedsBeyondTheTableFlyAndAreCounted) {
   EXPECT_FALSE(r.activations.empty());
 }
 
+// In the paper's wind (14.1 m/s) the cruise plus the wind (42.4 m/s) would leave the table's
+// 38.5 m/s of air speed; with the envelope protection the cruise is capped at 38.5 - 14.1 - 1
+// m/s, the run keeps its separation, and every set built before the maneuver is in the grid.
+TEST(RunnerTest, TheEnvelopeProtectionCapsTheCruiseInThePapersWind) {
+  Scenario s = Fig6Scenario();
+  s.hybrid.safety.compensate_drag = true;
+  s.hybrid.safety.envelope_protection = true;
+  s.wcert_table = HELIGUARD_WCERT_TABLE;
+  RunOptions options;
+  options.baseline = Baseline::kNone;
+  std::unique_ptr<HybridController> hc;
+  const EncounterResult r = RunEncounter(s, options, nullptr, &hc);
+  const double wind = std::sqrt(200.0);
+  EXPECT_NEAR(hc->params().control.position.cruise_speed, 38.5 - wind - 1.0, 1e-12);
+  EXPECT_EQ(s.hybrid.control.position.cruise_speed, 28.3);
+  ASSERT_FALSE(r.activations.empty());
+  EXPECT_FALSE(r.separation_violated);
+  // The activation's set was built within the grid: its reaction time is the table's.
+  const ActivationRecord& a = hc->activations().front();
+  const safety::WcertTable table = safety::WcertTable::Read(HELIGUARD_WCERT_TABLE);
+  EXPECT_LE(a.reaction_time, table.Lookup(s.hybrid.safety.max_acceleration, a.set_speed, 38.5));
+
+  // The cap is the table's to give: none without protection, or for a table at rest alone;
+  // a wind that alone leaves the envelope leaves the slowest cruise.
+  safety::SafetyParams p = hc->params().safety;
+  EXPECT_NEAR(p.CruiseCap(), 38.5 - wind - 1.0, 1e-12);
+  p.wind_bound = 40.0;
+  EXPECT_EQ(p.CruiseCap(), safety::SafetyParams::kSlowestCruise);
+  p.envelope_protection = false;
+  EXPECT_EQ(p.CruiseCap(), INFINITY);
+  p.envelope_protection = true;
+  auto at_rest = std::make_shared<safety::WcertTable>(*p.wcert_table);
+  at_rest->grid.s_max = 0.0;
+  p.wcert_table = at_rest;
+  EXPECT_EQ(p.CruiseCap(), INFINITY);
+  p.wcert_table.reset();
+  EXPECT_EQ(p.CruiseCap(), INFINITY);
+}
+
 // Recorded traffic with outliers: Fig. 6's helicopter written as 1 Hz reports with two of them
 // 1 km off, replayed as the encounter program does (BuildTracks, then the link). The run flies
 // with the table, the glitches are set apart from the motion, heard, rejected by the track's

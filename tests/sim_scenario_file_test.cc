@@ -123,12 +123,14 @@ void ExpectSame(const std::string& what, const safety::TrackParams& actual, cons
 }
 
 void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(max_acceleration);
   HELIGUARD_EXPECT_SAME_FIELD(min_separation);
   HELIGUARD_EXPECT_SAME_FIELD(reaction_time);
   EXPECT_EQ(actual.wcert_table, expected.wcert_table) << what << ".wcert_table (the runner sets it, from Scenario::wcert_table)";
   HELIGUARD_EXPECT_SAME_FIELD(wind_bound);
+  HELIGUARD_EXPECT_SAME_FIELD(envelope_protection);
+  HELIGUARD_EXPECT_SAME_FIELD(envelope_margin);
   HELIGUARD_EXPECT_SAME_FIELD(max_latency);
   HELIGUARD_EXPECT_SAME_FIELD(inflation);
   HELIGUARD_EXPECT_SAME_FIELD(speed_quantum);
@@ -278,6 +280,8 @@ stale_after_s = 9.25
 innovation_gate = 50.5
 compensate_drag = true
 wind_bound_mps = 9.375
+envelope_protection = true
+envelope_margin_mps = 2.25
 wcert_table = "tables/wcert.json"
 
 [traffic]
@@ -328,6 +332,8 @@ velocity_ned_mps = [-18.5, 22.25, -0.5]
   expected.hybrid.safety.track.innovation_gate = 50.5;
   expected.hybrid.safety.compensate_drag = true;
   expected.wind_bound = 9.375;
+  expected.hybrid.safety.envelope_protection = true;
+  expected.hybrid.safety.envelope_margin = 2.25;
   expected.wcert_table = "tables/wcert.json";  // relative to test.toml's (empty) directory
   expected.traffic.file = "recordings/heli.tlog";
   expected.traffic.format = "opensky";

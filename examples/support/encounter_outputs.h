@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -106,7 +107,10 @@ class EncounterWriter : public sim::RunObserver {
   }
 
   /// The event log, summary.json and the plots; publishes every file.
-  void Finish(const sim::EncounterResult& r, const sim::HybridController& hc);
+  /// `uncapped_flight_time`: the mission flown alone without the envelope's cruise cap, s (the
+  /// cap's cost), when the cruise was capped.
+  void Finish(const sim::EncounterResult& r, const sim::HybridController& hc,
+              std::optional<double> uncapped_flight_time = std::nullopt);
 
  private:
   OutputDir& out_;
@@ -122,7 +126,8 @@ class EncounterWriter : public sim::RunObserver {
   std::size_t activations_ = 0;  // activations seen
 };
 
-inline void EncounterWriter::Finish(const sim::EncounterResult& r, const sim::HybridController& hc) {
+inline void EncounterWriter::Finish(const sim::EncounterResult& r, const sim::HybridController& hc,
+                                    std::optional<double> uncapped_flight_time) {
   namespace ex = heliguard::examples;
   constexpr double kDeg = 180.0 / std::numbers::pi;
   OutputDir& out = out_;
@@ -159,6 +164,10 @@ inline void EncounterWriter::Finish(const sim::EncounterResult& r, const sim::Hy
       {"time_in_mode_s", r.time_in_mode},
       {"flight_time_s", r.flight_time},
       {"baseline_flight_time_s", r.baseline_flight_time},
+      {"cruise_speed_mps", hc.params().control.position.cruise_speed},
+      {"cruise_capped", hc.params().control.position.cruise_speed < sc.hybrid.control.position.cruise_speed},
+      {"uncapped_baseline_flight_time_s",
+       uncapped_flight_time ? nlohmann::ordered_json(*uncapped_flight_time) : nlohmann::ordered_json(nullptr)},
       {"separation_violated", r.separation_violated},
       {"r_min_m", sc.hybrid.safety.min_separation},
       {"wcert_table", sc.wcert_table.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(sc.wcert_table)},

@@ -27,6 +27,8 @@ void SafetyParams::Validate() const {
   Require(std::isfinite(inflation) && inflation >= 0.0, "inflation", inflation, "finite and >= 0 m");
   Require(std::isfinite(speed_quantum) && speed_quantum > 0.0, "speed_quantum", speed_quantum, "finite and > 0 m/s");
   Require(std::isfinite(wind_bound) && wind_bound >= 0.0, "wind_bound", wind_bound, "finite and >= 0 m/s");
+  Require(std::isfinite(envelope_margin) && envelope_margin >= 0.0, "envelope_margin", envelope_margin,
+          "finite and >= 0 m/s");
   track.Validate();
   if (wcert_table) {
     const WcertTable& t = *wcert_table;
@@ -57,6 +59,11 @@ WcertBound SafetyParams::ReactionTimeFor(double v, double airspeed) const {
   WcertBound b = wcert_table->Bound(max_acceleration, v, wcert_table->grid.s_max > 0.0 ? airspeed : 0.0);
   b.wcert += AddedLatency();
   return b;
+}
+
+double SafetyParams::CruiseCap() const {
+  if (!envelope_protection || !wcert_table || wcert_table->grid.s_max <= 0.0) return INFINITY;
+  return std::max(wcert_table->grid.s_max - wind_bound - envelope_margin, kSlowestCruise);
 }
 
 SafetyController::SafetyController(const SafetyParams& params)

@@ -74,6 +74,16 @@ void LogOutsideEnvelope(const HybridRun& run, double t, std::uint32_t address, c
        set.reaction_time());
 }
 
+// The parameters checked, with the cruise capped by the envelope protection
+// (SafetyParams::CruiseCap).
+HybridParams Protected(const HybridParams& p) {
+  p.Validate();
+  HybridParams capped = p;
+  double& cruise = capped.control.position.cruise_speed;
+  cruise = std::min(cruise, p.safety.CruiseCap());
+  return capped;
+}
+
 }  // namespace
 
 void HybridParams::Validate() const {
@@ -95,7 +105,7 @@ void HybridParams::Validate() const {
 // HybridController, whose clones share it) and finds the run in the discrete state.
 struct HybridController::System {
   System(const HybridParams& p, const Eigen::Vector3d& waypoint_ned, std::shared_ptr<const dynamics::WindModel> w)
-      : params((p.Validate(), p)),
+      : params(Protected(p)),
         waypoint(waypoint_ned),
         wind(std::move(w)),
         plant(p.quad),

@@ -161,6 +161,8 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   r.Bool("safety", "compensate_drag", s.hybrid.safety.compensate_drag);
   double wind_bound = std::numeric_limits<double>::quiet_NaN();
   r.Number("safety", "wind_bound_mps", wind_bound, 0.0, 1e3);
+  r.Bool("safety", "envelope_protection", s.hybrid.safety.envelope_protection);
+  r.Number("safety", "envelope_margin_mps", s.hybrid.safety.envelope_margin, 0.0, 100.0);
   if (std::isfinite(wind_bound)) s.wind_bound = wind_bound;
   r.String("safety", "wcert_table", s.wcert_table);
   if (!s.wcert_table.empty() && std::filesystem::path(s.wcert_table).is_relative()) {

@@ -35,6 +35,11 @@ struct SafetyParams {
   /// What the wind can add to the ownship's ground speed to give its air speed, m/s, >= 0: the
   /// wind the mission is flown in (forecast or measured), as a bound on its speed.
   double wind_bound = 0.0;
+  /// Envelope protection: the mission's cruise is capped at CruiseCap(), so that cruise plus
+  /// the wind bound stays within the table's air speeds, where the WCERT is bounded (it grows
+  /// fast beyond: the shipped table's 2.3 s at its top 38.5 m/s, for a_max 14 m/s^2).
+  bool envelope_protection = false;
+  double envelope_margin = 1.0;  ///< m/s the cap keeps below the table's top air speed, >= 0
   double max_latency = 2.0;        ///< worst ADS-B latency, s, >= 0 (added under kAddToReactionTime)
   double inflation = 5.0;          ///< position-uncertainty radius, m, >= 0
   /// Guarded sets are built for the relative speed rounded up to this step (m/s, > 0) and kept
@@ -63,6 +68,12 @@ struct SafetyParams {
   /// `airspeed` (m/s): the table's (WcertTable::Bound) plus the latency added, or
   /// EffectiveReactionTime() without a table. `outside`: the table's grid did not hold the point.
   WcertBound ReactionTimeFor(double v, double airspeed) const;
+  /// The cruise speed the envelope allows, m/s: the table's top air speed less wind_bound and
+  /// envelope_margin, but at least kSlowestCruise (a wind that alone leaves the envelope is not
+  /// cured by hovering: those sets are built outside the grid and counted). Infinite without
+  /// envelope_protection, a table, or a table with air speeds.
+  double CruiseCap() const;
+  static constexpr double kSlowestCruise = 1.0;  ///< m/s
 };
 
 /// The avoid set `params` fly: params.avoid_set, or the closed form for their a_max and r_min.

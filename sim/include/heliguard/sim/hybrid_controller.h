@@ -266,6 +266,8 @@ class HybridController {
   const HybridRun& run() const { return Run(simulator().state().discrete); }
   const safety::SafetyController& safety() const { return run().safety; }
   const std::vector<ActivationRecord>& activations() const { return run().activations; }
+  /// The parameters flown: those given, with the cruise capped when the envelope protection is
+  /// on (safety::SafetyParams::CruiseCap).
   const HybridParams& params() const;
   dynamics::QuadrotorState state() const { return simulator().state().x; }
   /// The ICAO address of the intruder the maneuver avoids; empty outside a maneuver (or when a

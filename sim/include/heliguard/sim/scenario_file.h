@@ -32,6 +32,8 @@ class ScenarioError : public std::invalid_argument {
 ///              wcert_table = "wcert_ri_drag.json"   (relative to this file; each guarded set
 ///              then takes its reaction time from it, instead of wcert_s)
 ///              wind_bound_mps = 14.1   (the wind the safety logic assumes at most; default: [air]'s)
+///              envelope_protection = false   envelope_margin_mps = 1.0   (the cruise capped so
+///              that cruise plus wind stays within the table's air speeds)
 ///   [traffic]  file = "recorded.tlog"   (relative to this file)   format = "gdl90" | "mavlink" | "opensky"
 ///              reference_latitude_deg = 48.35   reference_longitude_deg = 11.78   reference_height_m = 450
 ///              (all three or none: the NED origin)   start_time_s = 1.7e9   max_gap_s = 30
