@@ -79,7 +79,8 @@ std::string LoadTraffic(hsim::Scenario& sc) {
       continue;
     }
     sc.recorded_intruders.push_back({a.callsign.substr(0, 8), a.address,
-                                     std::make_shared<const hd::RecordedTrack>(a.track), a.outliers});
+                                     std::make_shared<const hd::RecordedTrack>(a.track), a.pressure_altitude,
+                                     a.outliers});
   }
   char line[512];
   std::string text;

@@ -160,6 +160,63 @@ TEST(SafetyControllerTest, ATableThatDoesNotFitIsRefused) {
   EXPECT_THROW(p.Validate(), std::invalid_argument);
 }
 
+// The vertical screening: an intruder far above or below, level, is no threat (no margin, no
+// decision); one near the ownship's heights, or whose vertical rate can bring it there within
+// the horizon, is. A barometric altitude widens the threshold unless the ownship's barometer
+// relates the two references.
+TEST(SafetyControllerTest, TheVerticalScreeningKeepsOnlyWhatCanComeNear) {
+  SafetyParams p;
+  p.vertical.enabled = true;
+  const Eigen::Vector2d own_v(20.0, 0.0);
+  const PutOff near{Eigen::Vector2d::Zero(), 0.5, 0.0};  // the ownship at the origin
+  // 200 m north, closing at 70 m/s (near enough for its set to be built): the horizon is
+  // 200 / 70 + 10 = 12.9 s.
+  auto screened = [&](double above, double climb, bool pressure, std::optional<double> offset = std::nullopt) {
+    SafetyController s(p);
+    s.SetOwnVertical({-100.0, -100.0, 0.0, offset});
+    dynamics::AdsbReport r = Report(0.0, {200.0, 0.0}, {-50.0, 0.0});
+    r.position_ned.z() = -100.0 - above;
+    r.velocity_ned.z() = -climb;
+    r.pressure_altitude = pressure;
+    s.OnReport(r, own_v, near);
+    const bool threat = s.threat(0);
+    // The margin and the decision follow the flag.
+    EXPECT_EQ(s.Margin(0.0, Eigen::Vector2d::Zero(), own_v) < 1e8, threat);
+    EXPECT_EQ(s.Decide(0.0, Eigen::Vector2d::Zero(), own_v).intruder.has_value(), threat);
+    return threat;
+  };
+  const double horizon = 200.0 / 70.0 + 10.0;
+  EXPECT_TRUE(screened(10.0, 0.0, false));
+  EXPECT_TRUE(screened(-70.0, 0.0, false));
+  EXPECT_FALSE(screened(1000.0, 0.0, false));
+  // Level, just beyond the threshold plus what 500 ft/min can close within the horizon.
+  const double reach = 76.2 + 2.54 * horizon;
+  EXPECT_FALSE(screened(reach + 1.0, 0.0, false));
+  EXPECT_TRUE(screened(reach - 1.0, 0.0, false));
+  // 300 m above, descending at 15 m/s (or 300 m below climbing at 15 m/s): it can be there.
+  EXPECT_FALSE(screened(300.0, 0.0, false));
+  EXPECT_TRUE(screened(300.0, -15.0, false));
+  EXPECT_TRUE(screened(-300.0, 15.0, false));
+  EXPECT_FALSE(screened(-300.0, -15.0, false));  // climbing away
+  // Barometric: 300 m more of threshold without the ownship's barometer, none with it.
+  EXPECT_TRUE(screened(300.0, 0.0, true));
+  EXPECT_FALSE(screened(300.0, 0.0, true, 0.0));
+  EXPECT_TRUE(screened(300.0, 0.0, true, -250.0));  // the barometer reads 250 m high: the intruder is lower
+  EXPECT_FALSE(screened(800.0, 0.0, true));
+
+  // Off, or without the ownship's heights: every intruder is a threat.
+  SafetyController unknown(p);
+  dynamics::AdsbReport high = Report(0.0, {600.0, 0.0}, {-50.0, 0.0});
+  high.position_ned.z() = -2000.0;
+  unknown.OnReport(high, own_v, near);
+  EXPECT_TRUE(unknown.threat(0));
+  p.vertical.enabled = false;
+  SafetyController off(p);
+  off.SetOwnVertical({-100.0, -100.0, 0.0, std::nullopt});
+  off.OnReport(high, own_v, near);
+  EXPECT_TRUE(off.threat(0));
+}
+
 // While frozen (a maneuver avoids it), the set stays for the speed it had, whatever the reports
 // and checks say; unfrozen, the next check brings it to the current speed.
 TEST(SafetyControllerTest, AFrozenSetWaitsForTheManeuversEnd) {

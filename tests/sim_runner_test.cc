@@ -107,6 +107,44 @@ TEST(RunnerTest, TheEnvelopeProtectionCapsTheCruiseInThePapersWind) {
   EXPECT_EQ(p.CruiseCap(), INFINITY);
 }
 
+// Fig. 6 in 3-D, with the vertical screening on: the helicopter 1,000 m above the quadrotor's
+// cruise is no threat and the quadrotor flies its route (the baseline's time); 10 m above it
+// is, as in the horizontal logic. With the quadrotor cruising at 300 m, a helicopter 150 m
+// below flying level is no threat, and one climbing at 10 m/s, which reaches 300 m 15 s into
+// the encounter, is. The same 300 m above, reported barometric: a threat, by the wider
+// threshold for an altitude the quadrotor cannot relate to its GNSS height.
+TEST(RunnerTest, TheVerticalScreeningFliesFig6In3D) {
+  auto fly = [](double above, double climb, double cruise_altitude = 100.0, bool pressure = false) {
+    Scenario s = Fig6Scenario();
+    s.hybrid.safety.reaction_time = 0.6;  // what this model needs for Fig. 6
+    s.hybrid.safety.vertical.enabled = true;
+    s.start_ned.z() = cruise_altitude > 100.0 ? -cruise_altitude : 0.0;
+    s.waypoint_ned.z() = -cruise_altitude;
+    s.intruders[0].position_ned.z() = -cruise_altitude - above;
+    s.intruders[0].velocity_ned.z() = -climb;
+    s.intruders[0].pressure_altitude = pressure;
+    RunOptions options;
+    options.baseline = Baseline::kAlways;
+    return RunEncounter(s, options);
+  };
+  const EncounterResult high = fly(1000.0, 0.0);
+  EXPECT_TRUE(high.activations.empty());
+  EXPECT_NEAR(high.flight_time, high.baseline_flight_time, 0.01);
+  EXPECT_GT(high.min_separation_3d, 900.0);
+  const EncounterResult close = fly(10.0, 0.0);
+  ASSERT_FALSE(close.activations.empty());
+  EXPECT_FALSE(close.separation_violated);
+  EXPECT_GT(close.flight_time, close.baseline_flight_time + 1.0);
+
+  EXPECT_TRUE(fly(-150.0, 0.0, 300.0).activations.empty());
+  const EncounterResult climbing = fly(-150.0, 10.0, 300.0);
+  ASSERT_FALSE(climbing.activations.empty());
+  EXPECT_FALSE(climbing.separation_violated);
+
+  EXPECT_TRUE(fly(300.0, 0.0).activations.empty());
+  EXPECT_FALSE(fly(300.0, 0.0, 100.0, true).activations.empty());
+}
+
 // Recorded traffic with outliers: Fig. 6's helicopter written as 1 Hz reports with two of them
 // 1 km off, replayed as the encounter program does (BuildTracks, then the link). The run flies
 // with the table, the glitches are set apart from the motion, heard, rejected by the track's
@@ -138,7 +176,8 @@ TEST(RunnerTest, RecordedTrafficWithGlitchesFliesAndRejectsThem) {
   s.duration = 25.0;
   s.intruders.clear();
   const traffic::AircraftTrack& a = set.aircraft[0];
-  s.recorded_intruders.push_back({a.callsign, a.address, std::make_shared<const dynamics::RecordedTrack>(a.track), a.outliers});
+  s.recorded_intruders.push_back({a.callsign, a.address, std::make_shared<const dynamics::RecordedTrack>(a.track), a.pressure_altitude,
+                                  a.outliers});
   RunOptions options;
   options.baseline = Baseline::kNone;
   const EncounterResult r = RunEncounter(s, options);

@@ -122,8 +122,18 @@ void ExpectSame(const std::string& what, const safety::TrackParams& actual, cons
   HELIGUARD_EXPECT_SAME_FIELD(velocity_window);
 }
 
+void ExpectSame(const std::string& what, const safety::VerticalParams& actual, const safety::VerticalParams& expected,
+                double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4] = actual;
+  HELIGUARD_EXPECT_SAME_FIELD(enabled);
+  HELIGUARD_EXPECT_SAME_FIELD(threshold);
+  HELIGUARD_EXPECT_SAME_FIELD(rate_margin);
+  HELIGUARD_EXPECT_SAME_FIELD(horizon_margin);
+  HELIGUARD_EXPECT_SAME_FIELD(pressure_uncertainty);
+}
+
 void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(max_acceleration);
   HELIGUARD_EXPECT_SAME_FIELD(min_separation);
   HELIGUARD_EXPECT_SAME_FIELD(reaction_time);
@@ -136,6 +146,7 @@ void ExpectSame(const std::string& what, const safety::SafetyParams& actual, con
   HELIGUARD_EXPECT_SAME_FIELD(speed_quantum);
   HELIGUARD_EXPECT_SAME_FIELD(compensate_drag);
   HELIGUARD_EXPECT_SAME_FIELD(track);
+  HELIGUARD_EXPECT_SAME_FIELD(vertical);
   EXPECT_EQ(actual.avoid_set, expected.avoid_set) << what << ".avoid_set (no key sets it)";
 }
 
@@ -166,18 +177,20 @@ void ExpectSame(const std::string& what, const dynamics::AdsbLinkParams& actual,
 }
 
 void ExpectSame(const std::string& what, const IntruderSpec& actual, const IntruderSpec& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(callsign);
   HELIGUARD_EXPECT_SAME_FIELD(address);
   HELIGUARD_EXPECT_SAME_FIELD(position_ned);
   HELIGUARD_EXPECT_SAME_FIELD(velocity_ned);
+  HELIGUARD_EXPECT_SAME_FIELD(pressure_altitude);
 }
 
 void ExpectSame(const std::string& what, const RecordedIntruderSpec& actual, const RecordedIntruderSpec& expected,
                 double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(callsign);
   HELIGUARD_EXPECT_SAME_FIELD(address);
+  HELIGUARD_EXPECT_SAME_FIELD(pressure_altitude);
   EXPECT_EQ(actual.track.get(), expected.track.get()) << what << ".track";  // shared, so the same track
   ASSERT_EQ(actual.outliers.size(), expected.outliers.size()) << what << ".outliers";
   for (std::size_t i = 0; i < actual.outliers.size(); ++i) {
@@ -282,6 +295,11 @@ compensate_drag = true
 wind_bound_mps = 9.375
 envelope_protection = true
 envelope_margin_mps = 2.25
+vertical = true
+vertical_threshold_m = 30.5
+vertical_rate_margin_mps = 3.25
+vertical_horizon_margin_s = 12.5
+pressure_uncertainty_m = 250.5
 wcert_table = "tables/wcert.json"
 
 [traffic]
@@ -298,6 +316,7 @@ callsign = "GLIDER7"
 address = 0x3C4D5E
 position_ned_m = [-210.5, 330.25, -120.5]
 velocity_ned_mps = [12.5, -31.25, 1.5]
+pressure_altitude = true
 
 [[intruder]]
 address = 0xABCDEF
@@ -334,6 +353,7 @@ velocity_ned_mps = [-18.5, 22.25, -0.5]
   expected.wind_bound = 9.375;
   expected.hybrid.safety.envelope_protection = true;
   expected.hybrid.safety.envelope_margin = 2.25;
+  expected.hybrid.safety.vertical = {true, 30.5, 3.25, 12.5, 250.5};
   expected.wcert_table = "tables/wcert.json";  // relative to test.toml's (empty) directory
   expected.traffic.file = "recordings/heli.tlog";
   expected.traffic.format = "opensky";
@@ -342,7 +362,7 @@ velocity_ned_mps = [-18.5, 22.25, -0.5]
   expected.traffic.max_gap = 17.75;
   // The file's intruders replace Fig. 6's helicopter, in the file's order; the second one's
   // callsign is left out and becomes its address in hexadecimal.
-  expected.intruders = {{"GLIDER7", 0x3C4D5E, {-210.5, 330.25, -120.5}, {12.5, -31.25, 1.5}},
+  expected.intruders = {{"GLIDER7", 0x3C4D5E, {-210.5, 330.25, -120.5}, {12.5, -31.25, 1.5}, true},
                         {"ABCDEF", 0xABCDEF, {905.5, -640.25, -150.5}, {-18.5, 22.25, -0.5}}};
   ExpectSameScenario(s, expected);
 }

@@ -100,6 +100,7 @@ ReportOutcome IntruderTrack::Update(const dynamics::AdsbReport& r) {
           ++restarts_;
           last_receipt_ = r.time_of_receipt;
           ++used_;
+          KeepVertical(r, t_meas);
           CheckVelocity(t_meas, z);
           return ReportOutcome::kRestarted;
         }
@@ -112,8 +113,16 @@ ReportOutcome IntruderTrack::Update(const dynamics::AdsbReport& r) {
   has_candidate_ = false;
   last_receipt_ = r.time_of_receipt;
   ++used_;
+  KeepVertical(r, t_meas);
   CheckVelocity(t_meas, z);
   return ReportOutcome::kUsed;
+}
+
+void IntruderTrack::KeepVertical(const dynamics::AdsbReport& r, double t) {
+  vertical_t_ = t;
+  vertical_z_ = r.position_ned.z();
+  vertical_rate_ = r.velocity_ned.z();
+  pressure_altitude_ = r.pressure_altitude;
 }
 
 void IntruderTrack::CheckVelocity(double t, const Eigen::Vector4d& z) {

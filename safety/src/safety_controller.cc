@@ -18,6 +18,18 @@ constexpr double kNoThreat = 1e9;  // margin without any track, m: finite, for t
 
 }  // namespace
 
+void VerticalParams::Validate() const {
+  auto require = [](bool ok, const char* field, double value, const char* range) {
+    common::Require(ok, "VerticalParams", field, value, range);
+  };
+  require(std::isfinite(threshold) && threshold > 0.0, "threshold", threshold, "finite and > 0 m");
+  require(std::isfinite(rate_margin) && rate_margin >= 0.0, "rate_margin", rate_margin, "finite and >= 0 m/s");
+  require(std::isfinite(horizon_margin) && horizon_margin >= 0.0, "horizon_margin", horizon_margin,
+          "finite and >= 0 s");
+  require(std::isfinite(pressure_uncertainty) && pressure_uncertainty >= 0.0, "pressure_uncertainty",
+          pressure_uncertainty, "finite and >= 0 m");
+}
+
 void SafetyParams::Validate() const {
   Require(std::isfinite(max_acceleration) && max_acceleration > 0.0, "max_acceleration", max_acceleration,
           "finite and > 0 m/s^2");
@@ -30,6 +42,7 @@ void SafetyParams::Validate() const {
   Require(std::isfinite(envelope_margin) && envelope_margin >= 0.0, "envelope_margin", envelope_margin,
           "finite and >= 0 m/s");
   track.Validate();
+  vertical.Validate();
   if (wcert_table) {
     const WcertTable& t = *wcert_table;
     std::ostringstream msg;
@@ -91,7 +104,7 @@ ReportResult SafetyController::OnReport(const dynamics::AdsbReport& report, cons
   ReportResult result{entry->track.Update(report), static_cast<std::size_t>(entry - tracks_.data())};
   if (result.outcome != ReportOutcome::kUsed && result.outcome != ReportOutcome::kRestarted) return result;
   result.outside_envelope = UpdateSet(
-      *entry, own_velocity, (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm(), put_off);
+      *entry, report.time_of_receipt, own_velocity, (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm(), put_off);
   return result;
 }
 
@@ -99,7 +112,7 @@ void SafetyController::Maintain(double t, const Eigen::Vector2d& own_velocity, c
                                 std::vector<std::uint32_t>* outside) {
   for (Entry& e : tracks_) {
     if (!e.track.initialized()) continue;
-    if (UpdateSet(e, own_velocity, (put_off.own_position - e.track.PositionAt(t)).norm(), put_off) && outside) {
+    if (UpdateSet(e, t, own_velocity, (put_off.own_position - e.track.PositionAt(t)).norm(), put_off) && outside) {
       outside->push_back(e.track.address());
     }
   }
@@ -109,9 +122,37 @@ double SafetyController::Extent(double v, double reaction_time) const {
   return avoid_->Extent(v) + v * reaction_time + params_.inflation;
 }
 
-bool SafetyController::UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off) {
+bool SafetyController::VerticalThreat(const IntruderTrack& track, double t, double range, double speed) const {
+  const VerticalParams& v = params_.vertical;
+  if (!v.enabled || !own_vertical_) return true;
+  const OwnVertical& own = *own_vertical_;
+  double threshold = v.threshold;
+  double z = track.AltitudeAt(t);
+  if (track.pressure_altitude()) {
+    if (own.pressure_offset) {
+      z -= *own.pressure_offset;  // the ownship's barometer relates the two references
+    } else {
+      threshold += v.pressure_uncertainty;
+    }
+  }
+  const double horizon = std::isfinite(range) ? range / std::max(speed, 1.0) + v.horizon_margin : INFINITY;
+  // Where the intruder can be within the horizon: from z, at its reported rate give or take
+  // the margin (a rate of either sign keeps z itself in the range).
+  const double rate_lo = std::min(track.vertical_rate() - v.rate_margin, 0.0);
+  const double rate_hi = std::max(track.vertical_rate() + v.rate_margin, 0.0);
+  const double own_lo = own.z_min - own.rate_bound * horizon, own_hi = own.z_max + own.rate_bound * horizon;
+  // Interval arithmetic with an infinite horizon: a zero rate adds nothing.
+  const double intruder_lo = rate_lo < 0.0 ? z + rate_lo * horizon : z;
+  const double intruder_hi = rate_hi > 0.0 ? z + rate_hi * horizon : z;
+  // A threat when the two ranges come closer than the threshold.
+  return intruder_lo - own_hi < threshold && own_lo - intruder_hi < threshold;
+}
+
+bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_velocity, double range,
+                                 const PutOff& put_off) {
   if (e.set && frozen_ == e.track.address()) return false;
   const double speed = (own_velocity - e.track.velocity()).norm();
+  e.threat = VerticalThreat(e.track, t, range, speed);
   const double q = params_.speed_quantum;
   const double rounded = std::ceil(speed / q) * q;
   const WcertBound reaction = params_.ReactionTimeFor(rounded, own_velocity.norm() + params_.wind_bound);
@@ -164,7 +205,7 @@ double SafetyController::Margin(double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const {
   double m = kNoThreat;
   for (const Entry& e : tracks_) {
-    if (e.set) m = std::min(m, e.set->VerticalMargin(Relative(e, t, own_position, own_velocity)));
+    if (e.set && e.threat) m = std::min(m, e.set->VerticalMargin(Relative(e, t, own_position, own_velocity)));
   }
   return m;
 }
@@ -173,7 +214,7 @@ double SafetyController::MarginExcept(std::uint32_t address, double t, const Eig
                                       const Eigen::Vector2d& own_velocity) const {
   double m = kNoThreat;
   for (const Entry& e : tracks_) {
-    if (e.set && e.track.address() != address) {
+    if (e.set && e.threat && e.track.address() != address) {
       m = std::min(m, e.set->VerticalMargin(Relative(e, t, own_position, own_velocity)));
     }
   }
@@ -185,7 +226,7 @@ SafetyDecision SafetyController::Decide(double t, const Eigen::Vector2d& own_pos
   SafetyDecision d;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const Entry& e = tracks_[i];
-    if (!e.set) continue;
+    if (!e.set || !e.threat) continue;
     const reach::RelativeState rel = Relative(e, t, own_position, own_velocity);
     const double margin = e.set->VerticalMargin(rel);
     const double urgency = margin / std::max(rel.velocity.norm(), 1e-6);

@@ -125,7 +125,16 @@ struct HybridController::System {
   // The 500 Hz controller tick: the current mode's law, and the telemetry.
   void Tick(HybridRun& run, double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) const;
   safety::PutOff PutOffAt(const ha::Vector& x, const ha::Vector& d) const;
+  // The heights the ownship can reach (the plant's height; no height error is modelled): in
+  // "position" and "safety" between its height and the waypoint's (the maneuver holds its
+  // altitude), in a user's mode anywhere its climb limit takes it.
+  safety::OwnVertical OwnVerticalOf(ha::ModeId mode, const ha::Vector& x) const {
+    const double z = x[hd::kPositionIndex + 2];
+    if (mode < kFirstUserMode) return {std::min(z, waypoint.z()), std::max(z, waypoint.z()), 0.0, std::nullopt};
+    return {z, z, params.control.position.max_vertical_speed, std::nullopt};
+  }
 
+  static constexpr ha::ModeId kFirstUserMode = 2;  // "position" and "safety" come first
   HybridParams params;
   Eigen::Vector3d waypoint;
   std::shared_ptr<const dynamics::WindModel> wind;
@@ -251,11 +260,12 @@ void HybridController::System::AddBuiltIns() {
 
   // The periodic inputs, in this order: the tracks check, the GPS fix and the controller tick.
   automaton.AddPeriodicInput({"tracks", params.track_check_period, 0.0,
-                              [sys](double t, ha::ModeId, const ha::Vector& x, ha::DiscreteState& d) {
+                              [sys](double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) {
                                 HybridRun& run = Run(d);
                                 run.dropped.clear();
                                 run.outside.clear();
                                 run.safety.DropStale(t, run.dropped);
+                                run.safety.SetOwnVertical(sys->OwnVerticalOf(mode, x));
                                 run.safety.Maintain(t, Velocity2(x), sys->PutOffAt(x, d), &run.outside);
                                 for (std::uint32_t a : run.dropped) {
                                   Logf(run, t, "track %06X dropped: no report for %.1f s", static_cast<unsigned>(a),
@@ -369,7 +379,7 @@ ha::Transition HybridController::System::WithModeSemantics(ha::Transition tr) co
   const bool to_position = tr.target == "position" && tr.source != "position";
   const ModeHooks* exit_hooks = nullptr;
   const ModeHooks* enter_hooks = nullptr;
-  for (ha::ModeId id = 2; id < automaton.mode_count(); ++id) {
+  for (ha::ModeId id = kFirstUserMode; id < automaton.mode_count(); ++id) {
     if (automaton.mode(id).name() == tr.source) exit_hooks = &hooks[id];
     if (automaton.mode(id).name() == tr.target) enter_hooks = &hooks[id];
   }
@@ -422,6 +432,7 @@ safety::PutOff HybridController::System::PutOffAt(const ha::Vector& x, const ha:
 void HybridController::System::Tick(HybridRun& run, double t, ha::ModeId mode, const ha::Vector& x,
                                     ha::DiscreteState& d) const {
   const hd::QuadrotorState s = x;
+  run.mode = mode;
   laws[mode](t, s, run.controller, d);
   if (run.ticks++ % telemetry_every == 0 && run.observers != nullptr && !run.observers->empty()) {
     const TelemetrySample sample{t, mode, run.controller.output().attitude.angles,
@@ -476,6 +487,7 @@ void HybridController::Deliver(const dynamics::AdsbReport& report) {
                       [sys, report](double t, const ha::Vector& x, ha::DiscreteState& d) {
                         HybridRun& run = Run(d);
                         const unsigned address = report.address;
+                        run.safety.SetOwnVertical(sys->OwnVerticalOf(run.mode, x));
                         const safety::ReportResult result = run.safety.OnReport(report, Velocity2(x), sys->PutOffAt(x, d));
                         const safety::IntruderTrack& track = run.safety.track(result.track);
                         if (track.velocity_flag_raised()) {

@@ -37,7 +37,7 @@ long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& 
   for (std::size_t i = 0; i < truth.size(); ++i) {
     dynamics::AdsbLinkParams link = scenario.link;
     link.seed = scenario.link.seed + 7919 * i;  // independent noise per aircraft
-    dynamics::AdsbLink adsb(link, {truth[i].address, truth[i].callsign});
+    dynamics::AdsbLink adsb(link, {truth[i].address, truth[i].callsign, truth[i].pressure_altitude});
     reports.clear();
     adsb.Poll(scenario.duration, *truth[i].motion, reports);
     for (const dynamics::TrackSample& o : truth[i].outliers) {
@@ -52,6 +52,7 @@ long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& 
         truth[i].callsign.copy(r.callsign.data(), std::min<std::size_t>(truth[i].callsign.size(), 8));
         r.time_of_applicability = o.t;
         r.time_of_receipt = o.t + link.latency;
+        r.pressure_altitude = truth[i].pressure_altitude;
         if (truth[i].motion->Covers(o.t)) r.velocity_ned = truth[i].motion->StateAt(o.t).velocity_ned;
         same = reports.insert(reports.end(), r);
       }
@@ -146,9 +147,10 @@ double Scenario::WorstClosingSpeed() const {
 std::vector<IntruderTruth> Scenario::Intruders() const {
   std::vector<IntruderTruth> all;
   for (const IntruderSpec& i : intruders) {
-    all.push_back({i.address, i.callsign, std::make_shared<dynamics::ConstantVelocityIntruder>(i.position_ned, i.velocity_ned)});
+    all.push_back({i.address, i.callsign, std::make_shared<dynamics::ConstantVelocityIntruder>(i.position_ned, i.velocity_ned),
+                   i.pressure_altitude});
   }
-  for (const RecordedIntruderSpec& r : recorded_intruders) all.push_back({r.address, r.callsign, r.track, r.outliers});
+  for (const RecordedIntruderSpec& r : recorded_intruders) all.push_back({r.address, r.callsign, r.track, r.pressure_altitude, r.outliers});
   return all;
 }
 

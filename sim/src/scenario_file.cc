@@ -163,6 +163,12 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   r.Number("safety", "wind_bound_mps", wind_bound, 0.0, 1e3);
   r.Bool("safety", "envelope_protection", s.hybrid.safety.envelope_protection);
   r.Number("safety", "envelope_margin_mps", s.hybrid.safety.envelope_margin, 0.0, 100.0);
+  safety::VerticalParams& vertical = s.hybrid.safety.vertical;
+  r.Bool("safety", "vertical", vertical.enabled);
+  r.Number("safety", "vertical_threshold_m", vertical.threshold, 0.0, 1e4, true);
+  r.Number("safety", "vertical_rate_margin_mps", vertical.rate_margin, 0.0, 100.0);
+  r.Number("safety", "vertical_horizon_margin_s", vertical.horizon_margin, 0.0, 600.0);
+  r.Number("safety", "pressure_uncertainty_m", vertical.pressure_uncertainty, 0.0, 1e4);
   if (std::isfinite(wind_bound)) s.wind_bound = wind_bound;
   r.String("safety", "wcert_table", s.wcert_table);
   if (!s.wcert_table.empty() && std::filesystem::path(s.wcert_table).is_relative()) {
@@ -222,6 +228,10 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
           r.Vector(&node, path + "." + k, spec.position_ned);
         } else if (k == "velocity_ned_mps") {
           r.Vector(&node, path + "." + k, spec.velocity_ned);
+        } else if (k == "pressure_altitude") {
+          const auto v = node.value_exact<bool>();
+          if (!v) r.Fail(path + ".pressure_altitude", "must be true or false");
+          spec.pressure_altitude = *v;
         } else {
           r.Fail(path + "." + k, "is not a known intruder key");
         }

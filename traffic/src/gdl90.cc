@@ -142,6 +142,7 @@ TrafficRecord ToRecord(const TrafficReport& r) {
   out.latitude_deg = r.latitude_deg;
   out.longitude_deg = r.longitude_deg;
   if (r.pressure_altitude_ft) out.altitude_m = *r.pressure_altitude_ft * kFoot;
+  out.pressure_altitude = true;
   if (r.horizontal_velocity_kt) out.ground_speed_mps = *r.horizontal_velocity_kt * kKnot;
   // "tt": 1 is the true track angle, a course over ground; 2 and 3 are headings (magnetic,
   // true), which are not, and 0 is no data.

@@ -67,6 +67,7 @@ TrafficRecord ToRecord(const AdsbVehicle& v) {
   r.latitude_deg = v.lat_e7 * 1e-7;
   r.longitude_deg = v.lon_e7 * 1e-7;
   if (v.flags & kValidAltitude) r.altitude_m = v.altitude_mm * 1e-3;
+  r.pressure_altitude = v.altitude_type == 0;
   if (v.flags & kValidHeading) r.track_deg = v.heading_cdeg * 1e-2;
   if (v.flags & kValidVelocity) r.ground_speed_mps = v.hor_velocity_cms * 1e-2;
   if (v.flags & kVerticalVelocityValid) r.vertical_rate_mps = v.ver_velocity_cms * 1e-2;

@@ -101,6 +101,7 @@ TrafficRecord ToRecord(const StateVector& s) {
   r.latitude_deg = s.lat;
   r.longitude_deg = s.lon;
   r.altitude_m = s.geoaltitude ? s.geoaltitude : s.baroaltitude;
+  r.pressure_altitude = !s.geoaltitude && s.baroaltitude;
   r.ground_speed_mps = s.velocity;
   r.track_deg = s.heading;
   r.vertical_rate_mps = s.vertrate;

@@ -34,7 +34,7 @@ class OpenSkyEncoder final : public StreamEncoder {
     s.vertrate = r.vertical_rate_mps;
     s.callsign = r.callsign;
     s.onground = r.on_ground;
-    s.geoaltitude = r.altitude_m;
+    (r.pressure_altitude ? s.baroaltitude : s.geoaltitude) = r.altitude_m;
     s.lastposupdate = r.time_s;
     const std::string row = opensky::FormatRow(s) + "\n";
     out.insert(out.end(), row.begin(), row.end());

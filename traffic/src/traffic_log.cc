@@ -167,7 +167,9 @@ TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& 
                      [](const TrafficRecord* a, const TrafficRecord* b) { return *a->time_s < *b->time_s; });
     std::vector<dynamics::TrackSample> samples;
     std::string callsign;
+    bool pressure = false;
     for (const TrafficRecord* r : reports) {
+      pressure = pressure || r->pressure_altitude;
       const double t = *r->time_s - set.start_time;
       if (!samples.empty() && t == samples.back().t) {
         ++set.duplicates;
@@ -184,7 +186,7 @@ TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& 
     set.used += static_cast<long>(samples.size());
     set.outliers += static_cast<long>(outliers.size());
     set.aircraft.push_back({key.second, key.first, callsign, dynamics::RecordedTrack(std::move(samples), options.max_gap),
-                            std::move(outliers)});
+                            pressure, std::move(outliers)});
   }
   return set;
 }

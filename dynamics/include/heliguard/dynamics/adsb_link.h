@@ -22,6 +22,9 @@ struct AdsbReport {
   double time_of_receipt = 0.0;       ///< s, when the receiver got it
   Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  ///< m, with the GPS error
   Eigen::Vector3d velocity_ned = Eigen::Vector3d::Zero();  ///< m/s, as broadcast
+  /// The altitude (position_ned's z) is barometric (pressure altitude on the standard setting,
+  /// as GDL90 and many ADS-B reports carry it), not a geometric height like the ownship's GNSS.
+  bool pressure_altitude = false;
 
   /// Age of the report at its receipt, s.
   double latency() const { return time_of_receipt - time_of_applicability; }
@@ -45,6 +48,7 @@ struct AdsbLinkParams {
 struct AdsbIdentity {
   std::uint32_t address = 0;      ///< ICAO address, <= 0xFFFFFF
   std::string_view callsign = "";  ///< at most 8 characters
+  bool pressure_altitude = false;  ///< the reports' altitudes are barometric (AdsbReport::pressure_altitude)
 };
 
 /// Transmitter, channel and receiver in one: report k has time of applicability
@@ -70,6 +74,7 @@ class AdsbLink {
   AdsbLinkParams params_;
   std::uint32_t address_;
   std::array<char, 9> callsign_{};
+  bool pressure_altitude_ = false;
   GaussianNoise drops_;
   GpsSensor gps_;
   long next_report_ = 0;

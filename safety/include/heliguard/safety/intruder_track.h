@@ -56,7 +56,8 @@ enum class ReportOutcome {
 };
 
 /// Horizontal track of one aircraft (north, east). State [p, v] with its covariance at the time
-/// of the last processed report. Out-of-order and duplicate reports (not newer than the last
+/// of the last processed report; beside it, the last used report's altitude and vertical rate
+/// (for the vertical screening, SafetyParams::vertical). Out-of-order and duplicate reports (not newer than the last
 /// processed one) are skipped and counted; so are reports from another address.
 ///
 /// Real reports glitch (a position off by a kilometre in one report): a report outside the
@@ -85,6 +86,12 @@ class IntruderTrack {
   Eigen::Vector2d PositionAt(double t) const { return track_.x.head<2>() + (t - track_.t) * track_.x.tail<2>(); }
   Eigen::Vector2d velocity() const { return track_.x.tail<2>(); }
   double PositionSigmaAt(double t) const;
+  /// The last used report's altitude (NED z, m) carried to time t at its vertical rate.
+  double AltitudeAt(double t) const { return vertical_z_ + (t - vertical_t_) * vertical_rate_; }
+  /// The last used report's vertical velocity (NED, m/s: positive down).
+  double vertical_rate() const { return vertical_rate_; }
+  /// Whether the last used report's altitude was barometric (AdsbReport::pressure_altitude).
+  bool pressure_altitude() const { return pressure_altitude_; }
 
   long used() const { return used_; }
   long skipped() const { return skipped_; }
@@ -113,6 +120,8 @@ class IntruderTrack {
   // Filters z into `e` (already at z's time) if its normalized innovation squared is within
   // the gate; returns whether it was.
   bool Correct(Estimate& e, const Eigen::Vector4d& z) const;
+  // Keeps a used report's altitude, vertical rate and altitude reference.
+  void KeepVertical(const dynamics::AdsbReport& r, double t);
   // Records a used report's position and velocity and checks them against each other.
   void CheckVelocity(double t, const Eigen::Vector4d& z);
 
@@ -136,6 +145,9 @@ class IntruderTrack {
   Estimate candidate_;            // from the last rejected report, while has_candidate_
   bool has_candidate_ = false;
   double last_receipt_ = 0.0;     // receipt time of the last used report
+  // The vertical channel: the last used report's altitude, at its time, and vertical rate.
+  double vertical_t_ = 0.0, vertical_z_ = 0.0, vertical_rate_ = 0.0;
+  bool pressure_altitude_ = false;
   double last_measured_ = -1e300;  // time the last report not skipped was filtered at
   long used_ = 0, skipped_ = 0, rejected_ = 0, restarts_ = 0;
 };

@@ -20,6 +20,47 @@
 
 namespace heliguard::safety {
 
+/// When an intruder is a threat in the vertical (SafetyParams::vertical): when it is, or can
+/// become within the horizon, closer vertically than the threshold. Off: every intruder is a
+/// threat whatever its altitude (the paper's horizontal logic).
+struct VerticalParams {
+  bool enabled = false;
+  /// m, > 0: 76.2 m (250 ft), the vertical extent of loss of well clear in ASTM
+  /// F3442/F3442M-23 for small drones meeting traffic that includes rotorcraft (its near
+  /// mid-air collision is 100 ft, 30.5 m). It must also hold the ownship's height error and the
+  /// report's altitude resolution (GDL90: 25 ft).
+  double threshold = 76.2;
+  /// m/s, >= 0: how far the intruder's vertical rate may depart from its reported one within
+  /// the horizon (2.54 m/s, 500 ft/min: a pilot starting a climb or descent); the ownship's
+  /// heights are its own to bound (OwnVertical).
+  double rate_margin = 2.54;
+  /// s, >= 0: the horizon is the time the intruder needs to close the horizontal range at the
+  /// relative speed (beyond it the encounter is past its closest approach) plus this margin.
+  double horizon_margin = 10.0;
+  /// m, >= 0, added to the threshold when the intruder's altitude is barometric and the
+  /// ownship's pressure altitude is not known (OwnVertical::pressure_offset): pressure altitude on
+  /// the standard setting departs from the geometric height by about 8.3 m per hPa of QNH off
+  /// 1013.25 hPa, plus a few per cent of the height for a non-standard temperature. 300 m
+  /// covers QNH within 36 hPa of standard (977 to 1049 hPa).
+  double pressure_uncertainty = 300.0;
+
+  /// Throws std::invalid_argument naming the first field out of range.
+  void Validate() const;
+};
+
+/// The heights the ownship can be at within the horizon, for the vertical screening
+/// (SafetyController::SetOwnVertical), as geometric NED z (GNSS): within [z_min, z_max], widened
+/// by rate_bound per second of the horizon. A mission flown to a waypoint: its height now and
+/// the waypoint's, no rate; a mode that climbs as it likes: its height, its climb limit.
+struct OwnVertical {
+  double z_min = 0.0, z_max = 0.0;  ///< m, NED z
+  double rate_bound = 0.0;          ///< m/s, >= 0
+  /// Its pressure altitude (standard setting) less its geometric height, as NED z, m, when it
+  /// has a barometer: barometric intruder altitudes are then brought to geometric by it, and
+  /// the threshold needs no widening.
+  std::optional<double> pressure_offset;
+};
+
 /// Safety-controller parameters (SI units). Defaults: the paper's Fig. 6 (a_max 14 m/s^2,
 /// r_min 20 m, WCERT 0.1 s) with the 5 m GPS error as the inflation radius.
 struct SafetyParams {
@@ -54,6 +95,7 @@ struct SafetyParams {
   /// maneuver it was computed for (WcertTable::compensate_drag).
   bool compensate_drag = false;
   TrackParams track;
+  VerticalParams vertical;
   /// The avoid set's shape; empty: the closed form (reach::AvoidSet) for max_acceleration and
   /// min_separation. A model given here must be for those two values.
   std::shared_ptr<const reach::AvoidSetModel> avoid_set;
@@ -166,6 +208,9 @@ class SafetyController {
   void Unfreeze() { frozen_.reset(); }
   /// The address whose set is frozen; empty when none is.
   std::optional<std::uint32_t> frozen() const { return frozen_; }
+  /// The ownship's vertical state from now on: the vertical screening (SafetyParams::vertical)
+  /// needs it; until it is given, every intruder is a threat.
+  void SetOwnVertical(const OwnVertical& own) { own_vertical_ = own; }
   /// Removes the tracks stale at `t` and appends their addresses to `dropped`.
   void DropStale(double t, std::vector<std::uint32_t>& dropped);
 
@@ -202,6 +247,10 @@ class SafetyController {
   /// conservative (its rounded speed unchanged): the set's speed is at least this. A put-off or
   /// frozen update leaves it as it was. 0 before the set is built.
   double confirmed_speed(std::size_t i) const { return tracks_[i].confirmed_speed; }
+  /// Whether track i is a threat in the vertical (see VerticalParams), as last screened at a
+  /// report or Maintain(): the decision, the margins and the guards ignore the others. A
+  /// frozen track stays a threat until its maneuver ends.
+  bool threat(std::size_t i) const { return tracks_[i].threat; }
   /// Whether track i's current set was built outside the WCERT table's grid.
   bool outside_envelope(std::size_t i) const { return tracks_[i].outside; }
   /// How many sets were built outside the WCERT table's grid so far.
@@ -216,7 +265,11 @@ class SafetyController {
     double set_speed = -1.0;  // the rounded speed the set was built for, m/s
     double confirmed_speed = 0.0;  // see confirmed_speed()
     bool outside = false;          // see outside_envelope()
+    bool threat = true;            // see threat()
   };
+  // Whether `track`, at `range` (m; not finite: unknown) and relative speed `speed` (m/s),
+  // is or can become a vertical threat within the horizon at time t (VerticalParams).
+  bool VerticalThreat(const IntruderTrack& track, double t, double range, double speed) const;
   // The set for a rounded speed and reaction time, built once per controller: a track whose
   // speed estimate wanders across a quantum boundary and back reuses what it had (at most
   // kCacheSize sets).
@@ -226,7 +279,8 @@ class SafetyController {
   // for it, changed, unless it is frozen or the intruder at `range` (m; not finite: not known,
   // build) is too far for either set (see PutOff). Returns whether a set was built outside the
   // table's grid.
-  bool UpdateSet(Entry& e, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off);
+  // Screens it in the vertical first (at time t).
+  bool UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off);
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
 
@@ -236,6 +290,7 @@ class SafetyController {
   std::map<std::pair<double, double>, std::shared_ptr<const reach::GuardedSet>> cache_;
   std::optional<std::uint32_t> frozen_;
   long outside_builds_ = 0;
+  std::optional<OwnVertical> own_vertical_;
 };
 
 }  // namespace heliguard::safety

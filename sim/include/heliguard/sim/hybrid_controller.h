@@ -124,6 +124,7 @@ struct HybridRun {
   /// user's transition into "safety" found no track).
   std::optional<std::uint32_t> avoided{};
   long ticks = 0;            ///< controller ticks so far
+  automaton::ModeId mode = 0;  ///< the mode of the last controller tick
   long reports_rejected = 0;  ///< reports inconsistent with their track (safety::ReportOutcome::kRejected)
   long track_restarts = 0;    ///< tracks restarted from two reports that agree (kRestarted)
   long velocity_flags = 0;    ///< times a track's reported velocity was found at odds with its positions

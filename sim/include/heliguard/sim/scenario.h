@@ -25,6 +25,7 @@ struct IntruderSpec {
   std::uint32_t address = 0xA00001;
   Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  ///< at t = 0, m
   Eigen::Vector3d velocity_ned = Eigen::Vector3d::Zero();  ///< m/s
+  bool pressure_altitude = false;  ///< its reports carry barometric altitude (AdsbReport::pressure_altitude)
 };
 
 /// An intruder flying a recorded track (from a traffic file: see heliguard::traffic and
@@ -33,6 +34,7 @@ struct RecordedIntruderSpec {
   std::string callsign;
   std::uint32_t address = 0;
   std::shared_ptr<const dynamics::RecordedTrack> track;
+  bool pressure_altitude = false;  ///< its reports carry barometric altitude (AdsbReport::pressure_altitude)
   /// Reports recorded off the aircraft's motion (traffic::AircraftTrack::outliers): heard by
   /// the ownship at their time, with their recorded position (DeliverReports), but not flown.
   std::vector<dynamics::TrackSample> outliers{};
@@ -54,6 +56,7 @@ struct IntruderTruth {
   std::uint32_t address = 0;
   std::string callsign;
   std::shared_ptr<const dynamics::Intruder> motion;
+  bool pressure_altitude = false;                 ///< its reports' altitude is barometric
   std::vector<dynamics::TrackSample> outliers{};  ///< RecordedIntruderSpec::outliers
 };
 

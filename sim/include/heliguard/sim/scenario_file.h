@@ -34,12 +34,16 @@ class ScenarioError : public std::invalid_argument {
 ///              wind_bound_mps = 14.1   (the wind the safety logic assumes at most; default: [air]'s)
 ///              envelope_protection = false   envelope_margin_mps = 1.0   (the cruise capped so
 ///              that cruise plus wind stays within the table's air speeds)
+///              vertical = false   vertical_threshold_m = 76.2   vertical_rate_margin_mps = 2.54
+///              vertical_horizon_margin_s = 10   pressure_uncertainty_m = 300   (the vertical
+///              screening: safety::VerticalParams)
 ///   [traffic]  file = "recorded.tlog"   (relative to this file)   format = "gdl90" | "mavlink" | "opensky"
 ///              reference_latitude_deg = 48.35   reference_longitude_deg = 11.78   reference_height_m = 450
 ///              (all three or none: the NED origin)   start_time_s = 1.7e9   max_gap_s = 30
 ///              (see TrafficSource; examples/encounter reads the file)
 ///   [[intruder]]  callsign = "HELI1"   address = 0xA00001   position_ned_m = [...]
-///                 velocity_ned_mps = [...]      (any number; if present they replace Fig. 6's;
+///                 velocity_ned_mps = [...]   pressure_altitude = false   (its reports' altitude is
+///                 barometric)   (any number; if present they replace Fig. 6's;
 ///                 address, position and velocity are required, the callsign defaults to the
 ///                 address in six hexadecimal digits, "A00001")
 Scenario ParseScenario(std::string_view toml_text, const std::string& source_name);

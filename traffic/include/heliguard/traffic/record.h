@@ -46,6 +46,9 @@ struct TrafficRecord {
   /// or geometric, as its altitude_type says); OpenSky geometric altitude, else barometric. No
   /// QNH or geoid correction is applied (none of the formats carries what it would need).
   std::optional<double> altitude_m;
+  /// altitude_m is barometric (pressure altitude): GDL90's always, MAVLink's with altitude_type
+  /// 0, OpenSky's when it has no geometric altitude; else geometric (a WGS-84 height).
+  bool pressure_altitude = false;
   std::optional<double> ground_speed_mps;   ///< horizontal speed, m/s
   std::optional<double> track_deg;          ///< course over ground, deg clockwise from true north
   std::optional<double> vertical_rate_mps;  ///< positive up, m/s

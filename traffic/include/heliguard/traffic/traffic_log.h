@@ -78,6 +78,7 @@ struct AircraftTrack {
   bool self_assigned = false;  ///< see TrafficRecord::self_assigned
   std::string callsign;  ///< the last non-empty one reported
   dynamics::RecordedTrack track;  ///< the aircraft's motion, without the outliers
+  bool pressure_altitude = false;  ///< some of its altitudes were barometric (TrafficRecord::pressure_altitude)
   /// The reports found to be outliers (TrackOptions::max_speed), in time order: heard, but
   /// not where the aircraft was. A replay delivers them as they were recorded.
   std::vector<dynamics::TrackSample> outliers;
