@@ -3,7 +3,7 @@
 //
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
 //            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--model-file FILE]
-//            [--ranges "name=lo,hi;..."]
+//            [--vertical] [--ranges "name=lo,hi;..."]
 //   campaign --replay I [--out DIR] ...   (the same flags: reruns encounter I with full outputs)
 //
 // DIR (out/campaign) gets results.csv (one row per encounter, appended as they finish, in any
@@ -54,6 +54,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   p.seed = static_cast<std::uint64_t>(cli.Integer("seed", 0, 1 << 30));
   p.kinematic = cli.Switch("kinematic");
   p.compensate_drag = !cli.Switch("paper-maneuver");
+  p.vertical = cli.Switch("vertical");
   try {
     hc::ApplyRanges(cli.String("ranges"), p);
   } catch (const std::invalid_argument& e) {
@@ -104,7 +105,9 @@ void PrintSummary(const hc::Summary& s, const Setup& setup, const fs::path& dir)
               hc::ModelName(setup.params.model), setup.wcert_source.c_str());
   std::printf("  violations %ld: rate %.3g, 95 %% Clopper-Pearson [%.3g, %.3g]\n", s.violations, s.violation_rate,
               s.rate_lower, s.rate_upper);
-  std::printf("  minimum separation: min %.1f m", s.min_separation_min);
+  std::printf("  within r_min in 3-D %ld: 95 %% Clopper-Pearson [%.3g, %.3g]; smallest 3-D separation %.1f m\n",
+              s.violations_3d, s.rate_3d_lower, s.rate_3d_upper, s.min_separation_3d_min);
+  std::printf("  minimum horizontal separation: min %.1f m", s.min_separation_min);
   for (const auto& [q, m] : s.min_separation_quantiles) std::printf(", q%g %.1f m", q, m);
   std::printf("\n  safety mode used in %ld encounters; mean navigation delay %.2f s (%.2f s when used)\n",
               s.with_activation, s.mean_navigation_delay, s.mean_navigation_delay_active);
@@ -221,10 +224,14 @@ int main(int argc, char** argv) {
   cli.AddSwitch("kinematic", "the purely kinematic boundary: WCERT 0 and no inflation");
   cli.AddSwitch("paper-maneuver",
                 "fly the paper's maneuver (no drag compensation) with its at-rest table, computed into DIR unless --wcert-table");
+  cli.AddSwitch("vertical",
+                "vertical geometry (the helicopter vertical_miss above at the closest approach, on the rotorcraft "
+                "model's climbs and descents) and the vertical screening");
   cli.AddValue("ranges", "",
                "overrides of the drawn ranges, \"name=lo,hi;...\": helicopter_speed (10,70 m/s), relative_course "
                "(-180,180 deg), miss_distance (-100,100 m), cpa_time (15,25 s), quad_speed (5,28.3 m/s), latency "
-               "(0,2 s), position_sigma (0,5 m), wind_speed (0,10 m/s), max_acceleration (5,15 m/s^2)");
+               "(0,2 s), position_sigma (0,5 m), wind_speed (0,10 m/s), max_acceleration (5,15 m/s^2), vertical_miss "
+               "(-200,200 m, with --vertical)");
   cli.AddValue("model-file", HELIGUARD_DEFAULT_MODEL_FILE, "the rotorcraft encounter model's parameter file");
   cli.AddValue("replay", "", "rerun encounter I alone with the encounter program's full outputs");
   const int code = ex::RunProgram("campaign", cli, argc, argv, [&world](const ex::CommandLine& c) { return Run(c, world); });

@@ -129,6 +129,43 @@ TEST(CampaignTest, TheRotorcraftGeometryIsAsDrawn) {
   EXPECT_GT(turning, 5);
 }
 
+// With vertical geometry the helicopter passes vertical_miss above the quadrotor at the closest
+// approach: level in the assumption model, on the sampled track's climbs and descents in the
+// rotorcraft model; the horizontal geometry and every draw before it are those of the campaign
+// without it, and the safety logic screens in the vertical.
+TEST(CampaignTest, TheVerticalGeometryIsAsDrawn) {
+  for (const ModelKind model : {ModelKind::kAssumption, ModelKind::kRotorcraft}) {
+    CampaignParams flat = Params(model);
+    CampaignParams p = flat;
+    p.vertical = true;
+    int climbing = 0;
+    for (long i = 0; i < 20; ++i) {
+      const Encounter e = MakeEncounter(p, i), f = MakeEncounter(flat, i);
+      const EncounterDraw& d = e.draw;
+      EXPECT_EQ(d.cpa_time, f.draw.cpa_time);
+      EXPECT_EQ(d.miss_distance, f.draw.miss_distance);
+      EXPECT_EQ(f.draw.vertical_miss, 0.0);
+      EXPECT_GE(d.vertical_miss, p.vertical_miss.lo);
+      EXPECT_LE(d.vertical_miss, p.vertical_miss.hi);
+      EXPECT_TRUE(e.scenario.hybrid.safety.vertical.enabled);
+      EXPECT_FALSE(f.scenario.hybrid.safety.vertical.enabled);
+      const std::vector<sim::IntruderTruth> truth = e.scenario.Intruders(), flat_truth = f.scenario.Intruders();
+      ASSERT_EQ(truth.size(), 1u);
+      const dynamics::IntruderState h = truth[0].motion->StateAt(d.cpa_time);
+      const dynamics::IntruderState g = flat_truth[0].motion->StateAt(d.cpa_time);
+      EXPECT_NEAR(h.position_ned.z(), -p.altitude - d.vertical_miss, 1e-6);
+      EXPECT_NEAR((h.position_ned.head<2>() - g.position_ned.head<2>()).norm(), 0.0, 1e-9);
+      if (model == ModelKind::kAssumption) {
+        EXPECT_EQ(h.velocity_ned.z(), 0.0);
+      }
+      climbing += d.max_vertical_rate > 0.5;
+    }
+    if (model == ModelKind::kRotorcraft) {
+      EXPECT_GT(climbing, 5);
+    }
+  }
+}
+
 TEST(CampaignTest, RowsReadBack) {
   const EncounterRow r = Fly(MakeEncounter(Params(), 2));
   const std::string text = FormatRow(r);
@@ -181,7 +218,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   CampaignParams base = Params();
   base.kinematic = true;
   const std::string id = CampaignIdentity(base, "", "");
-  std::vector<CampaignParams> changed(12, base);
+  std::vector<CampaignParams> changed(14, base);
   changed[0].seed = 2;
   changed[1].quad_speed.hi = 20.0;
   changed[2].altitude = 120.0;
@@ -194,6 +231,10 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   changed[9].step = 0.001;
   changed[10].speed_quantum = 1.0;
   changed[11].setup = [](sim::HybridController&) {};
+  changed[12].vertical = true;
+  changed[13] = changed[12];
+  changed[13].vertical_miss.hi = 100.0;
+  EXPECT_NE(CampaignIdentity(changed[13], "", ""), CampaignIdentity(changed[12], "", ""));
   for (std::size_t i = 0; i < changed.size(); ++i) EXPECT_NE(CampaignIdentity(changed[i], "", ""), id) << i;
   EXPECT_NE(id.find(RowHeader()), std::string::npos);  // a new column is a new campaign
 }

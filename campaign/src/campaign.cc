@@ -69,6 +69,7 @@ void CampaignParams::Validate() const {
   CheckRange("position_sigma", position_sigma, 0.0, 100.0);
   CheckRange("wind_speed", wind_speed, 0.0, 30.0);
   CheckRange("max_acceleration", max_acceleration, 0.1, 50.0);
+  CheckRange("vertical_miss", vertical_miss, -1e4, 1e4);
   if (!(std::isfinite(altitude) && altitude > 0.0 && after_cpa >= 0.0 && margin > 0.0 && inflation >= 0.0 &&
         inflation_sigmas >= 0.0 && std::isfinite(inflation) && std::isfinite(inflation_sigmas) &&
         std::isfinite(gps_correlation_time) && gps_correlation_time >= 0.0)) {
@@ -108,7 +109,7 @@ void ApplyRanges(const std::string& text, CampaignParams& p) {
       {"miss_distance", &p.miss_distance},       {"cpa_time", &p.cpa_time},
       {"quad_speed", &p.quad_speed},             {"latency", &p.latency},
       {"position_sigma", &p.position_sigma},     {"wind_speed", &p.wind_speed},
-      {"max_acceleration", &p.max_acceleration}};
+      {"max_acceleration", &p.max_acceleration}, {"vertical_miss", &p.vertical_miss}};
   std::vector<const Range*> seen;
   std::size_t at = 0;
   while (at < text.size()) {
@@ -173,6 +174,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
       params.kinematic ? 0.0 : std::max(params.inflation, params.inflation_sigmas * d.position_sigma);
   sc.hybrid.safety.speed_quantum = params.speed_quantum;
   sc.hybrid.safety.compensate_drag = params.compensate_drag;
+  sc.hybrid.safety.vertical.enabled = params.vertical;
   sc.hybrid.gps_sigma = d.position_sigma;
   sc.hybrid.gps_correlation_time = params.gps_correlation_time;
   sc.hybrid.step = params.step;
@@ -181,6 +183,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.link.position_sigma = d.position_sigma;
   sc.link.seed = Mix(noise_seed + 2);
 
+  std::vector<double> up;  // a sampled rotorcraft's height relative to its height at the closest approach, m
   // The geometry, drawn again (from the same stream) until the aircraft start at least
   // kMinStartRange apart: a slow overtake drawn to pass at cpa_time may otherwise start in
   // formation, inside r_min, which no avoidance can help.
@@ -201,6 +204,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
     d.max_turn_rate = 0.0;
     const Eigen::Vector2d own_at_cpa = own * d.cpa_time;
     Eigen::Vector2d heli_at_start;
+    up.clear();
     if (params.model == ModelKind::kAssumption) {
       const Eigen::Vector2d heli = heli_speed * Unit(d.quad_course + d.relative_course);
       const Eigen::Vector2d relative = own - heli;
@@ -225,10 +229,12 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
       const Eigen::Vector2d at_cpa = own_at_cpa + d.miss_distance * Normal(relative, own);
       const Eigen::Vector2d shift = at_cpa - rot * (p0 + f * v_model);
       std::vector<dynamics::TrackSample> samples;
+      const double up_at_cpa = t.up_m[k] + f * (t.up_m[k + 1] - t.up_m[k]);
       for (std::size_t i = 0; i < t.north_m.size(); ++i) {
         const Eigen::Vector2d p = rot * Eigen::Vector2d(t.north_m[i], t.east_m[i]) + shift;
-        // Horizontal avoidance only: the helicopter is placed at the quadrotor's altitude.
+        // At the quadrotor's altitude; with `vertical`, moved below (after the draws).
         samples.push_back({static_cast<double>(i), {p.x(), p.y(), -params.altitude}});
+        up.push_back(t.up_m[i] - up_at_cpa);
         d.max_turn_rate = std::max(d.max_turn_rate, std::abs(t.turn_rate_dps[i]));
       }
       heli_at_start = samples.front().position_ned.head<2>();
@@ -237,6 +243,20 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
       d.closing_speed = relative.norm();
     }
     if (heli_at_start.norm() >= kMinStartRange) break;
+  }
+  if (params.vertical) {
+    // The helicopter vertical_miss above the quadrotor at the closest approach: level, or on
+    // the sampled track's climbs and descents (its height then relative to that instant's).
+    d.vertical_miss = Draw(params.vertical_miss, rng);
+    for (sim::IntruderSpec& h : sc.intruders) h.position_ned.z() = -params.altitude - d.vertical_miss;
+    for (sim::RecordedIntruderSpec& r : sc.recorded_intruders) {
+      std::vector<dynamics::TrackSample> samples = r.track->samples();
+      for (std::size_t i = 0; i < samples.size(); ++i) {
+        samples[i].position_ned.z() = -params.altitude - d.vertical_miss - up[i];
+        if (i > 0) d.max_vertical_rate = std::max(d.max_vertical_rate, std::abs(up[i] - up[i - 1]));
+      }
+      r.track = std::make_shared<dynamics::RecordedTrack>(std::move(samples), r.track->max_gap());
+    }
   }
   if (params.kinematic) {
     sc.hybrid.safety.reaction_time = 0.0;
@@ -273,6 +293,8 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
   row.violation = r.separation_violated;
   row.activations = static_cast<int>(r.activations.size());
   row.outside_envelope = static_cast<int>(r.outside_envelope);
+  row.min_separation_3d = r.min_separation_3d;
+  row.violation_3d = r.min_separation_3d < e.scenario.hybrid.safety.min_separation;
   for (const sim::ActivationRecord& a : details.activations) row.reaction_time = std::max(row.reaction_time, a.reaction_time);
   if (row.activations > 0) {
     row.flight_time = r.flight_time;
@@ -292,7 +314,10 @@ Summary Summarize(const std::vector<EncounterRow>& rows) {
   double delay = 0.0, delay_active = 0.0;
   for (const EncounterRow& r : rows) {
     s.violations += r.violation ? 1 : 0;
+    s.violations_3d += r.violation_3d ? 1 : 0;
     separations.push_back(r.min_separation);
+    s.min_separation_3d_min = separations.size() == 1 ? r.min_separation_3d
+                                                      : std::min(s.min_separation_3d_min, r.min_separation_3d);
     if (r.activations == 0 || (r.flight_time >= 0.0 && r.baseline_flight_time >= 0.0)) delay += r.navigation_delay;
     const bool arrived = r.flight_time >= 0.0 && r.baseline_flight_time >= 0.0;
     if (r.activations > 0) {
@@ -305,6 +330,9 @@ Summary Summarize(const std::vector<EncounterRow>& rows) {
   const Interval ci = ClopperPearson(s.violations, s.encounters);
   s.rate_lower = ci.lower;
   s.rate_upper = ci.upper;
+  const Interval ci_3d = ClopperPearson(s.violations_3d, s.encounters);
+  s.rate_3d_lower = ci_3d.lower;
+  s.rate_3d_upper = ci_3d.upper;
   s.min_separation_min = *std::min_element(separations.begin(), separations.end());
   for (double q : {0.001, 0.01, 0.05, 0.5}) s.min_separation_quantiles.emplace_back(q, Quantile(separations, q));
   // Encounters without activation never left their route (delay 0); those with one count when

@@ -37,9 +37,13 @@ const std::vector<RowField> kFields = {
     HELIGUARD_FIELD("wind_mps", Kind::kReal, draw.wind_speed),
     HELIGUARD_FIELD("wcert_s", Kind::kReal, draw.wcert),
     HELIGUARD_FIELD("max_turn_dps", Kind::kReal, draw.max_turn_rate),
+    HELIGUARD_FIELD("vertical_miss_m", Kind::kReal, draw.vertical_miss),
+    HELIGUARD_FIELD("max_vertical_rate_mps", Kind::kReal, draw.max_vertical_rate),
     HELIGUARD_FIELD("min_separation_m", Kind::kReal, min_separation),
     HELIGUARD_FIELD("min_separation_time_s", Kind::kReal, min_separation_time),
     HELIGUARD_FIELD("violation", Kind::kFlag, violation),
+    HELIGUARD_FIELD("min_separation_3d_m", Kind::kReal, min_separation_3d),
+    HELIGUARD_FIELD("violation_3d", Kind::kFlag, violation_3d),
     HELIGUARD_FIELD("activations", Kind::kCount, activations),
     HELIGUARD_FIELD("flight_time_s", Kind::kReal, flight_time),
     HELIGUARD_FIELD("baseline_flight_time_s", Kind::kReal, baseline_flight_time),
@@ -180,10 +184,10 @@ std::string ContentHash(const std::filesystem::path& file) {
 
 std::string CampaignIdentity(const CampaignParams& p, const std::string& model_file, const std::string& wcert_file) {
   // A field added to CampaignParams changes its size: then add it here, and update the size.
-  static_assert(sizeof(CampaignParams) == 312, "CampaignParams changed: describe the new field in CampaignIdentity");
+  static_assert(sizeof(CampaignParams) == 336, "CampaignParams changed: describe the new field in CampaignIdentity");
   std::ostringstream id;
   id.precision(17);
-  id << "heliguard campaign v4; model " << ModelName(p.model);
+  id << "heliguard campaign v5; model " << ModelName(p.model);
   if (p.model == ModelKind::kRotorcraft) id << " (file content " << ContentHash(model_file) << ")";
   id << "; seed " << p.seed << "; ranges";
   const std::pair<const char*, const Range*> ranges[] = {
@@ -193,6 +197,7 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
       {"position_sigma", &p.position_sigma},     {"wind_speed", &p.wind_speed},
       {"max_acceleration", &p.max_acceleration}};
   for (const auto& [name, r] : ranges) id << ' ' << name << '=' << r->lo << ',' << r->hi;
+  if (p.vertical) id << "; vertical geometry vertical_miss=" << p.vertical_miss.lo << ',' << p.vertical_miss.hi;
   id << "; altitude " << p.altitude << " m; after_cpa " << p.after_cpa << " s; margin " << p.margin << " s; latency "
      << (p.latency_mode == safety::LatencyMode::kAddToReactionTime ? "added" : "propagated") << "; "
      << (p.kinematic ? std::string("kinematic") : "wcert table content " + ContentHash(wcert_file))

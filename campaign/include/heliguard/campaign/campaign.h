@@ -51,6 +51,13 @@ struct CampaignParams {
   Range position_sigma{0.0, 5.0};       ///< m, GPS error of both aircraft's positions
   Range wind_speed{0.0, 10.0};          ///< m/s, from a uniform direction
   Range max_acceleration{5.0, 15.0};    ///< a_max, m/s^2
+  /// m, the helicopter's height above the quadrotor at the closest point of the undisturbed
+  /// paths (with `vertical`; drawn after the rest, so that a campaign without it draws the same).
+  Range vertical_miss{-200.0, 200.0};
+  /// Vertical geometry, and the safety logic's vertical screening (safety::VerticalParams) on:
+  /// the helicopter passes vertical_miss above the quadrotor, level (assumption model) or
+  /// flying the sampled track's climbs and descents (rotorcraft model). Off: both at one altitude.
+  bool vertical = false;
   double altitude = 100.0;              ///< m above the origin, the quadrotor's leg (and the helicopter's)
   double after_cpa = 15.0;              ///< s of leg left after the closest approach at the nominal speed
   double margin = 40.0;                 ///< s simulated beyond the nominal arrival (detour and final approach)
@@ -119,6 +126,8 @@ struct EncounterDraw {
   /// bound (cruise plus wind); each guarded set takes its own as it is built (EncounterRow::reaction_time)
   double wcert = 0.0;
   double max_turn_rate = 0.0;      ///< deg/s, the helicopter's largest |turn rate| (0 in-assumption)
+  double vertical_miss = 0.0;      ///< m, the helicopter above the quadrotor at the closest approach (0 without `vertical`)
+  double max_vertical_rate = 0.0;  ///< m/s, the helicopter's largest |vertical rate| (0 level)
 };
 
 /// Encounter i of a campaign: what was drawn, the scenario to fly, the user's set-up.
@@ -144,6 +153,8 @@ struct EncounterRow {
   double flight_time = -1.0;
   double baseline_flight_time = -1.0;
   double navigation_delay = 0.0;     ///< s, flight_time - baseline_flight_time; 0 without activation (the route was never left)
+  double min_separation_3d = 0.0;  ///< m, the smallest 3-D distance, sampled with the horizontal
+  bool violation_3d = false;       ///< min_separation_3d < r_min: the aircraft within r_min of each other
   double reaction_time = 0.0;  ///< s, the largest early-reaction time of a set that was entered (0: none)
   int outside_envelope = 0;    ///< guarded sets built outside the WCERT table's grid
 };
@@ -177,6 +188,9 @@ struct Summary {
   long violations = 0;
   double violation_rate = 0.0;
   double rate_lower = 0.0, rate_upper = 1.0;  ///< 95 % Clopper-Pearson
+  long violations_3d = 0;  ///< rows with violation_3d (the same as violations when both fly at one altitude)
+  double rate_3d_lower = 0.0, rate_3d_upper = 1.0;  ///< 95 % Clopper-Pearson
+  double min_separation_3d_min = 0.0;  ///< m
   long with_activation = 0;
   double min_separation_min = 0.0;
   std::vector<std::pair<double, double>> min_separation_quantiles;  ///< (q, m) at 0.001, 0.01, 0.05, 0.5
