@@ -57,7 +57,7 @@ bench: build
 fuzz: deps
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DHELIGUARD_FUZZ=ON
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
-	@for t in gdl90 mavlink opensky; do \
+	@for t in gdl90 mavlink opensky daa; do \
 	  mkdir -p $(FUZZ_BUILD)/corpus/$$t || exit 1; \
 	  echo "== fuzz_$$t: $(FUZZ_RUNS) inputs"; \
 	  ./$(FUZZ_BUILD)/fuzz/fuzz_$$t -seed=1 -runs=$(FUZZ_RUNS) -max_len=1024 -print_final_stats=1 \

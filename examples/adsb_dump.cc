@@ -54,6 +54,6 @@ int Run(const ex::CommandLine& cli, const std::string& path) {
 int main(int argc, char** argv) {
   ex::CommandLine cli("adsb_dump");
   cli.AddPositional("FILE", "a GDL90 capture, a MAVLink stream or .tlog, or an OpenSky state-vector CSV");
-  cli.AddValue("format", "", "gdl90, mavlink or opensky; empty: from the file name (.gdl90, .tlog, .csv), else its first bytes");
+  cli.AddValue("format", "", "gdl90, mavlink, opensky or daa; empty: from the file name (.gdl90, .tlog, .csv, .daa), else its first bytes");
   return ex::RunProgram("adsb_dump", cli, argc, argv, [](const ex::CommandLine& c) { return Run(c, c.Positional()); });
 }

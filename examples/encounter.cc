@@ -10,7 +10,8 @@
 // [traffic] table) the file's aircraft replace the scenario's intruders: each flies its
 // recorded track (heliguard::traffic::BuildTracks) and is heard through the scenario's ADS-B
 // link model, latency and GPS error included. The NED origin is --reference (latitude deg,
-// longitude deg, height m), else the scenario's, else the first report. Writes to DIR (out/encounter):
+// longitude deg, height m), else the scenario's, else the ownship's first report (a .daa file's
+// first aircraft, a GDL90 Ownship Report), else the first traffic report. Writes to DIR (out/encounter):
 // trajectory.csv, telemetry.csv (commanded attitude and thrust), events.csv (mode changes),
 // log.txt, summary.json, paths.png (horizontal paths with the guarded set at activation) and
 // history.png (X, Y, Z, roll, pitch, U1 against time, like the paper's Fig. 6b).
@@ -53,8 +54,12 @@ std::string LoadTraffic(hsim::Scenario& sc) {
   if (src.reference) {
     reference = ht::Geodetic{src.reference->x(), src.reference->y(), src.reference->z()};
   } else {
-    reference = ht::FirstPosition(log.records);
-    reference_source = "the first report";
+    reference = ht::FirstPosition(log.records, true);
+    reference_source = "the ownship's first report";
+    if (!reference) {
+      reference = ht::FirstPosition(log.records);
+      reference_source = "the first report";
+    }
   }
   if (!reference) {
     throw std::invalid_argument(src.file + ": no report with a time and an altitude to take the reference point from");
@@ -292,8 +297,8 @@ int main(int argc, char** argv) {
   cli.AddValue("max-latency", "", "s added to the reaction time with --latency-mode add; empty: the scenario's");
   cli.AddValue("seed", "", "noise seed; empty: the scenario's");
   cli.AddValue("traffic", "", "recorded traffic to fly against (GDL90 capture, MAVLink .tlog or OpenSky CSV)");
-  cli.AddValue("format", "", "gdl90, mavlink or opensky; empty: from the file name, else its first bytes");
-  cli.AddValue("reference", "", "NED origin LAT,LON,H (deg, deg, m); empty: the scenario's, else the first report");
+  cli.AddValue("format", "", "gdl90, mavlink, opensky or daa; empty: from the file name, else its first bytes");
+  cli.AddValue("reference", "", "NED origin LAT,LON,H (deg, deg, m); empty: the scenario's, else the ownship's first report, else the first report");
   cli.AddValue("traffic-start", "", "file time (s) that becomes t = 0; empty: the scenario's, else the earliest report");
   cli.AddValue("max-gap", "", "s without reports that breaks a recorded track; empty: the scenario's (30 s)");
   cli.AddValue("out", "out/encounter", "output directory");

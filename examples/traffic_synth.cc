@@ -1,8 +1,9 @@
 // Writes a scripted flight of traffic as a recorded-traffic file, for trying the replay
 // without a recording: a helicopter that turns across the Fig. 6 delivery route, and an
-// aeroplane that passes 2 km north of it.
+// aeroplane that passes 2 km north of it (and, in a .daa file, which names its ownship first,
+// the quadrotor waiting at the origin).
 //
-//   traffic_synth --out FILE [--format gdl90|mavlink|opensky] [--reference LAT,LON,H]
+//   traffic_synth --out FILE [--format gdl90|mavlink|opensky|daa] [--reference LAT,LON,H]
 //                 [--start-time S] [--rate HZ]
 //
 // Positions are exact (no GPS error: the encounter's ADS-B link model adds it at replay), in
@@ -94,6 +95,12 @@ int Run(const ex::CommandLine& cli) {
   // An aeroplane 2 km north, flying east and climbing: far away all the time.
   const Aircraft plane{0x3C4B26, "DEABC", {2000.0, -1500.0, -600.0}, 90.0, 70.0, {{60.0, 0.0, 2.5}}};
   std::vector<ht::TrafficRecord> records;
+  if (format == ht::Format::kDaa) {
+    // A .daa file names its ownship first: the quadrotor waiting at the origin.
+    const Aircraft own{0, "OWNSHIP", Eigen::Vector3d::Zero(), 0.0, 0.0, {{60.0, 0.0, 0.0}}};
+    Fly(own, frame, start, rate, records);
+    for (ht::TrafficRecord& r : records) r.ownship = true;
+  }
   Fly(heli, frame, start, rate, records);
   Fly(plane, frame, start, rate, records);
   std::stable_sort(records.begin(), records.end(),
@@ -107,7 +114,8 @@ int Run(const ex::CommandLine& cli) {
     if (!f) throw std::runtime_error("cannot write " + partial);
   }
   std::filesystem::rename(partial, path);
-  std::printf("traffic_synth: %zu reports of 2 aircraft, %zu bytes of %s in %s\n", records.size(), bytes.size(),
+  std::printf("traffic_synth: %zu reports of %s, %zu bytes of %s in %s\n", records.size(),
+              format == ht::Format::kDaa ? "2 aircraft and the ownship" : "2 aircraft", bytes.size(),
               ht::FormatName(format), path.c_str());
   return 0;
 }
@@ -117,7 +125,7 @@ int Run(const ex::CommandLine& cli) {
 int main(int argc, char** argv) {
   ex::CommandLine cli("traffic_synth");
   cli.AddValue("out", "", "file to write");
-  cli.AddValue("format", "", "gdl90, mavlink or opensky; empty: from --out's name (.gdl90, .tlog, .csv)");
+  cli.AddValue("format", "", "gdl90, mavlink, opensky or daa; empty: from --out's name (.gdl90, .tlog, .csv, .daa)");
   cli.AddValue("reference", "48.3537,11.7861,450", "NED origin LAT,LON,H (deg, deg, m above the ellipsoid)");
   cli.AddValue("start-time", "1700000000", "UNIX time of the first report, s");
   cli.AddValue("rate", "1", "reports per second per aircraft, Hz");

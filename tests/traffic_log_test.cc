@@ -3,6 +3,7 @@
 // ADS-B link model at zero latency and noise is the track itself.
 #include <heliguard/dynamics/adsb_link.h>
 #include <heliguard/traffic/mavlink.h>
+#include <heliguard/traffic/daa.h>
 #include <heliguard/traffic/traffic_log.h>
 #include <heliguard/traffic/wire_format.h>
 
@@ -143,6 +144,126 @@ TEST(TrafficLogTest, AllThreeFormatsGiveTheSameTrack) {
       EXPECT_LE(std::abs(d.z()), c.vertical) << "sample " << k;
     }
     EXPECT_EQ(set.used, 61);
+  }
+}
+
+// A DAIDALUS file as its own scenarios are written: comments, column names and units separated
+// by commas or blanks, units with or without brackets, columns it does not need, times in
+// milliseconds; the first row's aircraft is the ownship. Read into SI units; every aircraft
+// gets a self-assigned address in order of appearance and its name as callsign.
+TEST(TrafficLogTest, DaidalusFilesAreReadInTheirUnits) {
+  const std::string file =
+      "## written by hand, in DAIDALUS's layout\n"
+      "NAME, lat, lon, alt, trk, gs, vs, heading, airspeed, time\n"
+      "unitless, [deg], [deg], [ft], [deg], [kn], [fpm], [deg], [kn], [ms]\n"
+      "Own, 48.3537, 11.7861, 1000.0, 90.0, 50.0, 0.0, 90.0, 50.0, 2000.0\n"
+      "# a comment between rows\n"
+      "Heli, 48.3637, 11.7861, 1500.0, 180.0, 120.0, -500.0, 180.0, 120.0, 2000.0\n"
+      "\r\n"
+      "Own, 48.3537, 11.7868, 1000.0, 90.0, 50.0, 0.0, 90.0, 50.0, 3000.0\r\n"
+      "Heli, 48.3627, 11.7861, 1491.7, 180.0, 120.0, -500.0, 180.0, 120.0, 3000.0\n";
+  const TrafficLog log = DecodeTraffic(std::vector<std::uint8_t>(file.begin(), file.end()), Format::kDaa);
+  EXPECT_TRUE(log.header_error.empty()) << log.header_error;
+  EXPECT_EQ(log.skipped.total(), 0);
+  EXPECT_EQ(log.decoded, 4);
+  ASSERT_EQ(log.records.size(), 4u);
+  const TrafficRecord& own = log.records[0];
+  const TrafficRecord& heli = log.records[1];
+  EXPECT_TRUE(own.ownship);
+  EXPECT_FALSE(heli.ownship);
+  EXPECT_TRUE(log.records[2].ownship);
+  EXPECT_EQ(own.address, 1u);
+  EXPECT_EQ(heli.address, 2u);
+  EXPECT_EQ(log.records[3].address, 2u);
+  EXPECT_TRUE(heli.self_assigned);
+  EXPECT_EQ(heli.callsign, "Heli");
+  EXPECT_DOUBLE_EQ(*heli.time_s, 2.0);
+  EXPECT_DOUBLE_EQ(heli.latitude_deg, 48.3637);
+  EXPECT_DOUBLE_EQ(*heli.altitude_m, 1500.0 * 0.3048);
+  EXPECT_DOUBLE_EQ(*heli.ground_speed_mps, 120.0 * 1852.0 / 3600.0);
+  EXPECT_DOUBLE_EQ(*heli.vertical_rate_mps, -500.0 * 0.3048 / 60.0);
+  EXPECT_DOUBLE_EQ(*heli.track_deg, 180.0);
+  EXPECT_FALSE(heli.pressure_altitude);
+  const TrackSet set = BuildTracks(log.records, LocalNed(kReference));
+  EXPECT_EQ(set.ownship, 2);
+  ASSERT_EQ(set.aircraft.size(), 1u);
+  EXPECT_EQ(set.aircraft[0].callsign, "Heli");
+  EXPECT_EQ(set.aircraft[0].track.samples().size(), 2u);
+}
+
+// What a .daa reader must refuse, with the reason named: a header without a required column,
+// a unit of the wrong kind or unknown, units that do not match the columns, the Euclidean form;
+// and rows with the wrong number of fields, a bad number, NaN, or a latitude out of range.
+TEST(TrafficLogTest, DaidalusFilesAreReadStrictly) {
+  auto header_error = [](const std::string& text) {
+    daa::Reader r;
+    r.Feed(text);
+    r.Finish();
+    return r.header_error();
+  };
+  auto contains = [](const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; };
+  EXPECT_TRUE(contains(header_error("NAME lat lon alt trk gs time\n[none] [deg] [deg] [ft] [deg] [knot] [s]\n"), "'vs'"));
+  EXPECT_TRUE(contains(header_error("NAME lat lon alt trk gs vs time\n[none] [deg] [deg] [knot] [deg] [knot] [fpm] [s]\n"),
+                       "'alt' has unit '[knot]', not a length"));
+  EXPECT_TRUE(contains(header_error("NAME lat lon alt trk gs vs time\n[none] [deg] [deg] [ft] [deg] [furlong] [fpm] [s]\n"),
+                       "'gs' has unit '[furlong]'"));
+  EXPECT_TRUE(contains(header_error("NAME lat lon alt trk gs vs time\n[none] [deg] [deg] [ft] [deg] [knot] [s]\n"),
+                       "8 columns and its units line gives 7"));
+  EXPECT_TRUE(contains(header_error("NAME sx sy sz trk gs vs time\n[none] [nmi] [nmi] [ft] [deg] [knot] [fpm] [s]\n"),
+                       "Euclidean"));
+  EXPECT_TRUE(contains(header_error("NAME lat lat lon alt trk gs vs time\n[none] [deg] [deg] [deg] [ft] [deg] [knot] [fpm] [s]\n"),
+                       "named twice"));
+  EXPECT_TRUE(header_error(daa::HeaderLines()).empty());
+
+  daa::Reader r;
+  r.Feed(daa::HeaderLines());
+  r.Feed("A, 48.0, 11.0, 100.0, 0.0, 10.0, 0.0, 0.0\n");       // good
+  r.Feed("A, 48.0, 11.0, 100.0, 0.0, 10.0, 0.0\n");            // a field short
+  r.Feed("A, 48.0, 11.0, 100.0, 0.0, 10.0, 0.0, 1.0, 9\n");    // a field more
+  r.Feed("A, 48.0, 11.0, 1e2x, 0.0, 10.0, 0.0, 2.0\n");        // not a number
+  r.Feed("A, 48.0, 11.0, nan, 0.0, 10.0, 0.0, 3.0\n");         // NaN
+  r.Feed("A, 95.0, 11.0, 100.0, 0.0, 10.0, 0.0, 4.0\n");       // latitude beyond 90
+  r.Feed("A, 48.0, 11.0, 100.0, 0.0, -1.0, 0.0, 5.0\n");       // negative ground speed
+  r.Feed("A, 48.0, 11.0, 100.0, 0.0, 10.0, 0.0, 6.0");          // no newline: read at Finish
+  r.Finish();
+  EXPECT_EQ(r.TakeStates().size(), 2u);
+  EXPECT_EQ(r.decoded(), 8);
+  EXPECT_EQ(r.skipped()[SkipReason::kBadSyntax], 3);
+  EXPECT_EQ(r.skipped()[SkipReason::kNonFinite], 1);
+  EXPECT_EQ(r.skipped()[SkipReason::kOutOfRange], 2);
+  EXPECT_THROW(daa::FormatRow({"two words"}), std::invalid_argument);
+
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "heliguard_daa_header";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "bad.daa") << "NAME lat lon alt trk gs time\n[none] [deg] [deg] [ft] [deg] [knot] [s]\n";
+  try {
+    ReadTrafficFile((dir / "bad.daa").string(), Format::kDaa);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_TRUE(contains(e.what(), "bad.daa")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "'vs'")) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Written as .daa and read back, a flight keeps its positions to the writer's resolution
+// (1e-9 deg, 0.1 mm; 1e-4 ft), its speeds and its times.
+TEST(TrafficLogTest, DaidalusFilesRoundTrip) {
+  const Flight f = TurningHelicopter();
+  const TrafficLog log = DecodeTraffic(EncodeTraffic(f.records, Format::kDaa), Format::kDaa);
+  EXPECT_EQ(log.skipped.total(), 0);
+  ASSERT_EQ(log.records.size(), f.records.size());
+  for (std::size_t k = 0; k < f.records.size(); ++k) {
+    const TrafficRecord &a = log.records[k], &b = f.records[k];
+    EXPECT_NEAR(*a.time_s, *b.time_s, 1e-6);
+    EXPECT_NEAR(a.latitude_deg, b.latitude_deg, 1e-9);
+    EXPECT_NEAR(a.longitude_deg, b.longitude_deg, 1e-9);
+    EXPECT_NEAR(*a.altitude_m, *b.altitude_m, 1e-4 * 0.3048);
+    EXPECT_NEAR(*a.ground_speed_mps, *b.ground_speed_mps, 1e-6);
+    EXPECT_NEAR(*a.track_deg, *b.track_deg, 1e-6);
+    EXPECT_NEAR(*a.vertical_rate_mps, *b.vertical_rate_mps, 1e-6);
+    EXPECT_EQ(a.callsign, "HELI9");
+    EXPECT_EQ(a.ownship, true);  // the only aircraft: the first row's
   }
 }
 
@@ -347,7 +468,7 @@ TEST(TrafficLogTest, AProgramsOwnFormatPlugsIn) {
     ParseFormat("asterix");
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("gdl90, mavlink, opensky or tsv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gdl90, mavlink, opensky, daa or tsv"), std::string::npos) << e.what();
   }
 }
 
@@ -357,7 +478,7 @@ TEST(TrafficLogTest, AProgramsOwnFormatPlugsIn) {
 // state vectors' columns or with its header cut off, noise and nothing are not recognized.
 TEST(TrafficLogTest, FormatsAreRecognizedFromTheirFirstBytes) {
   const Flight f = TurningHelicopter();
-  for (const Format format : {Format::kGdl90, Format::kMavlink, Format::kOpenSky}) {
+  for (const Format format : {Format::kGdl90, Format::kMavlink, Format::kOpenSky, Format::kDaa}) {
     SCOPED_TRACE(FormatName(format));
     const std::vector<std::uint8_t> all = EncodeTraffic(f.records, format);
     ASSERT_GT(all.size(), kSniffBytes);
@@ -378,6 +499,8 @@ TEST(TrafficLogTest, FormatsAreRecognizedFromTheirFirstBytes) {
   EXPECT_FALSE(FormatFromContent(text("name = \"fig6\"\n[mission]\nwaypoint_ned_m = [500, 500, -100]\n")));
   EXPECT_FALSE(FormatFromContent(text("time,speed,altitude\n1,2,3\n")));  // no icao24, lat, lon
   EXPECT_FALSE(FormatFromContent(text("time,icao24,lat,lon")));             // the header cut off
+  EXPECT_FALSE(FormatFromContent(text("NAME lat lon alt trk gs vs time\n")));  // .daa without its units line
+  EXPECT_FALSE(FormatFromContent(text("NAME lat lon alt trk gs time\n[none] [deg] [deg] [ft] [deg] [knot] [s]\n")));
   EXPECT_FALSE(FormatFromContent({}));
   std::mt19937 noise(7);
   int recognized = 0;

@@ -7,6 +7,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/heliguardGeographicLib.cmake)
 heliguard_library(traffic
   SOURCES
     src/common.cc
+    src/daa.cc
     src/gdl90.cc
     src/gdl90_format.cc
     src/mavlink_format.cc

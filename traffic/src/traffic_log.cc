@@ -97,10 +97,10 @@ TrafficLog ReadTrafficFile(const std::string& path, Format format) {
   return log;
 }
 
-std::optional<Geodetic> FirstPosition(const std::vector<TrafficRecord>& records) {
+std::optional<Geodetic> FirstPosition(const std::vector<TrafficRecord>& records, bool ownship) {
   const TrafficRecord* first = nullptr;
   for (const TrafficRecord& r : records) {
-    if (r.ownship || !r.time_s || !r.altitude_m) continue;
+    if (r.ownship != ownship || !r.time_s || !r.altitude_m) continue;
     if (first == nullptr || *r.time_s < *first->time_s) first = &r;
   }
   if (first == nullptr) return std::nullopt;

@@ -19,6 +19,7 @@ Registry& TheRegistry() {
     r->formats.push_back(Gdl90Format());
     r->formats.push_back(MavlinkFormat());
     r->formats.push_back(OpenSkyFormat());
+    r->formats.push_back(DaaFormat());
     return r;
   }();
   return *registry;

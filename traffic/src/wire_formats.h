@@ -8,5 +8,6 @@ namespace heliguard::traffic {
 WireFormat Gdl90Format();
 WireFormat MavlinkFormat();
 WireFormat OpenSkyFormat();
+WireFormat DaaFormat();
 
 }  // namespace heliguard::traffic

@@ -44,7 +44,7 @@ struct RecordedIntruderSpec {
 /// program does, with heliguard::traffic, into Scenario::recorded_intruders).
 struct TrafficSource {
   std::string file;    ///< empty: none; relative paths are relative to the scenario file
-  std::string format;  ///< "gdl90", "mavlink" or "opensky"; empty: from the file name
+  std::string format;  ///< "gdl90", "mavlink", "opensky" or "daa"; empty: from the file name
   /// NED origin: latitude (deg), longitude (deg), height (m); empty: the first report.
   std::optional<Eigen::Vector3d> reference;
   std::optional<double> start_time;  ///< file time (s) that becomes t = 0; empty: the earliest report

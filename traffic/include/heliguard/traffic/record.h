@@ -12,7 +12,7 @@ namespace heliguard::traffic {
 /// the constants below; a program may register more. Compared by name.
 class Format {
  public:
-  static const Format kGdl90, kMavlink, kOpenSky;
+  static const Format kGdl90, kMavlink, kOpenSky, kDaa;
   /// `name` must outlive the Format (a literal, or a registered format's name).
   constexpr explicit Format(std::string_view name) : name_(name) {}
   constexpr std::string_view name() const { return name_; }
@@ -24,8 +24,9 @@ class Format {
 inline constexpr Format Format::kGdl90{"gdl90"};
 inline constexpr Format Format::kMavlink{"mavlink"};
 inline constexpr Format Format::kOpenSky{"opensky"};
+inline constexpr Format Format::kDaa{"daa"};
 
-/// The format's name, NUL-terminated ("gdl90", "mavlink", "opensky", or a registered one's).
+/// The format's name, NUL-terminated ("gdl90", "mavlink", "opensky", "daa", or a registered one's).
 const char* FormatName(Format f);
 /// The registered format of that name; throws std::invalid_argument naming the text and the
 /// choices.

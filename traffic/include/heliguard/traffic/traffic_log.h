@@ -54,9 +54,11 @@ std::optional<Format> FormatFromFileContent(const std::string& path);
 /// cannot be used (a required column missing).
 TrafficLog ReadTrafficFile(const std::string& path, Format format);
 
-/// The first traffic report in time (not ownship) with a time and an altitude: the default
-/// reference point of a replay. Empty if there is none.
-std::optional<Geodetic> FirstPosition(const std::vector<TrafficRecord>& records);
+/// The first traffic report in time (not ownship) with a time and an altitude, or with `ownship`
+/// the ownship's first (a GDL90 Ownship Report, a .daa file's first aircraft): a replay's
+/// reference point is where the file's ownship was, else the first traffic report. Empty if
+/// there is none.
+std::optional<Geodetic> FirstPosition(const std::vector<TrafficRecord>& records, bool ownship = false);
 
 /// How reports become tracks.
 struct TrackOptions {
