@@ -4,7 +4,9 @@
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
 //            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--model-file FILE]
 //            [--vertical] [--ranges "name=lo,hi;..."]
-//   campaign --replay I [--out DIR] ...   (the same flags: reruns encounter I with full outputs)
+//   campaign --replay I [--out DIR] [--export-daa FILE [--reference LAT,LON,H]] ...   (the same
+//            flags: reruns encounter I with full outputs; with --export-daa also writes it, without
+//            avoidance, as a DAIDALUS .daa file)
 //
 // DIR (out/campaign) gets results.csv (one row per encounter, appended as they finish, in any
 // order; a killed campaign resumes from it), campaign.json (what the campaign is, checked on
@@ -14,11 +16,13 @@
 // --wcert-table names another; with --paper-maneuver (and no --wcert-table) the campaign
 // computes the paper's RI + drag table (at rest) for its grid into DIR once (wcert_table.json).
 #include <heliguard/campaign/campaign.h>
+#include <heliguard/campaign/daa_export.h>
 #include <heliguard/campaign/fly_all.h>
 #include <heliguard/campaign/report.h>
 #include <heliguard/campaign/results.h>
 #include <heliguard/common/parallel.h>
 #include <heliguard/safety/wcert_table.h>
+#include <heliguard/traffic/traffic_log.h>
 #include <heliguard/wcert/compute_table.h>
 
 #include <algorithm>
@@ -117,6 +121,12 @@ void PrintSummary(const hc::Summary& s, const Setup& setup, const fs::path& dir)
 
 int Replay(const ex::CommandLine& cli, const Setup& setup) {
   const long index = cli.Integer("replay", 0, 2000000000);
+  const std::vector<double> reference = cli.Numbers("reference", 3);
+  try {
+    heliguard::traffic::ValidateGeodetic({reference[0], reference[1], reference[2]}, "--reference");
+  } catch (const std::invalid_argument& e) {
+    throw ex::UsageError(e.what());
+  }
   const hc::Encounter e = hc::MakeEncounter(setup.params, index);
   ex::OutputDir out(cli.String("out") + "/replay-" + std::to_string(index));
   ex::EncounterWriter writer(out, e.scenario);
@@ -124,6 +134,21 @@ int Replay(const ex::CommandLine& cli, const Setup& setup) {
   const hsim::EncounterResult r = hsim::RunEncounter(e.scenario, {}, &writer, &controller);
   writer.Finish(r, *controller);
   const hc::EncounterRow row = hc::Fly(e);
+  if (!cli.String("export-daa").empty()) {
+    // The encounter without avoidance, as DAIDALUS reads it; written whole or not at all.
+    const heliguard::traffic::LocalNed frame({reference[0], reference[1], reference[2]});
+    const std::vector<std::uint8_t> bytes =
+        heliguard::traffic::EncodeTraffic(hc::EncounterRecords(e, frame), heliguard::traffic::Format::kDaa);
+    const std::string path = cli.String("export-daa"), partial = path + ".partial";
+    {
+      std::ofstream f(partial, std::ios::binary);
+      f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      if (!f) throw std::runtime_error("cannot write " + partial);
+    }
+    fs::rename(partial, path);
+    std::printf("  encounter %ld without avoidance written to %s (DAIDALUS .daa, origin %s)\n", index, path.c_str(),
+                cli.String("reference").c_str());
+  }
   std::printf("heliguard campaign --replay %ld (%s model, seed %llu)\n  %s\n  %s\n", index,
               hc::ModelName(setup.params.model), static_cast<unsigned long long>(setup.params.seed),
               hc::RowHeader().c_str(), hc::FormatRow(row).c_str());
@@ -133,6 +158,9 @@ int Replay(const ex::CommandLine& cli, const Setup& setup) {
 }
 
 int Run(const ex::CommandLine& cli, const World& world) {
+  if (!cli.String("export-daa").empty() && cli.String("replay").empty()) {
+    throw ex::UsageError("--export-daa needs --replay I (the encounter to write)");
+  }
   const fs::path out = cli.String("out");
   if (world.rank() == 0) fs::create_directories(out);
   world.Barrier();
@@ -234,6 +262,9 @@ int main(int argc, char** argv) {
                "(-200,200 m, with --vertical)");
   cli.AddValue("model-file", HELIGUARD_DEFAULT_MODEL_FILE, "the rotorcraft encounter model's parameter file");
   cli.AddValue("replay", "", "rerun encounter I alone with the encounter program's full outputs");
+  cli.AddValue("export-daa", "", "with --replay: also write the encounter without avoidance as a DAIDALUS .daa file");
+  cli.AddValue("reference", "48.3537,11.7861,450",
+               "with --export-daa: where the encounter's origin is, LAT,LON,H (deg, deg, m above the ellipsoid)");
   const int code = ex::RunProgram("campaign", cli, argc, argv, [&world](const ex::CommandLine& c) { return Run(c, world); });
   if (code != 0 && world.size() > 1) world.Abort(code);
   return code;

@@ -1,8 +1,10 @@
 // Campaign encounters: pure in (seed, index), the drawn geometry flown as drawn, rows that read
 // back, the kinematic boundary's violations, and parameter checks.
 #include <heliguard/campaign/campaign.h>
+#include <heliguard/campaign/daa_export.h>
 #include <heliguard/campaign/results.h>
 #include <heliguard/reach/avoid_set.h>
+#include <heliguard/traffic/traffic_log.h>
 #include <heliguard/wcert/compute_table.h>
 
 #include <gtest/gtest.h>
@@ -164,6 +166,44 @@ TEST(CampaignTest, TheVerticalGeometryIsAsDrawn) {
       EXPECT_GT(climbing, 5);
     }
   }
+}
+
+// An encounter written as a DAIDALUS .daa file reads back to the same encounter: the ownship on
+// its undisturbed leg and the helicopter on its path, every second, for both encounter models,
+// to half the writer's resolution: 0.5e-9 deg is 0.056 mm north and 0.037 mm east here, 0.5e-4
+// ft is 0.015 mm, under 0.1 mm together.
+TEST(CampaignTest, AnEncounterWrittenAsDaaReadsBack) {
+  const traffic::LocalNed frame({48.3537, 11.7861, 450.0});
+  for (const ModelKind model : {ModelKind::kAssumption, ModelKind::kRotorcraft}) {
+    CampaignParams p = Params(model);
+    p.vertical = true;
+    const Encounter e = MakeEncounter(p, 3);
+    const std::vector<std::uint8_t> file = traffic::EncodeTraffic(EncounterRecords(e, frame), traffic::Format::kDaa);
+    const traffic::TrafficLog log = traffic::DecodeTraffic(file, traffic::Format::kDaa);
+    ASSERT_EQ(log.skipped.total(), 0);
+    const traffic::TrackSet set = traffic::BuildTracks(log.records, frame, {30.0, 0.0});
+    ASSERT_EQ(set.aircraft.size(), 1u);
+    const dynamics::RecordedTrack& heli = set.aircraft[0].track;
+    const std::vector<sim::IntruderTruth> truth = e.scenario.Intruders();
+    EXPECT_EQ(set.aircraft[0].callsign, truth[0].callsign);
+    EXPECT_EQ(set.outliers, 0);
+    int own = 0;
+    for (const traffic::TrafficRecord& r : log.records) {
+      if (!r.ownship) continue;
+      const double t = *r.time_s;
+      const Eigen::Vector3d p_own = frame.ToNed({r.latitude_deg, r.longitude_deg, *r.altitude_m});
+      EXPECT_LT((p_own - (e.scenario.start_ned + t * e.scenario.start_velocity_ned)).norm(), 1e-4) << "t " << t;
+      EXPECT_NEAR(*r.ground_speed_mps, e.draw.quad_speed, 1e-6);
+      ++own;
+    }
+    EXPECT_EQ(own, static_cast<int>(std::floor(e.scenario.duration)) + 1);
+    for (const dynamics::TrackSample& s : heli.samples()) {
+      const Eigen::Vector3d expected = truth[0].motion->StateAt(s.t).position_ned;
+      EXPECT_LT((s.position_ned - expected).norm(), 1e-4) << ModelName(model) << " t " << s.t;
+    }
+    EXPECT_GE(heli.samples().size(), static_cast<std::size_t>(std::floor(e.scenario.duration)));
+  }
+  EXPECT_THROW(EncounterRecords(MakeEncounter(Params(), 0), frame, 0.0), std::invalid_argument);
 }
 
 TEST(CampaignTest, RowsReadBack) {

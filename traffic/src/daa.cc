@@ -281,8 +281,9 @@ std::string FormatRow(const State& s) {
   if (s.name.empty() || s.name.find_first_of(", \t#") != std::string::npos) {
     throw std::invalid_argument("daa::FormatRow: the name '" + s.name + "' is empty or holds a comma, a blank or a '#'");
   }
-  const double values[] = {s.lat, s.lon, s.alt / kFoot, s.track, s.ground_speed / kKnot, s.vertical_speed / (kFoot / 60.0),
-                           s.time};
+  // + 0.0: a negative zero is written as 0.
+  const double values[] = {s.lat + 0.0,         s.lon + 0.0,  s.alt / kFoot + 0.0, s.track + 0.0, s.ground_speed / kKnot + 0.0,
+                           s.vertical_speed / (kFoot / 60.0) + 0.0, s.time + 0.0};
   for (double v : values) {
     if (!(std::abs(v) <= 1e15)) {
       throw std::invalid_argument("daa::FormatRow: " + s.name + "'s values must be finite and within 1e15 in their units");
