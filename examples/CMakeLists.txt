@@ -10,6 +10,8 @@ target_compile_definitions(climb_mode PRIVATE
 heliguard_program(avoid_set avoid_set.cc LIBS heliguard::reach heliguard::common CLI11::CLI11)
 heliguard_program(validate_avoid_set validate_avoid_set.cc LIBS heliguard::reach heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(encounter encounter.cc LIBS heliguard::sim heliguard::traffic nlohmann_json::nlohmann_json heliguard::common CLI11::CLI11)
+target_compile_definitions(encounter PRIVATE
+  HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json")
 heliguard_program(safety_response safety_response.cc LIBS heliguard::sim heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(wcert_table wcert_table.cc LIBS heliguard::wcert heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(adsb_dump adsb_dump.cc LIBS heliguard::traffic CLI11::CLI11)

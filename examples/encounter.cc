@@ -1,10 +1,16 @@
 // The main job: flies an encounter with the hybrid controller and writes what happened.
 //
-//   encounter [--scenario FILE.toml] [--wcert S] [--latency S] [--latency-mode propagate|add]
-//             [--seed N] [--traffic FILE [--format gdl90|mavlink|opensky] [--reference LAT,LON,H]
+//   encounter [--paper] [--scenario FILE.toml] [--wcert S | --wcert-table FILE.json] [--wind-bound M/S]
+//             [--latency S] [--latency-mode propagate|add] [--seed N]
+//             [--traffic FILE [--format gdl90|mavlink|opensky|daa] [--reference LAT,LON,H]
 //             [--traffic-start S] [--max-gap S]] [--out DIR]
 //
-// With no arguments it flies the paper's Fig. 6 (hsim::Fig6Scenario()); --scenario flies a file (see
+// With no arguments it flies the paper's Fig. 6 mission, wind and helicopter with heliguard's
+// configuration (hsim::HeliguardScenario(): the drag-compensating maneuver, reaction times from
+// the shipped flight-condition table, the envelope protection, the vertical screening), then
+// prints one line of the same encounter flown with the paper's configuration. --paper starts
+// from the paper's configuration instead (with no scenario: Fig. 6 exactly as published,
+// hsim::Fig6Scenario()); --scenario flies a file, its keys over that start (see
 // examples/scenarios/ and sim/include/heliguard/sim/scenario_file.h); the other flags
 // override the scenario's values. With recorded traffic (--traffic, or the scenario's
 // [traffic] table) the file's aircraft replace the scenario's intruders: each flies its
@@ -128,7 +134,11 @@ std::string Seconds(double t) {
 }
 
 int Run(const ex::CommandLine& cli) {
-  hsim::Scenario sc = cli.String("scenario").empty() ? hsim::Fig6Scenario() : hsim::LoadScenario(cli.String("scenario"));
+  // Heliguard's configuration by default; the paper's with --paper (Fig. 6 exactly as published).
+  const bool paper = cli.Switch("paper");
+  const hsim::Scenario base = paper ? hsim::Fig6Scenario() : hsim::HeliguardScenario(HELIGUARD_DEFAULT_WCERT_TABLE);
+  hsim::Scenario sc = cli.String("scenario").empty() ? base : hsim::LoadScenario(cli.String("scenario"), base);
+  const bool demo = cli.String("scenario").empty() && cli.String("traffic").empty() && !paper;
   if (!cli.String("traffic").empty()) {
     // Another file: the scenario's format and start time were its file's; its reference
     // point is its mission's origin and stays.
@@ -229,8 +239,12 @@ int Run(const ex::CommandLine& cli) {
   std::printf("%s", traffic.c_str());
   char latency[128];
   if (sc.hybrid.safety.track.latency_mode == hs::LatencyMode::kAddToReactionTime) {
-    std::snprintf(latency, sizeof latency, "%.1f s added to the reaction time: sets lifted for %.2f s",
-                  sc.hybrid.safety.max_latency, sc.hybrid.safety.EffectiveReactionTime());
+    if (sc.wcert_table.empty()) {
+      std::snprintf(latency, sizeof latency, "%.1f s added to the reaction time: sets lifted for %.2f s",
+                    sc.hybrid.safety.max_latency, sc.hybrid.safety.EffectiveReactionTime());
+    } else {
+      std::snprintf(latency, sizeof latency, "%.1f s added to each set's reaction time", sc.hybrid.safety.max_latency);
+    }
   } else {
     std::snprintf(latency, sizeof latency, "reports propagated by age");
   }
@@ -268,8 +282,8 @@ int Run(const ex::CommandLine& cli) {
     }
   }
   if (std::isfinite(r.min_separation)) {
-    std::printf("  minimum horizontal separation %.1f m at t = %.2f s: %s\n", r.min_separation, r.min_separation_time,
-                r.separation_violated ? "VIOLATED (below r_min)" : "kept");
+    std::printf("  minimum horizontal separation %.1f m at t = %.2f s: %s (3-D: %.1f m)\n", r.min_separation,
+                r.min_separation_time, r.separation_violated ? "VIOLATED (below r_min)" : "kept", r.min_separation_3d);
   } else {
     std::printf("  no intruder was in the air during the %.0f s flown\n", sc.duration);
   }
@@ -281,6 +295,13 @@ int Run(const ex::CommandLine& cli) {
                 sc.hybrid.safety.reaction_time);
   }
   std::printf("  outputs in %s\n", cli.String("out").c_str());
+  if (demo) {
+    // The same encounter as the paper flies it (encounter --paper), for comparison.
+    const hsim::EncounterResult p = hsim::RunEncounter(hsim::Fig6Scenario(), {.baseline = hsim::Baseline::kNone});
+    std::printf("  the paper's configuration on Fig. 6 (its maneuver, WCERT 0.1 s, horizontal only; encounter --paper): "
+                "minimum separation %.1f m, %s\n",
+                p.min_separation, p.separation_violated ? "below r_min" : "kept");
+  }
   return 0;
 }
 
@@ -288,8 +309,10 @@ int Run(const ex::CommandLine& cli) {
 
 int main(int argc, char** argv) {
   ex::CommandLine cli("encounter");
-  cli.AddValue("scenario", "", "scenario file (TOML); empty: the paper's Fig. 6");
-  cli.AddValue("wcert", "", "reaction time (WCERT), s; empty: the scenario's (Fig. 6: the paper's 0.1 s)");
+  cli.AddValue("scenario", "", "scenario file (TOML); keys left out keep the default's; empty: the Fig. 6 mission");
+  cli.AddSwitch("paper", "the paper's configuration (its maneuver, WCERT 0.1 s, horizontal only) instead of heliguard's: "
+                         "with no scenario, Fig. 6 as published");
+  cli.AddValue("wcert", "", "a fixed reaction time (WCERT), s, instead of the table; empty: the scenario's");
   cli.AddValue("wcert-table", "", "WCERT table (.json from wcert_table): each guarded set takes its reaction time from it");
   cli.AddValue("wind-bound", "", "the wind speed the safety logic assumes at most, m/s; empty: the scenario's wind");
   cli.AddValue("latency", "", "ADS-B latency, s; empty: the scenario's");

@@ -154,6 +154,27 @@ std::vector<IntruderTruth> Scenario::Intruders() const {
   return all;
 }
 
+Scenario HeliguardScenario(const std::string& wcert_table) {
+  Scenario s = Fig6Scenario();
+  s.name = "Fig. 6 mission, heliguard's configuration";
+  s.duration = 90.0;
+  s.hybrid.safety.compensate_drag = true;
+  s.wcert_table = wcert_table;
+  s.hybrid.safety.envelope_protection = true;
+  s.hybrid.safety.vertical.enabled = true;
+  return s;
+}
+
+Scenario WithPapersConfiguration(Scenario s) {
+  s.hybrid.safety.compensate_drag = false;
+  s.hybrid.safety.reaction_time = 0.1;
+  s.wcert_table.clear();
+  s.hybrid.safety.wcert_table.reset();
+  s.hybrid.safety.envelope_protection = false;
+  s.hybrid.safety.vertical.enabled = false;
+  return s;
+}
+
 Scenario Fig6Scenario() {
   Scenario s;
   s.name = "paper Fig. 6";

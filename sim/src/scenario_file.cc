@@ -108,7 +108,7 @@ class Reader {
 
 }  // namespace
 
-Scenario ParseScenario(std::string_view text, const std::string& source) {
+Scenario ParseScenario(std::string_view text, const std::string& source, const Scenario& base) {
   toml::table root;
   try {
     root = toml::parse(text, source);
@@ -117,7 +117,7 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
     msg << source << ":" << e.source().begin.line << ": " << e.description();
     throw ScenarioError(msg.str());
   }
-  Scenario s = Fig6Scenario();
+  Scenario s = base;
   Reader r(root, source);
   r.String("", "name", s.name);
   r.Number("", "duration_s", s.duration, 0.0, 1e6, true);
@@ -170,6 +170,9 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   r.Number("safety", "vertical_horizon_margin_s", vertical.horizon_margin, 0.0, 600.0);
   r.Number("safety", "pressure_uncertainty_m", vertical.pressure_uncertainty, 0.0, 1e4);
   if (std::isfinite(wind_bound)) s.wind_bound = wind_bound;
+  // A fixed reaction time without a table of the file's own: the base's table is not flown.
+  const toml::table* safety_table = root["safety"].as_table();
+  if (safety_table && safety_table->contains("wcert_s") && !safety_table->contains("wcert_table")) s.wcert_table.clear();
   r.String("safety", "wcert_table", s.wcert_table);
   if (!s.wcert_table.empty() && std::filesystem::path(s.wcert_table).is_relative()) {
     // Relative to the scenario file.
@@ -254,12 +257,12 @@ Scenario ParseScenario(std::string_view text, const std::string& source) {
   return s;
 }
 
-Scenario LoadScenario(const std::filesystem::path& path) {
+Scenario LoadScenario(const std::filesystem::path& path, const Scenario& base) {
   std::ifstream in(path);
   if (!in) throw ScenarioError(path.string() + ": cannot be read");
   std::ostringstream text;
   text << in.rdbuf();
-  return ParseScenario(text.str(), path.string());
+  return ParseScenario(text.str(), path.string(), base);
 }
 
 }  // namespace heliguard::sim

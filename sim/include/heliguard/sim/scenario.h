@@ -101,6 +101,17 @@ struct Scenario {
 /// 0.6 s WCERT this model needs (7.3 s at the paper's 0.1 s), near the paper's 6.7 s.
 Scenario Fig6Scenario();
 
+/// Fig. 6's mission, air and helicopter flown with heliguard's own configuration, the encounter
+/// program's default: the drag-compensating maneuver, every guarded set's reaction time from
+/// the flight-condition table `wcert_table` (its .json file; the shipped one is
+/// campaign/data/wcert/wcert_ri_drag.json), the envelope protection and the vertical screening;
+/// 90 s, for the delivery to end after a maneuver.
+Scenario HeliguardScenario(const std::string& wcert_table);
+
+/// `scenario` with the paper's configuration instead of its own: the paper's maneuver (no drag
+/// compensation), the fixed WCERT 0.1 s, no table, no envelope protection, horizontal only.
+Scenario WithPapersConfiguration(Scenario scenario);
+
 /// What happened in a run.
 struct EncounterResult {
   /// Smallest horizontal distance to any intruder while its motion is known, m (infinite if

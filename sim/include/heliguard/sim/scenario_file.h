@@ -17,7 +17,10 @@ class ScenarioError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// Parses a scenario; keys left out keep the values of Fig6Scenario(). Unknown keys are errors.
+/// Parses a scenario; keys left out keep the values of `base` (the paper's Fig6Scenario(), or
+/// the encounter program's HeliguardScenario()). Unknown keys are errors. A [safety] wcert_s
+/// without a wcert_table flies that fixed reaction time (a base's table is dropped), and
+/// wcert_table = "" flies none.
 /// Layout (all optional):
 ///   name = "..."                 duration_s = 60.0
 ///   [mission]  start_ned_m = [x, y, z]   waypoint_ned_m = [x, y, z]   cruise_speed_mps = 28.3
@@ -46,8 +49,9 @@ class ScenarioError : public std::invalid_argument {
 ///                 barometric)   (any number; if present they replace Fig. 6's;
 ///                 address, position and velocity are required, the callsign defaults to the
 ///                 address in six hexadecimal digits, "A00001")
-Scenario ParseScenario(std::string_view toml_text, const std::string& source_name);
+Scenario ParseScenario(std::string_view toml_text, const std::string& source_name,
+                       const Scenario& base = Fig6Scenario());
 /// Reads and parses a file; throws ScenarioError if it cannot be read.
-Scenario LoadScenario(const std::filesystem::path& path);
+Scenario LoadScenario(const std::filesystem::path& path, const Scenario& base = Fig6Scenario());
 
 }  // namespace heliguard::sim
