@@ -51,7 +51,8 @@ heliguard_test(safety_avoid_set_model_test LIBS heliguard::sim)
 heliguard_test(sim_clone_test LIBS heliguard::sim)
 heliguard_test(sim_runner_test LIBS heliguard::sim heliguard::traffic)
 target_compile_definitions(sim_runner_test PRIVATE
-  HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json")
+  HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
+  HELIGUARD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 heliguard_test(sim_scenario_file_test LIBS heliguard::sim)
 target_compile_definitions(sim_scenario_file_test PRIVATE
   HELIGUARD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
@@ -84,7 +85,18 @@ if(HELIGUARD_BUILD_EXAMPLES)
   heliguard_program_test(adsb_dump_unknown_format adsb_dump 2 "give --format" ${traffic_dir}/../scenarios/fig6.toml)
   heliguard_program_test(adsb_dump_bad_format adsb_dump 2 "'asterix' is not known" ${traffic_dir}/heli_turn.csv
     --format asterix)
-  heliguard_program_test(encounter_replay encounter 0 "safety mode from t = 1[45]\\.[0-9]+ s to .*: kept"
+  # The demo: Fig. 6's mission and wind with heliguard's configuration keeps the separation, the
+  # cruise is capped and its cost printed, and the paper's configuration is flown beside it.
+  heliguard_program_test(encounter_demo encounter 0
+    "envelope protection: cruise 23\\.4 m/s \\(capped from 28\\.3\\).*minimum horizontal separation [0-9.]+ m at t = [0-9.]+ s: kept.*the paper's configuration on Fig\\. 6 .*minimum separation [0-9.]+ m, below r_min"
+    --out demo)
+  heliguard_program_test(encounter_paper encounter 0 "paper Fig\\. 6.*WCERT 0\\.10 s.*VIOLATED" --paper --out paper)
+  heliguard_program_test(encounter_daa encounter 0 "\\(daa\\).*the ownship's first report.*LIFE3.*kept"
+    --traffic ${traffic_dir}/heli_turn.daa --out daa)
+  heliguard_program_test(campaign_export_daa campaign 0 "written to e3\\.daa" --replay 3 --encounters 4 --out replay
+    --export-daa e3.daa)
+  heliguard_program_test(campaign_export_needs_replay campaign 2 "--export-daa needs --replay" --export-daa e3.daa)
+  heliguard_program_test(encounter_replay encounter 0 "safety mode from t = 1[345]\\.[0-9]+ s to .*: kept"
     --scenario ${PROJECT_SOURCE_DIR}/examples/scenarios/recorded_helicopter.toml --out replay)
   heliguard_program_test(encounter_replay_bad_reference encounter 2 "3 finite numbers"
     --traffic ${traffic_dir}/heli_turn.csv --reference 48.3,11.7 --out replay)

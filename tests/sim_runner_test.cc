@@ -2,6 +2,7 @@
 // maneuver refused, points outside it flown and counted), its options are checked, and the
 // recorded and sampled modes agree.
 #include <heliguard/sim/encounter_runner.h>
+#include <heliguard/sim/scenario_file.h>
 #include <heliguard/traffic/traffic_log.h>
 
 #include <gtest/gtest.h>
@@ -143,6 +144,44 @@ TEST(RunnerTest, TheVerticalScreeningFliesFig6In3D) {
 
   EXPECT_TRUE(fly(300.0, 0.0).activations.empty());
   EXPECT_FALSE(fly(300.0, 0.0, 100.0, true).activations.empty());
+}
+
+// With the latency added to the reaction time (the paper's way) a report is used as current,
+// so the intruder is up to 2 s of its own motion ahead of its track. The lift by the relative
+// velocity covers that only along the relative velocity; with the ownship moving, the rest
+// (its own motion during the latency) shifts the miss distance sideways. The shipped scenario,
+// seed 4 (the encounter program's --seed 4): heliguard's first maneuver leaves the quadrotor on
+// its way back to the waypoint at 23.4 m/s when the second helicopter crosses it head-on; its
+// track then misses by 40 m where the helicopter misses by 6 m, and without the inflation by the
+// ownship's speed times the latency the helicopter passes at 0.1 m.
+TEST(RunnerTest, LatencyAddedToTheReactionTimeCoversTheOwnshipsMotion) {
+  Scenario s = LoadScenario(std::string(HELIGUARD_SCENARIO_DIR) + "/two_helicopters_adsb.toml",
+                            HeliguardScenario(HELIGUARD_WCERT_TABLE));
+  ASSERT_EQ(s.hybrid.safety.track.latency_mode, safety::LatencyMode::kAddToReactionTime);
+  s.link.seed = 4 * 2 + 7;
+  s.hybrid.seed = 4 * 2 + 1;
+  s.duration = 80.0;
+  RunOptions options;
+  options.baseline = Baseline::kNone;
+  std::unique_ptr<HybridController> hc;
+  const EncounterResult r = RunEncounter(s, options, nullptr, &hc);
+  ASSERT_EQ(r.activations.size(), 2u);
+  EXPECT_FALSE(r.separation_violated);
+  EXPECT_GT(r.per_intruder.at(1).min_separation, 2.0 * s.hybrid.safety.min_separation);
+  // The second set was inflated by the ownship's speed then, rounded up to 5 m/s, times 2 s.
+  const ActivationRecord& second = hc->activations().at(1);
+  const std::optional<std::size_t> heli2 = hc->safety().FindTrack(0xA00002);
+  ASSERT_TRUE(heli2.has_value());
+  EXPECT_EQ(second.intruder, 0xA00002u);
+  const double own_speed = (second.relative.velocity + hc->safety().track(*heli2).velocity()).norm();
+  EXPECT_GE(own_speed, 5.0);
+  const safety::SafetyParams& p = hc->params().safety;
+  EXPECT_EQ(p.InflationFor(0.0), p.inflation);
+  EXPECT_EQ(p.InflationFor(20.0), p.inflation + 2.0 * 20.0);
+  EXPECT_EQ(p.InflationFor(20.5), p.inflation + 2.0 * 25.0);
+  safety::SafetyParams propagated = p;
+  propagated.track.latency_mode = safety::LatencyMode::kPropagateByAge;
+  EXPECT_EQ(propagated.InflationFor(20.0), p.inflation);
 }
 
 // Recorded traffic with outliers: Fig. 6's helicopter written as 1 Hz reports with two of them

@@ -378,6 +378,31 @@ TEST(ScenarioFileTest, ShippedFig6FileIsTheDefault) {
   // digits, one ulp (7.1e-15 m/s) from the value Fig6Scenario() computes; every other value is
   // exact in both, and 1e-13 is far below any value a wrong key could put there.
   ExpectSameScenario(file, Fig6Scenario(), 1e-13);
+  // The same from heliguard's configuration: the file spells out every choice of the paper's.
+  ExpectSameScenario(LoadScenario(std::string(HELIGUARD_SCENARIO_DIR) + "/fig6.toml", HeliguardScenario("t.json")),
+                     Fig6Scenario(), 1e-13);
+}
+
+// Heliguard's configuration is Fig. 6's mission with its own choices; a file that gives a fixed
+// reaction time flies it instead of the base's table; the paper's configuration undoes them.
+TEST(ScenarioFileTest, HeliguardsConfigurationIsTheProgramsBase) {
+  const Scenario h = HeliguardScenario("tables/t.json");
+  EXPECT_TRUE(h.hybrid.safety.compensate_drag);
+  EXPECT_TRUE(h.hybrid.safety.envelope_protection);
+  EXPECT_TRUE(h.hybrid.safety.vertical.enabled);
+  EXPECT_EQ(h.wcert_table, "tables/t.json");
+  EXPECT_EQ(h.waypoint_ned, Fig6Scenario().waypoint_ned);
+  EXPECT_EQ(h.wind_ned, Fig6Scenario().wind_ned);
+  const Scenario fixed = ParseScenario("[safety]\nwcert_s = 0.65\n", "t.toml", h);
+  EXPECT_TRUE(fixed.wcert_table.empty());
+  EXPECT_EQ(fixed.hybrid.safety.reaction_time, 0.65);
+  EXPECT_TRUE(fixed.hybrid.safety.compensate_drag);
+  EXPECT_EQ(ParseScenario("[mission]\ncruise_speed_mps = 20\n", "t.toml", h).wcert_table, "tables/t.json");
+  EXPECT_TRUE(ParseScenario("[safety]\nwcert_table = \"\"\n", "t.toml", h).wcert_table.empty());
+  Scenario paper = WithPapersConfiguration(h);
+  paper.name = Fig6Scenario().name;
+  paper.duration = Fig6Scenario().duration;
+  ExpectSameScenario(paper, Fig6Scenario());
 }
 
 TEST(ScenarioFileTest, KeysLeftOutKeepTheDefaults) {

@@ -74,6 +74,11 @@ WcertBound SafetyParams::ReactionTimeFor(double v, double airspeed) const {
   return b;
 }
 
+double SafetyParams::InflationFor(double own_speed) const {
+  if (track.latency_mode != LatencyMode::kAddToReactionTime) return inflation;
+  return inflation + max_latency * std::ceil(own_speed / kOwnSpeedStep) * kOwnSpeedStep;
+}
+
 double SafetyParams::CruiseCap() const {
   if (!envelope_protection || !wcert_table || wcert_table->grid.s_max <= 0.0) return INFINITY;
   return std::max(wcert_table->grid.s_max - wind_bound - envelope_margin, kSlowestCruise);
@@ -118,8 +123,8 @@ void SafetyController::Maintain(double t, const Eigen::Vector2d& own_velocity, c
   }
 }
 
-double SafetyController::Extent(double v, double reaction_time) const {
-  return avoid_->Extent(v) + v * reaction_time + params_.inflation;
+double SafetyController::Extent(double v, double reaction_time, double inflation) const {
+  return avoid_->Extent(v) + v * reaction_time + inflation;
 }
 
 bool SafetyController::VerticalThreat(const IntruderTrack& track, double t, double range, double speed) const {
@@ -156,7 +161,8 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
   const double q = params_.speed_quantum;
   const double rounded = std::ceil(speed / q) * q;
   const WcertBound reaction = params_.ReactionTimeFor(rounded, own_velocity.norm() + params_.wind_bound);
-  if (e.set && e.set_speed == rounded && e.set->reaction_time() == reaction.wcert) {
+  const double inflation = params_.InflationFor(own_velocity.norm());
+  if (e.set && e.set_speed == rounded && e.set->reaction_time() == reaction.wcert && e.set->inflation() == inflation) {
     e.confirmed_speed = speed;
     return false;
   }
@@ -165,10 +171,13 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
     // what the ownship's acceleration (under 20 m/s^2) adds, and the fix may jump; 50 m to spare.
     const double h = put_off.horizon;
     const double shrink = (rounded + 20.0 * h) * h + put_off.fix_jump + 50.0;
-    const double old_reaction = e.set ? e.set->reaction_time() : 0.0;
-    if (range > Extent(std::max(rounded, e.set_speed), std::max(reaction.wcert, old_reaction)) + shrink) return false;
+    const double old_reaction = e.set ? e.set->reaction_time() : 0.0, old_inflation = e.set ? e.set->inflation() : 0.0;
+    if (range > Extent(std::max(rounded, e.set_speed), std::max(reaction.wcert, old_reaction),
+                       std::max(inflation, old_inflation)) + shrink) {
+      return false;
+    }
   }
-  e.set = SetFor(rounded, reaction.wcert);
+  e.set = SetFor(rounded, reaction.wcert, inflation);
   e.set_speed = rounded;
   e.confirmed_speed = speed;
   e.outside = reaction.outside;
@@ -176,11 +185,12 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
   return reaction.outside;
 }
 
-std::shared_ptr<const reach::GuardedSet> SafetyController::SetFor(double rounded_speed, double reaction_time) {
-  const std::pair<double, double> key{rounded_speed, reaction_time};
+std::shared_ptr<const reach::GuardedSet> SafetyController::SetFor(double rounded_speed, double reaction_time,
+                                                                  double inflation) {
+  const std::array<double, 3> key{rounded_speed, reaction_time, inflation};
   if (auto it = cache_.find(key); it != cache_.end()) return it->second;
   if (cache_.size() >= kCacheSize) cache_.clear();  // tracks keep theirs alive
-  auto set = std::make_shared<const reach::GuardedSet>(*avoid_, rounded_speed, reaction_time, params_.inflation);
+  auto set = std::make_shared<const reach::GuardedSet>(*avoid_, rounded_speed, reaction_time, inflation);
   cache_.emplace(key, set);
   return set;
 }

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -104,6 +105,15 @@ struct SafetyParams {
   void Validate() const;
   /// The latency the guarded sets add to the WCERT, s (max_latency under kAddToReactionTime).
   double AddedLatency() const { return track.latency_mode == LatencyMode::kAddToReactionTime ? max_latency : 0.0; }
+  /// The inflation (m) a set built with the ownship at ground speed `own_speed` (m/s) gets. Under
+  /// kAddToReactionTime a report is used as if current at its receipt, so the intruder is up to
+  /// its velocity times max_latency ahead of its track: relative to the ownship, that is the
+  /// relative velocity times the latency, which the latency added to the reaction time lifts
+  /// the set by, less the ownship's own velocity times the latency, which only a disk of
+  /// max_latency times the ownship's speed covers (nothing at rest, the paper's analysis). The
+  /// speed is rounded up to kOwnSpeedStep, so that a set is rebuilt only when that changes.
+  double InflationFor(double own_speed) const;
+  static constexpr double kOwnSpeedStep = 5.0;  ///< m/s
   /// The early-reaction time the guarded sets use without a table, s.
   double EffectiveReactionTime() const { return reaction_time + AddedLatency(); }
   /// The early-reaction time a set for relative speed v (m/s) gets at air-speed bound
@@ -194,11 +204,11 @@ class SafetyController {
   void Maintain(double t, const Eigen::Vector2d& own_velocity, const PutOff& put_off,
                 std::vector<std::uint32_t>* outside = nullptr);
   /// A bound on the range (m) from the intruder of any point of a guarded set for relative
-  /// speed v (m/s) and early-reaction time `reaction_time` (s): the avoid set's
+  /// speed v (m/s), early-reaction time `reaction_time` (s) and inflation (m): the avoid set's
   /// (AvoidSetModel::Extent), plus v times the reaction time and the inflation.
-  double Extent(double v, double reaction_time) const;
-  /// The same at the fixed reaction time (SafetyParams::EffectiveReactionTime).
-  double Extent(double v) const { return Extent(v, params_.EffectiveReactionTime()); }
+  double Extent(double v, double reaction_time, double inflation) const;
+  /// The same at the fixed reaction time (SafetyParams::EffectiveReactionTime) and inflation.
+  double Extent(double v) const { return Extent(v, params_.EffectiveReactionTime(), params_.inflation); }
   /// While a maneuver avoids `address`, its guarded set is kept as it is on reports: the maneuver
   /// sweeps the relative speed (a rebuild per speed_quantum), and no guard reads that set then
   /// ("retarget" and "clear" look at the others').
@@ -273,7 +283,7 @@ class SafetyController {
   // The set for a rounded speed and reaction time, built once per controller: a track whose
   // speed estimate wanders across a quantum boundary and back reuses what it had (at most
   // kCacheSize sets).
-  std::shared_ptr<const reach::GuardedSet> SetFor(double rounded_speed, double reaction_time);
+  std::shared_ptr<const reach::GuardedSet> SetFor(double rounded_speed, double reaction_time, double inflation);
   static constexpr std::size_t kCacheSize = 64;
   // Rebuilds e's set if its rounded relative speed for `own_velocity`, or the reaction time
   // for it, changed, unless it is frozen or the intruder at `range` (m; not finite: not known,
@@ -287,7 +297,7 @@ class SafetyController {
   SafetyParams params_;
   std::shared_ptr<const reach::AvoidSetModel> avoid_;
   std::vector<Entry> tracks_;
-  std::map<std::pair<double, double>, std::shared_ptr<const reach::GuardedSet>> cache_;
+  std::map<std::array<double, 3>, std::shared_ptr<const reach::GuardedSet>> cache_;
   std::optional<std::uint32_t> frozen_;
   long outside_builds_ = 0;
   std::optional<OwnVertical> own_vertical_;
