@@ -108,8 +108,8 @@ ReportResult SafetyController::OnReport(const dynamics::AdsbReport& report, cons
   }
   ReportResult result{entry->track.Update(report), static_cast<std::size_t>(entry - tracks_.data())};
   if (result.outcome != ReportOutcome::kUsed && result.outcome != ReportOutcome::kRestarted) return result;
-  result.outside_envelope = UpdateSet(
-      *entry, report.time_of_receipt, own_velocity, (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm(), put_off);
+  const double range = (put_off.own_position - entry->track.PositionAt(report.time_of_receipt)).norm();
+  result.outside_envelope = UpdateSet(*entry, report.time_of_receipt, own_velocity, range, put_off);
   return result;
 }
 

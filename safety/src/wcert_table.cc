@@ -153,8 +153,8 @@ WcertBound WcertTable::Bound(double a, double v, double airspeed) const {
   if (airspeed > sc && grid.s_count() > 1) {
     extra += extend(airspeed - sc, grid.s_step, Lookup(a, vc, sc - grid.s_step));
   }
-  // And one search step: the most a column of the shipped table rises along v beyond 35 m/s.
   wcert += extra;
+  // And one search step: the most a column of the shipped table rises along v beyond 35 m/s.
   if (outside) wcert += dt;
   return {wcert, outside};
 }

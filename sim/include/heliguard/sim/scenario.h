@@ -45,7 +45,8 @@ struct RecordedIntruderSpec {
 struct TrafficSource {
   std::string file;    ///< empty: none; relative paths are relative to the scenario file
   std::string format;  ///< "gdl90", "mavlink", "opensky" or "daa"; empty: from the file name
-  /// NED origin: latitude (deg), longitude (deg), height (m); empty: the first report.
+  /// NED origin: latitude (deg), longitude (deg), height (m); empty: the ownship's first report
+  /// (a .daa file's first aircraft, a GDL90 Ownship Report), else the first traffic report.
   std::optional<Eigen::Vector3d> reference;
   std::optional<double> start_time;  ///< file time (s) that becomes t = 0; empty: the earliest report
   double max_gap = 30.0;             ///< s; a longer silence breaks a track
