@@ -39,6 +39,7 @@
 #include "support/encounter_outputs.h"
 #include "support/output.h"
 #include "support/traffic_format.h"
+#include "support/traffic_replay.h"
 
 namespace {
 
@@ -47,83 +48,6 @@ namespace hd = heliguard::dynamics;
 namespace ht = heliguard::traffic;
 namespace ex = heliguard::examples;
 namespace hsim = heliguard::sim;
-
-// Reads the scenario's recorded traffic (after the command line's overrides) into its
-// recorded intruders, which replace the constant-velocity ones. Returns what it found, for
-// the console.
-std::string LoadTraffic(hsim::Scenario& sc) {
-  const hsim::TrafficSource& src = sc.traffic;
-  const ht::Format format = ex::ChooseFormat(src.format, src.file);
-  const ht::TrafficLog log = ht::ReadTrafficFile(src.file, format);
-  std::optional<ht::Geodetic> reference;
-  std::string reference_source = "given";
-  if (src.reference) {
-    reference = ht::Geodetic{src.reference->x(), src.reference->y(), src.reference->z()};
-  } else {
-    reference = ht::FirstPosition(log.records, true);
-    reference_source = "the ownship's first report";
-    if (!reference) {
-      reference = ht::FirstPosition(log.records);
-      reference_source = "the first report";
-    }
-  }
-  if (!reference) {
-    throw std::invalid_argument(src.file + ": no report with a time and an altitude to take the reference point from");
-  }
-  const ht::LocalNed frame(*reference);
-  const ht::TrackSet set = ht::BuildTracks(log.records, frame, {src.max_gap, src.start_time});
-  if (set.aircraft.empty()) {
-    throw std::invalid_argument(src.file + ": no aircraft with at least two usable reports (" +
-                                std::to_string(log.records.size()) + " position reports decoded)");
-  }
-  sc.name += ", traffic from " + std::filesystem::path(src.file).filename().string();
-  sc.intruders.clear();
-  sc.recorded_intruders.clear();
-  long clashes = 0;
-  for (const ht::AircraftTrack& a : set.aircraft) {
-    // The safety controller keys tracks by the 24 bits: a self-assigned address that equals
-    // an ICAO one (sorted first) cannot be told apart and is left out.
-    const bool taken = std::any_of(sc.recorded_intruders.begin(), sc.recorded_intruders.end(),
-                                   [&a](const hsim::RecordedIntruderSpec& r) { return r.address == a.address; });
-    if (taken) {
-      ++clashes;
-      continue;
-    }
-    sc.recorded_intruders.push_back({a.callsign.substr(0, 8), a.address,
-                                     std::make_shared<const hd::RecordedTrack>(a.track), a.pressure_altitude,
-                                     a.outliers});
-  }
-  char line[512];
-  std::string text;
-  std::snprintf(line, sizeof line, "  traffic %s (%s): %ld bytes, %ld messages decoded, %ld skipped", src.file.c_str(),
-                ht::FormatName(format), log.bytes, log.decoded, log.skipped.total());
-  text += line;
-  for (int r = 0; r < static_cast<int>(ht::SkipReason::kCount); ++r) {
-    const auto reason = static_cast<ht::SkipReason>(r);
-    if (log.skipped[reason] == 0) continue;
-    std::snprintf(line, sizeof line, " %s %ld", ht::SkipReasonName(reason), log.skipped[reason]);
-    text += line;
-  }
-  std::snprintf(line, sizeof line,
-                "\n  reference %.6f, %.6f, %.1f m (%s); file time %.3f s is t = 0; %ld reports in %zu track(s)"
-                " (left out: ownship %ld, no time %ld, no altitude %ld, duplicates %ld, short tracks %ld;"
-                " reordered %ld; outliers %ld, heard but not flown)\n",
-                reference->latitude_deg, reference->longitude_deg, reference->height_m, reference_source.c_str(),
-                set.start_time, set.used, set.aircraft.size(), set.ownship, set.no_time, set.no_altitude,
-                set.duplicates, set.short_tracks, set.reordered, set.outliers);
-  text += line;
-  for (const ht::AircraftTrack& a : set.aircraft) {
-    std::snprintf(line, sizeof line, "    %06X%s %-8s t = %.1f .. %.1f s, %zu reports\n", a.address,
-                  a.self_assigned ? " (self-assigned)" : "", a.callsign.c_str(), a.track.start_time(), a.track.end_time(),
-                  a.track.samples().size());
-    text += line;
-  }
-  if (clashes > 0) {
-    std::snprintf(line, sizeof line, "    %ld self-assigned address(es) equal to an ICAO one left out\n", clashes);
-    text += line;
-  }
-  return text;
-}
 
 // A flight time as text: "12.3 s", or "no arrival" for a negative one.
 std::string Seconds(double t) {
@@ -167,7 +91,7 @@ int Run(const ex::CommandLine& cli) {
   if (!cli.String("traffic-start").empty()) sc.traffic.start_time = cli.Number("traffic-start", 0.0, 1e11);
   if (!cli.String("max-gap").empty()) sc.traffic.max_gap = cli.Number("max-gap", 0.0, 3600.0, true);
   std::string traffic;
-  if (!sc.traffic.file.empty()) traffic = LoadTraffic(sc);
+  if (!sc.traffic.file.empty()) traffic = ex::LoadTraffic(sc);
   if (!cli.String("wcert-table").empty() && !cli.String("wcert").empty()) {
     throw ex::UsageError("--wcert and --wcert-table exclude each other");
   }
@@ -254,7 +178,11 @@ int Run(const ex::CommandLine& cli) {
   } else {
     double largest = 0.0;
     for (const hsim::ActivationRecord& a : hc->activations()) largest = std::max(largest, a.reaction_time);
-    std::snprintf(wcert, sizeof wcert, "WCERT per set (%.2f s at activation)", largest);
+    if (hc->activations().empty()) {
+      std::snprintf(wcert, sizeof wcert, "WCERT per set");
+    } else {
+      std::snprintf(wcert, sizeof wcert, "WCERT per set (%.2f s at activation)", largest);
+    }
   }
   std::printf("  a_max %.1f m/s^2, r_min %.0f m, %s, ADS-B latency %.1f s (%s), GPS error %.0f m\n",
               sc.hybrid.safety.max_acceleration, sc.hybrid.safety.min_separation, wcert, sc.link.latency, latency,
