@@ -130,19 +130,15 @@ void Reader::Feed(std::string_view text) {
     }
     pending_.append(text.substr(0, newline));
     text.remove_prefix(newline + 1);
-    std::string line;
-    line.swap(pending_);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.size() > kMaxLine) {
-      skipped_.Add(SkipReason::kBadSyntax);
-    } else {
-      Line(line);
-    }
+    EndLine();
   }
 }
 
 void Reader::Finish() {
-  if (pending_.empty()) return;
+  if (!pending_.empty()) EndLine();
+}
+
+void Reader::EndLine() {
   std::string line;
   line.swap(pending_);
   if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -374,22 +370,15 @@ class DaaEncoder final : public StreamEncoder {
   bool first_ = true, first_is_ownship_ = false;
 };
 
-// A .daa stream: comments, then a complete names line and units line the reader accepts.
+// A .daa stream: comments, then a complete names line and units line the reader accepts (its
+// whole lines are read; a last line cut off by the head's end is not).
 bool LooksLikeDaa(std::span<const std::uint8_t> head) {
+  const std::string_view text(reinterpret_cast<const char*>(head.data()), head.size());
+  const std::size_t last_newline = text.rfind('\n');
+  if (last_newline == std::string_view::npos) return false;
   daa::Reader reader;
-  std::string_view text(reinterpret_cast<const char*>(head.data()), head.size());
-  int lines = 0;
-  std::size_t used = 0;
-  for (std::size_t at = 0; lines < 2;) {
-    const std::size_t newline = text.find('\n', at);
-    if (newline == std::string_view::npos) return false;
-    const std::string_view line = text.substr(at, newline - at);
-    const std::size_t first = line.find_first_not_of(" \t\r");
-    if (first != std::string_view::npos && line[first] != '#') ++lines;
-    at = used = newline + 1;
-  }
-  reader.Feed(text.substr(0, used));
-  return reader.header_error().empty();
+  reader.Feed(text.substr(0, last_newline + 1));
+  return reader.header_read() && reader.header_error().empty();
 }
 
 }  // namespace

@@ -47,10 +47,14 @@ class Reader {
   /// Why the header cannot be used (a required column missing, a unit unknown or of the wrong
   /// kind, more units than columns or fewer), or empty.
   const std::string& header_error() const { return header_error_; }
+  /// Whether both header lines have been read (usable or not: see header_error()).
+  bool header_read() const { return header_done_; }
   /// The ownship's name: the first row's; empty before it.
   const std::string& ownship() const { return ownship_; }
 
  private:
+  // Ends the pending line: its CR dropped, too long a line skipped, else Line().
+  void EndLine();
   void Line(std::string_view line);
   void Header(std::string_view names, std::string_view units);
   void Row(std::string_view line);
