@@ -1,4 +1,5 @@
-# heliguard::reach: avoid sets (closed form, CGAL polygons, Ipopt validation). CGAL and Ipopt are
+# heliguard::reach: avoid sets (closed form, CGAL polygons, Ipopt validation) and a Hamilton-Jacobi
+# level-set solver (hj/). CGAL and Ipopt are
 # private: no public header includes them, and each is confined to one translation unit.
 find_package(CGAL REQUIRED)
 
@@ -7,6 +8,10 @@ heliguard_library(reach
     src/avoid_set.cc
     src/flat_polygon.cc
     src/guarded_set.cc
+    src/hj_games.cc
+    src/hj_grid.cc
+    src/hj_solver.cc
+    src/hj_value_function.cc
   DEPENDS
     Eigen3::Eigen
   PRIVATE_DEPENDS
@@ -26,3 +31,8 @@ target_link_libraries(heliguard_reach PRIVATE PkgConfig::IPOPT)
 if(HELIGUARD_SANITIZE)
   set_source_files_properties(src/guarded_set.cc PROPERTIES COMPILE_OPTIONS "-fno-sanitize=vptr")
 endif()
+
+# The level-set sweeps are compiled for two instruction sets (target_clones in hj_solver.cc);
+# without FMA contraction both clones round alike, so a value function is the same bits on
+# every x86-64 machine.
+set_property(SOURCE src/hj_solver.cc src/hj_games.cc APPEND PROPERTY COMPILE_OPTIONS "-ffp-contract=off")

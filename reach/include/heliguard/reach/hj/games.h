@@ -1,0 +1,55 @@
+// Hamiltonians of the games heliguard solves, and the targets they start from.
+#pragma once
+
+#include <heliguard/reach/hj/grid.h>
+#include <heliguard/reach/hj/hamiltonian.h>
+
+#include <functional>
+#include <vector>
+
+namespace heliguard::reach::hj {
+
+/// l(x) at every node of the grid, in the grid's order.
+std::vector<double> Sample(const Grid& grid, const std::function<double(const double* x)>& l);
+
+/// The signed distance to the disk of radius r about the origin of axes 0 and 1 (negative
+/// inside): the capture set of a collision-avoidance game.
+std::vector<double> DiskTarget(const Grid& grid, double radius);
+
+/// Mitchell's Air3D: two identical planar vehicles at speed v, the evader (turn rate a, control)
+/// avoiding the pursuer (turn rate b, disturbance), in the evader's frame: relative position
+/// (x, y) and heading psi,
+///   dx/dt = -v_a + v_b cos psi + a y,  dy/dt = v_b sin psi - a x,  dpsi/dt = b - a.
+/// Axes: x, y, psi (rad). The defaults are the benchmark's.
+struct Air3dParams {
+  double evader_speed = 5.0;   ///< v_a
+  double pursuer_speed = 5.0;  ///< v_b
+  double evader_turn = 1.0;    ///< |a| <= this, rad/s
+  double pursuer_turn = 1.0;   ///< |b| <= this, rad/s
+};
+
+class Air3d final : public Hamiltonian {
+ public:
+  using Params = Air3dParams;
+  explicit Air3d(Params params = {});
+
+  const Params& params() const { return params_; }
+  int dimensions() const override { return 3; }
+  double Value(const double* x, const double* p) const override;
+  void PartialBounds(const double* x, const double* p_lo, const double* p_hi, double* alpha) const override;
+  bool BoundsDependOnCostate() const override { return false; }
+  void ValueLine(const Line& line, double* h) const override;
+  void GlobalPartialBounds(const Grid& grid, const double* p_lo, const double* p_hi, double* alpha) const override;
+
+  /// The players' optimal turn rates for costate p at x (the gradient of the value): the evader
+  /// maximizes p . f, the pursuer minimizes it.
+  double EvaderTurn(const double* x, const double* p) const;
+  double PursuerTurn(const double* p) const;
+  /// f(x, a, b).
+  void Dynamics(const double* x, double a, double b, double* dx) const;
+
+ private:
+  Params params_;
+};
+
+}  // namespace heliguard::reach::hj
