@@ -49,6 +49,7 @@ bench: build
 	./$(BUILD)/bench/closed_loop_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	./$(BUILD)/bench/automaton_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	./$(BUILD)/bench/reach_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+	./$(BUILD)/bench/hj_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	./$(BUILD)/bench/safety_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 	./$(BUILD)/bench/wcert_bench
 	./$(BUILD)/bench/traffic_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true

@@ -7,6 +7,8 @@ heliguard_program(automaton_bench automaton_bench.cc
   LIBS heliguard::automaton benchmark::benchmark)
 heliguard_program(reach_bench reach_bench.cc
   LIBS heliguard::reach benchmark::benchmark)
+heliguard_program(hj_bench hj_bench.cc
+  LIBS heliguard::reach benchmark::benchmark)
 heliguard_program(safety_bench safety_bench.cc
   LIBS heliguard::sim benchmark::benchmark)
 heliguard_program(wcert_bench wcert_bench.cc
