@@ -1,6 +1,6 @@
 # heliguard::reach: avoid sets (closed form, CGAL polygons, Ipopt validation) and a Hamilton-Jacobi
-# level-set solver (hj/). CGAL and Ipopt are
-# private: no public header includes them, and each is confined to one translation unit.
+# level-set solver (hj/). CGAL and Ipopt are private: no public header includes them; Ipopt is in
+# one translation unit, CGAL in two (guarded_set.cc, hj_slice.cc).
 find_package(CGAL REQUIRED)
 
 heliguard_library(reach
@@ -10,6 +10,7 @@ heliguard_library(reach
     src/guarded_set.cc
     src/hj_games.cc
     src/hj_grid.cc
+    src/hj_slice.cc
     src/hj_solver.cc
     src/hj_value_function.cc
   DEPENDS

@@ -46,6 +46,7 @@ heliguard_test(reach_guarded_set_test LIBS heliguard::reach heliguard_test_suppo
 heliguard_test(reach_ipopt_validation_test LIBS heliguard::reach)
 heliguard_test(reach_hj_solver_test LIBS heliguard::reach heliguard_test_support)
 heliguard_test(reach_hj_value_function_test LIBS heliguard::reach)
+heliguard_test(reach_hj_slice_test LIBS heliguard::reach)
 heliguard_test(sim_hybrid_test LIBS heliguard::sim)
 heliguard_test(safety_controller_test LIBS heliguard::sim)
 heliguard_test(safety_track_test LIBS heliguard::safety)

@@ -1,5 +1,5 @@
 // Building the guarded set: polygon of K_h, early-reaction lift, CGAL disk offset, flattening.
-// This is the only translation unit of heliguard that includes CGAL.
+// With hj_slice.cc, one of the two translation units of heliguard that include CGAL.
 #include <heliguard/reach/guarded_set.h>
 
 #include <heliguard/common/validate.h>
