@@ -113,6 +113,10 @@ if(HELIGUARD_BUILD_EXAMPLES)
     --traffic ${PROJECT_SOURCE_DIR}/examples/scenarios/fig6.toml --format opensky --out replay)
   heliguard_program_test(encounter_replay_no_reports encounter 2 "fig6.toml: no report with a time and an altitude"
     --traffic ${PROJECT_SOURCE_DIR}/examples/scenarios/fig6.toml --format gdl90 --out replay)
+  # The level-set example: Air3D to a short horizon, its figure and its saved value function.
+  heliguard_program_test(hj_air3d hj_air3d 0 "air3d: eno2-rk2-global-cfl0\\.75, [0-9]+ steps.*wrote .*air3d\\.png"
+    --horizon 0.5 --threads 2 --save air3d.hjv --out air3d)
+  heliguard_program_test(hj_air3d_bad_scheme hj_air3d 2 "--scheme = 'eno3' must be eno2" --scheme eno3 --out air3d)
   # The shipped example files are what traffic_synth writes.
   foreach(file heli_turn.gdl90 heli_turn.tlog heli_turn.csv)
     add_test(NAME traffic_synth_${file} COMMAND ${CMAKE_COMMAND}
