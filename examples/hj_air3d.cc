@@ -37,16 +37,18 @@ int Run(const ex::CommandLine& cli) {
   options.threads = cli.Integer("threads", 1, 64);
   const double horizon = cli.Number("horizon", 0.0, 20.0, true);
 
+  const auto start = std::chrono::steady_clock::now();
+  // [readme: air3d]
   const hj::Grid grid({{-6.0, 20.0, 51, false}, {-10.0, 10.0, 40, false}, {0.0, 2.0 * std::numbers::pi, 50, true}});
-  const hj::Air3d game;
+  const hj::Air3d game;  // a Hamiltonian: H(x, p) and bounds on |dH/dp|
   const std::vector<double> target = hj::DiskTarget(grid, 5.0);
   std::vector<double> value = target;
   hj::LevelSetSolver solver(grid, game, options);
-  const auto start = std::chrono::steady_clock::now();
-  const hj::SolveStats stats = solver.Advance(value, target, 0.0, horizon);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const hj::SolveStats stats = solver.Advance(value, target, 0.0, horizon);  // value = min(value, target)
   const hj::ValueFunction tube(grid, std::move(value), horizon, "air3d: v 5 m/s, turns 1 rad/s, capture 5 m",
                                hj::Describe(options));
+  // [readme: air3d]
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   ex::OutputDir out(cli.String("out"));
   std::ofstream& csv = out.Open("slices.csv");

@@ -153,7 +153,7 @@ TEST(HjSolverTest, Air3dZeroLevelConvergesUnderRefinement) {
 // the solutions agree to rounding grown over 385 steps: 1e-9 of the value's range (25 m).
 // ENO2 holds that on every node. WENO5's nonlinear weights amplify rounding where the value has
 // a kink far from the zero level (at the grid's downstream edge x = 20, y = 0, psi = 0 a
-// 1e-14 difference grows to 1e-3 m by t = 2.8 while the value there is 14.7 m): the check holds
+// 1e-14 difference grows to 3e-5 m by t = 2.8 while the value there is 14.7 m): the check holds
 // it to rounding on the nodes within 2 m of the zero level, where the set is decided.
 TEST(HjSolverTest, Air3dKeepsItsMirrorSymmetry) {
   const hj::Grid grid = Air3dGrid();
