@@ -8,6 +8,7 @@ heliguard_library(reach
     src/avoid_set.cc
     src/flat_polygon.cc
     src/guarded_set.cc
+    src/hj_encounter_tube.cc
     src/hj_games.cc
     src/hj_grid.cc
     src/hj_slice.cc

@@ -47,6 +47,7 @@ heliguard_test(reach_ipopt_validation_test LIBS heliguard::reach)
 heliguard_test(reach_hj_solver_test LIBS heliguard::reach heliguard_test_support)
 heliguard_test(reach_hj_value_function_test LIBS heliguard::reach)
 heliguard_test(reach_hj_slice_test LIBS heliguard::reach)
+heliguard_test(reach_hj_encounter_tube_test LIBS heliguard::reach)
 heliguard_test(sim_hybrid_test LIBS heliguard::sim)
 heliguard_test(safety_controller_test LIBS heliguard::sim)
 heliguard_test(safety_track_test LIBS heliguard::safety)
@@ -116,6 +117,9 @@ if(HELIGUARD_BUILD_EXAMPLES)
   # The level-set example: Air3D to a short horizon, its figure and its saved value function.
   heliguard_program_test(hj_air3d hj_air3d 0 "air3d: eno2-rk2-global-cfl0\\.75, [0-9]+ steps.*wrote .*air3d\\.png"
     --horizon 0.5 --threads 2 --save air3d.hjv --out air3d)
+  heliguard_program_test(hj_validate_avoid_set hj_validate_avoid_set 0
+    "eno2-rk2-local-cfl0\\.75.*worst distance over the 16 pairs: [0-9.]+ cells.*wrote .*hj_vs_eq7\\.png"
+    --cell 0.25 --threads 2 --out validate)
   heliguard_program_test(hj_air3d_bad_scheme hj_air3d 2 "--scheme = 'eno3' must be eno2" --scheme eno3 --out air3d)
   # The shipped example files are what traffic_synth writes.
   foreach(file heli_turn.gdl90 heli_turn.tlog heli_turn.csv)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace heliguard::reach::hj {
 
@@ -91,6 +92,59 @@ void Air3d::Dynamics(const double* x, double a, double b, double* dx) const {
   dx[0] = -params_.evader_speed + params_.pursuer_speed * std::cos(x[2]) + a * x[1];
   dx[1] = params_.pursuer_speed * std::sin(x[2]) - a * x[0];
   dx[2] = b - a;
+}
+
+void EncounterDoubleIntegrator::CheckGrid(const Grid& grid) const {
+  const Axis& s = grid.axis(2);
+  if (s.periodic || !(s.lo > 0.0)) {
+    throw std::invalid_argument("hj::EncounterDoubleIntegrator: axis[2] (the relative speed s) must be bounded with "
+                                "lo > 0; it is [" + common::FormatNumber(s.lo) + ", " + common::FormatNumber(s.hi) +
+                                "]" + (s.periodic ? ", periodic" : ""));
+  }
+}
+
+double EncounterDoubleIntegrator::Value(const double* x, const double* p) const {
+  const double a = (p[0] * x[1] - p[1] * x[0]) / x[2];
+  return p[1] * x[2] - std::sqrt(a * a + p[2] * p[2]);
+}
+
+void EncounterDoubleIntegrator::ValueLine(const Line& line, double* h) const {
+  const double eta = line.x[1], s = line.x[2], inv_s = 1.0 / s;
+  const double* p0 = line.p[0];
+  const double* p1 = line.p[1];
+  const double* p2 = line.p[2];
+  for (int k = 0; k < line.count; ++k) {
+    const double a = (p0[k] * eta - p1[k] * line.x0[k]) * inv_s;
+    h[k] = p1[k] * s - std::sqrt(a * a + p2[k] * p2[k]);
+  }
+}
+
+// |dH/dp_xi| <= |eta| / s, |dH/dp_eta| <= s + |xi| / s, |dH/dp_s| <= 1, whatever p.
+void EncounterDoubleIntegrator::PartialBounds(const double* x, const double*, const double*, double* alpha) const {
+  alpha[0] = std::abs(x[1]) / x[2];
+  alpha[1] = x[2] + std::abs(x[0]) / x[2];
+  alpha[2] = 1.0;
+}
+
+void EncounterDoubleIntegrator::PartialBoundsLine(const Line& line, const std::array<const double*, kMaxDimensions>&,
+                                                  const std::array<const double*, kMaxDimensions>&,
+                                                  const std::array<double*, kMaxDimensions>& alpha) const {
+  const double eta = line.x[1], s = line.x[2], inv_s = 1.0 / s;
+  for (int k = 0; k < line.count; ++k) {
+    alpha[0][k] = std::abs(eta) * inv_s;
+    alpha[1][k] = s + std::abs(line.x0[k]) * inv_s;
+    alpha[2][k] = 1.0;
+  }
+}
+
+void EncounterDoubleIntegrator::GlobalPartialBounds(const Grid& grid, const double*, const double*,
+                                                    double* alpha) const {
+  const double xi = std::max(std::abs(grid.axis(0).lo), std::abs(grid.axis(0).hi));
+  const double eta = std::max(std::abs(grid.axis(1).lo), std::abs(grid.axis(1).hi));
+  const double s_lo = grid.axis(2).lo, s_hi = grid.axis(2).hi;
+  alpha[0] = eta / s_lo;
+  alpha[1] = s_hi + xi / s_lo;
+  alpha[2] = 1.0;
 }
 
 }  // namespace heliguard::reach::hj

@@ -47,6 +47,8 @@ bool Grid::operator==(const Grid& other) const {
   return true;
 }
 
+void Hamiltonian::CheckGrid(const Grid&) const {}
+
 void Hamiltonian::ValueLine(const Line& line, double* h) const {
   const int dims = dimensions();
   double x[kMaxDimensions], p[kMaxDimensions];

@@ -456,6 +456,7 @@ LevelSetSolver::LevelSetSolver(Grid grid, const Hamiltonian& hamiltonian, Solver
     throw std::invalid_argument("hj::LevelSetSolver: the Hamiltonian has " + std::to_string(hamiltonian.dimensions()) +
                                 " dimensions, the grid " + std::to_string(grid.dimensions()));
   }
+  hamiltonian.CheckGrid(grid);
   impl_ = std::make_unique<Impl>(std::move(grid), hamiltonian, options);
   Impl& m = *impl_;
   const auto size = m.grid.size();

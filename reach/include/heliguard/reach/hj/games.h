@@ -52,4 +52,31 @@ class Air3d final : public Hamiltonian {
   Params params_;
 };
 
+/// The paper's avoidance problem as a game: the quadrotor a planar double integrator with
+/// |u| <= a_max, the helicopter straight and level at constant speed. Nondimensional: lengths in
+/// r_min, times in sqrt(r_min / a_max), speeds in sqrt(a_max r_min), so |u| <= 1 and capture is
+/// the unit disk, and one grid serves every (a_max, v, r_min). The problem is invariant under
+/// rotations of relative position and velocity together, so the state is reduced to three
+/// axes in the encounter frame (relative velocity along -y, as eq. 7 draws it):
+///   xi, eta: the relative position (ownship minus intruder), s = |relative velocity| > 0.
+/// With u = (u_x, u_y) in that frame, which turns at u_x / s as the relative velocity does,
+///   dxi/dt = u_x eta / s,  deta/dt = -s - u_x xi / s,  ds/dt = -u_y,
+/// and H(x, p) = p_eta s - sqrt(A^2 + p_s^2), A = (p_xi eta - p_eta xi) / s: the ownship
+/// maximizes p . f over the unit disk. The slice of the tube at s = v / sqrt(a_max r_min) is
+/// K_h at relative speed v, scaled by 1 / r_min. The grid's s axis must be bounded and keep
+/// away from 0, where the frame's turn rate is singular.
+class EncounterDoubleIntegrator final : public Hamiltonian {
+ public:
+  int dimensions() const override { return 3; }
+  void CheckGrid(const Grid& grid) const override;
+  double Value(const double* x, const double* p) const override;
+  void PartialBounds(const double* x, const double* p_lo, const double* p_hi, double* alpha) const override;
+  bool BoundsDependOnCostate() const override { return false; }
+  void ValueLine(const Line& line, double* h) const override;
+  void PartialBoundsLine(const Line& line, const std::array<const double*, kMaxDimensions>& p_lo,
+                         const std::array<const double*, kMaxDimensions>& p_hi,
+                         const std::array<double*, kMaxDimensions>& alpha) const override;
+  void GlobalPartialBounds(const Grid& grid, const double* p_lo, const double* p_hi, double* alpha) const override;
+};
+
 }  // namespace heliguard::reach::hj

@@ -32,6 +32,10 @@ class Hamiltonian {
 
   /// The state's dimension; the solver requires the grid's to match.
   virtual int dimensions() const = 0;
+  /// Throws std::invalid_argument, naming the axis, if the grid does not suit this Hamiltonian
+  /// (an axis that must be periodic, or must keep away from a singularity). The solver calls it
+  /// once, at construction. The default accepts every grid.
+  virtual void CheckGrid(const Grid& grid) const;
   /// H(x, p).
   virtual double Value(const double* x, const double* p) const = 0;
   /// alpha[i] >= |dH/dp_i (x, p)| for every p in the box [p_lo, p_hi].
