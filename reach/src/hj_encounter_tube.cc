@@ -68,33 +68,69 @@ ClosedFormComparison CompareWithClosedForm(const ValueFunction& tube, double a, 
                                 common::FormatNumber(speed_axis.hi) + "]");
   }
   const double fixed[3] = {0.0, 0.0, s};
-  const FlatPolygon unit = ZeroLevelSlice(tube, 0, 1, fixed);
-  if (unit.rings().empty()) throw std::invalid_argument(std::string(who) + ": the tube is empty at that speed");
+  return CompareSliceWithClosedForm(ZeroLevelSlice(tube, 0, 1, fixed), Eigen::Vector2d(0.0, -s),
+                                    std::max(tube.grid().spacing(0), tube.grid().spacing(1)), a, r);
+}
+
+ClosedFormComparison CompareSliceWithClosedForm(const FlatPolygon& unit, const Eigen::Vector2d& relative_velocity,
+                                                double cell, double a, double r) {
+  const char* who = "hj::CompareSliceWithClosedForm";
+  common::RequirePositive(who, "cell", cell, "");
+  common::RequirePositive(who, "max_acceleration", a, "m/s^2");
+  common::RequirePositive(who, "min_separation", r, "m");
+  if (unit.rings().empty()) throw std::invalid_argument(std::string(who) + ": the slice is empty");
   std::vector<std::vector<Eigen::Vector2d>> rings = unit.rings();
   for (auto& ring : rings) {
     for (Eigen::Vector2d& p : ring) p *= r;
   }
   ClosedFormComparison c;
   c.slice = FlatPolygon(std::move(rings));
-  c.cell = r * std::max(tube.grid().spacing(0), tube.grid().spacing(1));
+  c.cell = r * cell;
   const AvoidSet set(a, r);
+  const Eigen::Vector2d velocity = relative_velocity * std::sqrt(a * r);  // m/s
   for (const auto& ring : c.slice.rings()) {
     for (const Eigen::Vector2d& p : ring) {
-      const double d = std::abs(set.SignedDistance({p, Eigen::Vector2d(0.0, -v)}));
+      const double d = std::abs(set.SignedDistance({p, velocity}));
       if (d > c.tube_to_closed) c.tube_to_closed = d, c.worst_tube = p;
     }
   }
+  const EncounterFrame frame = EncounterFrame::For(velocity);
   std::vector<Eigen::Vector2d> closed;
-  for (const BoundarySample& b : set.SampleBoundary(v, 400)) closed.push_back(b.point);
+  for (const BoundarySample& b : set.SampleBoundary(velocity.norm(), 400)) closed.push_back(b.point);
   for (int k = 0; k <= 200; ++k) {  // the lower half of the circle
     const double angle = -std::acos(-1.0) * k / 200.0;
     closed.push_back(r * Eigen::Vector2d(std::cos(angle), std::sin(angle)));
   }
-  for (const Eigen::Vector2d& p : closed) {
+  for (const Eigen::Vector2d& e : closed) {
+    const Eigen::Vector2d p = frame.ToWorld(e);
     const double d = DistanceToRings(c.slice, p);
     if (d > c.closed_to_tube) c.closed_to_tube = d, c.worst_closed = p;
   }
   return c;
+}
+
+ValueFunction SolveManeuveringTube(const ManeuveringTubeOptions& o) {
+  const char* who = "hj::ManeuveringTubeOptions";
+  common::RequirePositive(who, "cell", o.cell, "");
+  common::RequirePositive(who, "velocity_cell", o.velocity_cell, "");
+  common::Require(std::isfinite(o.x_lo) && o.x_lo < -1.0, who, "x_lo", o.x_lo, "finite and < -1");
+  common::Require(std::isfinite(o.x_hi) && o.x_hi > 1.0, who, "x_hi", o.x_hi, "finite and > 1");
+  common::Require(std::isfinite(o.y_max) && o.y_max > 1.0, who, "y_max", o.y_max, "finite and > 1");
+  common::RequirePositive(who, "q_max", o.q_max, "");
+  common::RequirePositive(who, "horizon", o.horizon, "");
+  const Grid grid({{o.x_lo, o.x_hi, Nodes(o.x_lo, o.x_hi, o.cell), false},
+                   {-o.y_max, o.y_max, Nodes(-o.y_max, o.y_max, o.cell), false},
+                   {-o.q_max, o.q_max, Nodes(-o.q_max, o.q_max, o.velocity_cell), false},
+                   {-o.q_max, o.q_max, Nodes(-o.q_max, o.q_max, o.velocity_cell), false}});
+  const ManeuveringIntruder game(o.maneuvers);
+  const std::vector<double> target = DiskTarget(grid, 1.0);
+  std::vector<double> value = target;
+  LevelSetSolver(grid, game, o.solver).Advance(value, target, 0.0, o.horizon);
+  const IntruderManeuvers& m = o.maneuvers;
+  return ValueFunction(grid, std::move(value), o.horizon,
+                       "maneuvering intruder, nondimensional: speed " + common::FormatNumber(m.speed) + " +- " +
+                           common::FormatNumber(m.speed_spread) + ", turn rate " + common::FormatNumber(m.turn_rate),
+                       Describe(o.solver));
 }
 
 }  // namespace heliguard::reach::hj

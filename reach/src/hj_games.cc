@@ -147,4 +147,66 @@ void EncounterDoubleIntegrator::GlobalPartialBounds(const Grid& grid, const doub
   alpha[2] = 1.0;
 }
 
+ManeuveringIntruder::ManeuveringIntruder(IntruderManeuvers maneuvers) : m_(maneuvers) {
+  const char* who = "hj::IntruderManeuvers";
+  common::RequirePositive(who, "speed", m_.speed, "");
+  common::Require(std::isfinite(m_.speed_spread) && m_.speed_spread >= 0.0 && m_.speed_spread < m_.speed, who,
+                  "speed_spread", m_.speed_spread, "finite, >= 0 and < speed");
+  common::RequireNonNegative(who, "turn_rate", m_.turn_rate, "");
+}
+
+// Axes: 0 r_x, 1 r_y, 2 q_x, 3 q_y. p_r . J r = p_ry r_x - p_rx r_y, p_q . J q = p_qy q_x - p_qx q_y.
+double ManeuveringIntruder::Value(const double* x, const double* p) const {
+  const double turn = p[1] * x[0] - p[0] * x[1] + p[3] * x[2] - p[2] * x[3];
+  return -(p[0] * (x[2] - m_.speed) + p[1] * x[3] - m_.speed_spread * std::abs(p[0]) + std::hypot(p[2], p[3]) -
+           m_.turn_rate * std::abs(turn));
+}
+
+void ManeuveringIntruder::ValueLine(const Line& line, double* h) const {
+  const double ry = line.x[1], qx = line.x[2], qy = line.x[3];
+  const double* p0 = line.p[0];
+  const double* p1 = line.p[1];
+  const double* p2 = line.p[2];
+  const double* p3 = line.p[3];
+  for (int k = 0; k < line.count; ++k) {
+    const double turn = p1[k] * line.x0[k] - p0[k] * ry + p3[k] * qx - p2[k] * qy;
+    h[k] = -(p0[k] * (qx - m_.speed) + p1[k] * qy - m_.speed_spread * std::abs(p0[k]) +
+             std::sqrt(p2[k] * p2[k] + p3[k] * p3[k]) - m_.turn_rate * std::abs(turn));
+  }
+}
+
+// |dH/dp_rx| <= |q_x - V| + spread + w |r_y|, |dH/dp_ry| <= |q_y| + w |r_x|,
+// |dH/dp_qx| <= 1 + w |q_y|, |dH/dp_qy| <= 1 + w |q_x|, whatever p.
+void ManeuveringIntruder::PartialBounds(const double* x, const double*, const double*, double* alpha) const {
+  const double w = m_.turn_rate;
+  alpha[0] = std::abs(x[2] - m_.speed) + m_.speed_spread + w * std::abs(x[1]);
+  alpha[1] = std::abs(x[3]) + w * std::abs(x[0]);
+  alpha[2] = 1.0 + w * std::abs(x[3]);
+  alpha[3] = 1.0 + w * std::abs(x[2]);
+}
+
+void ManeuveringIntruder::PartialBoundsLine(const Line& line, const std::array<const double*, kMaxDimensions>&,
+                                            const std::array<const double*, kMaxDimensions>&,
+                                            const std::array<double*, kMaxDimensions>& alpha) const {
+  const double w = m_.turn_rate, ry = line.x[1], qx = line.x[2], qy = line.x[3];
+  const double a0 = std::abs(qx - m_.speed) + m_.speed_spread + w * std::abs(ry);
+  const double a2 = 1.0 + w * std::abs(qy), a3 = 1.0 + w * std::abs(qx);
+  for (int k = 0; k < line.count; ++k) {
+    alpha[0][k] = a0;
+    alpha[1][k] = std::abs(qy) + w * std::abs(line.x0[k]);
+    alpha[2][k] = a2;
+    alpha[3][k] = a3;
+  }
+}
+
+void ManeuveringIntruder::GlobalPartialBounds(const Grid& grid, const double*, const double*, double* alpha) const {
+  auto extreme = [&](int d) { return std::max(std::abs(grid.axis(d).lo), std::abs(grid.axis(d).hi)); };
+  const double w = m_.turn_rate;
+  const double qx_far = std::max(std::abs(grid.axis(2).lo - m_.speed), std::abs(grid.axis(2).hi - m_.speed));
+  alpha[0] = qx_far + m_.speed_spread + w * extreme(1);
+  alpha[1] = extreme(3) + w * extreme(0);
+  alpha[2] = 1.0 + w * extreme(3);
+  alpha[3] = 1.0 + w * extreme(2);
+}
+
 }  // namespace heliguard::reach::hj

@@ -3,10 +3,13 @@
 #pragma once
 
 #include <heliguard/reach/flat_polygon.h>
+#include <heliguard/reach/hj/games.h>
 #include <heliguard/reach/hj/solver.h>
 #include <heliguard/reach/hj/value_function.h>
 
 #include <Eigen/Core>
+
+#include <algorithm>
 
 namespace heliguard::reach::hj {
 
@@ -47,5 +50,32 @@ struct ClosedFormComparison {
 /// is empty there.
 ClosedFormComparison CompareWithClosedForm(const ValueFunction& tube, double max_acceleration, double speed,
                                            double min_separation);
+
+/// A nondimensional slice (lengths in r_min) against eq. 7's K_h for the nondimensional relative
+/// velocity `relative_velocity` (ownship minus intruder, in the slice's frame: K_h is rotated to
+/// it), everything scaled to metres by r_min. `cell` is the slice's grid spacing, nondimensional.
+/// Throws std::invalid_argument for an empty slice.
+ClosedFormComparison CompareSliceWithClosedForm(const FlatPolygon& slice, const Eigen::Vector2d& relative_velocity,
+                                                double cell, double max_acceleration, double min_separation);
+
+/// The tube of a maneuvering intruder (hj::ManeuveringIntruder) in the intruder's frame,
+/// nondimensional: axes r_x in [x_lo, x_hi], r_y in [-y_max, y_max], q_x and q_y in
+/// [-q_max, q_max]. Slice it at the ownship's velocity q with ZeroLevelSlice(tube, 0, 1,
+/// {0, 0, q_x, q_y}). The defaults suit an intruder at up to 4 (67 m/s at a_max = 14 m/s^2,
+/// r_min = 20 m): its K_h reaches sqrt(2) (4 + q_max) ahead.
+struct ManeuveringTubeOptions {
+  IntruderManeuvers maneuvers;
+  double cell = 0.125;           ///< spacing of r, > 0
+  double velocity_cell = 0.25;   ///< spacing of q, > 0
+  double x_lo = -3.0;
+  double x_hi = 10.0;
+  double y_max = 4.0;
+  double q_max = 2.0;            ///< must exceed the slices' |q| by the horizon (|dq/dt| <= 1 + ...)
+  double horizon = 1.6;          ///< how long the intruder may maneuver against the ownship
+  SolverOptions solver = {SpatialScheme::kEno2, Dissipation::kLocal, TimeScheme::kRk2, 0.75, 1};
+};
+
+/// Throws std::invalid_argument for options out of range.
+ValueFunction SolveManeuveringTube(const ManeuveringTubeOptions& options);
 
 }  // namespace heliguard::reach::hj

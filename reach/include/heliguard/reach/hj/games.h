@@ -79,4 +79,41 @@ class EncounterDoubleIntegrator final : public Hamiltonian {
   void GlobalPartialBounds(const Grid& grid, const double* p_lo, const double* p_hi, double* alpha) const override;
 };
 
+/// How the intruder may maneuver, nondimensional like the state (speeds in sqrt(a_max r_min),
+/// turn rates in sqrt(a_max / r_min)).
+struct IntruderManeuvers {
+  double speed = 4.0;         ///< its nominal speed V along its own x axis, > 0
+  double speed_spread = 0.0;  ///< its speed may be anywhere in [V - spread, V + spread], >= 0, < V
+  double turn_rate = 0.0;     ///< |omega| <= this, >= 0
+};
+
+/// The quadrotor (a planar double integrator, |u| <= 1) avoiding an intruder that turns and
+/// changes speed as a disturbance, in the intruder's own frame (x along its velocity, rotating
+/// with it). Axes: the relative position r = (r_x, r_y) (ownship minus intruder) and the
+/// quadrotor's own velocity q = (q_x, q_y), both in that frame:
+///   dr/dt = q - V e_x - omega J r,  dq/dt = u - omega J q,  J (a, b) = (-b, a),
+/// |u| <= 1, V in [V - spread, V + spread], |omega| <= turn_rate. The ownship keeps out of the
+/// unit disk, the intruder drives it in:
+///   H(x, p) = -(p_r . q - V p_rx - spread |p_rx| + |p_q| - turn_rate |p_r . J r + p_q . J q|).
+/// Bounded speed changes are covered by the spread (any speed in the interval, at any time); a
+/// speed change of the intruder's over the horizon T at up to a_h is covered by spread = a_h T.
+class ManeuveringIntruder final : public Hamiltonian {
+ public:
+  /// Throws std::invalid_argument for a maneuver bound out of range.
+  explicit ManeuveringIntruder(IntruderManeuvers maneuvers);
+  const IntruderManeuvers& maneuvers() const { return m_; }
+  int dimensions() const override { return 4; }
+  double Value(const double* x, const double* p) const override;
+  void PartialBounds(const double* x, const double* p_lo, const double* p_hi, double* alpha) const override;
+  bool BoundsDependOnCostate() const override { return false; }
+  void ValueLine(const Line& line, double* h) const override;
+  void PartialBoundsLine(const Line& line, const std::array<const double*, kMaxDimensions>& p_lo,
+                         const std::array<const double*, kMaxDimensions>& p_hi,
+                         const std::array<double*, kMaxDimensions>& alpha) const override;
+  void GlobalPartialBounds(const Grid& grid, const double* p_lo, const double* p_hi, double* alpha) const override;
+
+ private:
+  IntruderManeuvers m_;
+};
+
 }  // namespace heliguard::reach::hj
