@@ -10,6 +10,7 @@ target_compile_definitions(climb_mode PRIVATE
 heliguard_program(avoid_set avoid_set.cc LIBS heliguard::reach heliguard::common CLI11::CLI11)
 heliguard_program(hj_air3d hj_air3d.cc LIBS heliguard::reach heliguard::common CLI11::CLI11)
 heliguard_program(hj_validate_avoid_set hj_validate_avoid_set.cc LIBS heliguard::reach heliguard::common CLI11::CLI11)
+heliguard_program(hj_maneuvering_set hj_maneuvering_set.cc LIBS heliguard::reach heliguard::common CLI11::CLI11)
 heliguard_program(validate_avoid_set validate_avoid_set.cc LIBS heliguard::reach heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(encounter encounter.cc LIBS heliguard::sim heliguard::traffic nlohmann_json::nlohmann_json heliguard::common CLI11::CLI11)
 target_compile_definitions(encounter PRIVATE

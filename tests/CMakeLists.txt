@@ -120,6 +120,11 @@ if(HELIGUARD_BUILD_EXAMPLES)
   heliguard_program_test(hj_validate_avoid_set hj_validate_avoid_set 0
     "eno2-rk2-local-cfl0\\.75.*worst distance over the 16 pairs: [0-9.]+ cells.*wrote .*hj_vs_eq7\\.png"
     --cell 0.25 --threads 2 --out validate)
+  heliguard_program_test(hj_maneuvering_set hj_maneuvering_set 0
+    "50\\.0 +8\\.00 +0\\.1669 .*wrote .*maneuvering_set\\.png and .*wcmmd\\.png"
+    --speeds 50 --turn-rates 0,8 --cell 0.25 --threads 2 --out maneuvering)
+  heliguard_program_test(hj_maneuvering_set_bad_list hj_maneuvering_set 2 "--turn-rates = '4,x' must be numbers"
+    --turn-rates 4,x --out maneuvering)
   heliguard_program_test(hj_air3d_bad_scheme hj_air3d 2 "--scheme = 'eno3' must be eno2" --scheme eno3 --out air3d)
   # The shipped example files are what traffic_synth writes.
   foreach(file heli_turn.gdl90 heli_turn.tlog heli_turn.csv)

@@ -286,6 +286,33 @@ TEST(HjSolverTest, LocalAndGlobalDissipationAgreeWithinACell) {
   EXPECT_LT(LevelDistance(SolveAir3d(grid), SolveAir3d(grid, 2.8, local), cell / 8.0), cell);
 }
 
+// With `monotone`, every stage's rate is clipped at 0 and each Runge-Kutta step is a convex
+// combination of values that did not rise: no node's value ever rises with the horizon, for
+// either time scheme. The set stays where the plain tube puts it (within a cell).
+TEST(HjSolverTest, AMonotoneTubeNeverRises) {
+  const hj::Grid grid = Air3dGrid();
+  const hj::Air3d game;
+  const std::vector<double> target = hj::DiskTarget(grid, 5.0);
+  for (const hj::TimeScheme time : {hj::TimeScheme::kRk2, hj::TimeScheme::kRk3}) {
+    hj::SolverOptions options;
+    options.time = time;
+    options.monotone = true;
+    options.threads = 2;
+    EXPECT_NE(hj::Describe(options).find("-monotone"), std::string::npos);
+    hj::LevelSetSolver solver(grid, game, options);
+    std::vector<double> value = target, before;
+    for (int k = 0; k < 7; ++k) {
+      before = value;
+      solver.Advance(value, target, 0.4 * k, 0.4 * (k + 1));
+      for (std::size_t i = 0; i < value.size(); ++i) ASSERT_LE(value[i], before[i]) << "node " << i << ", chunk " << k << ", rk" << (time == hj::TimeScheme::kRk2 ? 2 : 3);
+    }
+    const double cell = std::min(grid.spacing(0), grid.spacing(1));
+    EXPECT_LT(LevelDistance(SolveAir3d(grid),
+                            hj::ValueFunction(grid, value, 2.8, "air3d", hj::Describe(options)), cell / 8.0),
+              cell);
+  }
+}
+
 TEST(HjSolverTest, AStepAllocatesNothing) {
   const hj::Grid grid = Air3dGrid();
   const hj::Air3d game;

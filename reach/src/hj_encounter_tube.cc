@@ -118,10 +118,14 @@ ValueFunction SolveManeuveringTube(const ManeuveringTubeOptions& o) {
   common::Require(std::isfinite(o.y_max) && o.y_max > 1.0, who, "y_max", o.y_max, "finite and > 1");
   common::RequirePositive(who, "q_max", o.q_max, "");
   common::RequirePositive(who, "horizon", o.horizon, "");
+  // The velocity axes' nodes at the multiples of velocity_cell, so that a slice at a hovering
+  // ownship (or any multiple) reads nodes and not an interpolation between two velocities.
+  const double q_max = o.velocity_cell * std::ceil(o.q_max / o.velocity_cell - 1e-9);
+  const int q_nodes = 2 * static_cast<int>(std::lround(q_max / o.velocity_cell)) + 1;
   const Grid grid({{o.x_lo, o.x_hi, Nodes(o.x_lo, o.x_hi, o.cell), false},
                    {-o.y_max, o.y_max, Nodes(-o.y_max, o.y_max, o.cell), false},
-                   {-o.q_max, o.q_max, Nodes(-o.q_max, o.q_max, o.velocity_cell), false},
-                   {-o.q_max, o.q_max, Nodes(-o.q_max, o.q_max, o.velocity_cell), false}});
+                   {-q_max, q_max, q_nodes, false},
+                   {-q_max, q_max, q_nodes, false}});
   const ManeuveringIntruder game(o.maneuvers);
   const std::vector<double> target = DiskTarget(grid, 1.0);
   std::vector<double> value = target;

@@ -21,7 +21,8 @@ std::string Describe(const SolverOptions& options) {
   std::ostringstream out;
   out << (options.spatial == SpatialScheme::kEno2 ? "eno2" : "weno5") << '-'
       << (options.time == TimeScheme::kRk2 ? "rk2" : "rk3") << '-'
-      << (options.dissipation == Dissipation::kGlobal ? "global" : "local") << "-cfl" << options.cfl;
+      << (options.dissipation == Dissipation::kGlobal ? "global" : "local") << "-cfl" << options.cfl
+      << (options.monotone ? "-monotone" : "");
   return out.str();
 }
 
@@ -390,15 +391,24 @@ struct LevelSetSolver::Impl {
           for (std::size_t k = 0; k < count; ++k) rate[k] += a * jump[k];
         }
       }
+      if (options.monotone) {
+        for (std::size_t k = 0; k < count; ++k) rate[k] = std::min(rate[k], 0.0);
+      }
       const double* __restrict from = in + begin;
       const double* back = base + begin;
       double* to = out + begin;
       // `to` may be `back` itself (the last stage writes over the step's start): each node reads
-      // its own entries before it writes them.
+      // its own entries before it writes them. A monotone tube keeps each node at or below the
+      // stage's start and the step's; the clamp is exact, where a convex combination of values
+      // that did not rise can still round up by an ulp (1/3 and 2/3 are not exact).
+      const double ceiling = options.monotone ? 0.0 : std::numeric_limits<double>::infinity();
       if (c_base == 0.0) {
-        for (std::size_t k = 0; k < count; ++k) to[k] = from[k] + dt * rate[k];
+        for (std::size_t k = 0; k < count; ++k) to[k] = std::min(from[k] + dt * rate[k], from[k] + ceiling);
       } else {
-        for (std::size_t k = 0; k < count; ++k) to[k] = c_base * back[k] + c_in * (from[k] + dt * rate[k]);
+        for (std::size_t k = 0; k < count; ++k) {
+          const double start = back[k];
+          to[k] = std::min(c_base * start + c_in * (from[k] + dt * rate[k]), start + ceiling);
+        }
       }
       if (target != nullptr) {
         const double* __restrict goal = target + begin;

@@ -70,7 +70,9 @@ struct ManeuveringTubeOptions {
   double x_lo = -3.0;
   double x_hi = 10.0;
   double y_max = 4.0;
-  double q_max = 2.0;            ///< must exceed the slices' |q| by the horizon (|dq/dt| <= 1 + ...)
+  /// Must exceed the slices' |q| by the horizon (|dq/dt| <= 1 + turn_rate q_max); rounded up to
+  /// a multiple of velocity_cell, so that q = 0 and its multiples are nodes.
+  double q_max = 2.0;
   double horizon = 1.6;          ///< how long the intruder may maneuver against the ownship
   SolverOptions solver = {SpatialScheme::kEno2, Dissipation::kLocal, TimeScheme::kRk2, 0.75, 1};
 };

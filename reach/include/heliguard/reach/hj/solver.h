@@ -27,6 +27,12 @@ struct SolverOptions {
   double cfl = 0.75;
   /// Worker threads across the grid's lines, >= 1.
   int threads = 1;
+  /// Never let a node's value rise: each stage's rate -H_num is clipped at 0, so the tube of an
+  /// avoid problem can only grow with the horizon, as the exact one does (Mitchell's
+  /// phi_t + max(H, 0) = 0; ToolboxLS's termRestrictUpdate). Without it a long horizon lets the
+  /// Lax-Friedrichs dissipation wear a convex corner of the set away step after step, shrinking
+  /// the set where it should stand still.
+  bool monotone = false;
 };
 
 /// "eno2-rk2-global-cfl0.75": the scheme as the value-function files record it.
