@@ -38,7 +38,8 @@ TEST(HjEncounterTubeTest, TheHamiltonianIsTheGameAndItsBoundsHold) {
     }
     double best = -1e300;
     for (int k = 0; k < 3600; ++k) {
-      const double ux = std::cos(2.0 * std::numbers::pi * k / 3600.0), uy = std::sin(2.0 * std::numbers::pi * k / 3600.0);
+      const double ux = std::cos(2.0 * std::numbers::pi * k / 3600.0),
+                   uy = std::sin(2.0 * std::numbers::pi * k / 3600.0);
       const double f[3] = {ux * x[1] / x[2], -x[2] - ux * x[0] / x[2], -uy};
       best = std::max(best, q[0] * f[0] + q[1] * f[1] + q[2] * f[2]);
     }

@@ -124,7 +124,8 @@ std::vector<Ray> SampleRays() {
 double LevelDistance(const hj::ValueFunction& a, const hj::ValueFunction& b, double step) {
   double worst = 0.0;
   for (const Ray& r : SampleRays()) {
-    worst = std::max(worst, std::abs(BoundaryRadius(a, r.theta, r.psi, step) - BoundaryRadius(b, r.theta, r.psi, step)));
+    worst =
+        std::max(worst, std::abs(BoundaryRadius(a, r.theta, r.psi, step) - BoundaryRadius(b, r.theta, r.psi, step)));
   }
   return worst;
 }
@@ -304,7 +305,9 @@ TEST(HjSolverTest, AMonotoneTubeNeverRises) {
     for (int k = 0; k < 7; ++k) {
       before = value;
       solver.Advance(value, target, 0.4 * k, 0.4 * (k + 1));
-      for (std::size_t i = 0; i < value.size(); ++i) ASSERT_LE(value[i], before[i]) << "node " << i << ", chunk " << k << ", rk" << (time == hj::TimeScheme::kRk2 ? 2 : 3);
+      for (std::size_t i = 0; i < value.size(); ++i)
+        ASSERT_LE(value[i], before[i]) << "node " << i << ", chunk " << k << ", rk"
+                                       << (time == hj::TimeScheme::kRk2 ? 2 : 3);
     }
     const double cell = std::min(grid.spacing(0), grid.spacing(1));
     EXPECT_LT(LevelDistance(SolveAir3d(grid),

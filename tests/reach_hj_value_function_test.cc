@@ -90,7 +90,8 @@ class HjValueFileTest : public ::testing::Test {
 
 TEST_F(HjValueFileTest, SaveAndLoadKeepEveryBit) {
   const hj::Grid grid({{-6.0, 20.0, 9, false}, {-10.0, 10.0, 7, false}, {0.0, 2.0 * std::numbers::pi, 8, true}});
-  const hj::ValueFunction v(grid, hj::DiskTarget(grid, 5.0), 2.8, "air3d, capture radius 5 m", "eno2-rk2-global-cfl0.75");
+  const hj::ValueFunction v(grid, hj::DiskTarget(grid, 5.0), 2.8, "air3d, capture radius 5 m",
+                            "eno2-rk2-global-cfl0.75");
   const fs::path p = dir_ / "air3d.hjv";
   v.Save(p);
   EXPECT_FALSE(fs::exists(dir_ / "air3d.hjv.tmp"));

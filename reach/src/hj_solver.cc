@@ -68,7 +68,8 @@ void Extend(const double* values, int count, double& lo, double& hi) {
 [[gnu::always_inline]] inline double MinAbs(double a, double b) { return std::abs(a) <= std::abs(b) ? a : b; }
 
 // Second-order ENO one-sided derivatives (Osher & Fedkiw, section 3.3) of `count` nodes.
-HELIGUARD_HJ_CLONES void Eno2(const Rows& s, int count, double inv_dx, double* __restrict left, double* __restrict right) {
+HELIGUARD_HJ_CLONES void Eno2(const Rows& s, int count, double inv_dx, double* __restrict left,
+                              double* __restrict right) {
   const double* __restrict sm2 = s[kGhost - 2];
   const double* __restrict sm1 = s[kGhost - 1];
   const double* __restrict s0 = s[kGhost];
@@ -105,7 +106,8 @@ HELIGUARD_HJ_CLONES void Eno2(const Rows& s, int count, double inv_dx, double* _
   return (w1 * p1 + w2 * p2 + w3 * p3) / (w1 + w2 + w3);
 }
 
-HELIGUARD_HJ_CLONES void Weno5(const Rows& s, int count, double inv_dx, double* __restrict left, double* __restrict right) {
+HELIGUARD_HJ_CLONES void Weno5(const Rows& s, int count, double inv_dx, double* __restrict left,
+                               double* __restrict right) {
   const double* __restrict s0 = s[0];
   const double* __restrict s1 = s[1];
   const double* __restrict s2 = s[2];
@@ -373,8 +375,8 @@ struct LevelSetSolver::Impl {
 
   // Pass two over the part's nodes: out = c_base base + c_in (in + dt L), then min with target;
   // in blocks, so global dissipation's per-axis sums stay in cache and every loop vectorizes.
-  HELIGUARD_HJ_CLONES void Update(int part, const double* in, const double* base, double* out, double c_base, double c_in, double dt,
-              const double* target) {
+  HELIGUARD_HJ_CLONES void Update(int part, const double* in, const double* base, double* out, double c_base,
+                                  double c_in, double dt, const double* target) {
     Scratch& s = scratch[static_cast<std::size_t>(part)];
     const auto n0 = static_cast<std::size_t>(grid.nodes(0));
     const std::size_t first = FirstLine(part) * n0, last = FirstLine(part + 1) * n0;

@@ -47,7 +47,8 @@ void EncodeValues(const std::vector<double>& values, std::vector<unsigned char>&
   bytes.resize(values.size() * 8);
   for (std::size_t i = 0; i < values.size(); ++i) {
     const auto bits = std::bit_cast<std::uint64_t>(values[i]);
-    for (int b = 0; b < 8; ++b) bytes[i * 8 + static_cast<std::size_t>(b)] = static_cast<unsigned char>(bits >> (8 * b));
+    for (int b = 0; b < 8; ++b)
+      bytes[i * 8 + static_cast<std::size_t>(b)] = static_cast<unsigned char>(bits >> (8 * b));
   }
 }
 
@@ -224,7 +225,8 @@ class HeaderReader {
   long long Integer(const std::string& text, const char* what) const {
     long long v = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || end != text.data() + text.size()) Fail(std::string(what) + " \"" + text + "\" is not an integer");
+    if (ec != std::errc() || end != text.data() + text.size())
+      Fail(std::string(what) + " \"" + text + "\" is not an integer");
     return v;
   }
 
@@ -295,7 +297,8 @@ ValueFunction ValueFunction::Load(const std::filesystem::path& path) {
   std::vector<double> values(grid.size());
   for (std::size_t i = 0; i < values.size(); ++i) {
     std::uint64_t bits = 0;
-    for (int b = 0; b < 8; ++b) bits |= static_cast<std::uint64_t>(bytes[i * 8 + static_cast<std::size_t>(b)]) << (8 * b);
+    for (int b = 0; b < 8; ++b)
+      bits |= static_cast<std::uint64_t>(bytes[i * 8 + static_cast<std::size_t>(b)]) << (8 * b);
     values[i] = std::bit_cast<double>(bits);
   }
   try {
