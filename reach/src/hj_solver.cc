@@ -403,13 +403,16 @@ struct LevelSetSolver::Impl {
       // its own entries before it writes them. A monotone tube keeps each node at or below the
       // stage's start and the step's; the clamp is exact, where a convex combination of values
       // that did not rise can still round up by an ulp (1/3 and 2/3 are not exact).
-      const double ceiling = options.monotone ? 0.0 : std::numeric_limits<double>::infinity();
-      if (c_base == 0.0) {
-        for (std::size_t k = 0; k < count; ++k) to[k] = std::min(from[k] + dt * rate[k], from[k] + ceiling);
+      if (c_base == 0.0 && !options.monotone) {
+        for (std::size_t k = 0; k < count; ++k) to[k] = from[k] + dt * rate[k];
+      } else if (c_base == 0.0) {
+        for (std::size_t k = 0; k < count; ++k) to[k] = std::min(from[k] + dt * rate[k], from[k]);
+      } else if (!options.monotone) {
+        for (std::size_t k = 0; k < count; ++k) to[k] = c_base * back[k] + c_in * (from[k] + dt * rate[k]);
       } else {
         for (std::size_t k = 0; k < count; ++k) {
           const double start = back[k];
-          to[k] = std::min(c_base * start + c_in * (from[k] + dt * rate[k]), start + ceiling);
+          to[k] = std::min(c_base * start + c_in * (from[k] + dt * rate[k]), start);
         }
       }
       if (target != nullptr) {
