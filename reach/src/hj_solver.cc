@@ -214,7 +214,7 @@ struct LevelSetSolver::Impl {
     std::vector<double> padded;  // axis 0's line with kGhost ghost nodes each side
     std::vector<double> ghost;   // up to 2 kGhost ghost rows of another axis
     std::vector<double> left, right, mid, lo, hi, alpha;  // one row per axis
-    std::vector<double> h;
+    std::vector<double> h, rates;
     std::array<double, kMaxDimensions> p_min{}, p_max{};
     double rate = 0.0;  // max over its nodes of sum_i alpha_i / dx_i (local dissipation)
     bool finite = true;
@@ -345,17 +345,24 @@ struct LevelSetSolver::Impl {
           }
         }
         hamiltonian.PartialBoundsLine(line, lo, hi, alpha);
+        double* rate = s.rates.data();
         for (int k = 0; k < n0; ++k) {
-          double value = -s.h[static_cast<std::size_t>(k)], rate = 0.0;
-          for (int d = 0; d < dims; ++d) {
-            const auto dz = static_cast<std::size_t>(d);
-            const auto at = dz * n0z + static_cast<std::size_t>(k);
-            value += alpha[dz][k] * 0.5 * (s.right[at] - s.left[at]);
-            rate += alpha[dz][k] * inv_dx[dz];
-          }
-          out[k] = value;
-          s.rate = std::max(s.rate, rate);
+          out[k] = -s.h[static_cast<std::size_t>(k)];
+          rate[k] = 0.0;
         }
+        for (int d = 0; d < dims; ++d) {
+          const auto dz = static_cast<std::size_t>(d);
+          const double* __restrict a = alpha[dz];
+          const double* __restrict left = s.left.data() + dz * n0z;
+          const double* __restrict right = s.right.data() + dz * n0z;
+          const double w = inv_dx[dz];
+          for (int k = 0; k < n0; ++k) {
+            out[k] += a[k] * 0.5 * (right[k] - left[k]);
+            rate[k] += a[k] * w;
+          }
+        }
+        double ignored = 0.0;
+        Extend(rate, n0, ignored, s.rate);
       } else {
         for (int k = 0; k < n0; ++k) out[k] = -s.h[static_cast<std::size_t>(k)];
         for (int d = 0; d < dims; ++d) {
@@ -491,6 +498,7 @@ LevelSetSolver::LevelSetSolver(Grid grid, const Hamiltonian& hamiltonian, Solver
     s.ghost.resize(2 * kGhost * n0);
     for (std::vector<double>* row : {&s.left, &s.right, &s.mid, &s.lo, &s.hi, &s.alpha}) row->resize(dims * n0);
     s.h.resize(n0);
+    s.rates.resize(n0);
   }
 }
 
