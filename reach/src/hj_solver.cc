@@ -538,6 +538,10 @@ SolveStats LevelSetSolver::Advance(std::span<double> value, std::span<const doub
       m.Stage(m.stage1.data(), phi, m.stage2.data(), 0.75, 0.25, false, dt, remaining, nullptr);
       m.Stage(m.stage2.data(), phi, phi, 1.0 / 3.0, 2.0 / 3.0, false, dt, remaining, goal);
     }
+    if (!(dt > 0.0) || (dt < remaining && t + dt == t)) {
+      throw std::runtime_error("hj::LevelSetSolver::Advance: the step " + common::FormatNumber(dt) + " at t = " +
+                               common::FormatNumber(t) + " makes no progress (|dH/dp| bounds too large?)");
+    }
     t = dt >= remaining ? t1 : t + dt;
     ++stats.steps;
     stats.min_step = std::min(stats.min_step, dt);

@@ -66,7 +66,7 @@ class LevelSetSolver {
   /// empty for none), value = min(value, target) after every step: the backward reachable tube
   /// of an avoid problem, whose value stays the minimum over the horizon of the target's. Throws
   /// std::invalid_argument for wrong sizes or times, std::runtime_error if the values stop being
-  /// finite.
+  /// finite or a step is too small to advance the time.
   SolveStats Advance(std::span<double> value, std::span<const double> target, double t0, double t1);
 
  private:
