@@ -55,6 +55,8 @@ int Run(const ex::CommandLine& cli) {
   const std::vector<double> turns = List(cli, "turn-rates", 0.0, 60.0);
   const double length = r, time = std::sqrt(r / a), speed_unit = std::sqrt(a * r);
   const Eigen::Vector2d q(own[0] / speed_unit, own[1] / speed_unit);
+  const double cell = cli.Number("cell", 0.02, 0.5);
+  const int threads = cli.Integer("threads", 1, 64);
 
   ex::OutputDir out(cli.String("out"));
   std::ofstream& summary = out.Open("summary.csv");
@@ -73,14 +75,14 @@ int Run(const ex::CommandLine& cli) {
     for (const double turn_dps : turns) {
       hj::ManeuveringTubeOptions o;
       o.maneuvers = {v_star, accel * horizon_s / speed_unit, turn_dps * std::numbers::pi / 180.0 * time};
-      o.cell = cli.Number("cell", 0.02, 0.5);
+      o.cell = cell;
       o.velocity_cell = 2.0 * o.cell;
       o.horizon = horizon_s / time;
       o.q_max = q.cwiseAbs().maxCoeff() + o.horizon + 0.3;
       o.x_lo = -3.0 - std::max(0.0, q.x());
       o.x_hi = std::sqrt(2.0) * (v_star + o.maneuvers.speed_spread + o.q_max) + 3.0;
       o.y_max = 4.0 + v_star * o.maneuvers.turn_rate * o.horizon * o.horizon;
-      o.solver.threads = cli.Integer("threads", 1, 64);
+      o.solver.threads = threads;
       const auto start = std::chrono::steady_clock::now();
       const hj::ValueFunction tube = hj::SolveManeuveringTube(o);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -114,15 +116,7 @@ int Run(const ex::CommandLine& cli) {
   std::ofstream& closed = out.Open("closed_form.csv");
   closed << "x_m,y_m\n";
   const Eigen::Vector2d velocity = (q - Eigen::Vector2d(speeds[0] / speed_unit, 0.0)) * speed_unit;
-  const hr::EncounterFrame frame = hr::EncounterFrame::For(velocity);
-  const hr::AvoidSet set(a, r);
-  for (const hr::BoundarySample& b : set.SampleBoundary(velocity.norm(), 100)) {
-    const Eigen::Vector2d p = frame.ToWorld(b.point);
-    closed << p.x() << ',' << p.y() << '\n';
-  }
-  for (int k = 0; k <= 100; ++k) {
-    const double angle = -std::numbers::pi * (1.0 - k / 100.0);
-    const Eigen::Vector2d p = frame.ToWorld(r * Eigen::Vector2d(std::cos(angle), std::sin(angle)));
+  for (const Eigen::Vector2d& p : hj::ClosedFormRing(a, r, velocity, 100, 100)) {
     closed << p.x() << ',' << p.y() << '\n';
   }
   out.Commit();

@@ -82,12 +82,8 @@ int Run(const ex::CommandLine& cli) {
         }
       }
       slices << "\n\n";
-      for (const hr::BoundarySample& b : set.SampleBoundary(v, 100)) {
-        closed << a << ',' << v << ',' << b.point.x() << ',' << b.point.y() << '\n';
-      }
-      for (int k = 0; k <= 100; ++k) {
-        const double angle = -std::acos(-1.0) * (1.0 - k / 100.0);
-        closed << a << ',' << v << ',' << kR * std::cos(angle) << ',' << kR * std::sin(angle) << '\n';
+      for (const Eigen::Vector2d& p : hj::ClosedFormRing(a, kR, Eigen::Vector2d(0.0, -v), 100, 100)) {
+        closed << a << ',' << v << ',' << p.x() << ',' << p.y() << '\n';
       }
       closed << "\n\n";
     }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace heliguard::reach::hj {
@@ -72,6 +73,19 @@ ClosedFormComparison CompareWithClosedForm(const ValueFunction& tube, double a, 
                                     std::max(tube.grid().spacing(0), tube.grid().spacing(1)), a, r);
 }
 
+std::vector<Eigen::Vector2d> ClosedFormRing(double a, double r, const Eigen::Vector2d& velocity, int per_branch,
+                                            int circle_points) {
+  const AvoidSet set(a, r);
+  const EncounterFrame frame = EncounterFrame::For(velocity);
+  std::vector<Eigen::Vector2d> ring;
+  for (const BoundarySample& b : set.SampleBoundary(velocity.norm(), per_branch)) ring.push_back(frame.ToWorld(b.point));
+  for (int k = 0; k <= circle_points; ++k) {
+    const double angle = -std::numbers::pi * (1.0 - static_cast<double>(k) / circle_points);
+    ring.push_back(frame.ToWorld(r * Eigen::Vector2d(std::cos(angle), std::sin(angle))));
+  }
+  return ring;
+}
+
 ClosedFormComparison CompareSliceWithClosedForm(const FlatPolygon& unit, const Eigen::Vector2d& relative_velocity,
                                                 double cell, double a, double r) {
   const char* who = "hj::CompareSliceWithClosedForm";
@@ -94,15 +108,7 @@ ClosedFormComparison CompareSliceWithClosedForm(const FlatPolygon& unit, const E
       if (d > c.tube_to_closed) c.tube_to_closed = d, c.worst_tube = p;
     }
   }
-  const EncounterFrame frame = EncounterFrame::For(velocity);
-  std::vector<Eigen::Vector2d> closed;
-  for (const BoundarySample& b : set.SampleBoundary(velocity.norm(), 400)) closed.push_back(b.point);
-  for (int k = 0; k <= 200; ++k) {  // the lower half of the circle
-    const double angle = -std::acos(-1.0) * k / 200.0;
-    closed.push_back(r * Eigen::Vector2d(std::cos(angle), std::sin(angle)));
-  }
-  for (const Eigen::Vector2d& e : closed) {
-    const Eigen::Vector2d p = frame.ToWorld(e);
+  for (const Eigen::Vector2d& p : ClosedFormRing(a, r, velocity, 400, 200)) {
     const double d = DistanceToRings(c.slice, p);
     if (d > c.closed_to_tube) c.closed_to_tube = d, c.worst_closed = p;
   }

@@ -333,7 +333,7 @@ struct LevelSetSolver::Impl {
       hamiltonian.ValueLine(line, s.h.data());
       double* out = rhs.data() + base;
       if (local) {
-        for (int d = 0; d < dims; ++d) {
+        for (int d = 0; d < dims && costate_bounds; ++d) {
           const auto dz = static_cast<std::size_t>(d);
           const double* left = s.left.data() + dz * n0z;
           const double* right = s.right.data() + dz * n0z;

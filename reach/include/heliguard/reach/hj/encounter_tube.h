@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <vector>
 
 namespace heliguard::reach::hj {
 
@@ -50,6 +51,13 @@ struct ClosedFormComparison {
 /// is empty there.
 ClosedFormComparison CompareWithClosedForm(const ValueFunction& tube, double max_acceleration, double speed,
                                            double min_separation);
+
+/// eq. 7's boundary of K_h (a_max, r_min) as one closed ring (m), in the frame where the relative
+/// velocity is `velocity` (m/s): the two branches over the top, `per_branch` points each, from
+/// (r, 0) to (-r, 0) of the encounter frame, then the lower half of the circle back to (r, 0),
+/// `circle_points` + 1 points.
+std::vector<Eigen::Vector2d> ClosedFormRing(double max_acceleration, double min_separation,
+                                            const Eigen::Vector2d& velocity, int per_branch, int circle_points);
 
 /// A nondimensional slice (lengths in r_min) against eq. 7's K_h for the nondimensional relative
 /// velocity `relative_velocity` (ownship minus intruder, in the slice's frame: K_h is rotated to

@@ -41,9 +41,9 @@ class Hamiltonian {
   /// alpha[i] >= |dH/dp_i (x, p)| for every p in the box [p_lo, p_hi].
   virtual void PartialBounds(const double* x, const double* p_lo, const double* p_hi, double* alpha) const = 0;
 
-  /// Whether PartialBounds reads its costate box. False lets the solver skip tracking the
-  /// costates' range over the grid for global dissipation (the bounds are then called with
-  /// unspecified boxes).
+  /// Whether PartialBounds reads its costate box. False lets the solver skip building the boxes:
+  /// the costates' range over the grid for global dissipation, each node's for local (the bounds
+  /// are then called with unspecified boxes).
   virtual bool BoundsDependOnCostate() const { return true; }
 
   /// h[k] = H at node k of the line, with costate (line.p[0][k], ...). The default calls Value
