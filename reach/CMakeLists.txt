@@ -14,6 +14,7 @@ heliguard_library(reach
     src/hj_slice.cc
     src/hj_solver.cc
     src/hj_value_function.cc
+    src/maneuvering_set.cc
   DEPENDS
     Eigen3::Eigen
   PRIVATE_DEPENDS

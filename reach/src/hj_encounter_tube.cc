@@ -115,7 +115,7 @@ ClosedFormComparison CompareSliceWithClosedForm(const FlatPolygon& unit, const E
   return c;
 }
 
-ValueFunction SolveManeuveringTube(const ManeuveringTubeOptions& o) {
+Grid ManeuveringTubeGrid(const ManeuveringTubeOptions& o) {
   const char* who = "hj::ManeuveringTubeOptions";
   common::RequirePositive(who, "cell", o.cell, "");
   common::RequirePositive(who, "velocity_cell", o.velocity_cell, "");
@@ -128,19 +128,24 @@ ValueFunction SolveManeuveringTube(const ManeuveringTubeOptions& o) {
   // ownship (or any multiple) reads nodes and not an interpolation between two velocities.
   const double q_max = o.velocity_cell * std::ceil(o.q_max / o.velocity_cell - 1e-9);
   const int q_nodes = 2 * static_cast<int>(std::lround(q_max / o.velocity_cell)) + 1;
-  const Grid grid({{o.x_lo, o.x_hi, Nodes(o.x_lo, o.x_hi, o.cell), false},
-                   {-o.y_max, o.y_max, Nodes(-o.y_max, o.y_max, o.cell), false},
-                   {-q_max, q_max, q_nodes, false},
-                   {-q_max, q_max, q_nodes, false}});
+  return Grid({{o.x_lo, o.x_hi, Nodes(o.x_lo, o.x_hi, o.cell), false},
+               {-o.y_max, o.y_max, Nodes(-o.y_max, o.y_max, o.cell), false},
+               {-q_max, q_max, q_nodes, false},
+               {-q_max, q_max, q_nodes, false}});
+}
+
+std::string ManeuveringTubeDescription(const IntruderManeuvers& m) {
+  return "maneuvering intruder, nondimensional: speed " + common::FormatNumber(m.speed) + " +- " +
+         common::FormatNumber(m.speed_spread) + ", turn rate " + common::FormatNumber(m.turn_rate);
+}
+
+ValueFunction SolveManeuveringTube(const ManeuveringTubeOptions& o) {
+  const Grid grid = ManeuveringTubeGrid(o);
   const ManeuveringIntruder game(o.maneuvers);
   const std::vector<double> target = DiskTarget(grid, 1.0);
   std::vector<double> value = target;
   LevelSetSolver(grid, game, o.solver).Advance(value, target, 0.0, o.horizon);
-  const IntruderManeuvers& m = o.maneuvers;
-  return ValueFunction(grid, std::move(value), o.horizon,
-                       "maneuvering intruder, nondimensional: speed " + common::FormatNumber(m.speed) + " +- " +
-                           common::FormatNumber(m.speed_spread) + ", turn rate " + common::FormatNumber(m.turn_rate),
-                       Describe(o.solver));
+  return ValueFunction(grid, std::move(value), o.horizon, ManeuveringTubeDescription(o.maneuvers), Describe(o.solver));
 }
 
 }  // namespace heliguard::reach::hj

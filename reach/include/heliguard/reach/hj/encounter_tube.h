@@ -87,5 +87,9 @@ struct ManeuveringTubeOptions {
 
 /// Throws std::invalid_argument for options out of range.
 ValueFunction SolveManeuveringTube(const ManeuveringTubeOptions& options);
+/// The grid SolveManeuveringTube solves on, and the description it gives the tube (for a reader
+/// that checks a loaded tube is the one it expects). Throw like it.
+Grid ManeuveringTubeGrid(const ManeuveringTubeOptions& options);
+std::string ManeuveringTubeDescription(const IntruderManeuvers& maneuvers);
 
 }  // namespace heliguard::reach::hj
