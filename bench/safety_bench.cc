@@ -1,4 +1,7 @@
-// Safety-controller speed: the decision for 1 and 50 intruders, and the whole Fig. 6 run.
+// Safety-controller speed: the decision for 1 and 50 intruders (closed form, and rotorcraft
+// guarded by the maneuvering set too), and the whole Fig. 6 run. The maneuvering set's tables
+// are read from the directory $HELIGUARD_MANEUVERING_TABLES (as examples/campaign
+// --maneuvering-tables writes them), else computed first (minutes).
 #include <heliguard/dynamics/intruder.h>
 #include <heliguard/safety/safety_controller.h>
 #include <heliguard/sim/encounter_runner.h>
@@ -7,6 +10,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 namespace {
@@ -30,6 +35,60 @@ std::unique_ptr<hs::SafetyController> Surrounded(int n) {
   }
   return safety;
 }
+
+std::shared_ptr<const heliguard::reach::ManeuveringAvoidSet> Tables() {
+  static const auto tables = [] {
+    const heliguard::reach::ManeuveringSetParams p;
+    const char* dir = std::getenv("HELIGUARD_MANEUVERING_TABLES");
+    if (dir != nullptr) return heliguard::reach::ManeuveringAvoidSet::Load(dir, p);
+    std::fprintf(stderr, "safety_bench: computing the maneuvering set's tables\n");
+    return heliguard::reach::ManeuveringAvoidSet::Compute(p);
+  }();
+  return tables;
+}
+
+// `n` rotorcraft around the ownship 150 m out (inside the tables' boxes), closing at 60 m/s,
+// their reports 1.5 s old: each decision reads the closed form and five heading samples.
+std::unique_ptr<hs::SafetyController> RotorcraftAround(int n) {
+  hs::SafetyParams p;
+  p.maneuvering = Tables();
+  auto safety = std::make_unique<hs::SafetyController>(p);
+  for (int i = 0; i < n; ++i) {
+    const double bearing = 2.0 * M_PI * i / n;
+    hd::AdsbReport r;
+    r.address = 0x100000 + static_cast<std::uint32_t>(i);
+    r.emitter_category = hd::kEmitterRotorcraft;
+    r.time_of_applicability = -1.5;
+    r.time_of_receipt = 0.0;
+    r.position_ned = {150.0 * std::cos(bearing), 150.0 * std::sin(bearing), -100.0};
+    r.velocity_ned = {-40.0 * std::cos(bearing), -40.0 * std::sin(bearing), 0.0};
+    safety->OnReport(r, kOwnVelocity);
+  }
+  return safety;
+}
+
+void DecideRotorcraft(benchmark::State& state) {
+  const auto safety = RotorcraftAround(static_cast<int>(state.range(0)));
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1e-6;
+    benchmark::DoNotOptimize(safety->Decide(t, {1.0, 2.0}, kOwnVelocity));
+  }
+  state.counters["per_intruder"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * state.range(0)),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(DecideRotorcraft)->Arg(1)->Arg(50);
+
+void MarginRotorcraft(benchmark::State& state) {
+  const auto safety = RotorcraftAround(static_cast<int>(state.range(0)));
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1e-6;
+    benchmark::DoNotOptimize(safety->Margin(t, {1.0, 2.0}, kOwnVelocity));
+  }
+}
+BENCHMARK(MarginRotorcraft)->Arg(1)->Arg(50);
 
 void Decide(benchmark::State& state) {
   const auto safety = Surrounded(static_cast<int>(state.range(0)));

@@ -3,7 +3,7 @@
 //
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
 //            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--model-file FILE]
-//            [--vertical] [--ranges "name=lo,hi;..."]
+//            [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2]
 //   campaign --replay I [--out DIR] [--export-daa FILE [--reference LAT,LON,H]] ...   (the same
 //            flags: reruns encounter I with full outputs; with --export-daa also writes it, without
 //            avoidance, as a DAIDALUS .daa file)
@@ -15,6 +15,8 @@
 // the reaction time comes from the flight-condition table in campaign/data/wcert unless
 // --wcert-table names another; with --paper-maneuver (and no --wcert-table) the campaign
 // computes the paper's RI + drag table (at rest) for its grid into DIR once (wcert_table.json).
+// With --maneuvering-tables the helicopters are also guarded by the maneuvering set
+// (docs/reachability.md), its tables read from DIR2, or computed into it first if it has none.
 #include <heliguard/campaign/campaign.h>
 #include <heliguard/campaign/daa_export.h>
 #include <heliguard/campaign/fly_all.h>
@@ -98,6 +100,23 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
     world.Barrier();
     p.wcert_table = std::make_shared<const hs::WcertTable>(hs::WcertTable::Read(json));
     s.wcert_source = json.string();
+  }
+  if (!cli.String("maneuvering-tables").empty()) {
+    if (p.max_acceleration.lo != p.max_acceleration.hi) {
+      throw ex::UsageError("--maneuvering-tables: its tables are for one a_max; give --ranges max_acceleration=A,A");
+    }
+    heliguard::reach::ManeuveringSetParams m;
+    m.max_acceleration = p.max_acceleration.lo;
+    m.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const fs::path dir = cli.String("maneuvering-tables");
+    if (world.rank() == 0 && !fs::exists(dir / "maneuvering_01.hjv")) {
+      std::fprintf(stderr, "campaign: computing the maneuvering set's tables (a_max %g m/s^2) into %s\n",
+                   m.max_acceleration, dir.string().c_str());
+      heliguard::reach::ManeuveringAvoidSet::Compute(m)->Save(dir);
+    }
+    world.Barrier();
+    m.threads = 1;  // not part of what the tables are
+    p.maneuvering = heliguard::reach::ManeuveringAvoidSet::Load(dir, m);
   }
   p.Validate();
   s.identity = hc::CampaignIdentity(p, model_file, p.kinematic ? std::string() : s.wcert_source);
@@ -249,6 +268,9 @@ int main(int argc, char** argv) {
   cli.AddValue("wcert-table", "",
                "WCERT table (.json from wcert_table); empty: the shipped flight-condition table (with "
                "--paper-maneuver: the paper's, computed for the campaign's grid into DIR)");
+  cli.AddValue("maneuvering-tables", "",
+               "also guard the helicopters with the maneuvering set (turning, changing speed), its tables in this "
+               "directory, computed there first if absent; needs --ranges max_acceleration=A,A");
   cli.AddSwitch("kinematic", "the purely kinematic boundary: WCERT 0 and no inflation");
   cli.AddSwitch("paper-maneuver",
                 "fly the paper's maneuver (no drag compensation) with its at-rest table, computed into DIR unless --wcert-table");

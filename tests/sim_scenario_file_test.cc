@@ -36,6 +36,9 @@ void ExpectSame(const std::string& what, std::uint64_t actual, std::uint64_t exp
 void ExpectSame(const std::string& what, std::uint32_t actual, std::uint32_t expected, double) {
   EXPECT_EQ(actual, expected) << what;
 }
+void ExpectSame(const std::string& what, std::uint8_t actual, std::uint8_t expected, double) {
+  EXPECT_EQ(int{actual}, int{expected}) << what;
+}
 void ExpectSame(const std::string& what, safety::LatencyMode actual, safety::LatencyMode expected, double) {
   EXPECT_EQ(static_cast<int>(actual), static_cast<int>(expected))
       << what << " (" << static_cast<int>(safety::LatencyMode::kAddToReactionTime) << ": add, "
@@ -110,7 +113,8 @@ void ExpectSame(const std::string& what, const control::FlightControllerParams& 
   HELIGUARD_EXPECT_SAME_FIELD(altitude);
 }
 
-void ExpectSame(const std::string& what, const safety::TrackParams& actual, const safety::TrackParams& expected, double tolerance) {
+void ExpectSame(const std::string& what, const safety::TrackParams& actual, const safety::TrackParams& expected,
+                double tolerance) {
   [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(position_sigma);
   HELIGUARD_EXPECT_SAME_FIELD(velocity_sigma);
@@ -132,12 +136,14 @@ void ExpectSame(const std::string& what, const safety::VerticalParams& actual, c
   HELIGUARD_EXPECT_SAME_FIELD(pressure_uncertainty);
 }
 
-void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13] = actual;
+void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected,
+                double tolerance) {
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(max_acceleration);
   HELIGUARD_EXPECT_SAME_FIELD(min_separation);
   HELIGUARD_EXPECT_SAME_FIELD(reaction_time);
-  EXPECT_EQ(actual.wcert_table, expected.wcert_table) << what << ".wcert_table (the runner sets it, from Scenario::wcert_table)";
+  EXPECT_EQ(actual.wcert_table, expected.wcert_table)
+      << what << ".wcert_table (the runner sets it, from Scenario::wcert_table)";
   HELIGUARD_EXPECT_SAME_FIELD(wind_bound);
   HELIGUARD_EXPECT_SAME_FIELD(envelope_protection);
   HELIGUARD_EXPECT_SAME_FIELD(envelope_margin);
@@ -148,6 +154,9 @@ void ExpectSame(const std::string& what, const safety::SafetyParams& actual, con
   HELIGUARD_EXPECT_SAME_FIELD(track);
   HELIGUARD_EXPECT_SAME_FIELD(vertical);
   EXPECT_EQ(actual.avoid_set, expected.avoid_set) << what << ".avoid_set (no key sets it)";
+  EXPECT_EQ(actual.maneuvering, expected.maneuvering) << what << ".maneuvering (no key sets it)";
+  HELIGUARD_EXPECT_SAME_FIELD(maneuvering_for_unknown);
+  HELIGUARD_EXPECT_SAME_FIELD(maneuvering_clear);
 }
 
 void ExpectSame(const std::string& what, const HybridParams& actual, const HybridParams& expected, double tolerance) {
@@ -177,20 +186,22 @@ void ExpectSame(const std::string& what, const dynamics::AdsbLinkParams& actual,
 }
 
 void ExpectSame(const std::string& what, const IntruderSpec& actual, const IntruderSpec& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(callsign);
   HELIGUARD_EXPECT_SAME_FIELD(address);
   HELIGUARD_EXPECT_SAME_FIELD(position_ned);
   HELIGUARD_EXPECT_SAME_FIELD(velocity_ned);
   HELIGUARD_EXPECT_SAME_FIELD(pressure_altitude);
+  HELIGUARD_EXPECT_SAME_FIELD(emitter_category);
 }
 
 void ExpectSame(const std::string& what, const RecordedIntruderSpec& actual, const RecordedIntruderSpec& expected,
                 double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(callsign);
   HELIGUARD_EXPECT_SAME_FIELD(address);
   HELIGUARD_EXPECT_SAME_FIELD(pressure_altitude);
+  HELIGUARD_EXPECT_SAME_FIELD(emitter_category);
   EXPECT_EQ(actual.track.get(), expected.track.get()) << what << ".track";  // shared, so the same track
   ASSERT_EQ(actual.outliers.size(), expected.outliers.size()) << what << ".outliers";
   for (std::size_t i = 0; i < actual.outliers.size(); ++i) {
@@ -317,6 +328,7 @@ address = 0x3C4D5E
 position_ned_m = [-210.5, 330.25, -120.5]
 velocity_ned_mps = [12.5, -31.25, 1.5]
 pressure_altitude = true
+emitter_category = 9
 
 [[intruder]]
 address = 0xABCDEF
@@ -362,7 +374,7 @@ velocity_ned_mps = [-18.5, 22.25, -0.5]
   expected.traffic.max_gap = 17.75;
   // The file's intruders replace Fig. 6's helicopter, in the file's order; the second one's
   // callsign is left out and becomes its address in hexadecimal.
-  expected.intruders = {{"GLIDER7", 0x3C4D5E, {-210.5, 330.25, -120.5}, {12.5, -31.25, 1.5}, true},
+  expected.intruders = {{"GLIDER7", 0x3C4D5E, {-210.5, 330.25, -120.5}, {12.5, -31.25, 1.5}, true, 9},
                         {"ABCDEF", 0xABCDEF, {905.5, -640.25, -150.5}, {-18.5, 22.25, -0.5}}};
   ExpectSameScenario(s, expected);
 }
@@ -413,7 +425,8 @@ TEST(ScenarioFileTest, KeysLeftOutKeepTheDefaults) {
 }
 
 TEST(ScenarioFileTest, TheCampaignsManeuverAndGpsErrorCanBeChosen) {
-  const Scenario s = ParseScenario("[safety]\ncompensate_drag = true\n[sensors]\ngps_correlation_time_s = 60\n", "t.toml");
+  const Scenario s =
+      ParseScenario("[safety]\ncompensate_drag = true\n[sensors]\ngps_correlation_time_s = 60\n", "t.toml");
   EXPECT_TRUE(s.hybrid.safety.compensate_drag);
   EXPECT_EQ(s.hybrid.gps_correlation_time, 60.0);
   EXPECT_FALSE(Fig6Scenario().hybrid.safety.compensate_drag);  // the paper's maneuver by default
@@ -456,7 +469,8 @@ TEST(ScenarioFileTest, ShippedRecordedHelicopterScenario) {
 TEST(ScenarioFileTest, AMissingCallsignIsTheAddressInHexadecimal) {
   const Scenario s = ParseScenario(
       "[[intruder]]\naddress = 0xC0FFEE\nposition_ned_m = [0, 0, 0]\nvelocity_ned_mps = [1, 0, 0]\n"
-      "[[intruder]]\naddress = 0x00002A\ncallsign = \"N42\"\nposition_ned_m = [9, 0, 0]\nvelocity_ned_mps = [1, 0, 0]\n",
+      "[[intruder]]\naddress = 0x00002A\ncallsign = \"N42\"\nposition_ned_m = [9, 0, 0]\nvelocity_ned_mps = [1, 0, "
+      "0]\n",
       "s.toml");
   ASSERT_EQ(s.intruders.size(), 2u);
   EXPECT_EQ(s.intruders[0].callsign, "C0FFEE");
@@ -471,7 +485,8 @@ TEST(ScenarioFileTest, LatencyModeLeftOutKeepsTheDefaultsMode) {
 
 TEST(ScenarioFileTest, BadInputNamesTheKey) {
   ExpectError("[safety]\nwcert_s = -1\n", "key 'safety.wcert_s' = -1 is out of range: must be in [0, 60]");
-  ExpectError("[safety]\ninnovation_gate = 0\n", "key 'safety.innovation_gate' = 0 is out of range: must be in (0, 1e+09]");
+  ExpectError("[safety]\ninnovation_gate = 0\n",
+              "key 'safety.innovation_gate' = 0 is out of range: must be in (0, 1e+09]");
   ExpectError("[safety]\nwcert = 1\n", "key 'safety.wcert' is not a known scenario key");
   ExpectError("durration_s = 3\n", "key 'durration_s' is not a known scenario key");
   ExpectError("[air]\nwind_ned_mps = [1, 2]\n", "key 'air.wind_ned_mps' must be an array of 3 numbers");

@@ -80,6 +80,18 @@ void CampaignParams::Validate() const {
   if (!(std::isfinite(step) && step > 0.0 && step <= 0.002)) {
     throw std::invalid_argument("CampaignParams.step must be in (0, 0.002] s (one controller period at most)");
   }
+  if (maneuvering) {
+    const double a = maneuvering->params().max_acceleration;
+    if (max_acceleration.lo != a || max_acceleration.hi != a) {
+      std::ostringstream msg;
+      msg << "CampaignParams: the maneuvering set is for a_max " << a << " m/s^2 alone, the campaign draws ["
+          << max_acceleration.lo << ", " << max_acceleration.hi << "] (set max_acceleration=" << a << ',' << a << ")";
+      throw std::invalid_argument(msg.str());
+    }
+    if (latency_mode != safety::LatencyMode::kPropagateByAge) {
+      throw std::invalid_argument("CampaignParams: the maneuvering set needs latency_mode kPropagateByAge");
+    }
+  }
   if (model == ModelKind::kRotorcraft && !rotorcraft) {
     throw std::invalid_argument("CampaignParams: the rotorcraft model needs its parameter file (rotorcraft)");
   }
@@ -175,6 +187,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.hybrid.safety.speed_quantum = params.speed_quantum;
   sc.hybrid.safety.compensate_drag = params.compensate_drag;
   sc.hybrid.safety.vertical.enabled = params.vertical;
+  sc.hybrid.safety.maneuvering = params.maneuvering;
   sc.hybrid.gps_sigma = d.position_sigma;
   sc.hybrid.gps_correlation_time = params.gps_correlation_time;
   sc.hybrid.step = params.step;
@@ -210,8 +223,9 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
       const Eigen::Vector2d relative = own - heli;
       const Eigen::Vector2d at_cpa = own_at_cpa + d.miss_distance * Normal(relative, own);
       heli_at_start = at_cpa - heli * d.cpa_time;
-      sc.intruders.push_back(
-          {"HELI", 0xA00001, {heli_at_start.x(), heli_at_start.y(), -params.altitude}, {heli.x(), heli.y(), 0.0}});
+      // A helicopter, in either model: its reports say rotorcraft.
+      sc.intruders.push_back({"HELI", 0xA00001, {heli_at_start.x(), heli_at_start.y(), -params.altitude},
+                              {heli.x(), heli.y(), 0.0}, false, dynamics::kEmitterRotorcraft});
       d.helicopter_speed = heli_speed;
       d.closing_speed = relative.norm();
     } else {
@@ -238,7 +252,8 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
         d.max_turn_rate = std::max(d.max_turn_rate, std::abs(t.turn_rate_dps[i]));
       }
       heli_at_start = samples.front().position_ned.head<2>();
-      sc.recorded_intruders.push_back({"HELI", 0xA00001, std::make_shared<dynamics::RecordedTrack>(std::move(samples))});
+      sc.recorded_intruders.push_back({"HELI", 0xA00001, std::make_shared<dynamics::RecordedTrack>(std::move(samples)),
+                                       false, {}, dynamics::kEmitterRotorcraft});
       d.helicopter_speed = heli.norm();
       d.closing_speed = relative.norm();
     }

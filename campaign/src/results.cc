@@ -184,7 +184,7 @@ std::string ContentHash(const std::filesystem::path& file) {
 
 std::string CampaignIdentity(const CampaignParams& p, const std::string& model_file, const std::string& wcert_file) {
   // A field added to CampaignParams changes its size: then add it here, and update the size.
-  static_assert(sizeof(CampaignParams) == 336, "CampaignParams changed: describe the new field in CampaignIdentity");
+  static_assert(sizeof(CampaignParams) == 352, "CampaignParams changed: describe the new field in CampaignIdentity");
   std::ostringstream id;
   id.precision(17);
   id << "heliguard campaign v5; model " << ModelName(p.model);
@@ -204,7 +204,16 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
      << "; inflation max(" << p.inflation << " m, " << p.inflation_sigmas << " sigma); GPS correlation "
      << p.gps_correlation_time << " s; step " << p.step << " s; speed quantum " << p.speed_quantum << " m/s; "
      << (p.compensate_drag ? "drag-compensating maneuver" : "the paper's maneuver")
-     << (p.setup ? "; a user's controller set-up" : "") << "; rows " << RowHeader();
+     << (p.setup ? "; a user's controller set-up" : "");
+  if (p.maneuvering) {
+    const reach::ManeuveringSetParams& m = p.maneuvering->params();
+    id << "; maneuvering set: a_max " << m.max_acceleration << " r_min " << m.min_separation << " turn "
+       << m.turn_rate << " accel " << m.along_track_acceleration << " horizon " << m.horizon << " age "
+       << m.covered_age << " speeds " << m.speed_step << ',' << m.max_speed << " own " << m.max_own_speed
+       << " cells " << m.cell << ',' << m.velocity_cell << " allowance " << m.resolution_allowance << " headings "
+       << m.heading_samples;
+  }
+  id << "; rows " << RowHeader();
   return id.str();
 }
 

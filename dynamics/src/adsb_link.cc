@@ -21,6 +21,7 @@ AdsbLink::AdsbLink(const AdsbLinkParams& params, const AdsbIdentity& identity)
     : params_((params.Validate(), params)),
       address_(identity.address),
       pressure_altitude_(identity.pressure_altitude),
+      emitter_category_(identity.emitter_category),
       // Separate streams for drops and for position noise: changing the drop probability
       // leaves the noise of the reports that do arrive unchanged.
       drops_(params.seed ^ 0x9E3779B97F4A7C15ULL),
@@ -66,6 +67,7 @@ int AdsbLink::Poll(double t, const Intruder& truth, std::vector<AdsbReport>& out
     r.address = address_;
     r.callsign = callsign_;
     r.pressure_altitude = pressure_altitude_;
+    r.emitter_category = emitter_category_;
     r.time_of_applicability = t_k;
     r.time_of_receipt = arrival;
     r.position_ned = measured;

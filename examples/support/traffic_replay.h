@@ -61,7 +61,7 @@ inline std::string LoadTraffic(sim::Scenario& sc) {
     }
     sc.recorded_intruders.push_back({a.callsign.substr(0, 8), a.address,
                                      std::make_shared<const dynamics::RecordedTrack>(a.track), a.pressure_altitude,
-                                     a.outliers});
+                                     a.outliers, a.emitter_category});
   }
   char line[512];
   std::string text;

@@ -123,6 +123,7 @@ void IntruderTrack::KeepVertical(const dynamics::AdsbReport& r, double t) {
   vertical_z_ = r.position_ned.z();
   vertical_rate_ = r.velocity_ned.z();
   pressure_altitude_ = r.pressure_altitude;
+  if (r.emitter_category != dynamics::kEmitterNoInformation) emitter_category_ = r.emitter_category;
 }
 
 void IntruderTrack::CheckVelocity(double t, const Eigen::Vector4d& z) {

@@ -51,18 +51,33 @@ void SafetyParams::Validate() const {
           << " maneuver; compensate_drag says the other";
     } else if (t.r_min != min_separation) {
       msg << "SafetyParams.wcert_table is for r_min " << t.r_min << " m, min_separation is " << min_separation << " m";
-    } else if (!(max_acceleration >= t.grid.a_min - 1e-9 && max_acceleration <= t.grid.a(t.grid.a_count() - 1) + 1e-9)) {
+    } else if (!(max_acceleration >= t.grid.a_min - 1e-9 &&
+                 max_acceleration <= t.grid.a(t.grid.a_count() - 1) + 1e-9)) {
       msg << "SafetyParams.wcert_table covers a_max " << t.grid.a_min << " to " << t.grid.a(t.grid.a_count() - 1)
           << " m/s^2, max_acceleration is " << max_acceleration << " m/s^2";
     }
     if (!msg.str().empty()) throw std::invalid_argument(msg.str());
   }
-  if (avoid_set && (avoid_set->max_acceleration() != max_acceleration || avoid_set->min_separation() != min_separation)) {
+  if (avoid_set &&
+      (avoid_set->max_acceleration() != max_acceleration || avoid_set->min_separation() != min_separation)) {
     std::ostringstream msg;
     msg << "SafetyParams.avoid_set is for a_max " << avoid_set->max_acceleration() << " m/s^2 and r_min "
         << avoid_set->min_separation() << " m, the parameters say " << max_acceleration << " m/s^2 and "
         << min_separation << " m";
     throw std::invalid_argument(msg.str());
+  }
+  Require(std::isfinite(maneuvering_clear) && maneuvering_clear > 0.0, "maneuvering_clear", maneuvering_clear,
+          "finite and > 0 m");
+  if (maneuvering) {
+    const reach::ManeuveringSetParams& m = maneuvering->params();
+    std::ostringstream msg;
+    if (m.max_acceleration != max_acceleration || m.min_separation != min_separation) {
+      msg << "SafetyParams.maneuvering is for a_max " << m.max_acceleration << " m/s^2 and r_min " << m.min_separation
+          << " m, the parameters say " << max_acceleration << " m/s^2 and " << min_separation << " m";
+    } else if (track.latency_mode != LatencyMode::kPropagateByAge) {
+      msg << "SafetyParams.maneuvering needs track.latency_mode kPropagateByAge: its margin covers the track's age";
+    }
+    if (!msg.str().empty()) throw std::invalid_argument(msg.str());
   }
 }
 
@@ -172,10 +187,17 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
     const double h = put_off.horizon;
     const double shrink = (rounded + 20.0 * h) * h + put_off.fix_jump + 50.0;
     const double old_reaction = e.set ? e.set->reaction_time() : 0.0, old_inflation = e.set ? e.set->inflation() : 0.0;
-    if (range > Extent(std::max(rounded, e.set_speed), std::max(reaction.wcert, old_reaction),
-                       std::max(inflation, old_inflation)) + shrink) {
-      return false;
+    double extent = Extent(std::max(rounded, e.set_speed), std::max(reaction.wcert, old_reaction),
+                           std::max(inflation, old_inflation));
+    if (params_.UsesManeuveringSet(e.track.emitter_category())) {
+      // The maneuvering set reaches farther (the intruder may turn toward the ownship, and its
+      // report ages): its bound at the end of the horizon, when the set is looked at next.
+      const double age = t + h - e.track.estimate_time();
+      extent = std::max(extent, params_.maneuvering->Extent(e.track.velocity().norm(), age,
+                                                            std::max(reaction.wcert, old_reaction),
+                                                            std::max(inflation, old_inflation)));
     }
+    if (range > extent + shrink) return false;
   }
   e.set = SetFor(rounded, reaction.wcert, inflation);
   e.set_speed = rounded;
@@ -211,11 +233,24 @@ reach::RelativeState SafetyController::Relative(const Entry& e, double t, const 
   return {own_position - e.track.PositionAt(t), own_velocity - e.track.velocity()};
 }
 
+double SafetyController::EntryMargin(const Entry& e, double t, const Eigen::Vector2d& own_position,
+                                     const Eigen::Vector2d& own_velocity, bool* maneuvering) const {
+  const double set_margin = e.set->VerticalMargin(Relative(e, t, own_position, own_velocity));
+  if (maneuvering) *maneuvering = false;
+  if (!params_.UsesManeuveringSet(e.track.emitter_category())) return set_margin;
+  const reach::ManeuveringQuery query{own_position - e.track.PositionAt(t), own_velocity, e.track.velocity(),
+                                      t - e.track.estimate_time(), e.set->reaction_time(), e.set->inflation()};
+  const reach::ManeuveringMargin m = params_.maneuvering->Evaluate(query);
+  if (!m.covered || !(m.margin < set_margin)) return set_margin;
+  if (maneuvering) *maneuvering = true;
+  return m.margin;
+}
+
 double SafetyController::Margin(double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const {
   double m = kNoThreat;
   for (const Entry& e : tracks_) {
-    if (e.set && e.threat) m = std::min(m, e.set->VerticalMargin(Relative(e, t, own_position, own_velocity)));
+    if (e.set && e.threat) m = std::min(m, EntryMargin(e, t, own_position, own_velocity));
   }
   return m;
 }
@@ -225,7 +260,7 @@ double SafetyController::MarginExcept(std::uint32_t address, double t, const Eig
   double m = kNoThreat;
   for (const Entry& e : tracks_) {
     if (e.set && e.threat && e.track.address() != address) {
-      m = std::min(m, e.set->VerticalMargin(Relative(e, t, own_position, own_velocity)));
+      m = std::min(m, EntryMargin(e, t, own_position, own_velocity));
     }
   }
   return m;
@@ -238,19 +273,38 @@ SafetyDecision SafetyController::Decide(double t, const Eigen::Vector2d& own_pos
     const Entry& e = tracks_[i];
     if (!e.set || !e.threat) continue;
     const reach::RelativeState rel = Relative(e, t, own_position, own_velocity);
-    const double margin = e.set->VerticalMargin(rel);
+    bool maneuvering = false;
+    const double margin = EntryMargin(e, t, own_position, own_velocity, &maneuvering);
     const double urgency = margin / std::max(rel.velocity.norm(), 1e-6);
     if (urgency < d.urgency) {
       d.intruder = i;
       d.margin = margin;
       d.urgency = urgency;
       d.range = rel.position.norm();
+      d.maneuvering = maneuvering;
+      // Eq. 6's heading, whichever set decides: the tube's gradient is optimal for its 2 s
+      // game, which running ahead of the helicopter along its path wins by delaying the
+      // encounter, not by resolving it (docs/reachability.md).
       d.heading = avoid_->OptimalHeading(rel);
     }
   }
   d.inside = d.intruder.has_value() && d.margin <= 0.0;
   d.acceleration = d.inside ? params_.max_acceleration : 0.0;
   return d;
+}
+
+double SafetyController::ManeuveringMarginNow(std::size_t i, double t, const Eigen::Vector2d& own_position,
+                                              const Eigen::Vector2d& own_velocity) const {
+  const Entry& e = tracks_.at(i);
+  if (!params_.UsesManeuveringSet(e.track.emitter_category())) return -INFINITY;
+  const double q = params_.speed_quantum;
+  const double speed = std::ceil((own_velocity - e.track.velocity()).norm() / q) * q;
+  const double airspeed = own_velocity.norm() + params_.wind_bound;
+  const double reaction = params_.ReactionTimeFor(speed, airspeed).wcert;
+  const reach::ManeuveringQuery query{own_position - e.track.PositionAt(t), own_velocity, e.track.velocity(),
+                                      t - e.track.estimate_time(), reaction, params_.InflationFor(own_velocity.norm())};
+  const reach::ManeuveringMargin m = params_.maneuvering->Evaluate(query);
+  return m.covered ? m.margin : -INFINITY;
 }
 
 std::optional<std::size_t> SafetyController::FindTrack(std::uint32_t address) const {

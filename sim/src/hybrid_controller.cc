@@ -236,7 +236,16 @@ void HybridController::System::AddBuiltIns() {
     // And not while inside any set: another intruder's re-targets the maneuver instead, and
     // "position" entered inside the avoided one's would fire the (level) conflict guard at once.
     const double sets = run.safety.Margin(t, OwnFix(x, d), Velocity2(x));
-    return std::min({rel.norm() - d[kRange], along, sets});
+    const double paper = std::min({rel.norm() - d[kRange], along, sets});
+    // Against an intruder the maneuvering set guards, also once its set, as it will be rebuilt
+    // at the ownship's speed now, is maneuvering_clear clear (SafetyParams), and every other
+    // intruder's set clear: from there on the conflict guard holds again.
+    if (run.safety.maneuvering_guarded(*i)) {
+      const double own = run.safety.ManeuveringMarginNow(*i, t, OwnFix(x, d), Velocity2(x));
+      const double others = run.safety.MarginExcept(*run.avoided, t, OwnFix(x, d), Velocity2(x));
+      return std::max(paper, std::min(own - run.safety.params().maneuvering_clear, others));
+    }
+    return paper;
   };
   clear.guard.direction = ha::TriggerDirection::kNonPositiveToPositive;
   clear.reset = [sys](double t, const ha::Vector& pre, ha::DiscreteState& d, ha::Vector& post) {
@@ -250,11 +259,15 @@ void HybridController::System::AddBuiltIns() {
     // The avoided intruder's set is brought up to date by the next report or track check: a
     // discrete update, where a jump of the conflict guard is seen (a rebuild here, inside the
     // jump, would only arm the guard if the ownship were outside the new set).
+    const std::optional<std::size_t> i = run.avoided ? run.safety.FindTrack(*run.avoided) : std::nullopt;
+    const bool sets_clear = i && run.safety.maneuvering_guarded(*i) &&
+                            run.safety.ManeuveringMarginNow(*i, t, OwnFix(pre, d), Velocity2(pre)) >
+                                run.safety.params().maneuvering_clear;
     run.safety.Unfreeze();
-    const bool gone = !run.avoided || !run.safety.FindTrack(*run.avoided);
     run.avoided.reset();
-    Log(run, t, gone ? "safety off: the intruder's track was dropped"
-                     : "safety off: past the closest approach, range above its value at activation");
+    Log(run, t, !i           ? "safety off: the intruder's track was dropped"
+                : sets_clear ? "safety off: clear of the maneuvering set by its margin, and of every other set"
+                             : "safety off: past the closest approach, range above its value at activation");
   };
   automaton.AddTransition(clear);
 

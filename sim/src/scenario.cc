@@ -37,7 +37,8 @@ long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& 
   for (std::size_t i = 0; i < truth.size(); ++i) {
     dynamics::AdsbLinkParams link = scenario.link;
     link.seed = scenario.link.seed + 7919 * i;  // independent noise per aircraft
-    dynamics::AdsbLink adsb(link, {truth[i].address, truth[i].callsign, truth[i].pressure_altitude});
+    dynamics::AdsbLink adsb(
+        link, {truth[i].address, truth[i].callsign, truth[i].pressure_altitude, truth[i].emitter_category});
     reports.clear();
     adsb.Poll(scenario.duration, *truth[i].motion, reports);
     for (const dynamics::TrackSample& o : truth[i].outliers) {
@@ -53,6 +54,7 @@ long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& 
         r.time_of_applicability = o.t;
         r.time_of_receipt = o.t + link.latency;
         r.pressure_altitude = truth[i].pressure_altitude;
+        r.emitter_category = truth[i].emitter_category;
         if (truth[i].motion->Covers(o.t)) r.velocity_ned = truth[i].motion->StateAt(o.t).velocity_ned;
         same = reports.insert(reports.end(), r);
       }
@@ -84,7 +86,8 @@ void Scenario::Validate() const {
   }
   hybrid.Validate();
   link.Validate();
-  if (hybrid.safety.track.latency_mode == safety::LatencyMode::kAddToReactionTime && hybrid.safety.max_latency < link.latency) {
+  if (hybrid.safety.track.latency_mode == safety::LatencyMode::kAddToReactionTime &&
+      hybrid.safety.max_latency < link.latency) {
     throw std::invalid_argument("Scenario: safety.max_latency = " + std::to_string(hybrid.safety.max_latency) +
                                 " s is out of range: with latency added to the reaction time it must be at least "
                                 "the link latency " + std::to_string(link.latency) + " s");
@@ -147,10 +150,16 @@ double Scenario::WorstClosingSpeed() const {
 std::vector<IntruderTruth> Scenario::Intruders() const {
   std::vector<IntruderTruth> all;
   for (const IntruderSpec& i : intruders) {
-    all.push_back({i.address, i.callsign, std::make_shared<dynamics::ConstantVelocityIntruder>(i.position_ned, i.velocity_ned),
-                   i.pressure_altitude});
+    all.push_back({i.address,
+                   i.callsign,
+                   std::make_shared<dynamics::ConstantVelocityIntruder>(i.position_ned, i.velocity_ned),
+                   i.pressure_altitude,
+                   {},
+                   i.emitter_category});
   }
-  for (const RecordedIntruderSpec& r : recorded_intruders) all.push_back({r.address, r.callsign, r.track, r.pressure_altitude, r.outliers});
+  for (const RecordedIntruderSpec& r : recorded_intruders) {
+    all.push_back({r.address, r.callsign, r.track, r.pressure_altitude, r.outliers, r.emitter_category});
+  }
   return all;
 }
 

@@ -235,6 +235,10 @@ Scenario ParseScenario(std::string_view text, const std::string& source, const S
           const auto v = node.value_exact<bool>();
           if (!v) r.Fail(path + ".pressure_altitude", "must be true or false");
           spec.pressure_altitude = *v;
+        } else if (k == "emitter_category") {
+          const auto v = node.value_exact<std::int64_t>();
+          if (!v || *v < 0 || *v > 39) r.Fail(path + ".emitter_category", "must be an ADS-B emitter category, 0 to 39");
+          spec.emitter_category = static_cast<std::uint8_t>(*v);
         } else {
           r.Fail(path + "." + k, "is not a known intruder key");
         }

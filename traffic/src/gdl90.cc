@@ -151,6 +151,7 @@ TrafficRecord ToRecord(const TrafficReport& r) {
   out.on_ground = (r.misc & 0x08) == 0;  // "a" bit: 1 airborne, 0 on ground
   out.ownship = r.ownship;
   out.self_assigned = r.address_type == 1 || r.address_type == 3;  // self-assigned, TIS-B track file
+  out.emitter_category = r.emitter_category;
   return out;
 }
 

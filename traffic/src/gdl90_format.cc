@@ -41,6 +41,7 @@ class Gdl90Encoder final : public StreamEncoder {
     if (r.vertical_rate_mps) g.vertical_velocity_fpm = *r.vertical_rate_mps * 60.0 / 0.3048;
     g.track_deg = r.track_deg.value_or(0.0);
     g.callsign = r.callsign;
+    g.emitter_category = r.emitter_category;
     append(gdl90::EncodeTraffic(g));
   }
 

@@ -71,6 +71,7 @@ TrafficRecord ToRecord(const AdsbVehicle& v) {
   if (v.flags & kValidHeading) r.track_deg = v.heading_cdeg * 1e-2;
   if (v.flags & kValidVelocity) r.ground_speed_mps = v.hor_velocity_cms * 1e-2;
   if (v.flags & kVerticalVelocityValid) r.vertical_rate_mps = v.ver_velocity_cms * 1e-2;
+  r.emitter_category = v.emitter_type;  // ADSB_EMITTER_TYPE numbers them as GDL90 does
   return r;
 }
 

@@ -56,6 +56,7 @@ class MavlinkEncoder final : public StreamEncoder {
       v.flags |= mavlink::kValidCallsign;
     }
     v.altitude_type = r.pressure_altitude ? 0 : 1;  // pressure (QNH) or geometric
+    v.emitter_type = r.emitter_category;
     v.sequence = sequence_++;
     v.system_id = 1;
     v.component_id = 156;  // MAV_COMP_ID_ADSB

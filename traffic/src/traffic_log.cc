@@ -168,8 +168,10 @@ TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& 
     std::vector<dynamics::TrackSample> samples;
     std::string callsign;
     bool pressure = false;
+    std::uint8_t category = 0;
     for (const TrafficRecord* r : reports) {
       pressure = pressure || r->pressure_altitude;
+      if (r->emitter_category != 0) category = r->emitter_category;
       const double t = *r->time_s - set.start_time;
       if (!samples.empty() && t == samples.back().t) {
         ++set.duplicates;
@@ -186,7 +188,7 @@ TrackSet BuildTracks(const std::vector<TrafficRecord>& records, const LocalNed& 
     set.used += static_cast<long>(samples.size());
     set.outliers += static_cast<long>(outliers.size());
     set.aircraft.push_back({key.second, key.first, callsign, dynamics::RecordedTrack(std::move(samples), options.max_gap),
-                            pressure, std::move(outliers)});
+                            pressure, std::move(outliers), category});
   }
   return set;
 }

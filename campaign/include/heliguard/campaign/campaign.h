@@ -91,6 +91,10 @@ struct CampaignParams {
   /// must have been computed for the same maneuver.
   bool compensate_drag = true;
   std::shared_ptr<const EncounterModel> rotorcraft;  ///< required for kRotorcraft
+  /// The helicopters (rotorcraft in both models) also guarded by this maneuvering set
+  /// (safety::SafetyParams::maneuvering); empty: the closed form alone. Its tables are for one
+  /// a_max: max_acceleration must be that single value, and latency_mode kPropagateByAge.
+  std::shared_ptr<const reach::ManeuveringAvoidSet> maneuvering;
   /// The user's modes and transitions, added to every controller the campaign flies (see
   /// sim::ControllerSetup). Code, not data: the results file's resume identity does not
   /// cover it, so a campaign with a set-up needs its own output directory.

@@ -14,6 +14,13 @@
 
 namespace heliguard::dynamics {
 
+/// ADS-B emitter categories in the numbering DO-260B, GDL90 and MAVLink's ADSB_EMITTER_TYPE
+/// share: 0 no information, 1 light, 2 small, 3 large, 4 high vortex large, 5 heavy, 6 highly
+/// maneuverable, 7 rotorcraft, 9 glider, 10 lighter than air, 11 parachutist, 12 ultralight,
+/// 14 unmanned, 15 space vehicle, 17 to 21 surface vehicles and obstacles.
+inline constexpr std::uint8_t kEmitterNoInformation = 0;
+inline constexpr std::uint8_t kEmitterRotorcraft = 7;
+
 /// One traffic report as the receiver sees it.
 struct AdsbReport {
   std::uint32_t address = 0;          ///< 24-bit ICAO address
@@ -25,6 +32,7 @@ struct AdsbReport {
   /// The altitude (position_ned's z) is barometric (pressure altitude on the standard setting,
   /// as GDL90 and many ADS-B reports carry it), not a geometric height like the ownship's GNSS.
   bool pressure_altitude = false;
+  std::uint8_t emitter_category = kEmitterNoInformation;  ///< what kind of aircraft it is (kEmitter...)
 
   /// Age of the report at its receipt, s.
   double latency() const { return time_of_receipt - time_of_applicability; }
@@ -49,6 +57,7 @@ struct AdsbIdentity {
   std::uint32_t address = 0;      ///< ICAO address, <= 0xFFFFFF
   std::string_view callsign = "";  ///< at most 8 characters
   bool pressure_altitude = false;  ///< the reports' altitudes are barometric (AdsbReport::pressure_altitude)
+  std::uint8_t emitter_category = kEmitterNoInformation;  ///< AdsbReport::emitter_category
 };
 
 /// Transmitter, channel and receiver in one: report k has time of applicability
@@ -75,6 +84,7 @@ class AdsbLink {
   std::uint32_t address_;
   std::array<char, 9> callsign_{};
   bool pressure_altitude_ = false;
+  std::uint8_t emitter_category_ = kEmitterNoInformation;
   GaussianNoise drops_;
   GpsSensor gps_;
   long next_report_ = 0;

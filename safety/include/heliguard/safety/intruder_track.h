@@ -92,6 +92,13 @@ class IntruderTrack {
   double vertical_rate() const { return vertical_rate_; }
   /// Whether the last used report's altitude was barometric (AdsbReport::pressure_altitude).
   bool pressure_altitude() const { return pressure_altitude_; }
+  /// The emitter category of the last used report that gave one (dynamics::kEmitter...; 0
+  /// while none has).
+  std::uint8_t emitter_category() const { return emitter_category_; }
+  /// The time the estimate (PositionAt, velocity) was true at, s: the last used report's time of
+  /// applicability (kPropagateByAge) or receipt (kAddToReactionTime). PositionAt(t) is dead
+  /// reckoned from it at constant velocity.
+  double estimate_time() const { return track_.t; }
 
   long used() const { return used_; }
   long skipped() const { return skipped_; }
@@ -120,7 +127,8 @@ class IntruderTrack {
   // Filters z into `e` (already at z's time) if its normalized innovation squared is within
   // the gate; returns whether it was.
   bool Correct(Estimate& e, const Eigen::Vector4d& z) const;
-  // Keeps a used report's altitude, vertical rate and altitude reference.
+  // Keeps a used report's altitude, vertical rate and altitude reference, and its emitter
+  // category when it gives one.
   void KeepVertical(const dynamics::AdsbReport& r, double t);
   // Records a used report's position and velocity and checks them against each other.
   void CheckVelocity(double t, const Eigen::Vector4d& z);
@@ -148,6 +156,7 @@ class IntruderTrack {
   // The vertical channel: the last used report's altitude, at its time, and vertical rate.
   double vertical_t_ = 0.0, vertical_z_ = 0.0, vertical_rate_ = 0.0;
   bool pressure_altitude_ = false;
+  std::uint8_t emitter_category_ = 0;
   double last_measured_ = -1e300;  // time the last report not skipped was filtered at
   long used_ = 0, skipped_ = 0, rejected_ = 0, restarts_ = 0;
 };

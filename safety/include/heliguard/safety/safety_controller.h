@@ -6,6 +6,7 @@
 #include <heliguard/dynamics/adsb_link.h>
 #include <heliguard/reach/avoid_set.h>
 #include <heliguard/reach/guarded_set.h>
+#include <heliguard/reach/maneuvering_set.h>
 #include <heliguard/safety/intruder_track.h>
 #include <heliguard/safety/wcert_table.h>
 
@@ -100,9 +101,32 @@ struct SafetyParams {
   /// The avoid set's shape; empty: the closed form (reach::AvoidSet) for max_acceleration and
   /// min_separation. A model given here must be for those two values.
   std::shared_ptr<const reach::AvoidSetModel> avoid_set;
+  /// The avoid set of a helicopter that turns and changes speed; empty: none. An intruder it
+  /// guards (UsesManeuveringSet) is inside when either set says so, the closed-form guarded set
+  /// or this one, evaluated with the track's age, the guarded set's reaction time and inflation
+  /// (reach::ManeuveringAvoidSet::Evaluate); where its tables do not hold the state (a faster
+  /// intruder or ownship) the closed form alone decides. It must be for max_acceleration and
+  /// min_separation, and the tracks must propagate by age (track.latency_mode): its margin
+  /// covers the age itself.
+  std::shared_ptr<const reach::ManeuveringAvoidSet> maneuvering;
+  /// The maneuvering set guards rotorcraft (emitter category 7) and, with this, intruders whose
+  /// reports carry no category (0): what they are is not known. Other categories fly straight
+  /// enough for the closed form (fixed-wing traffic's turn radius at its speed).
+  bool maneuvering_for_unknown = true;
+  /// m, > 0: a maneuver against an intruder the maneuvering set guards may also end once that
+  /// set, as it would be rebuilt at the ownship's speed then (ManeuveringMarginNow), is this far
+  /// clear and every other intruder's set is clear: its guard holds from there on, so the route
+  /// resumes without waiting for the closest approach, which a turning helicopter makes hard to
+  /// tell. The margin is the hysteresis against switching straight back.
+  double maneuvering_clear = 30.0;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;
+  /// Whether the maneuvering set guards an intruder of emitter category `category`.
+  bool UsesManeuveringSet(std::uint8_t category) const {
+    return maneuvering && (category == dynamics::kEmitterRotorcraft ||
+                           (maneuvering_for_unknown && category == dynamics::kEmitterNoInformation));
+  }
   /// The latency the guarded sets add to the WCERT, s (max_latency under kAddToReactionTime).
   double AddedLatency() const { return track.latency_mode == LatencyMode::kAddToReactionTime ? max_latency : 0.0; }
   /// The inflation (m) a set built with the ownship at ground speed `own_speed` (m/s) gets. Under
@@ -149,6 +173,9 @@ struct SafetyDecision {
   double heading = 0.0;       ///< optimal acceleration heading theta*, rad from north toward east
   double acceleration = 0.0;  ///< a*, m/s^2 (a_max when inside, else 0)
   double range = std::numeric_limits<double>::infinity();  ///< horizontal range to it, m
+  /// The margin is the maneuvering set's (SafetyParams::maneuvering), the smaller. The heading
+  /// is eq. 6's either way.
+  bool maneuvering = false;
 };
 
 /// The horizontal specific force a maneuver asks of the thrust: its heading (rad from north)
@@ -234,6 +261,12 @@ class SafetyController {
   /// The same over every intruder but `address` (the one a maneuver is avoiding).
   double MarginExcept(std::uint32_t address, double t, const Eigen::Vector2d& own_position,
                       const Eigen::Vector2d& own_velocity) const;
+  /// The maneuvering set's margin (m) of track i at time t with the reaction time and inflation a
+  /// set rebuilt now would get (at the current relative and air speeds), not the frozen set's:
+  /// what the conflict guard will read once a maneuver ends. -infinity when the maneuvering set
+  /// does not guard track i or its tables do not hold the state. Allocation-free.
+  double ManeuveringMarginNow(std::size_t i, double t, const Eigen::Vector2d& own_position,
+                              const Eigen::Vector2d& own_velocity) const;
   /// Horizontal range to track `i` at time t, m.
   double RangeTo(std::size_t i, double t, const Eigen::Vector2d& own_position) const;
 
@@ -257,6 +290,10 @@ class SafetyController {
   /// conservative (its rounded speed unchanged): the set's speed is at least this. A put-off or
   /// frozen update leaves it as it was. 0 before the set is built.
   double confirmed_speed(std::size_t i) const { return tracks_[i].confirmed_speed; }
+  /// Whether the maneuvering set guards track i (SafetyParams::UsesManeuveringSet of its category).
+  bool maneuvering_guarded(std::size_t i) const {
+    return params_.UsesManeuveringSet(tracks_[i].track.emitter_category());
+  }
   /// Whether track i is a threat in the vertical (see VerticalParams), as last screened at a
   /// report or Maintain(): the decision, the margins and the guards ignore the others. A
   /// frozen track stays a threat until its maneuver ends.
@@ -293,6 +330,10 @@ class SafetyController {
   bool UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off);
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
+  // The smaller margin (m) of e's guarded set and, where it guards e, the maneuvering set's
+  // (then `maneuvering`, if given, says whether the latter was the smaller).
+  double EntryMargin(const Entry& e, double t, const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity,
+                     bool* maneuvering = nullptr) const;
 
   SafetyParams params_;
   std::shared_ptr<const reach::AvoidSetModel> avoid_;

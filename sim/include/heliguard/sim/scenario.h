@@ -26,6 +26,7 @@ struct IntruderSpec {
   Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  ///< at t = 0, m
   Eigen::Vector3d velocity_ned = Eigen::Vector3d::Zero();  ///< m/s
   bool pressure_altitude = false;  ///< its reports carry barometric altitude (AdsbReport::pressure_altitude)
+  std::uint8_t emitter_category = dynamics::kEmitterNoInformation;  ///< its reports' (AdsbReport::emitter_category)
 };
 
 /// An intruder flying a recorded track (from a traffic file: see heliguard::traffic and
@@ -38,6 +39,7 @@ struct RecordedIntruderSpec {
   /// Reports recorded off the aircraft's motion (traffic::AircraftTrack::outliers): heard by
   /// the ownship at their time, with their recorded position (DeliverReports), but not flown.
   std::vector<dynamics::TrackSample> outliers{};
+  std::uint8_t emitter_category = dynamics::kEmitterNoInformation;  ///< its reports' (AdsbReport::emitter_category)
 };
 
 /// Recorded traffic a scenario names; the scenario itself does not read it (the encounter
@@ -59,6 +61,7 @@ struct IntruderTruth {
   std::shared_ptr<const dynamics::Intruder> motion;
   bool pressure_altitude = false;                 ///< its reports' altitude is barometric
   std::vector<dynamics::TrackSample> outliers{};  ///< RecordedIntruderSpec::outliers
+  std::uint8_t emitter_category = dynamics::kEmitterNoInformation;  ///< its reports' (AdsbReport::emitter_category)
 };
 
 /// A whole encounter, SI units. Fig6Scenario() gives the paper's Fig. 6.

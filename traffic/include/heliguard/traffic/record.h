@@ -58,6 +58,9 @@ struct TrafficRecord {
   /// The address is not an ICAO one (GDL90 address types 1, self-assigned, and 3, TIS-B track
   /// file): it names another aircraft than the ICAO address with the same 24 bits.
   bool self_assigned = false;
+  /// ADS-B emitter category (dynamics::kEmitter...: 7 rotorcraft), 0 where the format has none:
+  /// GDL90's and MAVLink's; OpenSky's REST states and .daa files carry none here.
+  std::uint8_t emitter_category = 0;
 };
 
 }  // namespace heliguard::traffic

@@ -84,6 +84,7 @@ struct AircraftTrack {
   /// The reports found to be outliers (TrackOptions::max_speed), in time order: heard, but
   /// not where the aircraft was. A replay delivers them as they were recorded.
   std::vector<dynamics::TrackSample> outliers;
+  std::uint8_t emitter_category = 0;  ///< the last non-zero one reported (TrafficRecord::emitter_category)
 };
 
 /// The aircraft of a file, with what was left out and why.
