@@ -81,10 +81,12 @@ TEST(ManeuveringSetTest, StraightItHoldsEq7AndNotMuchMore) {
 // either way, or toward the ownship, at full along-track acceleration either way; its report
 // is `age` s old and dead reckoned. The ownship keeps its velocity for the reaction time, then
 // accelerates at a_max along the set's heading, recomputed every 10 ms from the intruder's true
-// state. From every start the set calls clear (margin in (0, 10] m), the range stays above
-// r_min. Exact constant-acceleration steps; 0.5 m for the heading's 10 ms hold.
-TEST(ManeuveringSetTest, ClearStatesStayClearAgainstTurnsWithTheSetsHeading) {
+// state, or along eq. 6's, fixed at the start as the safety controller flies it. From every
+// start the set calls clear (margin in (0, 10] m), the range stays above r_min. Exact
+// constant-acceleration steps; 0.5 m for the heading's 10 ms hold.
+TEST(ManeuveringSetTest, ClearStatesStayClearAgainstTurnsWithEitherHeading) {
   const auto set = Turning();
+  const hr::AvoidSet eq7(14.0, 20.0);
   const hr::ManeuveringSetParams& p = set->params();
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi), speed(8.0, 30.0),
@@ -105,13 +107,17 @@ TEST(ManeuveringSetTest, ClearStatesStayClearAgainstTurnsWithTheSetsHeading) {
     const hr::ManeuveringMargin m = set->Evaluate(q);
     if (!m.covered || !(m.margin > 0.0 && m.margin <= 10.0)) continue;
     ++starts;
-    for (int strategy = 0; strategy < 6; ++strategy) {
+    for (int strategy = 0; strategy < 12; ++strategy) {
+      // The last six fly eq. 6's heading, fixed when the maneuver starts, as the safety
+      // controller does.
+      const bool eq6 = strategy >= 6;
       // The intruder's true state since its report: it was at -v0 e a from its estimate.
       Eigen::Vector2d heli = -v0 * a * e, own = q.position;
       double psi = heading0, v = v0;
       Eigen::Vector2d own_v = own_velocity;
       const double turn_sign = strategy % 3 == 0 ? 1.0 : strategy % 3 == 1 ? -1.0 : 0.0;
-      const double accel = strategy < 3 ? p.along_track_acceleration : -p.along_track_acceleration;
+      const double accel = strategy % 6 < 3 ? p.along_track_acceleration : -p.along_track_acceleration;
+      bool started = false;
       const double dt = 0.01;
       double heading = 0.0, min_range = INFINITY;
 
@@ -126,8 +132,13 @@ TEST(ManeuveringSetTest, ClearStatesStayClearAgainstTurnsWithTheSetsHeading) {
           now.position = own - heli;
           now.own_velocity = own_v;
           now.intruder_velocity = v * Unit(psi);
-          const hr::ManeuveringMargin h = set->Evaluate(now, true);
-          if (h.covered && std::isfinite(h.heading)) heading = h.heading;
+          if (eq6) {
+            if (!started) heading = eq7.OptimalHeading({now.position, own_v - now.intruder_velocity});
+          } else {
+            const hr::ManeuveringMargin h = set->Evaluate(now, true);
+            if (h.covered && std::isfinite(h.heading)) heading = h.heading;
+          }
+          started = true;
           u = 14.0 * Unit(heading);
         }
         if (t >= 0.0) {
@@ -140,7 +151,8 @@ TEST(ManeuveringSetTest, ClearStatesStayClearAgainstTurnsWithTheSetsHeading) {
         if (t >= 0.0) min_range = std::min(min_range, (own - heli).norm());
       }
       closest = std::min(closest, min_range);
-      EXPECT_GE(min_range, 20.0 - 0.5) << "start " << n << ", strategy " << strategy << ", age " << a;
+      EXPECT_GE(min_range, 20.0 - 0.5) << "start " << n << ", strategy " << strategy << ", age " << a
+                                        << (eq6 ? ", eq. 6's heading" : ", the set's heading");
     }
   }
   EXPECT_GE(starts, 100);
