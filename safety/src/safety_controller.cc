@@ -168,15 +168,19 @@ bool SafetyController::VerticalThreat(const IntruderTrack& track, double t, doub
   return intruder_lo - own_hi < threshold && own_lo - intruder_hi < threshold;
 }
 
+SafetyController::SetTerms SafetyController::TermsFor(double speed, const Eigen::Vector2d& own_velocity) const {
+  const double q = params_.speed_quantum;
+  const double rounded = std::ceil(speed / q) * q;
+  const WcertBound reaction = params_.ReactionTimeFor(rounded, own_velocity.norm() + params_.wind_bound);
+  return {rounded, reaction, params_.InflationFor(own_velocity.norm())};
+}
+
 bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_velocity, double range,
                                  const PutOff& put_off) {
   if (e.set && frozen_ == e.track.address()) return false;
   const double speed = (own_velocity - e.track.velocity()).norm();
   e.threat = VerticalThreat(e.track, t, range, speed);
-  const double q = params_.speed_quantum;
-  const double rounded = std::ceil(speed / q) * q;
-  const WcertBound reaction = params_.ReactionTimeFor(rounded, own_velocity.norm() + params_.wind_bound);
-  const double inflation = params_.InflationFor(own_velocity.norm());
+  const auto [rounded, reaction, inflation] = TermsFor(speed, own_velocity);
   if (e.set && e.set_speed == rounded && e.set->reaction_time() == reaction.wcert && e.set->inflation() == inflation) {
     e.confirmed_speed = speed;
     return false;
@@ -233,14 +237,21 @@ reach::RelativeState SafetyController::Relative(const Entry& e, double t, const 
   return {own_position - e.track.PositionAt(t), own_velocity - e.track.velocity()};
 }
 
+reach::ManeuveringMargin SafetyController::TubeMargin(const Entry& e, double t, const Eigen::Vector2d& own_position,
+                                                     const Eigen::Vector2d& own_velocity, double reaction_time,
+                                                     double inflation) const {
+  const reach::ManeuveringQuery query{own_position - e.track.PositionAt(t), own_velocity, e.track.velocity(),
+                                      t - e.track.estimate_time(), reaction_time, inflation};
+  return params_.maneuvering->Evaluate(query);
+}
+
 double SafetyController::EntryMargin(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                      const Eigen::Vector2d& own_velocity, bool* maneuvering) const {
   const double set_margin = e.set->VerticalMargin(Relative(e, t, own_position, own_velocity));
   if (maneuvering) *maneuvering = false;
   if (!params_.UsesManeuveringSet(e.track.emitter_category())) return set_margin;
-  const reach::ManeuveringQuery query{own_position - e.track.PositionAt(t), own_velocity, e.track.velocity(),
-                                      t - e.track.estimate_time(), e.set->reaction_time(), e.set->inflation()};
-  const reach::ManeuveringMargin m = params_.maneuvering->Evaluate(query);
+  const reach::ManeuveringMargin m =
+      TubeMargin(e, t, own_position, own_velocity, e.set->reaction_time(), e.set->inflation());
   if (!m.covered || !(m.margin < set_margin)) return set_margin;
   if (maneuvering) *maneuvering = true;
   return m.margin;
@@ -297,13 +308,8 @@ double SafetyController::ManeuveringMarginNow(std::size_t i, double t, const Eig
                                               const Eigen::Vector2d& own_velocity) const {
   const Entry& e = tracks_.at(i);
   if (!params_.UsesManeuveringSet(e.track.emitter_category())) return -INFINITY;
-  const double q = params_.speed_quantum;
-  const double speed = std::ceil((own_velocity - e.track.velocity()).norm() / q) * q;
-  const double airspeed = own_velocity.norm() + params_.wind_bound;
-  const double reaction = params_.ReactionTimeFor(speed, airspeed).wcert;
-  const reach::ManeuveringQuery query{own_position - e.track.PositionAt(t), own_velocity, e.track.velocity(),
-                                      t - e.track.estimate_time(), reaction, params_.InflationFor(own_velocity.norm())};
-  const reach::ManeuveringMargin m = params_.maneuvering->Evaluate(query);
+  const SetTerms now = TermsFor((own_velocity - e.track.velocity()).norm(), own_velocity);
+  const reach::ManeuveringMargin m = TubeMargin(e, t, own_position, own_velocity, now.reaction.wcert, now.inflation);
   return m.covered ? m.margin : -INFINITY;
 }
 

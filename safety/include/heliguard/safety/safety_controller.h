@@ -330,6 +330,17 @@ class SafetyController {
   bool UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off);
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
+  // What a set built now for relative speed `speed` (m/s) at `own_velocity` gets: the speed
+  // rounded up to speed_quantum, its reaction time and its inflation (m).
+  struct SetTerms {
+    double rounded;
+    WcertBound reaction;
+    double inflation;
+  };
+  SetTerms TermsFor(double speed, const Eigen::Vector2d& own_velocity) const;
+  // The maneuvering set's margin of e at time t with this reaction time (s) and inflation (m).
+  reach::ManeuveringMargin TubeMargin(const Entry& e, double t, const Eigen::Vector2d& own_position,
+                                      const Eigen::Vector2d& own_velocity, double reaction_time, double inflation) const;
   // The smaller margin (m) of e's guarded set and, where it guards e, the maneuvering set's
   // (then `maneuvering`, if given, says whether the latter was the smaller).
   double EntryMargin(const Entry& e, double t, const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity,
