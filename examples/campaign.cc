@@ -3,7 +3,7 @@
 //
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
 //            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--model-file FILE]
-//            [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2]
+//            [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2] [--unmitigated]
 //   campaign --replay I [--out DIR] [--export-daa FILE [--reference LAT,LON,H]] ...   (the same
 //            flags: reruns encounter I with full outputs; with --export-daa also writes it, without
 //            avoidance, as a DAIDALUS .daa file)
@@ -17,6 +17,8 @@
 // computes the paper's RI + drag table (at rest) for its grid into DIR once (wcert_table.json).
 // With --maneuvering-tables the helicopters are also guarded by the maneuvering set
 // (docs/reachability.md), its tables read from DIR2, or computed into it first if it has none.
+// With --unmitigated every encounter is also flown without avoidance, and summary.json gives
+// the risk ratios of ASTM F3442's near mid-air collision and loss of well clear.
 #include <heliguard/campaign/campaign.h>
 #include <heliguard/campaign/daa_export.h>
 #include <heliguard/campaign/fly_all.h>
@@ -61,6 +63,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   p.kinematic = cli.Switch("kinematic");
   p.compensate_drag = !cli.Switch("paper-maneuver");
   p.vertical = cli.Switch("vertical");
+  p.fly_unmitigated = cli.Switch("unmitigated");
   try {
     hc::ApplyRanges(cli.String("ranges"), p);
   } catch (const std::invalid_argument& e) {
@@ -135,6 +138,17 @@ void PrintSummary(const hc::Summary& s, const Setup& setup, const fs::path& dir)
   std::printf("\n  safety mode used in %ld encounters; mean navigation delay %.2f s (%.2f s when used)\n",
               s.with_activation, s.mean_navigation_delay, s.mean_navigation_delay_active);
   if (s.not_arrived > 0) std::printf("  %ld quadrotors did not reach their waypoint within the run\n", s.not_arrived);
+  std::printf("  ASTM F3442 events: NMAC %ld (95 %% [%.3g, %.3g]), loss of well clear %ld (95 %% [%.3g, %.3g])\n",
+              s.near_mid_air_collisions, s.near_mid_air_collision_rate.lower, s.near_mid_air_collision_rate.upper,
+              s.well_clear_losses, s.well_clear_loss_rate.lower, s.well_clear_loss_rate.upper);
+  if (s.unmitigated_encounters > 0) {
+    const hc::Ratio& n = s.near_mid_air_collision_risk_ratio;
+    const hc::Ratio& w = s.well_clear_risk_ratio;
+    std::printf("  unmitigated (%ld encounters): NMAC %ld, loss of well clear %ld\n", s.unmitigated_encounters,
+                s.unmitigated_near_mid_air_collisions, s.unmitigated_well_clear_losses);
+    std::printf("  risk ratio: NMAC %.3g (95 %% [%.3g, %.3g]), loss of well clear %.3g (95 %% [%.3g, %.3g])\n", n.ratio,
+                n.lower, n.upper, w.ratio, w.lower, w.upper);
+  }
   std::printf("  outputs in %s\n", dir.string().c_str());
 }
 
@@ -277,6 +291,9 @@ int main(int argc, char** argv) {
   cli.AddSwitch("vertical",
                 "vertical geometry (the helicopter vertical_miss above at the closest approach, on the rotorcraft "
                 "model's climbs and descents) and the vertical screening");
+  cli.AddSwitch("unmitigated",
+                "also fly every encounter without avoidance (no report heard), for the risk ratios of NMAC and loss "
+                "of well clear");
   cli.AddValue("ranges", "",
                "overrides of the drawn ranges, \"name=lo,hi;...\": helicopter_speed (10,70 m/s), relative_course "
                "(-180,180 deg), miss_distance (-100,100 m), cpa_time (15,25 s), quad_speed (5,28.3 m/s), latency "

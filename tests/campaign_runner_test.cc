@@ -258,7 +258,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   CampaignParams base = Params();
   base.kinematic = true;
   const std::string id = CampaignIdentity(base, "", "");
-  std::vector<CampaignParams> changed(14, base);
+  std::vector<CampaignParams> changed(15, base);
   changed[0].seed = 2;
   changed[1].quad_speed.hi = 20.0;
   changed[2].altitude = 120.0;
@@ -274,6 +274,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   changed[12].vertical = true;
   changed[13] = changed[12];
   changed[13].vertical_miss.hi = 100.0;
+  changed[14].fly_unmitigated = true;
   EXPECT_NE(CampaignIdentity(changed[13], "", ""), CampaignIdentity(changed[12], "", ""));
   for (std::size_t i = 0; i < changed.size(); ++i) EXPECT_NE(CampaignIdentity(changed[i], "", ""), id) << i;
   EXPECT_NE(id.find(RowHeader()), std::string::npos);  // a new column is a new campaign
@@ -466,6 +467,70 @@ TEST(CampaignTest, SummaryFigures) {
   EXPECT_EQ(s.not_arrived, 1);
   EXPECT_DOUBLE_EQ(s.min_separation_min, 10.0);
   EXPECT_THROW(Summarize({}), std::invalid_argument);
+}
+
+// Flown unmitigated too, a row keeps its mitigated flight as it was and adds the same draw
+// without avoidance: in the paper's geometry (both at one altitude, the quadrotor on its leg, the
+// helicopter straight), its closest approach is the drawn miss distance.
+TEST(CampaignTest, TheUnmitigatedFlightIsTheSameDrawWithoutAvoidance) {
+  CampaignParams p = Params();
+  p.wind_speed = {0.0, 0.0};  // a wind acting from t = 0 pushes the quadrotor off its line by metres
+  CampaignParams both = p;
+  both.fly_unmitigated = true;
+  int avoided = 0;
+  for (long i = 0; i < 6; ++i) {
+    SCOPED_TRACE("encounter " + std::to_string(i));
+    const EncounterRow alone = Fly(MakeEncounter(p, i)), row = Fly(MakeEncounter(both, i));
+    EXPECT_EQ(alone.unmitigated_near_mid_air_collision, -1);
+    EXPECT_EQ(alone.unmitigated_min_separation, -1.0);
+    // The columns before the unmitigated ones are the mitigated flight's: unchanged.
+    const std::string a = FormatRow(alone), b = FormatRow(row);
+    const std::size_t cut = a.rfind(',', a.rfind(',', a.rfind(',') - 1) - 1);
+    EXPECT_EQ(a.substr(0, cut), b.substr(0, cut));
+    ASSERT_GE(row.unmitigated_near_mid_air_collision, 0);
+    // Unmitigated and without wind, the quadrotor holds its line to millimetres (2.4 mm over
+    // these six), and 10 ms samples at up to 100 m/s of closing land within 0.5 m of the closest
+    // point, which at these misses (24 m and more) hides at most sqrt(24^2 + 0.5^2) - 24 = 5 mm.
+    EXPECT_NEAR(row.unmitigated_min_separation, std::abs(row.draw.miss_distance), 0.01);
+    EXPECT_EQ(row.unmitigated_near_mid_air_collision == 1, row.unmitigated_min_separation < sim::kNearMidAirCollision.horizontal);
+    EXPECT_EQ(row.unmitigated_well_clear_lost, 1);  // every miss within 100 m
+    EXPECT_TRUE(row.well_clear_lost);
+    if (row.activations > 0) ++avoided;
+  }
+  EXPECT_GT(avoided, 0);
+}
+
+TEST(CampaignTest, SummaryPairsTheUnmitigatedFlights) {
+  std::vector<EncounterRow> rows(10);
+  for (int i = 0; i < 10; ++i) {
+    EncounterRow& r = rows[static_cast<std::size_t>(i)];
+    r.draw.index = i;
+    r.min_separation = 30.0;
+    r.near_mid_air_collision = i < 2;  // two NMACs with avoidance, eight lost well clear
+    r.well_clear_lost = i < 8;
+    if (i < 6) {  // six also flown unmitigated: four NMACs, all six lost well clear
+      r.unmitigated_near_mid_air_collision = i < 4 ? 1 : 0;
+      r.unmitigated_well_clear_lost = 1;
+      r.unmitigated_min_separation = 100.0;
+    }
+  }
+  const Summary s = Summarize(rows);
+  EXPECT_EQ(s.near_mid_air_collisions, 2);
+  EXPECT_EQ(s.well_clear_losses, 8);
+  EXPECT_DOUBLE_EQ(s.near_mid_air_collision_rate.upper, ClopperPearson(2, 10).upper);
+  EXPECT_EQ(s.unmitigated_encounters, 6);
+  EXPECT_EQ(s.unmitigated_near_mid_air_collisions, 4);
+  EXPECT_EQ(s.unmitigated_well_clear_losses, 6);
+  // The ratios pair the rows flown both ways: 2 of 6 over 4 of 6, and 6 of 6 over 6 of 6.
+  const Ratio nmac = RateRatio(2, 6, 4, 6), well_clear = RateRatio(6, 6, 6, 6);
+  EXPECT_DOUBLE_EQ(s.near_mid_air_collision_risk_ratio.ratio, 0.5);
+  EXPECT_DOUBLE_EQ(s.near_mid_air_collision_risk_ratio.lower, nmac.lower);
+  EXPECT_DOUBLE_EQ(s.near_mid_air_collision_risk_ratio.upper, nmac.upper);
+  EXPECT_DOUBLE_EQ(s.well_clear_risk_ratio.ratio, 1.0);
+  EXPECT_DOUBLE_EQ(s.well_clear_risk_ratio.upper, well_clear.upper);
+  rows.resize(6);
+  for (EncounterRow& r : rows) r.unmitigated_near_mid_air_collision = r.unmitigated_well_clear_lost = -1;
+  EXPECT_EQ(Summarize(rows).unmitigated_encounters, 0);
 }
 
 TEST(CampaignTest, ParametersAreChecked) {

@@ -63,6 +63,48 @@ TEST(StatisticsTest, ClopperPearsonTailsAreAlphaOverTwo) {
   EXPECT_THROW(ClopperPearson(1, 2, 1.0), std::invalid_argument);
 }
 
+// The ratio's interval is the two 97.5 % intervals' far ends; its coverage, summed exactly over
+// every outcome of two independent binomials, is at least 95 % (Bonferroni's bound), and more.
+TEST(StatisticsTest, RateRatioCoversTheTrueRatio) {
+  const Ratio r = RateRatio(5, 100, 20, 200);
+  const Interval a = ClopperPearson(5, 100, 0.975), b = ClopperPearson(20, 200, 0.975);
+  EXPECT_DOUBLE_EQ(r.ratio, 0.5);
+  EXPECT_DOUBLE_EQ(r.lower, a.lower / b.upper);
+  EXPECT_DOUBLE_EQ(r.upper, a.upper / b.lower);
+  struct Case {
+    long n1, n2;
+    double p1, p2;
+  };
+  for (const Case c : {Case{40, 40, 0.1, 0.3}, Case{60, 30, 0.02, 0.5}, Case{50, 50, 0.4, 0.4}}) {
+    const auto pmf = [](long k, long n, double p) {
+      return std::exp(std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) + k * std::log(p) +
+                      (n - k) * std::log1p(-p));
+    };
+    double covered = 0.0;
+    for (long k1 = 0; k1 <= c.n1; ++k1) {
+      for (long k2 = 0; k2 <= c.n2; ++k2) {
+        const Ratio q = RateRatio(k1, c.n1, k2, c.n2);
+        if (q.lower <= c.p1 / c.p2 && c.p1 / c.p2 <= q.upper) covered += pmf(k1, c.n1, c.p1) * pmf(k2, c.n2, c.p2);
+      }
+    }
+    EXPECT_GE(covered, 0.95) << c.p1 << " / " << c.p2;
+  }
+}
+
+TEST(StatisticsTest, RateRatioWithoutEvents) {
+  const Ratio none = RateRatio(0, 1000, 40, 1000);  // no event mitigated: from 0
+  EXPECT_EQ(none.ratio, 0.0);
+  EXPECT_EQ(none.lower, 0.0);
+  EXPECT_DOUBLE_EQ(none.upper, ClopperPearson(0, 1000, 0.975).upper / ClopperPearson(40, 1000, 0.975).lower);
+  const Ratio unbounded = RateRatio(3, 1000, 0, 1000);  // none unmitigated: no upper bound
+  EXPECT_TRUE(std::isinf(unbounded.ratio));
+  EXPECT_TRUE(std::isinf(unbounded.upper));
+  EXPECT_GT(unbounded.lower, 0.0);
+  EXPECT_TRUE(std::isnan(RateRatio(0, 10, 0, 10).ratio));
+  EXPECT_THROW(RateRatio(1, 0, 1, 10), std::invalid_argument);
+  EXPECT_THROW(RateRatio(1, 10, 1, 10, 1.5), std::invalid_argument);
+}
+
 TEST(StatisticsTest, Quantiles) {
   const std::vector<double> v = {5.0, 1.0, 4.0, 2.0, 3.0};
   EXPECT_EQ(Quantile(v, 0.0), 1.0);

@@ -258,5 +258,75 @@ TEST(RunnerTest, TheRecordedAndTheSampledRunTellTheSameStory) {
   EXPECT_NEAR(total, s.duration, 1e-9);
 }
 
+// A leg due north from rest, 800 m, without wind or position error (its line held to 0.2 m, the
+// take-off's transient), and a helicopter flying the opposite way at `speed`, `lateral` m to the
+// east and `above` m higher.
+Scenario Passing(double lateral, double above, double speed = 40.0) {
+  Scenario s = Fig6Scenario();
+  s.name = "passing";
+  s.waypoint_ned = {800.0, 0.0, -100.0};
+  s.wind_ned.setZero();
+  s.hybrid.gps_sigma = 0.0;
+  s.link.position_sigma = 0.0;
+  s.duration = 40.0;
+  s.intruders = {{"HELI1", 0xA00001, {1200.0, lateral, -100.0 - above}, {-speed, 0.0, 0.0}}};
+  return s;
+}
+
+TEST(RunnerTest, NearMidAirCollisionAndWellClearAreAstmsCylinders) {
+  RunOptions unmitigated;
+  unmitigated.baseline = Baseline::kNone;
+  unmitigated.sample_period = 0.01;
+  unmitigated.hear_traffic = false;
+  struct Case {
+    double lateral, above;
+    bool nmac, well_clear_lost;
+  };
+  // Inside both; between the two horizontal radii; beyond both; overhead but above the NMAC's
+  // 30.48 m and within well clear's 76.2 m; overhead above both.
+  for (const Case c : {Case{100.0, 0.0, true, true}, Case{300.0, 0.0, false, true}, Case{700.0, 0.0, false, false},
+                       Case{0.0, 40.0, false, true}, Case{0.0, 80.0, false, false}}) {
+    const EncounterResult r = RunEncounter(Passing(c.lateral, c.above), unmitigated);
+    EXPECT_EQ(r.reports_delivered, 0);
+    EXPECT_TRUE(r.activations.empty());
+    EXPECT_EQ(r.near_mid_air_collision, c.nmac) << c.lateral << " m beside, " << c.above << " m above";
+    EXPECT_EQ(r.well_clear_lost, c.well_clear_lost) << c.lateral << " m beside, " << c.above << " m above";
+    // Unmitigated, the closest approach is the geometry's: the leg's line is held to 0.2 m, and
+    // 10 ms samples at up to 68 m/s of closing pass at most 0.34 m before or after the closest
+    // point: sqrt(0.2^2 + 0.34^2) < 0.4 m.
+    EXPECT_NEAR(r.min_separation, c.lateral, 0.4) << c.lateral << " m beside, " << c.above << " m above";
+  }
+  // Heard, the same helicopter 100 m beside is avoided: hear_traffic alone turned that off.
+  RunOptions mitigated = unmitigated;
+  mitigated.hear_traffic = true;
+  const EncounterResult heard = RunEncounter(Passing(10.0, 0.0), mitigated);
+  EXPECT_GT(heard.reports_delivered, 0);
+  EXPECT_FALSE(heard.activations.empty());
+  EXPECT_GT(heard.min_separation, heard.per_intruder[0].min_separation - 1e-9);
+}
+
+TEST(RunnerTest, AnEarlyStopWaitsForWellClearToBeDecided) {
+  // 500 m beside: never near enough for a guarded set (farther than FarRange from the leg), so
+  // without the well-clear rule the sampled run would stop at its first check, before the
+  // helicopter comes within 609.6 m.
+  Scenario s = Passing(500.0, 0.0, 15.0);
+  s.hybrid.control.position.cruise_speed = 10.0;
+  s.duration = 90.0;
+  ASSERT_LT(FarRange(s), 500.0);
+  RunOptions early;
+  early.baseline = Baseline::kNone;
+  early.sample_period = 0.01;
+  early.stop_early = true;
+  RunOptions whole = early;
+  whole.stop_early = false;
+  const EncounterResult a = RunEncounter(s, early), b = RunEncounter(s, whole);
+  EXPECT_TRUE(b.well_clear_lost);
+  EXPECT_TRUE(a.well_clear_lost);
+  // The separation itself is measured whole only within FarRange: the early run stops once well
+  // clear is lost, before the helicopter's closest 500 m.
+  EXPECT_LT(a.min_separation, kWellClear.horizontal);
+  EXPECT_NEAR(b.min_separation, 500.0, 0.4);
+}
+
 }  // namespace
 }  // namespace heliguard::sim

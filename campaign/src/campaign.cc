@@ -283,6 +283,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   }
   d.wcert = sc.hybrid.safety.ReactionTimeFor(d.closing_speed, d.quad_speed + d.wind_speed).wcert;
   e.setup = params.setup;
+  e.fly_unmitigated = params.fly_unmitigated;
   return e;
 }
 
@@ -311,6 +312,17 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
   row.min_separation_3d = r.min_separation_3d;
   row.violation_3d = r.min_separation_3d < e.scenario.hybrid.safety.min_separation;
   for (const sim::ActivationRecord& a : details.activations) row.reaction_time = std::max(row.reaction_time, a.reaction_time);
+  row.near_mid_air_collision = r.near_mid_air_collision;
+  row.well_clear_lost = r.well_clear_lost;
+  if (e.fly_unmitigated) {
+    sim::RunOptions alone = options;
+    alone.hear_traffic = false;
+    alone.baseline = sim::Baseline::kNone;  // the route is never left
+    const sim::EncounterResult u = sim::RunEncounter(e.scenario, alone);
+    row.unmitigated_near_mid_air_collision = u.near_mid_air_collision ? 1 : 0;
+    row.unmitigated_well_clear_lost = u.well_clear_lost ? 1 : 0;
+    row.unmitigated_min_separation = u.min_separation;
+  }
   if (row.activations > 0) {
     row.flight_time = r.flight_time;
     row.baseline_flight_time = r.baseline_flight_time;
@@ -327,6 +339,7 @@ Summary Summarize(const std::vector<EncounterRow>& rows) {
   s.encounters = static_cast<long>(rows.size());
   std::vector<double> separations;
   double delay = 0.0, delay_active = 0.0;
+  long paired_nmac = 0, paired_well_clear = 0;  // the mitigated events of the rows also flown unmitigated
   for (const EncounterRow& r : rows) {
     s.violations += r.violation ? 1 : 0;
     s.violations_3d += r.violation_3d ? 1 : 0;
@@ -335,6 +348,15 @@ Summary Summarize(const std::vector<EncounterRow>& rows) {
                                                       : std::min(s.min_separation_3d_min, r.min_separation_3d);
     if (r.activations == 0 || (r.flight_time >= 0.0 && r.baseline_flight_time >= 0.0)) delay += r.navigation_delay;
     const bool arrived = r.flight_time >= 0.0 && r.baseline_flight_time >= 0.0;
+    s.near_mid_air_collisions += r.near_mid_air_collision ? 1 : 0;
+    s.well_clear_losses += r.well_clear_lost ? 1 : 0;
+    if (r.unmitigated_near_mid_air_collision >= 0) {
+      ++s.unmitigated_encounters;
+      s.unmitigated_near_mid_air_collisions += r.unmitigated_near_mid_air_collision;
+      s.unmitigated_well_clear_losses += r.unmitigated_well_clear_lost;
+      paired_nmac += r.near_mid_air_collision ? 1 : 0;
+      paired_well_clear += r.well_clear_lost ? 1 : 0;
+    }
     if (r.activations > 0) {
       ++s.with_activation;
       if (arrived) delay_active += r.navigation_delay;
@@ -348,6 +370,15 @@ Summary Summarize(const std::vector<EncounterRow>& rows) {
   const Interval ci_3d = ClopperPearson(s.violations_3d, s.encounters);
   s.rate_3d_lower = ci_3d.lower;
   s.rate_3d_upper = ci_3d.upper;
+  s.near_mid_air_collision_rate = ClopperPearson(s.near_mid_air_collisions, s.encounters);
+  s.well_clear_loss_rate = ClopperPearson(s.well_clear_losses, s.encounters);
+  if (s.unmitigated_encounters > 0) {
+    const long n = s.unmitigated_encounters;
+    s.unmitigated_near_mid_air_collision_rate = ClopperPearson(s.unmitigated_near_mid_air_collisions, n);
+    s.unmitigated_well_clear_loss_rate = ClopperPearson(s.unmitigated_well_clear_losses, n);
+    s.near_mid_air_collision_risk_ratio = RateRatio(paired_nmac, n, s.unmitigated_near_mid_air_collisions, n);
+    s.well_clear_risk_ratio = RateRatio(paired_well_clear, n, s.unmitigated_well_clear_losses, n);
+  }
   s.min_separation_min = *std::min_element(separations.begin(), separations.end());
   for (double q : {0.001, 0.01, 0.05, 0.5}) s.min_separation_quantiles.emplace_back(q, Quantile(separations, q));
   // Encounters without activation never left their route (delay 0); those with one count when

@@ -23,7 +23,7 @@ Summary WriteReport(const std::filesystem::path& dir, const ReportHeader& header
     std::snprintf(key, sizeof key, "q%g", q);
     separation[key] = m;
   }
-  const nlohmann::ordered_json summary = {
+  nlohmann::ordered_json summary = {
       {"campaign", header.identity},
       {"model", ModelName(header.model)},
       {"seed", header.seed},
@@ -40,7 +40,27 @@ Summary WriteReport(const std::filesystem::path& dir, const ReportHeader& header
       {"mean_navigation_delay_s", s.mean_navigation_delay},
       {"mean_navigation_delay_with_activation_s", s.mean_navigation_delay_active},
       {"not_arrived", s.not_arrived},
+      {"nmac", s.near_mid_air_collisions},
+      {"nmac_rate_ci95", {s.near_mid_air_collision_rate.lower, s.near_mid_air_collision_rate.upper}},
+      {"well_clear_lost", s.well_clear_losses},
+      {"well_clear_loss_rate_ci95", {s.well_clear_loss_rate.lower, s.well_clear_loss_rate.upper}},
   };
+  if (s.unmitigated_encounters > 0) {
+    // A ratio or bound that is infinite or undefined (no unmitigated event) is written as null.
+    const auto ratio = [](const Ratio& r) {
+      return nlohmann::ordered_json{{"ratio", r.ratio}, {"ci95", {r.lower, r.upper}}};
+    };
+    summary["unmitigated"] = {
+        {"encounters", s.unmitigated_encounters},
+        {"nmac", s.unmitigated_near_mid_air_collisions},
+        {"nmac_rate_ci95",
+         {s.unmitigated_near_mid_air_collision_rate.lower, s.unmitigated_near_mid_air_collision_rate.upper}},
+        {"well_clear_lost", s.unmitigated_well_clear_losses},
+        {"well_clear_loss_rate_ci95", {s.unmitigated_well_clear_loss_rate.lower, s.unmitigated_well_clear_loss_rate.upper}},
+        {"nmac_risk_ratio", ratio(s.near_mid_air_collision_risk_ratio)},
+        {"well_clear_risk_ratio", ratio(s.well_clear_risk_ratio)},
+    };
+  }
   out.Open("summary.json") << summary.dump(2) << '\n';
   out.Commit();
 

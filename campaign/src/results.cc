@@ -50,6 +50,11 @@ const std::vector<RowField> kFields = {
     HELIGUARD_FIELD("navigation_delay_s", Kind::kReal, navigation_delay),
     HELIGUARD_FIELD("reaction_time_s", Kind::kReal, reaction_time),
     HELIGUARD_FIELD("outside_envelope", Kind::kCount, outside_envelope),
+    HELIGUARD_FIELD("nmac", Kind::kFlag, near_mid_air_collision),
+    HELIGUARD_FIELD("well_clear_lost", Kind::kFlag, well_clear_lost),
+    HELIGUARD_FIELD("unmitigated_nmac", Kind::kCount, unmitigated_near_mid_air_collision),
+    HELIGUARD_FIELD("unmitigated_well_clear_lost", Kind::kCount, unmitigated_well_clear_lost),
+    HELIGUARD_FIELD("unmitigated_min_separation_m", Kind::kReal, unmitigated_min_separation),
 };
 #undef HELIGUARD_FIELD
 
@@ -184,7 +189,7 @@ std::string ContentHash(const std::filesystem::path& file) {
 
 std::string CampaignIdentity(const CampaignParams& p, const std::string& model_file, const std::string& wcert_file) {
   // A field added to CampaignParams changes its size: then add it here, and update the size.
-  static_assert(sizeof(CampaignParams) == 352, "CampaignParams changed: describe the new field in CampaignIdentity");
+  static_assert(sizeof(CampaignParams) == 360, "CampaignParams changed: describe the new field in CampaignIdentity");
   std::ostringstream id;
   id.precision(17);
   id << "heliguard campaign v5; model " << ModelName(p.model);
@@ -204,7 +209,7 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
      << "; inflation max(" << p.inflation << " m, " << p.inflation_sigmas << " sigma); GPS correlation "
      << p.gps_correlation_time << " s; step " << p.step << " s; speed quantum " << p.speed_quantum << " m/s; "
      << (p.compensate_drag ? "drag-compensating maneuver" : "the paper's maneuver")
-     << (p.setup ? "; a user's controller set-up" : "");
+     << (p.setup ? "; a user's controller set-up" : "") << (p.fly_unmitigated ? "; also flown unmitigated" : "");
   if (p.maneuvering) {
     const reach::ManeuveringSetParams& m = p.maneuvering->params();
     id << "; maneuvering set: a_max " << m.max_acceleration << " r_min " << m.min_separation << " turn "

@@ -74,6 +74,20 @@ Interval ClopperPearson(long k, long n, double confidence) {
   return out;
 }
 
+Ratio RateRatio(long k1, long n1, long k2, long n2, double confidence) {
+  if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("RateRatio: confidence must be in (0, 1)");
+  const double each = 1.0 - (1.0 - confidence) / 2.0;
+  const Interval a = ClopperPearson(k1, n1, each), b = ClopperPearson(k2, n2, each);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double r1 = static_cast<double>(k1) / static_cast<double>(n1);
+  const double r2 = static_cast<double>(k2) / static_cast<double>(n2);
+  Ratio out;
+  out.ratio = k2 > 0 ? r1 / r2 : (k1 > 0 ? kInf : std::numeric_limits<double>::quiet_NaN());
+  out.lower = a.lower / b.upper;  // b.upper > 0 always
+  out.upper = b.lower > 0.0 ? a.upper / b.lower : kInf;
+  return out;
+}
+
 double Quantile(std::vector<double> values, double q) {
   if (values.empty()) throw std::invalid_argument("Quantile: no values");
   if (!(q >= 0.0 && q <= 1.0)) throw std::invalid_argument("Quantile: q must be in [0, 1]");

@@ -42,6 +42,11 @@ void Measure(EncounterResult& r, double t, const Eigen::Vector3d& p, const std::
       own.min_separation_time = t;
     }
     r.min_separation_3d = std::min(r.min_separation_3d, d.norm());
+    const double vertical = std::abs(d.z());
+    if (horizontal < kNearMidAirCollision.horizontal && vertical < kNearMidAirCollision.vertical) {
+      r.near_mid_air_collision = true;
+    }
+    if (horizontal < kWellClear.horizontal && vertical < kWellClear.vertical) r.well_clear_lost = true;
   }
 }
 
@@ -68,7 +73,7 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
              EncounterResult& r) {
   hc.Start(StartState(sc));
   const std::vector<IntruderTruth> truth = sc.Intruders();
-  r.reports_delivered = DeliverReports(sc, truth, hc);
+  r.reports_delivered = options.hear_traffic ? DeliverReports(sc, truth, hc) : 0;
   r.min_separation = r.min_separation_3d = std::numeric_limits<double>::infinity();
   r.per_intruder.clear();
   for (const IntruderTruth& h : truth) r.per_intruder.push_back({h.address, h.callsign});
@@ -95,6 +100,7 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
       }
       if (!options.stop_early || k % per_second != 0 || st.mode == safety_mode || truth.empty()) continue;
       if (!NothingCanComeNear(sc, truth, t, p, far)) continue;
+      if (!r.well_clear_lost && !NothingCanComeNear(sc, truth, t, p, kWellClear.horizontal)) continue;
       // A run that used the safety mode goes on to its arrival (the navigation delay needs it).
       bool activated = false;
       const automaton::EventLog& so_far = hc.simulator().events();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <heliguard/campaign/encounter_model.h>
+#include <heliguard/campaign/statistics.h>
 #include <heliguard/safety/wcert_table.h>
 #include <heliguard/sim/encounter_runner.h>
 #include <heliguard/sim/scenario.h>
@@ -99,6 +100,9 @@ struct CampaignParams {
   /// sim::ControllerSetup). Code, not data: the results file's resume identity does not
   /// cover it, so a campaign with a set-up needs its own output directory.
   sim::ControllerSetup setup{};
+  /// Also fly every encounter unmitigated (the same draw, no report heard: no avoidance), for
+  /// the risk ratio: each row then holds both flights' near mid-air collision and well clear.
+  bool fly_unmitigated = false;
 
   /// Throws std::invalid_argument naming a range that is empty, reversed or out of bounds, a
   /// missing table or model, or a range the table does not cover.
@@ -139,6 +143,7 @@ struct Encounter {
   EncounterDraw draw;
   sim::Scenario scenario;
   sim::ControllerSetup setup{};
+  bool fly_unmitigated = false;  ///< CampaignParams::fly_unmitigated
 };
 /// Pure in (params, i): the same encounter on every machine, rank and thread.
 Encounter MakeEncounter(const CampaignParams& params, long index);
@@ -161,6 +166,15 @@ struct EncounterRow {
   bool violation_3d = false;       ///< min_separation_3d < r_min: the aircraft within r_min of each other
   double reaction_time = 0.0;  ///< s, the largest early-reaction time of a set that was entered (0: none)
   int outside_envelope = 0;    ///< guarded sets built outside the WCERT table's grid
+  /// ASTM F3442/F3442M-23's events (sim::kNearMidAirCollision, sim::kWellClear), sampled with
+  /// the separation.
+  bool near_mid_air_collision = false;
+  bool well_clear_lost = false;
+  /// The same encounter flown unmitigated (CampaignParams::fly_unmitigated): 1 if the event
+  /// happened, 0 if not, -1 when not flown; its smallest horizontal separation, m (-1: not flown).
+  int unmitigated_near_mid_air_collision = -1;
+  int unmitigated_well_clear_lost = -1;
+  double unmitigated_min_separation = -1.0;
 };
 
 /// The campaign's sample period, s: the separation's error is below 1 cm at its closing speeds
@@ -201,6 +215,22 @@ struct Summary {
   double mean_navigation_delay = 0.0;       ///< s, over all encounters but those not arrived
   double mean_navigation_delay_active = 0.0;  ///< s, over those with an activation that arrived
   long not_arrived = 0;  ///< encounters with an activation whose quadrotor did not reach its waypoint within the run
+  /// ASTM F3442/F3442M-23's near mid-air collisions and losses of well clear, with 95 %
+  /// Clopper-Pearson intervals of their rates.
+  long near_mid_air_collisions = 0;
+  Interval near_mid_air_collision_rate;
+  long well_clear_losses = 0;
+  Interval well_clear_loss_rate;
+  /// Over the rows also flown unmitigated (0: none, and the rest below is not set): the same
+  /// events without avoidance, and the risk ratios, mitigated rate over unmitigated rate of the
+  /// same encounters (RateRatio: a conservative 95 % interval).
+  long unmitigated_encounters = 0;
+  long unmitigated_near_mid_air_collisions = 0;
+  Interval unmitigated_near_mid_air_collision_rate;
+  long unmitigated_well_clear_losses = 0;
+  Interval unmitigated_well_clear_loss_rate;
+  Ratio near_mid_air_collision_risk_ratio;
+  Ratio well_clear_risk_ratio;
 };
 /// Throws std::invalid_argument for no rows.
 Summary Summarize(const std::vector<EncounterRow>& rows);

@@ -19,6 +19,18 @@ struct Interval {
 };
 Interval ClopperPearson(long k, long n, double confidence = 0.95);
 
+/// The ratio of two binomial rates, k1 of n1 over k2 of n2, with a conservative two-sided
+/// interval at `confidence`: each rate's Clopper-Pearson interval at 1 - (1 - confidence) / 2,
+/// and the ratio of their far ends (lower1 / upper2, upper1 / lower2). Both intervals hold
+/// together with probability at least `confidence` (Bonferroni) whatever the dependence between
+/// the two samples, so it serves the same encounters flown two ways. `ratio` is NaN for
+/// k1 = k2 = 0, infinite for k2 = 0 < k1; `upper` is infinite for k2 = 0. Throws
+/// std::invalid_argument as ClopperPearson does.
+struct Ratio {
+  double ratio = 0.0, lower = 0.0, upper = 0.0;
+};
+Ratio RateRatio(long k1, long n1, long k2, long n2, double confidence = 0.95);
+
 /// The q-quantile (q in [0, 1]) of `values` by linear interpolation between order statistics
 /// (type 7, the common default); sorts a copy. Throws std::invalid_argument if empty.
 double Quantile(std::vector<double> values, double q);

@@ -31,6 +31,9 @@ struct RunOptions {
   /// The user's modes (ControllerSetup), for every controller the run builds, the baseline's
   /// included: the same vehicle flies both.
   ControllerSetup setup{};
+  /// false: the intruders fly, but the ownship hears none of their reports, so it never
+  /// avoids them (the unmitigated flight, the risk ratio's reference).
+  bool hear_traffic = true;
 
   /// Throws std::invalid_argument naming a field out of range.
   void Validate() const;
@@ -51,7 +54,9 @@ struct RunOptions {
 /// its waypoint (and hovers there) unless an activation takes it off, which needs an intruder
 /// inside a guarded set. So it ends once, for the rest of the scenario, every intruder's known
 /// motion (every 0.5 s) stays farther from that line than FarRange(), checked once a second
-/// outside a maneuver; after an activation, only once the quadrotor has also arrived.
+/// outside a maneuver; after an activation, only once the quadrotor has also arrived. While well
+/// clear is kept, the run also goes on as long as an intruder can still come within
+/// kWellClear's horizontal distance of that line (its loss is measured whole).
 EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options = {},
                              RunObserver* observer = nullptr, std::unique_ptr<HybridController>* keep = nullptr);
 

@@ -116,6 +116,19 @@ Scenario HeliguardScenario(const std::string& wcert_table);
 /// compensation), the fixed WCERT 0.1 s, no table, no envelope protection, horizontal only.
 Scenario WithPapersConfiguration(Scenario scenario);
 
+/// A volume about the ownship, as the detect-and-avoid standards define their events: an
+/// intruder is inside while it is less than `horizontal` away horizontally and, at the same
+/// time, less than `vertical` above or below, m.
+struct Cylinder {
+  double horizontal = 0.0;
+  double vertical = 0.0;
+};
+/// ASTM F3442/F3442M-23's near mid-air collision for small drones: 500 ft horizontally, 100 ft
+/// vertically.
+inline constexpr Cylinder kNearMidAirCollision{152.4, 30.48};
+/// The same standard's well clear for small drones: 2000 ft horizontally, 250 ft vertically.
+inline constexpr Cylinder kWellClear{609.6, 76.2};
+
 /// What happened in a run.
 struct EncounterResult {
   /// Smallest horizontal distance to any intruder while its motion is known, m (infinite if
@@ -123,6 +136,11 @@ struct EncounterResult {
   double min_separation = 0.0;
   double min_separation_time = 0.0;  ///< s
   double min_separation_3d = 0.0;    ///< smallest 3-D distance, m
+  /// An intruder inside kNearMidAirCollision, and inside kWellClear (its loss), at a measured
+  /// instant (every integration step, or every RunOptions::sample_period) while its motion is
+  /// known.
+  bool near_mid_air_collision = false;
+  bool well_clear_lost = false;
   struct Activation {
     double on = 0.0, off = -1.0;  ///< s; off < 0: still active at the end
   };
