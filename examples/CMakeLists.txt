@@ -32,7 +32,8 @@ heliguard_program(campaign campaign.cc LIBS ${campaign_mpi} heliguard::campaign 
 target_link_options(campaign PRIVATE -Wl,--as-needed)
 target_compile_definitions(campaign PRIVATE
   HELIGUARD_DEFAULT_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt"
-  HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json")
+  HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
+  HELIGUARD_NMAC_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/nmac/wcert_ri_drag.json")
 if(MPI_CXX_FOUND)
   target_compile_definitions(campaign PRIVATE HELIGUARD_HAVE_MPI)
 endif()

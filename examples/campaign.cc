@@ -4,6 +4,7 @@
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
 //            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--model-file FILE]
 //            [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2] [--unmitigated]
+//            [--r-min R]
 //   campaign --replay I [--out DIR] [--export-daa FILE [--reference LAT,LON,H]] ...   (the same
 //            flags: reruns encounter I with full outputs; with --export-daa also writes it, without
 //            avoidance, as a DAIDALUS .daa file)
@@ -12,8 +13,8 @@
 // order; a killed campaign resumes from it), campaign.json (what the campaign is, checked on
 // resume), encounters.csv (the rows by index), summary.json, and PNG plots with their CSV:
 // min_separation.png, violations.png, navigation_delay.png. The maneuver compensates drag and
-// the reaction time comes from the flight-condition table in campaign/data/wcert unless
-// --wcert-table names another; with --paper-maneuver (and no --wcert-table) the campaign
+// the reaction time comes from the flight-condition table in campaign/data/wcert (for
+// --r-min 152.4, the one in campaign/data/wcert/nmac) unless --wcert-table names another; with --paper-maneuver (and no --wcert-table) the campaign
 // computes the paper's RI + drag table (at rest) for its grid into DIR once (wcert_table.json).
 // With --maneuvering-tables the helicopters are also guarded by the maneuvering set
 // (docs/reachability.md), its tables read from DIR2, or computed into it first if it has none.
@@ -64,6 +65,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   p.compensate_drag = !cli.Switch("paper-maneuver");
   p.vertical = cli.Switch("vertical");
   p.fly_unmitigated = cli.Switch("unmitigated");
+  p.min_separation = cli.Number("r-min", 0.0, 1000.0, true);
   try {
     hc::ApplyRanges(cli.String("ranges"), p);
   } catch (const std::invalid_argument& e) {
@@ -79,8 +81,13 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
     s.wcert_source = "none: the purely kinematic boundary (WCERT 0, no inflation)";
   } else if (!cli.String("wcert-table").empty() || p.compensate_drag) {
     // The drag-compensating maneuver: the flight-condition table shipped in campaign/data/wcert
-    // (or the one named).
-    const std::string table = cli.String("wcert-table").empty() ? HELIGUARD_DEFAULT_WCERT_TABLE : cli.String("wcert-table");
+    // for r_min 20 m, or in campaign/data/wcert/nmac for ASTM F3442's NMAC distance (or the one
+    // named).
+    std::string table = cli.String("wcert-table");
+    if (table.empty()) {
+      table = p.min_separation == heliguard::sim::kNearMidAirCollision.horizontal ? HELIGUARD_NMAC_WCERT_TABLE
+                                                                                  : HELIGUARD_DEFAULT_WCERT_TABLE;
+    }
     p.wcert_table = std::make_shared<const hs::WcertTable>(hs::WcertTable::Read(table));
     s.wcert_source = table;
   } else {
@@ -94,8 +101,11 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
       grid.v_max = 115.0;
       std::fprintf(stderr, "campaign: computing the WCERT table (RI + drag, a_max 5..15, v 5..115 m/s) into %s\n",
                    json.string().c_str());
+      hwcert::WcertCoverage coverage;
+      coverage.min_separation = p.min_separation;
       const hs::WcertTable t = hwcert::ComputeWcertTable(hs::WcertConfiguration::kRotationalInertiaDrag, grid, 0.05, 0.0,
-                                                     static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+                                                     static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
+                                                     {}, hwcert::WcertMethod::kFast, coverage);
       t.Write(out / "wcert_table.csv.partial", out / "wcert_table.json.partial", "wcert_table.csv");
       fs::rename(out / "wcert_table.csv.partial", out / "wcert_table.csv");
       fs::rename(out / "wcert_table.json.partial", json);
@@ -110,6 +120,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
     }
     heliguard::reach::ManeuveringSetParams m;
     m.max_acceleration = p.max_acceleration.lo;
+    m.min_separation = p.min_separation;
     m.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const fs::path dir = cli.String("maneuvering-tables");
     if (world.rank() == 0 && !fs::exists(dir / "maneuvering_01.hjv")) {
@@ -260,7 +271,7 @@ int Run(const ex::CommandLine& cli, const World& world) {
       if (i < n) rows.push_back(row);
     }
     const hc::Summary s = hc::WriteReport(
-        out, {setup.identity, setup.params.model, setup.params.seed, setup.wcert_source, 20.0}, rows);
+        out, {setup.identity, setup.params.model, setup.params.seed, setup.wcert_source, setup.params.min_separation}, rows);
     PrintSummary(s, setup, out);
   } else {
     hc::FlyAll(setup.params, mine, threads, [&](const std::string& row) { world.Send(row); });
@@ -291,6 +302,9 @@ int main(int argc, char** argv) {
   cli.AddSwitch("vertical",
                 "vertical geometry (the helicopter vertical_miss above at the closest approach, on the rotorcraft "
                 "model's climbs and descents) and the vertical screening");
+  cli.AddValue("r-min", "20",
+               "r_min, the separation kept and measured, m (the WCERT table must be for it: the shipped ones are for 20 "
+               "and 152.4, ASTM F3442's NMAC distance)");
   cli.AddSwitch("unmitigated",
                 "also fly every encounter without avoidance (no report heard), for the risk ratios of NMAC and loss "
                 "of well clear");

@@ -3,6 +3,7 @@
 //   wcert_table --config {kinematic,ri,ri_drag,ri_drag_delay,all} [--out DIR] [--delay S]
 //               [--a-min .. --a-max .. --a-step ..] [--v-min .. --v-max .. --v-step ..] [--threads N]
 //               [--airspeed-max S --airspeed-step S --directions N --boundary-points N --compensate-drag]
+//               [--r-min R]
 //
 // The defaults are the paper's case (quadrotor at rest, head-on, boundary apex). With
 // --airspeed-max above 0 the tables also cover flight at air speeds 0..S (the worst of N
@@ -69,7 +70,7 @@ int Run(const ex::CommandLine& cli) {
   grid.Validate();
   const hwcert::WcertCoverage coverage{grid.s_max > 0.0 ? cli.Integer("directions", 2, 360) : 1,
                                    cli.Integer("boundary-points", 1, 1000), cli.Switch("compensate-drag"),
-                                   cli.Number("max-wcert", 0.0, 60.0, true)};
+                                   cli.Number("max-wcert", 0.0, 60.0, true), cli.Number("r-min", 0.0, 1e4, true)};
   const double delay = cli.Number("delay", 0.0, 60.0);
   const int threads = cli.Integer("threads", 1, 256);
   std::vector<hs::WcertConfiguration> configs;
@@ -117,18 +118,18 @@ int Run(const ex::CommandLine& cli) {
   nlohmann::ordered_json boundary = nlohmann::ordered_json::array();
   for (hs::WcertConfiguration c : configs) {
     if (c != hs::WcertConfiguration::kRotationalInertia && c != hs::WcertConfiguration::kRotationalInertiaDrag) continue;
-    const hwcert::WcertSearch search(c);
+    const hwcert::WcertSearch search(c, {}, {}, coverage.min_separation);
     const double dt = c == hs::WcertConfiguration::kRotationalInertia ? 0.02 : 0.05;
     for (double a : {grid.a_min, grid.a_max}) {
       for (double v : {grid.v_min, grid.v_max}) {
-        const double th_c = heliguard::reach::AvoidSet(a, 20.0).CriticalAngle(v);
+        const double th_c = heliguard::reach::AvoidSet(a, coverage.min_separation).CriticalAngle(v);
         double worst = -1.0, worst_th = 0.0;
         for (int k = 0; k < 60; ++k) {
           const double th = th_c * k / 59.0;
-          const double w = search.FastSearch(a, v, th, dt);
+          const double w = search.FastSearch(a, v, th, dt, coverage.max_wcert);
           if (w > worst) worst = w, worst_th = th;
         }
-        const double head_on = search.FastSearch(a, v, th_c, dt);
+        const double head_on = search.FastSearch(a, v, th_c, dt, coverage.max_wcert);
         boundary.push_back({{"configuration", hs::ConfigurationName(c)}, {"a_max_mps2", a}, {"v_mps", v},
                             {"head_on_wcert_s", head_on}, {"worst_wcert_s", worst},
                             {"worst_theta_over_theta_c", worst_th / th_c}});
@@ -144,6 +145,8 @@ int Run(const ex::CommandLine& cli) {
   out.Commit();
 
   std::ofstream& gp = out.Open("maps.gp");
+  char r_min_text[32];
+  std::snprintf(r_min_text, sizeof r_min_text, "%g", coverage.min_separation);
   char cruise[160] = "";
   if (grid.s_max > 0.0) {
     std::snprintf(cruise, sizeof cruise, ", worst over air speeds 0-%g m/s, %d headings, %d boundary points%s",
@@ -152,7 +155,7 @@ int Run(const ex::CommandLine& cli) {
   }
   for (const Done& d : maps) {
     const std::string grid_data = "wcert_" + d.name + "_grid.dat";
-    WriteMap(gp, out, grid_data, "wcmmd_" + d.name + ".png", "WCMMD (m), " + d.name + ", r_min = 20 m" + cruise, 4,
+    WriteMap(gp, out, grid_data, "wcmmd_" + d.name + ".png", "WCMMD (m), " + d.name + ", r_min = " + r_min_text + " m" + cruise, 4,
              "m");
     if (d.wcert_map) WriteMap(gp, out, grid_data, "wcert_" + d.name + ".png", "WCERT (s), " + d.name + cruise, 3, "s");
   }
@@ -182,6 +185,7 @@ int main(int argc, char** argv) {
   cli.AddValue("directions", "12", "air-velocity headings per node (with --airspeed-max above 0)");
   cli.AddValue("boundary-points", "1", "boundary points per node, th from 0 to th_c (1: th_c alone, the paper's)");
   cli.AddValue("max-wcert", "5", "largest WCERT searched, s (a node that needs more fails the table)");
+  cli.AddValue("r-min", "20", "r_min, the separation the maneuvers keep, m");
   cli.AddSwitch("compensate-drag", "the drag-compensating maneuver (SafetyParams::compensate_drag)");
   cli.AddValue("threads", std::to_string(std::max(1u, std::thread::hardware_concurrency())), "worker threads");
   return ex::RunProgram("wcert_table", cli, argc, argv, Run);

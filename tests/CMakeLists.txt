@@ -148,7 +148,8 @@ target_compile_definitions(readme_snippets_test PRIVATE HELIGUARD_SOURCE_DIR="${
 heliguard_test(campaign_runner_test LIBS heliguard::campaign heliguard::wcert)
 target_compile_definitions(campaign_runner_test PRIVATE
   HELIGUARD_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt"
-  HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json")
+  HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
+  HELIGUARD_NMAC_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/nmac/wcert_ri_drag.json")
 
 # The campaign program end to end: resume after a kill, MPI ranks, replay.
 if(HELIGUARD_BUILD_EXAMPLES)

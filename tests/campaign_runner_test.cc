@@ -22,9 +22,17 @@ namespace heliguard::campaign {
 namespace {
 
 // The campaign's default: the flight-condition table for the drag-compensating maneuver shipped
-// in campaign/data/wcert (TheShippedTableIsWhatTheCodeComputes checks it).
+// in campaign/data/wcert (TheShippedTablesAreWhatTheCodeComputes checks it).
 std::shared_ptr<const safety::WcertTable> Table() {
   static const auto table = std::make_shared<const safety::WcertTable>(safety::WcertTable::Read(HELIGUARD_WCERT_TABLE));
+  return table;
+}
+
+// The same flight-condition table for r_min at ASTM F3442's NMAC distance, shipped in
+// campaign/data/wcert/nmac.
+std::shared_ptr<const safety::WcertTable> NmacTable() {
+  static const auto table =
+      std::make_shared<const safety::WcertTable>(safety::WcertTable::Read(HELIGUARD_NMAC_WCERT_TABLE));
   return table;
 }
 
@@ -258,7 +266,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   CampaignParams base = Params();
   base.kinematic = true;
   const std::string id = CampaignIdentity(base, "", "");
-  std::vector<CampaignParams> changed(15, base);
+  std::vector<CampaignParams> changed(16, base);
   changed[0].seed = 2;
   changed[1].quad_speed.hi = 20.0;
   changed[2].altitude = 120.0;
@@ -275,6 +283,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   changed[13] = changed[12];
   changed[13].vertical_miss.hi = 100.0;
   changed[14].fly_unmitigated = true;
+  changed[15].min_separation = 152.4;
   EXPECT_NE(CampaignIdentity(changed[13], "", ""), CampaignIdentity(changed[12], "", ""));
   for (std::size_t i = 0; i < changed.size(); ++i) EXPECT_NE(CampaignIdentity(changed[i], "", ""), id) << i;
   EXPECT_NE(id.find(RowHeader()), std::string::npos);  // a new column is a new campaign
@@ -400,26 +409,64 @@ TEST(CampaignTest, ThePapersManeuverAndTableDoNotCoverCruise) {
 // The shipped table is what this code computes: two (a_max, v) columns over every air speed,
 // recomputed. Never below it; a different build may differ in the last bits of a distance on
 // r_min and so move a node by one search step (dt), which a shipped value may stand above.
-TEST(CampaignTest, TheShippedTableIsWhatTheCodeComputes) {
-  const safety::WcertTable& shipped = *Table();
-  ASSERT_TRUE(shipped.compensate_drag);
-  ASSERT_GE(shipped.grid.s_max, 38.3);  // 28.3 m/s of cruise and 10 m/s of wind
-  for (const auto& [i, j] : {std::pair<int, int>{0, 5}, std::pair<int, int>{shipped.grid.a_count() - 1, 9}}) {
-    safety::WcertGrid g = shipped.grid;
-    g.a_min = g.a_max = shipped.grid.a(i);
-    g.v_min = g.v_max = shipped.grid.v(j);
-    const safety::WcertTable t =
-        wcert::ComputeWcertTable(shipped.configuration, g, shipped.dt, shipped.delay, 2, {}, wcert::WcertMethod::kFast,
-                                  {shipped.directions, shipped.boundary_points, shipped.compensate_drag, shipped.max_wcert});
-    // One-sided: a shipped value below what the code computes is a reaction time too short. One
-    // search step above is tolerated (a table left conservative), no more.
-    for (int k = 0; k < g.s_count(); ++k) {
-      EXPECT_GE(shipped.At(i, j, k), t.At(0, 0, k) - 1e-9)
-          << "a " << g.a_min << " v " << g.v_min << " air speed " << g.s(k);
-      EXPECT_LE(shipped.At(i, j, k), t.At(0, 0, k) + shipped.dt + 1e-9)
-          << "a " << g.a_min << " v " << g.v_min << " air speed " << g.s(k);
+TEST(CampaignTest, TheShippedTablesAreWhatTheCodeComputes) {
+  for (const auto& table : {Table(), NmacTable()}) {
+    const safety::WcertTable& shipped = *table;
+    SCOPED_TRACE("r_min " + std::to_string(shipped.r_min));
+    ASSERT_TRUE(shipped.compensate_drag);
+    ASSERT_GE(shipped.grid.s_max, 38.3);  // 28.3 m/s of cruise and 10 m/s of wind
+    for (const auto& [i, j] : {std::pair<int, int>{0, 5}, std::pair<int, int>{shipped.grid.a_count() - 1, 9}}) {
+      safety::WcertGrid g = shipped.grid;
+      g.a_min = g.a_max = shipped.grid.a(i);
+      g.v_min = g.v_max = shipped.grid.v(j);
+      const safety::WcertTable t = wcert::ComputeWcertTable(
+          shipped.configuration, g, shipped.dt, shipped.delay, 2, {}, wcert::WcertMethod::kFast,
+          {shipped.directions, shipped.boundary_points, shipped.compensate_drag, shipped.max_wcert, shipped.r_min});
+      // One-sided: a shipped value below what the code computes is a reaction time too short. One
+      // search step above is tolerated (a table left conservative), no more.
+      for (int k = 0; k < g.s_count(); ++k) {
+        EXPECT_GE(shipped.At(i, j, k), t.At(0, 0, k) - 1e-9)
+            << "a " << g.a_min << " v " << g.v_min << " air speed " << g.s(k);
+        EXPECT_LE(shipped.At(i, j, k), t.At(0, 0, k) + shipped.dt + 1e-9)
+            << "a " << g.a_min << " v " << g.v_min << " air speed " << g.s(k);
+      }
     }
   }
+  EXPECT_EQ(NmacTable()->r_min, sim::kNearMidAirCollision.horizontal);
+}
+
+// r_min at ASTM F3442's NMAC distance, with its own table and misses up to 400 m: on these 60
+// encounters nothing comes within 152.4 m, where a third of them unmitigated do, and without the
+// reaction times (the kinematic boundary alone) the same encounters do lose it. Not a guarantee:
+// the 2,000-encounter campaign at this scale loses 0.5 % (docs/campaigns.md says which and why).
+TEST(CampaignTest, AtTheNmacDistanceTheReactionTimesAreWhatKeepIt) {
+  CampaignParams p;
+  p.min_separation = sim::kNearMidAirCollision.horizontal;
+  p.wcert_table = NmacTable();
+  p.miss_distance = {-400.0, 400.0};
+  p.fly_unmitigated = true;
+  p.Validate();
+  constexpr long kEncounters = 60;
+  std::atomic<long> next{0}, violations{0}, activations{0}, unmitigated{0};
+  auto work = [&] {
+    for (long i; (i = next.fetch_add(1)) < kEncounters;) {
+      const EncounterRow row = Fly(MakeEncounter(p, i));
+      violations += row.violation ? 1 : 0;
+      activations += row.activations > 0 ? 1 : 0;
+      unmitigated += row.unmitigated_near_mid_air_collision;
+      EXPECT_EQ(row.near_mid_air_collision, row.violation) << "encounter " << i;  // one altitude: the same event
+    }
+  };
+  std::thread other(work);
+  work();
+  other.join();
+  EXPECT_EQ(violations.load(), 0);
+  EXPECT_GT(unmitigated.load(), kEncounters / 5);
+  EXPECT_GT(activations.load(), unmitigated.load());
+  p.kinematic = true;
+  p.wcert_table.reset();
+  p.fly_unmitigated = false;
+  EXPECT_GT(Violations(p, kEncounters), 0);
 }
 
 // Past the grid's 145 m/s of closing speed the out-of-grid policy flies the edge's value plus
@@ -549,6 +596,19 @@ TEST(CampaignTest, ParametersAreChecked) {
   }
   p = Params();
   p.wcert_table.reset();
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  p = Params();
+  p.min_separation = 152.4;  // the table is for 20 m
+  try {
+    p.Validate();
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the WCERT table is for r_min 20"), std::string::npos) << e.what();
+  }
+  p.kinematic = true;
+  p.wcert_table.reset();
+  EXPECT_NO_THROW(p.Validate());
+  p.min_separation = 0.0;
   EXPECT_THROW(p.Validate(), std::invalid_argument);
   p = Params(ModelKind::kRotorcraft);
   p.rotorcraft.reset();

@@ -77,6 +77,10 @@ void CampaignParams::Validate() const {
         "CampaignParams: altitude and margin must be > 0, after_cpa, inflation, inflation_sigmas and "
         "gps_correlation_time finite and >= 0");
   }
+  if (!(std::isfinite(min_separation) && min_separation > 0.0 && min_separation <= 1e3)) {
+    throw std::invalid_argument("CampaignParams.min_separation = " + std::to_string(min_separation) +
+                                " m is out of range: must be in (0, 1000]");
+  }
   if (!(std::isfinite(step) && step > 0.0 && step <= 0.002)) {
     throw std::invalid_argument("CampaignParams.step must be in (0, 0.002] s (one controller period at most)");
   }
@@ -87,6 +91,11 @@ void CampaignParams::Validate() const {
       msg << "CampaignParams: the maneuvering set is for a_max " << a << " m/s^2 alone, the campaign draws ["
           << max_acceleration.lo << ", " << max_acceleration.hi << "] (set max_acceleration=" << a << ',' << a << ")";
       throw std::invalid_argument(msg.str());
+    }
+    if (maneuvering->params().min_separation != min_separation) {
+      throw std::invalid_argument("CampaignParams: the maneuvering set is for r_min " +
+                                  std::to_string(maneuvering->params().min_separation) + " m, the campaign keeps " +
+                                  std::to_string(min_separation) + " m");
     }
     if (latency_mode != safety::LatencyMode::kPropagateByAge) {
       throw std::invalid_argument("CampaignParams: the maneuvering set needs latency_mode kPropagateByAge");
@@ -105,6 +114,11 @@ void CampaignParams::Validate() const {
       msg << "CampaignParams: the WCERT table covers a_max [" << g.a_min << ", " << g.a(g.a_count() - 1)
           << "] m/s^2, the campaign draws [" << max_acceleration.lo << ", " << max_acceleration.hi << "]";
       throw std::invalid_argument(msg.str());
+    }
+    if (wcert_table->r_min != min_separation) {
+      throw std::invalid_argument("CampaignParams: the WCERT table is for r_min " + std::to_string(wcert_table->r_min) +
+                                  " m, the campaign keeps " + std::to_string(min_separation) +
+                                  " m (compute one with wcert_table --r-min)");
     }
     if (wcert_table->compensate_drag != compensate_drag) {
       throw std::invalid_argument(std::string("CampaignParams: the WCERT table was computed for the ") +
@@ -180,6 +194,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.wind_ned = {d.wind_speed * std::cos(wind_course * kDeg), d.wind_speed * std::sin(wind_course * kDeg), 0.0};
   sc.hybrid.control.position.cruise_speed = d.quad_speed;
   sc.hybrid.safety.max_acceleration = d.max_acceleration;
+  sc.hybrid.safety.min_separation = params.min_separation;
   sc.hybrid.safety.track.latency_mode = params.latency_mode;
   sc.hybrid.safety.max_latency = params.latency.hi;
   sc.hybrid.safety.inflation =
@@ -198,12 +213,13 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
 
   std::vector<double> up;  // a sampled rotorcraft's height relative to its height at the closest approach, m
   // The geometry, drawn again (from the same stream) until the aircraft start at least
-  // kMinStartRange apart: a slow overtake drawn to pass at cpa_time may otherwise start in
-  // formation, inside r_min, which no avoidance can help.
+  // kMinStartRange and twice r_min apart: a slow overtake drawn to pass at cpa_time may otherwise
+  // start in formation, inside r_min, which no avoidance can help.
+  const double start_range = std::max(kMinStartRange, 2.0 * params.min_separation);
   for (int attempt = 1;; ++attempt) {
     if (attempt > 1000) {
       throw std::runtime_error("MakeEncounter " + std::to_string(index) + ": no geometry starting " +
-                               std::to_string(kMinStartRange) + " m apart in 1000 draws");
+                               std::to_string(start_range) + " m apart in 1000 draws");
     }
     d.relative_course = Draw(params.relative_course, rng);
     const double heli_speed = Draw(params.helicopter_speed, rng);
@@ -257,7 +273,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
       d.helicopter_speed = heli.norm();
       d.closing_speed = relative.norm();
     }
-    if (heli_at_start.norm() >= kMinStartRange) break;
+    if (heli_at_start.norm() >= start_range) break;
   }
   if (params.vertical) {
     // The helicopter vertical_miss above the quadrotor at the closest approach: level, or on

@@ -189,7 +189,7 @@ std::string ContentHash(const std::filesystem::path& file) {
 
 std::string CampaignIdentity(const CampaignParams& p, const std::string& model_file, const std::string& wcert_file) {
   // A field added to CampaignParams changes its size: then add it here, and update the size.
-  static_assert(sizeof(CampaignParams) == 360, "CampaignParams changed: describe the new field in CampaignIdentity");
+  static_assert(sizeof(CampaignParams) == 368, "CampaignParams changed: describe the new field in CampaignIdentity");
   std::ostringstream id;
   id.precision(17);
   id << "heliguard campaign v5; model " << ModelName(p.model);
@@ -203,7 +203,7 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
       {"max_acceleration", &p.max_acceleration}};
   for (const auto& [name, r] : ranges) id << ' ' << name << '=' << r->lo << ',' << r->hi;
   if (p.vertical) id << "; vertical geometry vertical_miss=" << p.vertical_miss.lo << ',' << p.vertical_miss.hi;
-  id << "; altitude " << p.altitude << " m; after_cpa " << p.after_cpa << " s; margin " << p.margin << " s; latency "
+  id << "; altitude " << p.altitude << " m; r_min " << p.min_separation << " m; after_cpa " << p.after_cpa << " s; margin " << p.margin << " s; latency "
      << (p.latency_mode == safety::LatencyMode::kAddToReactionTime ? "added" : "propagated") << "; "
      << (p.kinematic ? std::string("kinematic") : "wcert table content " + ContentHash(wcert_file))
      << "; inflation max(" << p.inflation << " m, " << p.inflation_sigmas << " sigma); GPS correlation "

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -23,10 +24,11 @@ safety::WcertTable ComputeWcertTable(safety::WcertConfiguration configuration, c
     throw std::invalid_argument("ComputeWcertTable: dt must be > 0, delay >= 0 and threads >= 1");
   }
   if (coverage.directions < 1 || coverage.boundary_points < 1 || (grid.s_max > 0.0 && coverage.directions < 2) ||
-      !(coverage.max_wcert > 0.0 && coverage.max_wcert <= 60.0)) {
+      !(coverage.max_wcert > 0.0 && coverage.max_wcert <= 60.0) ||
+      !(std::isfinite(coverage.min_separation) && coverage.min_separation > 0.0)) {
     throw std::invalid_argument(
         "ComputeWcertTable: directions and boundary_points must be >= 1, directions >= 2 when the grid has air "
-        "speeds above 0 (the air velocity's heading must be covered), max_wcert in (0, 60] s");
+        "speeds above 0 (the air velocity's heading must be covered), max_wcert in (0, 60] s, min_separation > 0 m");
   }
   safety::WcertTable t;
   t.configuration = configuration;
@@ -37,6 +39,7 @@ safety::WcertTable ComputeWcertTable(safety::WcertConfiguration configuration, c
   t.boundary_points = coverage.boundary_points;
   t.compensate_drag = coverage.compensate_drag;
   t.max_wcert = coverage.max_wcert;
+  t.r_min = coverage.min_separation;
   const int na = grid.a_count(), nv = grid.v_count(), ns = grid.s_count(), total = na * nv * ns;
   t.wcert.assign(static_cast<std::size_t>(total), 0.0);
   const safety::WcertConfiguration simulated =

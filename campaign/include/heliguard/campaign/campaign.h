@@ -29,8 +29,8 @@ ModelKind ParseModel(const std::string& name);  ///< "assumption" or "rotorcraft
 /// limit), m/s.
 inline constexpr double kRotorcraftMaxSpeed = 165.0 * 1852.0 / 3600.0;
 
-/// Encounters start with the aircraft at least this far apart, m (the geometry is drawn again
-/// otherwise: a slow overtake drawn to pass at cpa_time could start inside r_min).
+/// Encounters start with the aircraft at least this far apart, and twice r_min, m (the geometry
+/// is drawn again otherwise: a slow overtake drawn to pass at cpa_time could start inside r_min).
 inline constexpr double kMinStartRange = 200.0;
 
 /// A uniform range [lo, hi].
@@ -60,6 +60,10 @@ struct CampaignParams {
   /// flying the sampled track's climbs and descents (rotorcraft model). Off: both at one altitude.
   bool vertical = false;
   double altitude = 100.0;              ///< m above the origin, the quadrotor's leg (and the helicopter's)
+  /// r_min, m: the separation the safety logic keeps and a row's violation is measured against
+  /// (the paper's 20 m; ASTM F3442's NMAC distance is 152.4 m). The WCERT table and the
+  /// maneuvering set must be for the same r_min.
+  double min_separation = 20.0;
   double after_cpa = 15.0;              ///< s of leg left after the closest approach at the nominal speed
   double margin = 40.0;                 ///< s simulated beyond the nominal arrival (detour and final approach)
   safety::LatencyMode latency_mode = safety::LatencyMode::kPropagateByAge;
