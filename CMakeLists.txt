@@ -43,6 +43,10 @@ if(HELIGUARD_SANITIZE)
   # the sanitizer runtime sees every allocation and every call.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # -O1 (after the build type's -O3, so it wins), as the sanitizers' documentation advises: it
+  # halves the compile time of the CGAL translation units under the sanitizers (guarded_set.cc:
+  # 52 s against 98 s), and the stack traces stay close to the source.
+  add_compile_options(-O1)
 endif()
 
 # One folder a library, each using only those above it (see the README's layout).

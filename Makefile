@@ -5,6 +5,18 @@ BUILD    ?= build
 SANITIZE ?= OFF
 JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
+CTEST_FLAGS ?=
+# `make sanitize`: the suite under AddressSanitizer + UndefinedBehaviorSanitizer in its own tree,
+# without the benchmarks and without the longest tests (each 5 s or more in Release, 20 s to 10
+# min under the sanitizers). They repeat, many times over, code the other tests run under the
+# sanitizers too: the level-set solver on finer grids, the campaign's encounters, the WCERT
+# search, Ipopt. The Release suite runs them all.
+SANITIZE_BUILD ?= build-sanitize
+SANITIZE_SKIP := TheInAssumptionCampaignHasNoViolations|ThePapersManeuverAndTableDoNotCoverCruise
+SANITIZE_SKIP := $(SANITIZE_SKIP)|AtTheNmacDistance|TheShippedTablesAreWhatTheCodeComputes|FlyAgreesWithTheFullRun
+SANITIZE_SKIP := $(SANITIZE_SKIP)|Air3dZeroLevelConvergesUnderRefinement|AMonotoneTubeNeverRises|TurningGrowsTheSet
+SANITIZE_SKIP := $(SANITIZE_SKIP)|AStraightIntruderGivesEq7InItsFrame|MinimalManeuverDistanceMatchesTheBoundary
+SANITIZE_SKIP := $(SANITIZE_SKIP)|^hj_validate_avoid_set$$
 # `make fuzz`: the decoders' libFuzzer targets, built with clang under ASan + UBSan, each run
 # for a fixed number of inputs from a fixed seed (examples/traffic/ is the seed corpus).
 FUZZ_BUILD ?= build-fuzz
@@ -15,7 +27,7 @@ PACKAGES := cmake g++ make pkg-config libeigen3-dev libgtest-dev libbenchmark-de
             coinor-libipopt-dev libtomlplusplus-dev nlohmann-json3-dev gnuplot-nox \
             libgeographiclib-dev libcli11-dev clang libclang-rt-14-dev libopenmpi-dev openmpi-bin
 
-.PHONY: all deps configure build test demo bench fuzz mutants clean
+.PHONY: all deps configure build test sanitize demo bench fuzz mutants clean
 
 all: build
 
@@ -40,7 +52,11 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build
-	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) $(CTEST_FLAGS)
+
+sanitize:
+	$(MAKE) test BUILD=$(SANITIZE_BUILD) SANITIZE=ON CMAKE_FLAGS="-DHELIGUARD_BUILD_BENCHMARKS=OFF" \
+	  CTEST_FLAGS="-E '$(SANITIZE_SKIP)'"
 
 demo: build
 	./$(BUILD)/examples/encounter --out out/encounter
@@ -71,4 +87,4 @@ mutants: deps
 	bash tests/mutants/run_mutants.sh
 
 clean:
-	rm -rf $(BUILD) $(FUZZ_BUILD) build-mutants out
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD) build-mutants out

@@ -37,12 +37,18 @@ else
   cmake "$build" > "$dir/configure.log" 2>&1 || die "configure failed (see $dir/configure.log)"
 fi
 
-build_tests() { cmake --build "$build" -j "$jobs" --target "${tests[@]}" > "$dir/build.log" 2>&1; }
+build_tests() { cmake --build "$build" -j "$jobs" --target "$@" > "$dir/build.log" 2>&1; }
 
-# Runs the tests in order; prints the first failing test (binary: Suite.Name) and returns 1, or
-# returns 0 when all pass.
+# Builds and runs the tests in order, each built just before it runs (a mutant most tests kill
+# early then links one or two binaries, not all); prints the first failing test (binary:
+# Suite.Name) and returns 1, prints that the mutant does not compile and returns 2, or returns 0
+# when all pass.
 run_tests() {
   for t in "${tests[@]}"; do
+    if ! build_tests "$t"; then
+      echo "(does not compile: not a mutant; fix the list)"
+      return 2
+    fi
     if ! "$build/tests/$t" --gtest_brief=1 > "$dir/test.log" 2>&1; then
       local failed
       failed=$(grep -m1 -o '^\[  FAILED  \] [A-Za-z0-9_/.]*' "$dir/test.log" | sed 's/^\[  FAILED  \] //')
@@ -55,7 +61,7 @@ run_tests() {
 
 echo "== make mutants: the unmutated copy"
 start=$SECONDS
-build_tests || die "the unmutated copy does not build (see $dir/build.log)"
+build_tests "${tests[@]}" || die "the unmutated copy does not build (see $dir/build.log)"
 if failed=$(run_tests); then :; else die "the unmutated copy fails $failed: fix that first"; fi
 echo "   builds and passes the safety tests ($((SECONDS - start)) s)"
 
@@ -76,15 +82,12 @@ while IFS=$'\t' read -r name file from to; do
   cp "$src/$file" "$dir/original"
   FROM="$from" TO="$to" perl -0pi -e '$n = s/\Q$ENV{FROM}\E/$ENV{TO}/g; END { exit($n == 1 ? 0 : 3) }' \
     "$src/$file" || die "mutant '$name': could not be applied to $file"
-  if ! build_tests; then
-    result="(does not compile: not a mutant; fix the list)"
-    survivors=$((survivors + 1))
-  elif failed=$(run_tests); then
-    result="SURVIVED"
-    survivors=$((survivors + 1))
-  else
-    result=$failed
-  fi
+  failed=$(run_tests)
+  case $? in
+    0) result="SURVIVED"; survivors=$((survivors + 1)) ;;
+    2) result=$failed; survivors=$((survivors + 1)) ;;  # does not compile
+    *) result=$failed ;;
+  esac
   cp "$dir/original" "$src/$file"  # a new mtime: the next build recompiles it unmutated
   printf '%-32s %-100s %5ss\n' "$name" "$result" "$((SECONDS - start))"
 done < "$list"
