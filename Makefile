@@ -16,7 +16,7 @@ SANITIZE_SKIP := TheInAssumptionCampaignHasNoViolations|ThePapersManeuverAndTabl
 SANITIZE_SKIP := $(SANITIZE_SKIP)|AtTheNmacDistance|TheShippedTablesAreWhatTheCodeComputes|FlyAgreesWithTheFullRun
 SANITIZE_SKIP := $(SANITIZE_SKIP)|Air3dZeroLevelConvergesUnderRefinement|AMonotoneTubeNeverRises|TurningGrowsTheSet
 SANITIZE_SKIP := $(SANITIZE_SKIP)|AStraightIntruderGivesEq7InItsFrame|MinimalManeuverDistanceMatchesTheBoundary
-SANITIZE_SKIP := $(SANITIZE_SKIP)|^hj_validate_avoid_set$$
+SANITIZE_SKIP := $(SANITIZE_SKIP)|^hj_validate_avoid_set
 # `make fuzz`: the decoders' libFuzzer targets, built with clang under ASan + UBSan, each run
 # for a fixed number of inputs from a fixed seed (examples/traffic/ is the seed corpus).
 FUZZ_BUILD ?= build-fuzz

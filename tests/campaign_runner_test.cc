@@ -530,10 +530,16 @@ TEST(CampaignTest, TheUnmitigatedFlightIsTheSameDrawWithoutAvoidance) {
     const EncounterRow alone = Fly(MakeEncounter(p, i)), row = Fly(MakeEncounter(both, i));
     EXPECT_EQ(alone.unmitigated_near_mid_air_collision, -1);
     EXPECT_EQ(alone.unmitigated_min_separation, -1.0);
-    // The columns before the unmitigated ones are the mitigated flight's: unchanged.
-    const std::string a = FormatRow(alone), b = FormatRow(row);
-    const std::size_t cut = a.rfind(',', a.rfind(',', a.rfind(',') - 1) - 1);
-    EXPECT_EQ(a.substr(0, cut), b.substr(0, cut));
+    // Every column but the unmitigated ones is the mitigated flight's: unchanged.
+    std::stringstream a(FormatRow(alone)), b(FormatRow(row));
+    for (const RowField& f : RowFields()) {
+      std::string x, y;
+      std::getline(a, x, ',');
+      std::getline(b, y, ',');
+      if (f.name.substr(0, 12) != "unmitigated_") {
+        EXPECT_EQ(x, y) << f.name;
+      }
+    }
     ASSERT_GE(row.unmitigated_near_mid_air_collision, 0);
     // Unmitigated and without wind, the quadrotor holds its line to millimetres (2.4 mm over
     // these six), and 10 ms samples at up to 100 m/s of closing land within 0.5 m of the closest

@@ -296,13 +296,15 @@ TEST(RunnerTest, NearMidAirCollisionAndWellClearAreAstmsCylinders) {
     // point: sqrt(0.2^2 + 0.34^2) < 0.4 m.
     EXPECT_NEAR(r.min_separation, c.lateral, 0.4) << c.lateral << " m beside, " << c.above << " m above";
   }
-  // Heard, the same helicopter 100 m beside is avoided: hear_traffic alone turned that off.
+  // Heard, a helicopter 10 m beside is avoided, beyond r_min: hear_traffic alone turned that off.
   RunOptions mitigated = unmitigated;
   mitigated.hear_traffic = true;
-  const EncounterResult heard = RunEncounter(Passing(10.0, 0.0), mitigated);
+  const Scenario close = Passing(10.0, 0.0);
+  EXPECT_NEAR(RunEncounter(close, unmitigated).min_separation, 10.0, 0.4);
+  const EncounterResult heard = RunEncounter(close, mitigated);
   EXPECT_GT(heard.reports_delivered, 0);
   EXPECT_FALSE(heard.activations.empty());
-  EXPECT_GT(heard.min_separation, heard.per_intruder[0].min_separation - 1e-9);
+  EXPECT_GT(heard.min_separation, close.hybrid.safety.min_separation);
 }
 
 TEST(RunnerTest, AnEarlyStopWaitsForWellClearToBeDecided) {
