@@ -14,7 +14,8 @@
 // resume), encounters.csv (the rows by index), summary.json, and PNG plots with their CSV:
 // min_separation.png, violations.png, navigation_delay.png. The maneuver compensates drag and
 // the reaction time comes from the flight-condition table in campaign/data/wcert (for
-// --r-min 152.4, the one in campaign/data/wcert/nmac) unless --wcert-table names another; with --paper-maneuver (and no --wcert-table) the campaign
+// --r-min 152.4, the one in campaign/data/wcert/nmac) unless --wcert-table names another;
+// with --paper-maneuver (and no --wcert-table) the campaign
 // computes the paper's RI + drag table (at rest) for its grid into DIR once (wcert_table.json).
 // With --maneuvering-tables the helicopters are also guarded by the maneuvering set
 // (docs/reachability.md), its tables read from DIR2, or computed into it first if it has none.
@@ -103,9 +104,9 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
                    json.string().c_str());
       hwcert::WcertCoverage coverage;
       coverage.min_separation = p.min_separation;
+      const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
       const hs::WcertTable t = hwcert::ComputeWcertTable(hs::WcertConfiguration::kRotationalInertiaDrag, grid, 0.05, 0.0,
-                                                     static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
-                                                     {}, hwcert::WcertMethod::kFast, coverage);
+                                                     threads, {}, hwcert::WcertMethod::kFast, coverage);
       t.Write(out / "wcert_table.csv.partial", out / "wcert_table.json.partial", "wcert_table.csv");
       fs::rename(out / "wcert_table.csv.partial", out / "wcert_table.csv");
       fs::rename(out / "wcert_table.json.partial", json);
@@ -271,7 +272,8 @@ int Run(const ex::CommandLine& cli, const World& world) {
       if (i < n) rows.push_back(row);
     }
     const hc::Summary s = hc::WriteReport(
-        out, {setup.identity, setup.params.model, setup.params.seed, setup.wcert_source, setup.params.min_separation}, rows);
+        out, {setup.identity, setup.params.model, setup.params.seed, setup.wcert_source, setup.params.min_separation},
+        rows);
     PrintSummary(s, setup, out);
   } else {
     hc::FlyAll(setup.params, mine, threads, [&](const std::string& row) { world.Send(row); });
@@ -303,8 +305,8 @@ int main(int argc, char** argv) {
                 "vertical geometry (the helicopter vertical_miss above at the closest approach, on the rotorcraft "
                 "model's climbs and descents) and the vertical screening");
   cli.AddValue("r-min", "20",
-               "r_min, the separation kept and measured, m (the WCERT table must be for it: the shipped ones are for 20 "
-               "and 152.4, ASTM F3442's NMAC distance)");
+               "r_min, the separation kept and measured, m (the WCERT table must be for it: the shipped ones are for "
+               "20 and 152.4, ASTM F3442's NMAC distance)");
   cli.AddSwitch("unmitigated",
                 "also fly every encounter without avoidance (no report heard), for the risk ratios of NMAC and loss "
                 "of well clear");

@@ -155,8 +155,8 @@ int Run(const ex::CommandLine& cli) {
   }
   for (const Done& d : maps) {
     const std::string grid_data = "wcert_" + d.name + "_grid.dat";
-    WriteMap(gp, out, grid_data, "wcmmd_" + d.name + ".png", "WCMMD (m), " + d.name + ", r_min = " + r_min_text + " m" + cruise, 4,
-             "m");
+    WriteMap(gp, out, grid_data, "wcmmd_" + d.name + ".png",
+             "WCMMD (m), " + d.name + ", r_min = " + r_min_text + " m" + cruise, 4, "m");
     if (d.wcert_map) WriteMap(gp, out, grid_data, "wcert_" + d.name + ".png", "WCERT (s), " + d.name + cruise, 3, "s");
   }
   gp.flush();

@@ -545,7 +545,8 @@ TEST(CampaignTest, TheUnmitigatedFlightIsTheSameDrawWithoutAvoidance) {
     // these six), and 10 ms samples at up to 100 m/s of closing land within 0.5 m of the closest
     // point, which at these misses (24 m and more) hides at most sqrt(24^2 + 0.5^2) - 24 = 5 mm.
     EXPECT_NEAR(row.unmitigated_min_separation, std::abs(row.draw.miss_distance), 0.01);
-    EXPECT_EQ(row.unmitigated_near_mid_air_collision == 1, row.unmitigated_min_separation < sim::kNearMidAirCollision.horizontal);
+    EXPECT_EQ(row.unmitigated_near_mid_air_collision == 1,
+              row.unmitigated_min_separation < sim::kNearMidAirCollision.horizontal);
     EXPECT_EQ(row.unmitigated_well_clear_lost, 1);  // every miss within 100 m
     EXPECT_TRUE(row.well_clear_lost);
     if (row.activations > 0) ++avoided;

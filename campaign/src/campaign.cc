@@ -78,8 +78,9 @@ void CampaignParams::Validate() const {
         "gps_correlation_time finite and >= 0");
   }
   if (!(std::isfinite(min_separation) && min_separation > 0.0 && min_separation <= 1e3)) {
-    throw std::invalid_argument("CampaignParams.min_separation = " + std::to_string(min_separation) +
-                                " m is out of range: must be in (0, 1000]");
+    std::ostringstream msg;
+    msg << "CampaignParams.min_separation = " << min_separation << " m is out of range: must be in (0, 1000]";
+    throw std::invalid_argument(msg.str());
   }
   if (!(std::isfinite(step) && step > 0.0 && step <= 0.002)) {
     throw std::invalid_argument("CampaignParams.step must be in (0, 0.002] s (one controller period at most)");
@@ -93,9 +94,10 @@ void CampaignParams::Validate() const {
       throw std::invalid_argument(msg.str());
     }
     if (maneuvering->params().min_separation != min_separation) {
-      throw std::invalid_argument("CampaignParams: the maneuvering set is for r_min " +
-                                  std::to_string(maneuvering->params().min_separation) + " m, the campaign keeps " +
-                                  std::to_string(min_separation) + " m");
+      std::ostringstream msg;
+      msg << "CampaignParams: the maneuvering set is for r_min " << maneuvering->params().min_separation
+          << " m, the campaign keeps " << min_separation << " m";
+      throw std::invalid_argument(msg.str());
     }
     if (latency_mode != safety::LatencyMode::kPropagateByAge) {
       throw std::invalid_argument("CampaignParams: the maneuvering set needs latency_mode kPropagateByAge");
@@ -116,9 +118,10 @@ void CampaignParams::Validate() const {
       throw std::invalid_argument(msg.str());
     }
     if (wcert_table->r_min != min_separation) {
-      throw std::invalid_argument("CampaignParams: the WCERT table is for r_min " + std::to_string(wcert_table->r_min) +
-                                  " m, the campaign keeps " + std::to_string(min_separation) +
-                                  " m (compute one with wcert_table --r-min)");
+      std::ostringstream msg;
+      msg << "CampaignParams: the WCERT table is for r_min " << wcert_table->r_min << " m, the campaign keeps "
+          << min_separation << " m (compute one with wcert_table --r-min)";
+      throw std::invalid_argument(msg.str());
     }
     if (wcert_table->compensate_drag != compensate_drag) {
       throw std::invalid_argument(std::string("CampaignParams: the WCERT table was computed for the ") +

@@ -56,7 +56,8 @@ Summary WriteReport(const std::filesystem::path& dir, const ReportHeader& header
         {"nmac_rate_ci95",
          {s.unmitigated_near_mid_air_collision_rate.lower, s.unmitigated_near_mid_air_collision_rate.upper}},
         {"well_clear_lost", s.unmitigated_well_clear_losses},
-        {"well_clear_loss_rate_ci95", {s.unmitigated_well_clear_loss_rate.lower, s.unmitigated_well_clear_loss_rate.upper}},
+        {"well_clear_loss_rate_ci95",
+         {s.unmitigated_well_clear_loss_rate.lower, s.unmitigated_well_clear_loss_rate.upper}},
         {"nmac_risk_ratio", ratio(s.near_mid_air_collision_risk_ratio)},
         {"well_clear_risk_ratio", ratio(s.well_clear_risk_ratio)},
     };

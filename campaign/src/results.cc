@@ -203,7 +203,8 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
       {"max_acceleration", &p.max_acceleration}};
   for (const auto& [name, r] : ranges) id << ' ' << name << '=' << r->lo << ',' << r->hi;
   if (p.vertical) id << "; vertical geometry vertical_miss=" << p.vertical_miss.lo << ',' << p.vertical_miss.hi;
-  id << "; altitude " << p.altitude << " m; r_min " << p.min_separation << " m; after_cpa " << p.after_cpa << " s; margin " << p.margin << " s; latency "
+  id << "; altitude " << p.altitude << " m; r_min " << p.min_separation << " m; after_cpa " << p.after_cpa
+     << " s; margin " << p.margin << " s; latency "
      << (p.latency_mode == safety::LatencyMode::kAddToReactionTime ? "added" : "propagated") << "; "
      << (p.kinematic ? std::string("kinematic") : "wcert table content " + ContentHash(wcert_file))
      << "; inflation max(" << p.inflation << " m, " << p.inflation_sigmas << " sigma); GPS correlation "
