@@ -1,6 +1,6 @@
 // The encounter runner: a scenario's WCERT table reaches the safety logic (a table for the other
-// maneuver refused, points outside it flown and counted), its options are checked, and the
-// recorded and sampled modes agree.
+// maneuver refused, points outside it flown and counted), its options are checked, the recorded
+// and sampled modes agree, and ASTM F3442's events are measured, unmitigated flights included.
 #include <heliguard/sim/encounter_runner.h>
 #include <heliguard/sim/scenario_file.h>
 #include <heliguard/traffic/traffic_log.h>
