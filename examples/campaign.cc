@@ -3,8 +3,7 @@
 //
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
 //            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--model-file FILE]
-//            [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2] [--unmitigated]
-//            [--r-min R]
+//            [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2] [--unmitigated] [--r-min R]
 //   campaign --replay I [--out DIR] [--export-daa FILE [--reference LAT,LON,H]] ...   (the same
 //            flags: reruns encounter I with full outputs; with --export-daa also writes it, without
 //            avoidance, as a DAIDALUS .daa file)
@@ -14,9 +13,9 @@
 // resume), encounters.csv (the rows by index), summary.json, and PNG plots with their CSV:
 // min_separation.png, violations.png, navigation_delay.png. The maneuver compensates drag and
 // the reaction time comes from the flight-condition table in campaign/data/wcert (for
-// --r-min 152.4, the one in campaign/data/wcert/nmac) unless --wcert-table names another;
-// with --paper-maneuver (and no --wcert-table) the campaign
-// computes the paper's RI + drag table (at rest) for its grid into DIR once (wcert_table.json).
+// --r-min 152.4, the one in campaign/data/wcert/nmac) unless --wcert-table names another; with
+// --paper-maneuver (and no --wcert-table) the campaign computes the paper's RI + drag table (at
+// rest) for its grid into DIR once (wcert_table.json).
 // With --maneuvering-tables the helicopters are also guarded by the maneuvering set
 // (docs/reachability.md), its tables read from DIR2, or computed into it first if it has none.
 // With --unmitigated every encounter is also flown without avoidance, and summary.json gives
@@ -84,11 +83,9 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
     // The drag-compensating maneuver: the flight-condition table shipped in campaign/data/wcert
     // for r_min 20 m, or in campaign/data/wcert/nmac for ASTM F3442's NMAC distance (or the one
     // named).
-    std::string table = cli.String("wcert-table");
-    if (table.empty()) {
-      table = p.min_separation == heliguard::sim::kNearMidAirCollision.horizontal ? HELIGUARD_NMAC_WCERT_TABLE
-                                                                                  : HELIGUARD_DEFAULT_WCERT_TABLE;
-    }
+    const bool nmac = p.min_separation == heliguard::sim::kNearMidAirCollision.horizontal;
+    const std::string table = !cli.String("wcert-table").empty() ? cli.String("wcert-table")
+                              : nmac ? HELIGUARD_NMAC_WCERT_TABLE : HELIGUARD_DEFAULT_WCERT_TABLE;
     p.wcert_table = std::make_shared<const hs::WcertTable>(hs::WcertTable::Read(table));
     s.wcert_source = table;
   } else {
@@ -136,32 +133,6 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   p.Validate();
   s.identity = hc::CampaignIdentity(p, model_file, p.kinematic ? std::string() : s.wcert_source);
   return s;
-}
-
-void PrintSummary(const hc::Summary& s, const Setup& setup, const fs::path& dir) {
-  std::printf("heliguard campaign: %ld encounters (%s model), WCERT from %s\n", s.encounters,
-              hc::ModelName(setup.params.model), setup.wcert_source.c_str());
-  std::printf("  violations %ld: rate %.3g, 95 %% Clopper-Pearson [%.3g, %.3g]\n", s.violations, s.violation_rate,
-              s.rate_lower, s.rate_upper);
-  std::printf("  within r_min in 3-D %ld: 95 %% Clopper-Pearson [%.3g, %.3g]; smallest 3-D separation %.1f m\n",
-              s.violations_3d, s.rate_3d_lower, s.rate_3d_upper, s.min_separation_3d_min);
-  std::printf("  minimum horizontal separation: min %.1f m", s.min_separation_min);
-  for (const auto& [q, m] : s.min_separation_quantiles) std::printf(", q%g %.1f m", q, m);
-  std::printf("\n  safety mode used in %ld encounters; mean navigation delay %.2f s (%.2f s when used)\n",
-              s.with_activation, s.mean_navigation_delay, s.mean_navigation_delay_active);
-  if (s.not_arrived > 0) std::printf("  %ld quadrotors did not reach their waypoint within the run\n", s.not_arrived);
-  std::printf("  ASTM F3442 events: NMAC %ld (95 %% [%.3g, %.3g]), loss of well clear %ld (95 %% [%.3g, %.3g])\n",
-              s.near_mid_air_collisions, s.near_mid_air_collision_rate.lower, s.near_mid_air_collision_rate.upper,
-              s.well_clear_losses, s.well_clear_loss_rate.lower, s.well_clear_loss_rate.upper);
-  if (s.unmitigated_encounters > 0) {
-    const hc::Ratio& n = s.near_mid_air_collision_risk_ratio;
-    const hc::Ratio& w = s.well_clear_risk_ratio;
-    std::printf("  unmitigated (%ld encounters): NMAC %ld, loss of well clear %ld\n", s.unmitigated_encounters,
-                s.unmitigated_near_mid_air_collisions, s.unmitigated_well_clear_losses);
-    std::printf("  risk ratio: NMAC %.3g (95 %% [%.3g, %.3g]), loss of well clear %.3g (95 %% [%.3g, %.3g])\n", n.ratio,
-                n.lower, n.upper, w.ratio, w.lower, w.upper);
-  }
-  std::printf("  outputs in %s\n", dir.string().c_str());
 }
 
 int Replay(const ex::CommandLine& cli, const Setup& setup) {
@@ -274,7 +245,9 @@ int Run(const ex::CommandLine& cli, const World& world) {
     const hc::Summary s = hc::WriteReport(
         out, {setup.identity, setup.params.model, setup.params.seed, setup.wcert_source, setup.params.min_separation},
         rows);
-    PrintSummary(s, setup, out);
+    std::printf("heliguard campaign: %ld encounters (%s model), WCERT from %s\n%s  outputs in %s\n", s.encounters,
+                hc::ModelName(setup.params.model), setup.wcert_source.c_str(), hc::SummaryText(s).c_str(),
+                out.string().c_str());
   } else {
     hc::FlyAll(setup.params, mine, threads, [&](const std::string& row) { world.Send(row); });
     world.Send("");  // done

@@ -6,9 +6,46 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace heliguard::campaign {
+
+std::string SummaryText(const Summary& s) {
+  std::string text;
+  char line[256];
+  const auto add = [&](int n) { text.append(line, static_cast<std::size_t>(std::min<int>(n, sizeof line - 1))); };
+  add(std::snprintf(line, sizeof line, "  violations %ld: rate %.3g, 95 %% Clopper-Pearson [%.3g, %.3g]\n",
+                    s.violations, s.violation_rate, s.rate_lower, s.rate_upper));
+  add(std::snprintf(line, sizeof line,
+                    "  within r_min in 3-D %ld: 95 %% Clopper-Pearson [%.3g, %.3g]; smallest 3-D separation %.1f m\n",
+                    s.violations_3d, s.rate_3d_lower, s.rate_3d_upper, s.min_separation_3d_min));
+  add(std::snprintf(line, sizeof line, "  minimum horizontal separation: min %.1f m", s.min_separation_min));
+  for (const auto& [q, m] : s.min_separation_quantiles) add(std::snprintf(line, sizeof line, ", q%g %.1f m", q, m));
+  add(std::snprintf(line, sizeof line,
+                    "\n  safety mode used in %ld encounters; mean navigation delay %.2f s (%.2f s when used)\n",
+                    s.with_activation, s.mean_navigation_delay, s.mean_navigation_delay_active));
+  if (s.not_arrived > 0) {
+    add(std::snprintf(line, sizeof line, "  %ld quadrotors did not reach their waypoint within the run\n",
+                      s.not_arrived));
+  }
+  add(std::snprintf(line, sizeof line,
+                    "  ASTM F3442 events: NMAC %ld (95 %% [%.3g, %.3g]), loss of well clear %ld (95 %% [%.3g, %.3g])\n",
+                    s.near_mid_air_collisions, s.near_mid_air_collision_rate.lower,
+                    s.near_mid_air_collision_rate.upper, s.well_clear_losses, s.well_clear_loss_rate.lower,
+                    s.well_clear_loss_rate.upper));
+  if (s.unmitigated_encounters > 0) {
+    const Ratio& n = s.near_mid_air_collision_risk_ratio;
+    const Ratio& w = s.well_clear_risk_ratio;
+    add(std::snprintf(line, sizeof line, "  unmitigated (%ld encounters): NMAC %ld, loss of well clear %ld\n",
+                      s.unmitigated_encounters, s.unmitigated_near_mid_air_collisions,
+                      s.unmitigated_well_clear_losses));
+    add(std::snprintf(line, sizeof line,
+                      "  risk ratio: NMAC %.3g (95 %% [%.3g, %.3g]), loss of well clear %.3g (95 %% [%.3g, %.3g])\n",
+                      n.ratio, n.lower, n.upper, w.ratio, w.lower, w.upper));
+  }
+  return text;
+}
 
 Summary WriteReport(const std::filesystem::path& dir, const ReportHeader& header, const std::vector<EncounterRow>& rows) {
   const Summary s = Summarize(rows);

@@ -24,4 +24,9 @@ struct ReportHeader {
 /// or gnuplot fails.
 Summary WriteReport(const std::filesystem::path& dir, const ReportHeader& header, const std::vector<EncounterRow>& rows);
 
+/// The summary's figures as text, a line each, every line indented by two spaces and ending in
+/// '\n' (the campaign program prints it): rates with their intervals, separations, the safety
+/// mode's use and delay, ASTM F3442's events and, when flown unmitigated, the risk ratios.
+std::string SummaryText(const Summary& s);
+
 }  // namespace heliguard::campaign
