@@ -2,7 +2,7 @@
 // with the full 6-DOF hybrid controller, on threads and (when started by mpirun) MPI ranks.
 //
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
-//            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--model-file FILE]
+//            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--paper-exit] [--model-file FILE]
 //            [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2] [--unmitigated] [--r-min R]
 //   campaign --replay I [--out DIR] [--export-daa FILE [--reference LAT,LON,H]] ...   (the same
 //            flags: reruns encounter I with full outputs; with --export-daa also writes it, without
@@ -63,6 +63,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   p.seed = static_cast<std::uint64_t>(cli.Integer("seed", 0, 1 << 30));
   p.kinematic = cli.Switch("kinematic");
   p.compensate_drag = !cli.Switch("paper-maneuver");
+  p.checked_exit = !cli.Switch("paper-exit");
   p.vertical = cli.Switch("vertical");
   p.fly_unmitigated = cli.Switch("unmitigated");
   p.min_separation = cli.Number("r-min", 0.0, 1000.0, true);
@@ -274,15 +275,14 @@ int main(int argc, char** argv) {
   cli.AddSwitch("kinematic", "the purely kinematic boundary: WCERT 0 and no inflation");
   cli.AddSwitch("paper-maneuver",
                 "fly the paper's maneuver (no drag compensation) with its at-rest table, computed into DIR unless --wcert-table");
-  cli.AddSwitch("vertical",
-                "vertical geometry (the helicopter vertical_miss above at the closest approach, on the rotorcraft "
-                "model's climbs and descents) and the vertical screening");
+  cli.AddSwitch("vertical", "vertical geometry (the helicopter vertical_miss above at the closest approach, on the "
+                            "rotorcraft model's climbs and descents) and the vertical screening");
   cli.AddValue("r-min", "20",
                "r_min, the separation kept and measured, m (the WCERT table must be for it: the shipped ones are for "
                "20 and 152.4, ASTM F3442's NMAC distance)");
-  cli.AddSwitch("unmitigated",
-                "also fly every encounter without avoidance (no report heard), for the risk ratios of NMAC and loss "
-                "of well clear");
+  cli.AddSwitch("unmitigated", "also fly every encounter without avoidance (no report heard), for the risk ratios "
+                               "of NMAC and loss of well clear");
+  cli.AddSwitch("paper-exit", "end maneuvers by the paper's exit rule, the waypoint controller's return unchecked");
   cli.AddValue("ranges", "",
                "overrides of the drawn ranges, \"name=lo,hi;...\": helicopter_speed (10,70 m/s), relative_course "
                "(-180,180 deg), miss_distance (-100,100 m), cpa_time (15,25 s), quad_speed (5,28.3 m/s), latency "

@@ -145,5 +145,62 @@ TEST(ClosedLoopTest, StepThatDoesNotDivideTheControllerPeriodIsRejected) {
   EXPECT_THROW(ClosedLoopQuadrotor(hd::QuadrotorParams{}, {}, -1e-3), std::invalid_argument);
 }
 
+// The waypoint controller's return from a maneuver, as the exit check predicts it
+// (control::PredictReturn on a point mass), against the 6-DOF closed loop: from cruise north at
+// 28.3 m/s, a_max 14 m/s^2 held for 1-5 s along headings from ahead to behind (faster than
+// cruise, braking, reversing, sideways), then the waypoint controller takes over toward a
+// waypoint 3 km north. The largest position error over the 15 s after the take-over (2.8 m
+// measured, behind the 5 m maneuver's reversal) is what SafetyParams::return_margin must
+// hold: 3.5 m here. At the sample the model calls settled (its speed within 0.5 m/s of the
+// reference) the real vehicle is within 1.8 m/s of its cruise (the model's timing is off by a
+// fraction of a second); 2.5 m/s here.
+TEST(ClosedLoopTest, TheReturnIsWhatPredictReturnSays) {
+  const hd::QuadrotorParams quad;
+  const hctl::FlightControllerParams control;
+  const Eigen::Vector3d waypoint(3000.0, 0.0, -50.0);
+  double worst = 0.0, worst_settled_speed = 0.0;
+  for (const double heading_deg : {0.0, 45.0, 90.0, 135.0, 180.0, -120.0}) {
+    for (const double duration : {1.0, 2.5, 5.0}) {
+      ClosedLoopQuadrotor sim{quad, control};
+      sim.Reset(hd::RestState({0, 0, -50}));
+      sim.SetWaypoint(waypoint);
+      sim.AdvanceTo(20.0);  // in cruise
+      const double h = heading_deg * kDeg, a = 14.0, g = quad.gravity;
+      const double ax = a * std::cos(h), ay = a * std::sin(h);  // yaw 0
+      hctl::AttitudeReference att;
+      const double theta = std::atan2(-ax, g);
+      att.angles << std::atan2(ay * std::cos(theta), g), theta, 0.0;
+      sim.HoldAttitude(att, {-50.0, 0.0, 0.0});
+      sim.AdvanceTo(20.0 + duration);
+      const hd::QuadrotorState x = sim.state();
+      hctl::PredictedReturn predicted;
+      hctl::PredictReturn(quad, control.position, x.segment<2>(hd::kPositionIndex), x.segment<2>(hd::kVelocityIndex),
+                          hctl::HorizontalSpecificForce(x, g), waypoint.head<2>(), Eigen::Vector2d::Zero(), {},
+                          predicted);
+      ASSERT_GT(predicted.count, 100);
+      ASSERT_LT(predicted.settled, predicted.count) << heading_deg << " deg, " << duration << " s";
+      const double t0 = sim.time();
+      sim.SetWaypoint(waypoint);
+      double error = 0.0;
+      for (int k = 0; k < predicted.count; ++k) {
+        const hctl::ReturnSample& s = predicted.samples[static_cast<std::size_t>(k)];
+        sim.AdvanceTo(t0 + s.time);
+        error = std::max(error, (sim.state().segment<2>(hd::kPositionIndex) - s.position).norm());
+        if (k == predicted.settled) {
+          const Eigen::Vector2d v = sim.state().segment<2>(hd::kVelocityIndex);
+          worst_settled_speed = std::max(worst_settled_speed, (v - Eigen::Vector2d(28.3, 0.0)).norm());
+        }
+      }
+      std::printf("maneuver %6.1f deg for %.1f s: return predicted within %.2f m, settled after %.1f s\n",
+                  heading_deg, duration, error, predicted.samples[static_cast<std::size_t>(predicted.settled)].time);
+      worst = std::max(worst, error);
+    }
+  }
+  RecordProperty("worst_error_m", std::to_string(worst));
+  RecordProperty("worst_settled_speed_error_mps", std::to_string(worst_settled_speed));
+  EXPECT_LT(worst, 3.5);
+  EXPECT_LT(worst_settled_speed, 2.5);
+}
+
 }  // namespace
 }  // namespace heliguard::sim

@@ -138,7 +138,8 @@ void ExpectSame(const std::string& what, const safety::VerticalParams& actual, c
 
 void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected,
                 double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17,
+                                f18] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(max_acceleration);
   HELIGUARD_EXPECT_SAME_FIELD(min_separation);
   HELIGUARD_EXPECT_SAME_FIELD(reaction_time);
@@ -157,6 +158,8 @@ void ExpectSame(const std::string& what, const safety::SafetyParams& actual, con
   EXPECT_EQ(actual.maneuvering, expected.maneuvering) << what << ".maneuvering (no key sets it)";
   HELIGUARD_EXPECT_SAME_FIELD(maneuvering_for_unknown);
   HELIGUARD_EXPECT_SAME_FIELD(maneuvering_clear);
+  HELIGUARD_EXPECT_SAME_FIELD(checked_exit);
+  HELIGUARD_EXPECT_SAME_FIELD(return_margin);
 }
 
 void ExpectSame(const std::string& what, const HybridParams& actual, const HybridParams& expected, double tolerance) {
@@ -402,6 +405,7 @@ TEST(ScenarioFileTest, HeliguardsConfigurationIsTheProgramsBase) {
   EXPECT_TRUE(h.hybrid.safety.compensate_drag);
   EXPECT_TRUE(h.hybrid.safety.envelope_protection);
   EXPECT_TRUE(h.hybrid.safety.vertical.enabled);
+  EXPECT_TRUE(h.hybrid.safety.checked_exit);
   EXPECT_EQ(h.wcert_table, "tables/t.json");
   EXPECT_EQ(h.waypoint_ned, Fig6Scenario().waypoint_ned);
   EXPECT_EQ(h.wind_ned, Fig6Scenario().wind_ned);

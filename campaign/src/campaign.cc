@@ -204,6 +204,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
       params.kinematic ? 0.0 : std::max(params.inflation, params.inflation_sigmas * d.position_sigma);
   sc.hybrid.safety.speed_quantum = params.speed_quantum;
   sc.hybrid.safety.compensate_drag = params.compensate_drag;
+  sc.hybrid.safety.checked_exit = params.checked_exit;
   sc.hybrid.safety.vertical.enabled = params.vertical;
   sc.hybrid.safety.maneuvering = params.maneuvering;
   sc.hybrid.gps_sigma = d.position_sigma;

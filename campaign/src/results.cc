@@ -211,6 +211,11 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
      << p.gps_correlation_time << " s; step " << p.step << " s; speed quantum " << p.speed_quantum << " m/s; "
      << (p.compensate_drag ? "drag-compensating maneuver" : "the paper's maneuver")
      << (p.setup ? "; a user's controller set-up" : "") << (p.fly_unmitigated ? "; also flown unmitigated" : "");
+  if (p.checked_exit) {
+    id << "; checked exit, return margin " << safety::SafetyParams{}.return_margin << " m";
+  } else {
+    id << "; the paper's exit rule";
+  }
   if (p.maneuvering) {
     const reach::ManeuveringSetParams& m = p.maneuvering->params();
     id << "; maneuvering set: a_max " << m.max_acceleration << " r_min " << m.min_separation << " turn "

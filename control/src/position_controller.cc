@@ -144,4 +144,72 @@ const PositionControlOutput& DscPositionController::Update(const dynamics::Quadr
   return out_;
 }
 
+void PredictReturn(const dynamics::QuadrotorParams& quad, const PositionControllerParams& params,
+                   const Eigen::Vector2d& position, const Eigen::Vector2d& velocity, const Eigen::Vector2d& force,
+                   const Eigen::Vector2d& waypoint, const Eigen::Vector2d& disturbance, const ReturnModel& model,
+                   PredictedReturn& out) {
+  constexpr const char* kWho = "ReturnModel";
+  common::RequireNonNegative(kWho, "response_time", model.response_time, "s");
+  common::RequirePositive(kWho, "step", model.step, "s");
+  common::RequirePositive(kWho, "sample_period", model.sample_period, "s");
+  common::RequirePositive(kWho, "horizon", model.horizon, "s");
+  const PositionControllerParams& P = params;
+  const double drag_per_mass = quad.translational_drag / quad.mass;
+  const double f_z = quad.gravity;  // level flight
+  const double f_max = P.thrust_margin * quad.MaxThrust() / quad.mass;
+  const double acc_max = std::min(f_z * std::tan(P.max_tilt), std::sqrt(std::max(f_max * f_max - f_z * f_z, 0.0)));
+  // Reset(): the filter at the current velocity, the integral at the disturbance given.
+  Eigen::Vector2d filter = velocity, integral = Eigen::Vector2d::Zero();
+  const double bound = P.integral_limit / std::max(P.velocity_integral_gain, 1e-300);
+  if (P.velocity_integral_gain > 0.0) {
+    integral = -disturbance / P.velocity_integral_gain;
+    if (integral.norm() > bound) integral *= bound / integral.norm();
+  }
+  // The plant: v' = f - (ct/m) (v - w), and in steady flight the estimate is -(ct/m) w.
+  Eigen::Vector2d p = position, v = velocity, f = force;
+  const double lag = model.response_time > 0.0 ? 1.0 - std::exp(-model.step / model.response_time) : 1.0;
+  const long per_sample = std::max(1L, std::lround(model.sample_period / model.step));
+  const long steps = std::lround(model.horizon / model.step);
+  out.count = 0;
+  out.settled = -1;
+  for (long k = 0; k <= steps && out.count < PredictedReturn::kCapacity; ++k) {
+    Eigen::Vector2d v_bar = -P.position_gain * (p - waypoint);
+    if (v_bar.norm() > P.cruise_speed) v_bar *= P.cruise_speed / v_bar.norm();
+    const Eigen::Vector2d v_ref_dot = (v_bar - filter) / P.velocity_filter_time;
+    const Eigen::Vector2d e2 = v - filter;
+    Eigen::Vector2d acc = v_ref_dot - P.velocity_gain * e2 - P.velocity_integral_gain * integral + drag_per_mass * v;
+    const bool limited = acc.norm() > acc_max;
+    if (limited) {
+      acc *= acc_max / acc.norm();
+    } else if (P.velocity_integral_gain > 0.0) {
+      integral += model.step * e2;
+      if (integral.norm() > bound) integral *= bound / integral.norm();
+    }
+    const Eigen::Vector2d v_dot = f - drag_per_mass * v - disturbance;
+    if (k % per_sample == 0) {
+      out.samples[static_cast<std::size_t>(out.count)] = {static_cast<double>(k) * model.step, p, v};
+      if (out.settled < 0 && (v - v_bar).norm() <= PredictedReturn::kSettledSpeed && !limited &&
+          v_dot.norm() <= PredictedReturn::kSettledAcceleration) {
+        out.settled = out.count;
+      }
+      ++out.count;
+    }
+    filter += model.step * v_ref_dot;
+    p += model.step * v;
+    v += model.step * v_dot;
+    f += lag * (acc - f);
+  }
+  if (out.settled < 0) out.settled = out.count;
+}
+
+Eigen::Vector2d HorizontalSpecificForce(const dynamics::QuadrotorState& x, double gravity) {
+  const double phi = x[dynamics::kAttitudeIndex], theta = x[dynamics::kAttitudeIndex + 1];
+  const double psi = x[dynamics::kAttitudeIndex + 2];
+  const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta), st = std::sin(theta);
+  const double cp = std::cos(psi), sp = std::sin(psi);
+  // The body z axis in NED (ZYX angles); the thrust is along -z and holds g vertically.
+  const Eigen::Vector2d z_ne(cp * st * cf + sp * sf, sp * st * cf - cp * sf);
+  return -gravity / std::max(ct * cf, 1e-6) * z_ne;
+}
+
 }  // namespace heliguard::control

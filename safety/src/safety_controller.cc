@@ -3,6 +3,7 @@
 
 #include <heliguard/common/validate.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -68,6 +69,7 @@ void SafetyParams::Validate() const {
   }
   Require(std::isfinite(maneuvering_clear) && maneuvering_clear > 0.0, "maneuvering_clear", maneuvering_clear,
           "finite and > 0 m");
+  Require(std::isfinite(return_margin) && return_margin >= 0.0, "return_margin", return_margin, "finite and >= 0 m");
   if (maneuvering) {
     const reach::ManeuveringSetParams& m = maneuvering->params();
     std::ostringstream msg;
@@ -311,6 +313,46 @@ double SafetyController::ManeuveringMarginNow(std::size_t i, double t, const Eig
   const SetTerms now = TermsFor((own_velocity - e.track.velocity()).norm(), own_velocity);
   const reach::ManeuveringMargin m = TubeMargin(e, t, own_position, own_velocity, now.reaction.wcert, now.inflation);
   return m.covered ? m.margin : -INFINITY;
+}
+
+double SafetyController::SampleMargin(const Entry& e, const reach::GuardedSet& set, double t,
+                                      const control::ReturnSample& sample) const {
+  const double at = t + sample.time;
+  const Eigen::Vector2d heli = e.track.PositionAt(at), heli_v = e.track.velocity();
+  const double margin = set.VerticalMargin(reach::RelativeState{sample.position - heli, sample.velocity - heli_v});
+  if (!params_.UsesManeuveringSet(e.track.emitter_category())) return margin;
+  const reach::ManeuveringQuery query{sample.position - heli, sample.velocity, heli_v, at - e.track.estimate_time(),
+                                      set.reaction_time(), set.inflation()};
+  const reach::ManeuveringMargin m = params_.maneuvering->Evaluate(query);
+  return m.covered ? std::min(margin, m.margin) : margin;
+}
+
+double SafetyController::ReturnMargin(double t, const control::PredictedReturn& path) {
+  double m = kNoThreat;
+  if (path.count <= 0) return m;
+  const int end = std::clamp(path.settled, 0, path.count - 1);
+  for (const Entry& e : tracks_) {
+    if (!e.set || !e.threat) continue;
+    const Eigen::Vector2d heli_v = e.track.velocity();
+    if (end > 0) {
+      double relative = 0.0, own = 0.0;
+      for (int k = 0; k < end; ++k) {
+        const control::ReturnSample& s = path.samples[static_cast<std::size_t>(k)];
+        relative = std::max(relative, (s.velocity - heli_v).norm());
+        own = std::max(own, s.velocity.norm());
+      }
+      const double rounded = std::ceil(relative / kReturnSpeedStep) * kReturnSpeedStep;
+      const std::shared_ptr<const reach::GuardedSet> set =
+          SetFor(rounded, params_.ReactionTimeFor(rounded, own + params_.wind_bound).wcert, params_.InflationFor(own));
+      for (int k = 0; k < end; ++k) {
+        m = std::min(m, SampleMargin(e, *set, t, path.samples[static_cast<std::size_t>(k)]));
+      }
+    }
+    const control::ReturnSample& settled = path.samples[static_cast<std::size_t>(end)];
+    const SetTerms terms = TermsFor((settled.velocity - heli_v).norm(), settled.velocity);
+    m = std::min(m, SampleMargin(e, *SetFor(terms.rounded, terms.reaction.wcert, terms.inflation), t, settled));
+  }
+  return m;
 }
 
 std::optional<std::size_t> SafetyController::FindTrack(std::uint32_t address) const {

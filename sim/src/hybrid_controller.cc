@@ -134,6 +134,13 @@ struct HybridController::System {
     return {z, z, params.control.position.max_vertical_speed, std::nullopt};
   }
 
+  // The clear guard without the exit check: the paper's rule, or the maneuvering set's clear.
+  static double ClearRule(double t, const ha::Vector& x, const ha::DiscreteState& d);
+  // The exit check (SafetyParams::checked_exit), at each GPS fix: kReturnMargin is the margin of
+  // the predicted return in "safety" once ClearRule holds, else -1.
+  void CheckExit(double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) const;
+
+  static constexpr ha::ModeId kSafetyMode = 1;
   static constexpr ha::ModeId kFirstUserMode = 2;  // "position" and "safety" come first
   HybridParams params;
   Eigen::Vector3d waypoint;
@@ -223,29 +230,8 @@ void HybridController::System::AddBuiltIns() {
   clear.source = "safety";
   clear.target = "position";
   clear.guard.function = [](double t, const ha::Vector& x, const ha::DiscreteState& d) {
-    const HybridRun& run = Run(d);
-    const std::optional<std::size_t> i = run.avoided ? run.safety.FindTrack(*run.avoided) : std::nullopt;
-    if (!i) return 1.0;  // no track (or it is gone): nothing left to avoid (logged as such below)
-    const safety::IntruderTrack& track = run.safety.track(*i);
-    const Eigen::Vector2d rel = OwnFix(x, d) - track.PositionAt(t);
-    const Eigen::Vector2d rel_v = Velocity2(x) - track.velocity();
-    // Past the closest approach (the along-track coordinate x . v / |v| is positive) and the
-    // range above its value at activation: both, so that a GPS fix jumping the range up right
-    // after activation does not end the maneuver.
-    const double along = rel.dot(rel_v) / std::max(rel_v.norm(), 1e-6);
-    // And not while inside any set: another intruder's re-targets the maneuver instead, and
-    // "position" entered inside the avoided one's would fire the (level) conflict guard at once.
-    const double sets = run.safety.Margin(t, OwnFix(x, d), Velocity2(x));
-    const double paper = std::min({rel.norm() - d[kRange], along, sets});
-    // Against an intruder the maneuvering set guards, also once its set, as it will be rebuilt
-    // at the ownship's speed now, is maneuvering_clear clear (SafetyParams), and every other
-    // intruder's set clear: from there on the conflict guard holds again.
-    if (run.safety.maneuvering_guarded(*i)) {
-      const double own = run.safety.ManeuveringMarginNow(*i, t, OwnFix(x, d), Velocity2(x));
-      const double others = run.safety.MarginExcept(*run.avoided, t, OwnFix(x, d), Velocity2(x));
-      return std::max(paper, std::min(own - run.safety.params().maneuvering_clear, others));
-    }
-    return paper;
+    const double rule = ClearRule(t, x, d);
+    return Run(d).safety.params().checked_exit ? std::min(rule, d[kReturnMargin]) : rule;
   };
   clear.guard.direction = ha::TriggerDirection::kNonPositiveToPositive;
   clear.reset = [sys](double t, const ha::Vector& pre, ha::DiscreteState& d, ha::Vector& post) {
@@ -265,9 +251,12 @@ void HybridController::System::AddBuiltIns() {
                                 run.safety.params().maneuvering_clear;
     run.safety.Unfreeze();
     run.avoided.reset();
-    Log(run, t, !i           ? "safety off: the intruder's track was dropped"
-                : sets_clear ? "safety off: clear of the maneuvering set by its margin, and of every other set"
-                             : "safety off: past the closest approach, range above its value at activation");
+    const char* checked = sys->params.safety.checked_exit ? ", its return checked clear" : "";
+    Logf(run, t, "%s%s",
+         !i           ? "safety off: the intruder's track was dropped"
+         : sets_clear ? "safety off: clear of the maneuvering set by its margin, and of every other set"
+                      : "safety off: past the closest approach, range above its value at activation",
+         i ? checked : "");
   };
   automaton.AddTransition(clear);
 
@@ -299,10 +288,57 @@ void HybridController::System::AddBuiltIns() {
                                 d[kGpsError + 1] = keep * d[kGpsError + 1] + fresh * run.gps_noise.Next();
                                 run.gps_started = true;
                               }});
+  if (params.safety.checked_exit) {
+    automaton.AddPeriodicInput({"exit check", 1.0 / params.gps_rate, 0.0,
+                                [sys](double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) {
+                                  sys->CheckExit(t, mode, x, d);
+                                }});
+  }
   automaton.AddPeriodicInput({"controller", 1.0 / params.control.rate_hz, 0.0,
                               [sys](double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) {
                                 sys->Tick(Run(d), t, mode, x, d);
                               }});
+}
+
+double HybridController::System::ClearRule(double t, const ha::Vector& x, const ha::DiscreteState& d) {
+  const HybridRun& run = Run(d);
+  const std::optional<std::size_t> i = run.avoided ? run.safety.FindTrack(*run.avoided) : std::nullopt;
+  if (!i) return 1.0;  // no track (or it is gone): nothing left to avoid (logged as such below)
+  const safety::IntruderTrack& track = run.safety.track(*i);
+  const Eigen::Vector2d rel = OwnFix(x, d) - track.PositionAt(t);
+  const Eigen::Vector2d rel_v = Velocity2(x) - track.velocity();
+  // Past the closest approach (the along-track coordinate x . v / |v| is positive) and the
+  // range above its value at activation: both, so that a GPS fix jumping the range up right
+  // after activation does not end the maneuver.
+  const double along = rel.dot(rel_v) / std::max(rel_v.norm(), 1e-6);
+  // And not while inside any set: another intruder's re-targets the maneuver instead, and
+  // "position" entered inside the avoided one's would fire the (level) conflict guard at once.
+  const double sets = run.safety.Margin(t, OwnFix(x, d), Velocity2(x));
+  const double paper = std::min({rel.norm() - d[kRange], along, sets});
+  // Against an intruder the maneuvering set guards, also once its set, as it will be rebuilt
+  // at the ownship's speed now, is maneuvering_clear clear (SafetyParams), and every other
+  // intruder's set clear: from there on the conflict guard holds again.
+  double rule = paper;
+  if (run.safety.maneuvering_guarded(*i)) {
+    const double own = run.safety.ManeuveringMarginNow(*i, t, OwnFix(x, d), Velocity2(x));
+    const double others = run.safety.MarginExcept(*run.avoided, t, OwnFix(x, d), Velocity2(x));
+    rule = std::max(paper, std::min(own - run.safety.params().maneuvering_clear, others));
+  }
+  return rule;
+}
+
+void HybridController::System::CheckExit(double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) const {
+  d[kReturnMargin] = -1.0;
+  if (mode != kSafetyMode || !(ClearRule(t, x, d) > 0.0)) return;
+  HybridRun& run = Run(d);
+  // The return from the fix and the true velocity (as the guards see them), with the wind drag
+  // the waypoint controller will resume with.
+  const Eigen::Vector2d drag =
+      params.safety.compensate_drag ? Eigen::Vector2d(d.values().segment<2>(kWindDrag)) : Eigen::Vector2d::Zero();
+  hctl::PredictReturn(params.quad, params.control.position, OwnFix(x, d), Velocity2(x),
+                      hctl::HorizontalSpecificForce(hd::QuadrotorState(x), params.quad.gravity),
+                      run.controller.waypoint().head<2>(), drag, {}, run.prediction);
+  d[kReturnMargin] = run.safety.ReturnMargin(t, run.prediction) - params.safety.return_margin;
 }
 
 void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha::Vector& pre,
@@ -313,6 +349,7 @@ void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha:
   run.avoided.reset();
   if (decision.intruder) run.avoided = run.safety.track(*decision.intruder).address();
   d[kAltitude] = pre[hd::kPositionIndex + 2];
+  d[kReturnMargin] = -1.0;  // not checked yet
   Logf(run, t, "safety on: intruder %06X, heading %.1f deg, range %.1f m", static_cast<unsigned>(run.avoided.value_or(0)),
        decision.heading * 180.0 / 3.141592653589793, decision.range);
   ActivationRecord record{t, run.avoided.value_or(0), decision.heading,

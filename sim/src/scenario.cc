@@ -171,6 +171,7 @@ Scenario HeliguardScenario(const std::string& wcert_table) {
   s.wcert_table = wcert_table;
   s.hybrid.safety.envelope_protection = true;
   s.hybrid.safety.vertical.enabled = true;
+  s.hybrid.safety.checked_exit = true;
   return s;
 }
 
@@ -181,6 +182,7 @@ Scenario WithPapersConfiguration(Scenario s) {
   s.hybrid.safety.wcert_table.reset();
   s.hybrid.safety.envelope_protection = false;
   s.hybrid.safety.vertical.enabled = false;
+  s.hybrid.safety.checked_exit = false;
   return s;
 }
 

@@ -159,6 +159,8 @@ Scenario ParseScenario(std::string_view text, const std::string& source, const S
   r.Number("safety", "stale_after_s", s.hybrid.safety.track.stale_after, 0.0, 3600.0, true);
   r.Number("safety", "innovation_gate", s.hybrid.safety.track.innovation_gate, 0.0, 1e9, true);
   r.Bool("safety", "compensate_drag", s.hybrid.safety.compensate_drag);
+  r.Bool("safety", "checked_exit", s.hybrid.safety.checked_exit);
+  r.Number("safety", "return_margin_m", s.hybrid.safety.return_margin, 0.0, 1e3);
   double wind_bound = std::numeric_limits<double>::quiet_NaN();
   r.Number("safety", "wind_bound_mps", wind_bound, 0.0, 1e3);
   r.Bool("safety", "envelope_protection", s.hybrid.safety.envelope_protection);

@@ -95,6 +95,9 @@ struct CampaignParams {
   /// plus a_max" then holds in cruise and wind); off flies the paper's maneuver. The WCERT table
   /// must have been computed for the same maneuver.
   bool compensate_drag = true;
+  /// safety::SafetyParams::checked_exit: on by default (a maneuver ends once the waypoint
+  /// controller's predicted return keeps clear of every guarded set); off: the paper's exit rule.
+  bool checked_exit = true;
   std::shared_ptr<const EncounterModel> rotorcraft;  ///< required for kRotorcraft
   /// The helicopters (rotorcraft in both models) also guarded by this maneuvering set
   /// (safety::SafetyParams::maneuvering); empty: the closed form alone. Its tables are for one

@@ -64,6 +64,8 @@ class FlightController {
   const PositionControlOutput& position_output() const { return position_out_; }
   const FlightControllerParams& params() const { return params_; }
   double target_yaw() const { return position_target_yaw_; }
+  /// The waypoint the position controller flies to, m NED.
+  const Eigen::Vector3d& waypoint() const { return position_.target(); }
 
  private:
   const FlightControlOutput& Finish(const dynamics::QuadrotorState& x, const AttitudeReference& attitude,

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include <array>
+
 namespace heliguard::control {
 
 /// Parameters of DscPositionController. The loops are nested with a ratio of about three
@@ -102,5 +104,55 @@ class DscPositionController {
   double z_rate_ref_ = 0.0;
   PositionControlOutput out_;
 };
+
+/// One point of a predicted return (PredictReturn): `time` s after its start, the horizontal
+/// position (m, NE) and ground velocity (m/s, NE).
+struct ReturnSample {
+  double time = 0.0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+};
+
+/// The horizontal flight the waypoint controller makes when it takes over (Reset) at a state
+/// that is not its own: samples every `sample_period`, the first at the start. `settled` is the
+/// first sample from which on the flight is the controller's steady cruise (its velocity within
+/// kSettledSpeed of the velocity reference, the command inside the tilt limit, the acceleration
+/// below kSettledAcceleration); `count` when the horizon ended first.
+struct PredictedReturn {
+  static constexpr int kCapacity = 160;
+  static constexpr double kSettledSpeed = 0.5;         ///< m/s
+  static constexpr double kSettledAcceleration = 0.5;  ///< m/s^2
+  std::array<ReturnSample, kCapacity> samples{};
+  int count = 0;
+  int settled = 0;
+};
+
+/// Predicts the waypoint controller's return from horizontal position `position` (m, NE) and
+/// ground velocity `velocity` (m/s, NE) toward `waypoint` (m, NE), with the wind drag it starts
+/// from (`disturbance`, Reset()'s), at a fixed altitude: DscPositionController's horizontal law
+/// itself (surfaces 1 and 2, the DSC filter, the integral with its anti-windup, the tilt and
+/// thrust cut at f_z = g) flown on a point mass whose drag is (ct/m) times the air velocity and
+/// whose wind is the one `disturbance` stands for, with the thrust's direction following the
+/// command through a first-order lag of `response_time` s (the attitude loop). Integrated at
+/// `step` s for at most `horizon` s (sample_period a multiple of step; at most kCapacity
+/// samples). What it leaves out, the attitude dynamics beyond the lag and the thrust's
+/// vertical share in a steep turn, is bounded in PositionControllerTest against the 6-DOF
+/// closed loop. Allocation-free.
+struct ReturnModel {
+  double response_time = 0.25;  ///< s, >= 0 (fitted to the 6-DOF: ClosedLoopTest)
+  double step = 0.01;           ///< s, > 0
+  double sample_period = 0.1;   ///< s, > 0
+  double horizon = 15.0;        ///< s, > 0
+};
+/// `force` is the horizontal specific force (m/s^2, NE) the thrust gives at the start
+/// (HorizontalSpecificForce of the state). Throws std::invalid_argument for a model out of range.
+void PredictReturn(const dynamics::QuadrotorParams& quad, const PositionControllerParams& params,
+                   const Eigen::Vector2d& position, const Eigen::Vector2d& velocity, const Eigen::Vector2d& force,
+                   const Eigen::Vector2d& waypoint, const Eigen::Vector2d& disturbance, const ReturnModel& model,
+                   PredictedReturn& out);
+
+/// The horizontal specific force (m/s^2, NE) of the thrust at state x's attitude when it holds
+/// the altitude (its vertical share equal to g): -g (R e3)_NE / (R e3)_D.
+Eigen::Vector2d HorizontalSpecificForce(const dynamics::QuadrotorState& x, double gravity);
 
 }  // namespace heliguard::control

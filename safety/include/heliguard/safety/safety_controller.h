@@ -2,6 +2,7 @@
 // (inside or not, the optimal heading and acceleration), and the control conversion of eq. 9.
 #pragma once
 
+#include <heliguard/control/position_controller.h>
 #include <heliguard/control/sliding_mode.h>
 #include <heliguard/dynamics/adsb_link.h>
 #include <heliguard/reach/avoid_set.h>
@@ -119,6 +120,17 @@ struct SafetyParams {
   /// resumes without waiting for the closest approach, which a turning helicopter makes hard to
   /// tell. The margin is the hysteresis against switching straight back.
   double maneuvering_clear = 30.0;
+  /// On: a maneuver ends only once the return the waypoint controller would fly from the
+  /// ownship's state then (control::PredictReturn) keeps clear of every guarded set
+  /// (SafetyController::ReturnMargin) by return_margin: so that the next activation, if any,
+  /// starts from its cruise, the state the WCERT table's nodes are computed for. Off: the
+  /// paper's exit rule alone (past the closest approach, range above its value at activation),
+  /// the default. On in heliguard's configuration (sim::HeliguardScenario) and the campaigns.
+  bool checked_exit = false;
+  /// m, >= 0: how far clear of the guarded sets the predicted return must stay: the
+  /// prediction's error against the 6-DOF closed loop (under 3.5 m after the maneuvers of
+  /// ClosedLoopTest.TheReturnIsWhatPredictReturnSays) with room to spare.
+  double return_margin = 5.0;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;
@@ -267,6 +279,16 @@ class SafetyController {
   /// does not guard track i or its tables do not hold the state. Allocation-free.
   double ManeuveringMarginNow(std::size_t i, double t, const Eigen::Vector2d& own_position,
                               const Eigen::Vector2d& own_velocity) const;
+  /// The smallest margin (m) by which the predicted return `path`, started at time t (s) from
+  /// the ownship's GPS fix, keeps clear of every threat intruder's guarded set (and, where it
+  /// guards one, the maneuvering set), each intruder flown on along its track: the samples
+  /// before the settled one against one set for the largest relative speed on them (rounded up
+  /// to kReturnSpeedStep) with the reaction time and inflation of the largest ground speed on
+  /// them (sets grow with all three), the settled sample against the set a rebuild there would
+  /// give (the one the conflict guard will read in cruise). A large positive number without
+  /// tracks. Builds the sets it needs (cached as the others are); allocation-free once they are.
+  double ReturnMargin(double t, const control::PredictedReturn& path);
+  static constexpr double kReturnSpeedStep = 5.0;  ///< m/s
   /// Horizontal range to track `i` at time t, m.
   double RangeTo(std::size_t i, double t, const Eigen::Vector2d& own_position) const;
 
@@ -341,6 +363,10 @@ class SafetyController {
   // The maneuvering set's margin of e at time t with this reaction time (s) and inflation (m).
   reach::ManeuveringMargin TubeMargin(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                       const Eigen::Vector2d& own_velocity, double reaction_time, double inflation) const;
+  // The margin (m) of return sample `sample`, started at time t, to `set` (and the maneuvering
+  // set where it guards e) with e's intruder at its track's position then.
+  double SampleMargin(const Entry& e, const reach::GuardedSet& set, double t,
+                      const control::ReturnSample& sample) const;
   // The smaller margin (m) of e's guarded set and, where it guards e, the maneuvering set's
   // (then `maneuvering`, if given, says whether the latter was the smaller).
   double EntryMargin(const Entry& e, double t, const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity,

@@ -131,6 +131,7 @@ struct HybridRun {
   bool gps_started = false;  ///< the first fix draws the error from its stationary distribution
   std::vector<std::uint32_t> dropped{};  ///< the track check's scratch
   std::vector<std::uint32_t> outside{};  ///< the track check's scratch: sets built outside the WCERT grid
+  control::PredictedReturn prediction{};  ///< the exit check's scratch
   std::vector<std::any> user_data{};     ///< the user's typed slots (AddData), by DataSlot
   /// Where the run's log lines, telemetry and activations go: the observers of the controller
   /// that owns the simulator (HybridController::Clone() points a copy at its own).
@@ -168,7 +169,11 @@ using ControllerSetup = std::function<void(HybridController&)>;
 /// (the paper's rule, with the first condition added: with 5 m GPS noise a fix can jump the
 /// range above its activation value right after activation), and it is outside every guarded
 /// set (else "position" would be entered inside one); the waypoint controller then restarts
-/// bumplessly.
+/// bumplessly. With SafetyParams::checked_exit (the default), "clear" also waits for the exit
+/// check, run with every GPS fix while the rest of its guard holds: the return the waypoint
+/// controller would fly from there (control::PredictReturn) keeps return_margin clear of every
+/// guarded set (SafetyController::ReturnMargin); its margin is kept in kReturnMargin, so the
+/// maneuver ends at a fix.
 ///
 /// "retarget" (safety -> safety) when another intruder's set is reached during a maneuver: the
 /// most urgent intruder then gives a new theta*.
@@ -196,7 +201,8 @@ class HybridController {
   static constexpr Eigen::Index kAltitude = 6;     // altitude held in safety mode, m (NED z)
   static constexpr Eigen::Index kGpsError = 7;     // 2: the current GPS fix error, m
   static constexpr Eigen::Index kWindDrag = 9;     // 2: the wind drag the waypoint controller had learned at activation, m/s^2 NE
-  static constexpr Eigen::Index kDiscreteSize = 11;  // the user's slots (AddDiscrete) follow
+  static constexpr Eigen::Index kReturnMargin = 11;  // the exit check's last margin, m (-1: not checked)
+  static constexpr Eigen::Index kDiscreteSize = 12;  // the user's slots (AddDiscrete) follow
 
   /// A mode's control law: at each controller tick it writes the held motor speeds into
   /// discrete[kMotors..kMotors+3] (SetMotors() helps), with the run's flight controller.
