@@ -266,7 +266,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   CampaignParams base = Params();
   base.kinematic = true;
   const std::string id = CampaignIdentity(base, "", "");
-  std::vector<CampaignParams> changed(16, base);
+  std::vector<CampaignParams> changed(18, base);
   changed[0].seed = 2;
   changed[1].quad_speed.hi = 20.0;
   changed[2].altitude = 120.0;
@@ -284,6 +284,8 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   changed[13].vertical_miss.hi = 100.0;
   changed[14].fly_unmitigated = true;
   changed[15].min_separation = 152.4;
+  changed[16].checked_exit = false;
+  changed[17].risk_budget = 1e-4;
   EXPECT_NE(CampaignIdentity(changed[13], "", ""), CampaignIdentity(changed[12], "", ""));
   for (std::size_t i = 0; i < changed.size(); ++i) EXPECT_NE(CampaignIdentity(changed[i], "", ""), id) << i;
   EXPECT_NE(id.find(RowHeader()), std::string::npos);  // a new column is a new campaign
@@ -354,10 +356,11 @@ TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
       const safety::SafetyParams& sp = e.scenario.hybrid.safety;
       ASSERT_EQ(sp.track.latency_mode, safety::LatencyMode::kPropagateByAge);  // tau is the WCERT alone
       const reach::AvoidSet avoid(sp.max_acceleration, sp.min_separation);
-      const double rho = sp.inflation;
       const double C = 2.0 * std::sqrt(2.0 * sp.min_separation / sp.max_acceleration);
       for (const sim::ActivationRecord& on : records) {
         ++activations;
+        const double rho = on.inflation;  // the entered set's (the risk budget's, at least sp.inflation)
+        EXPECT_GE(rho, sp.inflation) << "encounter " << i;
         const double tau = on.reaction_time;  // the entered set's, from the table
         const double v = on.relative.velocity.norm();
         const double d = std::max(v - on.confirmed_speed, 0.0);

@@ -1,5 +1,6 @@
 // The safety controller's guarded-set upkeep (rebuilds put off while the intruder is far, kept
 // during the maneuver that avoids it) and the ownship's correlated GPS error.
+#include <heliguard/dynamics/random.h>
 #include <heliguard/safety/safety_controller.h>
 #include <heliguard/sim/hybrid_controller.h>
 
@@ -321,6 +322,52 @@ TEST(SafetyControllerTest, TheManeuverForceCancelsTheAirVelocitysDrag) {
   const ManeuverForce cut = ManeuverForceFor(0.0, 15.0, true, 0.33, v, Eigen::Vector2d::Zero(), limit);
   EXPECT_EQ(cut.acceleration, limit);  // 15 + 6.6 > 17 m/s^2
   EXPECT_NEAR(cut.heading, 0.0, 1e-12);
+}
+
+// The risk budget's inflation is the quantile of the relative-position error it stands for: the
+// fix's error (own_position_sigma per axis) less the track's (its filter's per-axis sigma: the
+// Kalman filter's axes are decoupled and alike, so its position covariance is isotropic), both
+// Gaussian. 400,000 draws at 1e-3 expect 400 beyond the radius; a binomial's 4.5 sigma (90) bounds
+// the count either way. The inflation rounds that radius up to kInflationStep, is at least
+// `inflation`, and a set built from a track takes the track's own sigma.
+TEST(SafetyControllerTest, TheRiskBudgetsInflationIsTheErrorsQuantile) {
+  SafetyParams p;
+  p.risk_budget = 1e-3;
+  p.own_position_sigma = 3.0;
+  const double track_sigma = 2.0;
+  const double radius = p.RiskRadius(track_sigma);
+  EXPECT_NEAR(radius, std::sqrt(2.0 * std::log(1000.0)) * std::sqrt(13.0), 1e-12);
+  dynamics::GaussianNoise noise(11);
+  long beyond = 0;
+  constexpr long kDraws = 400000;
+  for (long i = 0; i < kDraws; ++i) {
+    const Eigen::Vector2d fix(p.own_position_sigma * noise.Next(), p.own_position_sigma * noise.Next());
+    const Eigen::Vector2d track(track_sigma * noise.Next(), track_sigma * noise.Next());
+    beyond += (fix - track).norm() > radius ? 1 : 0;
+  }
+  EXPECT_NEAR(static_cast<double>(beyond), 400.0, 90.0);
+  EXPECT_EQ(p.InflationFor(0.0, track_sigma), std::ceil(radius / SafetyParams::kInflationStep) * 0.5);
+  EXPECT_EQ(p.InflationFor(0.0, 0.0), std::max(p.inflation, std::ceil(p.RiskRadius(0.0) / 0.5) * 0.5));
+  p.own_position_sigma = 0.1;
+  EXPECT_EQ(p.InflationFor(0.0, 0.1), p.inflation);  // the floor
+  p.risk_budget = 0.0;
+  EXPECT_EQ(p.RiskRadius(5.0), 0.0);
+  EXPECT_EQ(p.InflationFor(0.0, 5.0), p.inflation);
+
+  // A set built from a track: a fresh track's sigma is about its measurement sigma (5 m).
+  p.risk_budget = 1e-3;
+  p.own_position_sigma = 3.0;
+  SafetyController c(p);
+  c.OnReport(Report(0.0, {300.0, 0.0}, {-30.0, 0.0}), {0.0, 0.0});
+  c.OnReport(Report(0.5, {285.0, 0.0}, {-30.0, 0.0}), {0.0, 0.0});
+  ASSERT_NE(c.guarded_set(0), nullptr);
+  EXPECT_EQ(c.guarded_set(0)->inflation(), p.InflationFor(0.0, c.track(0).PositionSigmaAt(0.5)));
+  EXPECT_GT(c.guarded_set(0)->inflation(), p.inflation);
+  SafetyParams bad = p;
+  bad.risk_budget = 1.0;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  bad.risk_budget = -1e-3;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -72,10 +72,11 @@ void CampaignParams::Validate() const {
   CheckRange("vertical_miss", vertical_miss, -1e4, 1e4);
   if (!(std::isfinite(altitude) && altitude > 0.0 && after_cpa >= 0.0 && margin > 0.0 && inflation >= 0.0 &&
         inflation_sigmas >= 0.0 && std::isfinite(inflation) && std::isfinite(inflation_sigmas) &&
+        risk_budget >= 0.0 && risk_budget < 1.0 &&
         std::isfinite(gps_correlation_time) && gps_correlation_time >= 0.0)) {
     throw std::invalid_argument(
         "CampaignParams: altitude and margin must be > 0, after_cpa, inflation, inflation_sigmas and "
-        "gps_correlation_time finite and >= 0");
+        "gps_correlation_time finite and >= 0, risk_budget in [0, 1)");
   }
   if (!(std::isfinite(min_separation) && min_separation > 0.0 && min_separation <= 1e3)) {
     std::ostringstream msg;
@@ -200,8 +201,10 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.hybrid.safety.min_separation = params.min_separation;
   sc.hybrid.safety.track.latency_mode = params.latency_mode;
   sc.hybrid.safety.max_latency = params.latency.hi;
-  sc.hybrid.safety.inflation =
-      params.kinematic ? 0.0 : std::max(params.inflation, params.inflation_sigmas * d.position_sigma);
+  const double fixed_inflation = std::max(params.inflation, params.inflation_sigmas * d.position_sigma);
+  sc.hybrid.safety.inflation = params.kinematic ? 0.0 : params.risk_budget > 0.0 ? params.inflation : fixed_inflation;
+  sc.hybrid.safety.risk_budget = params.kinematic ? 0.0 : params.risk_budget;
+  sc.hybrid.safety.own_position_sigma = d.position_sigma;
   sc.hybrid.safety.speed_quantum = params.speed_quantum;
   sc.hybrid.safety.compensate_drag = params.compensate_drag;
   sc.hybrid.safety.checked_exit = params.checked_exit;
@@ -331,7 +334,20 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
   row.outside_envelope = static_cast<int>(r.outside_envelope);
   row.min_separation_3d = r.min_separation_3d;
   row.violation_3d = r.min_separation_3d < e.scenario.hybrid.safety.min_separation;
-  for (const sim::ActivationRecord& a : details.activations) row.reaction_time = std::max(row.reaction_time, a.reaction_time);
+  const std::vector<sim::IntruderTruth> intruders = e.scenario.Intruders();
+  for (const sim::ActivationRecord& a : details.activations) {
+    row.reaction_time = std::max(row.reaction_time, a.reaction_time);
+    for (const sim::IntruderTruth& m : intruders) {
+      if (m.address != a.intruder || !m.motion->Covers(a.time)) continue;
+      // The estimated relative position (fix less track) less the true one (fix less its error,
+      // less the helicopter's true position).
+      const Eigen::Vector2d track = a.own_fix - a.relative.position;
+      const Eigen::Vector2d heli = m.motion->StateAt(a.time).position_ned.head<2>();
+      const double error = (a.fix_error - track + heli).norm();
+      row.activation_error = std::max(row.activation_error, error);
+      row.activation_error_ratio = std::max(row.activation_error_ratio, error / std::max(a.inflation, 1e-9));
+    }
+  }
   row.near_mid_air_collision = r.near_mid_air_collision;
   row.well_clear_lost = r.well_clear_lost;
   if (e.fly_unmitigated) {
@@ -362,6 +378,7 @@ Summary Summarize(const std::vector<EncounterRow>& rows) {
   long paired_nmac = 0, paired_well_clear = 0;  // the mitigated events of the rows also flown unmitigated
   for (const EncounterRow& r : rows) {
     s.violations += r.violation ? 1 : 0;
+    s.noise_violations += r.NoiseViolation() ? 1 : 0;
     s.violations_3d += r.violation_3d ? 1 : 0;
     separations.push_back(r.min_separation);
     s.min_separation_3d_min = separations.size() == 1 ? r.min_separation_3d

@@ -17,6 +17,12 @@ std::string SummaryText(const Summary& s) {
   const auto add = [&](int n) { text.append(line, static_cast<std::size_t>(std::min<int>(n, sizeof line - 1))); };
   add(std::snprintf(line, sizeof line, "  violations %ld: rate %.3g, 95 %% Clopper-Pearson [%.3g, %.3g]\n",
                     s.violations, s.violation_rate, s.rate_lower, s.rate_upper));
+  if (s.violations > 0) {
+    add(std::snprintf(line, sizeof line,
+                      "    %ld with the estimated relative position off by more than the inflation at an activation "
+                      "(noise), %ld within it (logic)\n",
+                      s.noise_violations, s.violations - s.noise_violations));
+  }
   add(std::snprintf(line, sizeof line,
                     "  within r_min in 3-D %ld: 95 %% Clopper-Pearson [%.3g, %.3g]; smallest 3-D separation %.1f m\n",
                     s.violations_3d, s.rate_3d_lower, s.rate_3d_upper, s.min_separation_3d_min));
@@ -68,6 +74,8 @@ Summary WriteReport(const std::filesystem::path& dir, const ReportHeader& header
       {"encounters", s.encounters},
       {"violations", s.violations},
       {"violation_rate", s.violation_rate},
+      {"noise_violations", s.noise_violations},
+      {"logic_violations", s.violations - s.noise_violations},
       {"violation_rate_ci95", {s.rate_lower, s.rate_upper}},
       {"violations_3d", s.violations_3d},
       {"violation_3d_rate_ci95", {s.rate_3d_lower, s.rate_3d_upper}},

@@ -55,6 +55,8 @@ const std::vector<RowField> kFields = {
     HELIGUARD_FIELD("unmitigated_nmac", Kind::kCount, unmitigated_near_mid_air_collision),
     HELIGUARD_FIELD("unmitigated_well_clear_lost", Kind::kCount, unmitigated_well_clear_lost),
     HELIGUARD_FIELD("unmitigated_min_separation_m", Kind::kReal, unmitigated_min_separation),
+    HELIGUARD_FIELD("activation_error_m", Kind::kReal, activation_error),
+    HELIGUARD_FIELD("activation_error_ratio", Kind::kReal, activation_error_ratio),
 };
 #undef HELIGUARD_FIELD
 
@@ -189,7 +191,7 @@ std::string ContentHash(const std::filesystem::path& file) {
 
 std::string CampaignIdentity(const CampaignParams& p, const std::string& model_file, const std::string& wcert_file) {
   // A field added to CampaignParams changes its size: then add it here, and update the size.
-  static_assert(sizeof(CampaignParams) == 368, "CampaignParams changed: describe the new field in CampaignIdentity");
+  static_assert(sizeof(CampaignParams) == 376, "CampaignParams changed: describe the new field in CampaignIdentity");
   std::ostringstream id;
   id.precision(17);
   id << "heliguard campaign v5; model " << ModelName(p.model);
@@ -211,6 +213,7 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
      << p.gps_correlation_time << " s; step " << p.step << " s; speed quantum " << p.speed_quantum << " m/s; "
      << (p.compensate_drag ? "drag-compensating maneuver" : "the paper's maneuver")
      << (p.setup ? "; a user's controller set-up" : "") << (p.fly_unmitigated ? "; also flown unmitigated" : "");
+  if (p.risk_budget > 0.0) id << "; risk budget " << p.risk_budget;
   if (p.checked_exit) {
     id << "; checked exit, return margin " << safety::SafetyParams{}.return_margin << " m";
   } else {

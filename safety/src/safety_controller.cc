@@ -38,6 +38,9 @@ void SafetyParams::Validate() const {
   Require(std::isfinite(reaction_time) && reaction_time >= 0.0, "reaction_time", reaction_time, "finite and >= 0 s");
   Require(std::isfinite(max_latency) && max_latency >= 0.0, "max_latency", max_latency, "finite and >= 0 s");
   Require(std::isfinite(inflation) && inflation >= 0.0, "inflation", inflation, "finite and >= 0 m");
+  Require(risk_budget >= 0.0 && risk_budget < 1.0, "risk_budget", risk_budget, "in [0, 1)");
+  Require(std::isfinite(own_position_sigma) && own_position_sigma >= 0.0, "own_position_sigma", own_position_sigma,
+          "finite and >= 0 m");
   Require(std::isfinite(speed_quantum) && speed_quantum > 0.0, "speed_quantum", speed_quantum, "finite and > 0 m/s");
   Require(std::isfinite(wind_bound) && wind_bound >= 0.0, "wind_bound", wind_bound, "finite and >= 0 m/s");
   Require(std::isfinite(envelope_margin) && envelope_margin >= 0.0, "envelope_margin", envelope_margin,
@@ -91,9 +94,16 @@ WcertBound SafetyParams::ReactionTimeFor(double v, double airspeed) const {
   return b;
 }
 
-double SafetyParams::InflationFor(double own_speed) const {
-  if (track.latency_mode != LatencyMode::kAddToReactionTime) return inflation;
-  return inflation + max_latency * std::ceil(own_speed / kOwnSpeedStep) * kOwnSpeedStep;
+double SafetyParams::RiskRadius(double track_sigma) const {
+  if (!(risk_budget > 0.0)) return 0.0;
+  const double k = std::sqrt(2.0 * std::log(1.0 / risk_budget));
+  return k * std::hypot(own_position_sigma, track_sigma);
+}
+
+double SafetyParams::InflationFor(double own_speed, double track_sigma) const {
+  const double base = std::max(inflation, std::ceil(RiskRadius(track_sigma) / kInflationStep) * kInflationStep);
+  if (track.latency_mode != LatencyMode::kAddToReactionTime) return base;
+  return base + max_latency * std::ceil(own_speed / kOwnSpeedStep) * kOwnSpeedStep;
 }
 
 double SafetyParams::CruiseCap() const {
@@ -170,11 +180,12 @@ bool SafetyController::VerticalThreat(const IntruderTrack& track, double t, doub
   return intruder_lo - own_hi < threshold && own_lo - intruder_hi < threshold;
 }
 
-SafetyController::SetTerms SafetyController::TermsFor(double speed, const Eigen::Vector2d& own_velocity) const {
+SafetyController::SetTerms SafetyController::TermsFor(double speed, const Eigen::Vector2d& own_velocity,
+                                                      double track_sigma) const {
   const double q = params_.speed_quantum;
   const double rounded = std::ceil(speed / q) * q;
   const WcertBound reaction = params_.ReactionTimeFor(rounded, own_velocity.norm() + params_.wind_bound);
-  return {rounded, reaction, params_.InflationFor(own_velocity.norm())};
+  return {rounded, reaction, params_.InflationFor(own_velocity.norm(), track_sigma)};
 }
 
 bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_velocity, double range,
@@ -182,7 +193,7 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
   if (e.set && frozen_ == e.track.address()) return false;
   const double speed = (own_velocity - e.track.velocity()).norm();
   e.threat = VerticalThreat(e.track, t, range, speed);
-  const auto [rounded, reaction, inflation] = TermsFor(speed, own_velocity);
+  const auto [rounded, reaction, inflation] = TermsFor(speed, own_velocity, e.track.PositionSigmaAt(t));
   if (e.set && e.set_speed == rounded && e.set->reaction_time() == reaction.wcert && e.set->inflation() == inflation) {
     e.confirmed_speed = speed;
     return false;
@@ -310,7 +321,7 @@ double SafetyController::ManeuveringMarginNow(std::size_t i, double t, const Eig
                                               const Eigen::Vector2d& own_velocity) const {
   const Entry& e = tracks_.at(i);
   if (!params_.UsesManeuveringSet(e.track.emitter_category())) return -INFINITY;
-  const SetTerms now = TermsFor((own_velocity - e.track.velocity()).norm(), own_velocity);
+  const SetTerms now = TermsFor((own_velocity - e.track.velocity()).norm(), own_velocity, e.track.PositionSigmaAt(t));
   const reach::ManeuveringMargin m = TubeMargin(e, t, own_position, own_velocity, now.reaction.wcert, now.inflation);
   return m.covered ? m.margin : -INFINITY;
 }
@@ -334,6 +345,9 @@ double SafetyController::ReturnMargin(double t, const control::PredictedReturn& 
   for (const Entry& e : tracks_) {
     if (!e.set || !e.threat) continue;
     const Eigen::Vector2d heli_v = e.track.velocity();
+    // The track's sigma when the sets would be built (along the return it only grows while the
+    // track coasts, and a report brings it back).
+    const double sigma = e.track.PositionSigmaAt(t);
     if (end > 0) {
       double relative = 0.0, own = 0.0;
       for (int k = 0; k < end; ++k) {
@@ -342,14 +356,14 @@ double SafetyController::ReturnMargin(double t, const control::PredictedReturn& 
         own = std::max(own, s.velocity.norm());
       }
       const double rounded = std::ceil(relative / kReturnSpeedStep) * kReturnSpeedStep;
-      const std::shared_ptr<const reach::GuardedSet> set =
-          SetFor(rounded, params_.ReactionTimeFor(rounded, own + params_.wind_bound).wcert, params_.InflationFor(own));
+      const double reaction = params_.ReactionTimeFor(rounded, own + params_.wind_bound).wcert;
+      const std::shared_ptr<const reach::GuardedSet> set = SetFor(rounded, reaction, params_.InflationFor(own, sigma));
       for (int k = 0; k < end; ++k) {
         m = std::min(m, SampleMargin(e, *set, t, path.samples[static_cast<std::size_t>(k)]));
       }
     }
     const control::ReturnSample& settled = path.samples[static_cast<std::size_t>(end)];
-    const SetTerms terms = TermsFor((settled.velocity - heli_v).norm(), settled.velocity);
+    const SetTerms terms = TermsFor((settled.velocity - heli_v).norm(), settled.velocity, sigma);
     m = std::min(m, SampleMargin(e, *SetFor(terms.rounded, terms.reaction.wcert, terms.inflation), t, settled));
   }
   return m;

@@ -174,7 +174,7 @@ double FarRange(const Scenario& sc) {
   // (conservative for put-off rebuilds), and a larger range here only flies longer.
   const std::shared_ptr<const reach::AvoidSetModel> avoid = safety::AvoidSetOf(s);
   const double reach = avoid->Wcmmd(v) + avoid->min_separation() +
-                       v * (reaction + 2.0 * sc.link.latency + 1.0) + s.InflationFor(v) +
+                       v * (reaction + 2.0 * sc.link.latency + 1.0) + s.InflationFor(v, s.track.position_sigma) +
                        10.0 * sc.link.position_sigma;
   return 2.0 * reach + 200.0;
 }

@@ -352,8 +352,11 @@ void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha:
   d[kReturnMargin] = -1.0;  // not checked yet
   Logf(run, t, "safety on: intruder %06X, heading %.1f deg, range %.1f m", static_cast<unsigned>(run.avoided.value_or(0)),
        decision.heading * 180.0 / 3.141592653589793, decision.range);
-  ActivationRecord record{t, run.avoided.value_or(0), decision.heading,
-                          decision.range, {}, 0.0, 0.0, 0.0, {}};
+  ActivationRecord record;
+  record.time = t;
+  record.intruder = run.avoided.value_or(0);
+  record.heading = decision.heading;
+  record.range = decision.range;
   if (decision.intruder) {
     const std::size_t i = *decision.intruder;
     const safety::IntruderTrack& track = run.safety.track(i);
@@ -367,6 +370,9 @@ void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha:
     record.set_speed = set->speed();
     record.confirmed_speed = run.safety.confirmed_speed(i);
     record.reaction_time = set->reaction_time();
+    record.inflation = set->inflation();
+    record.own_fix = OwnFix(pre, d);
+    record.fix_error = d.values().segment<2>(kGpsError);
     record.relative = {OwnFix(pre, d) - heli, rel_v};
     const Eigen::Vector2d p = reach::GuardedSet::ToEncounter(record.relative);
     double lo = 0.0, hi = 0.0;

@@ -198,6 +198,7 @@ Scenario Fig6Scenario() {
   s.hybrid.safety.max_latency = 0.0;
   s.hybrid.safety.inflation = 5.0;
   s.hybrid.gps_sigma = 5.0;
+  s.hybrid.safety.own_position_sigma = s.hybrid.gps_sigma;  // used with a risk budget
   s.link.latency = 0.0;
   s.link.position_sigma = 5.0;
   s.link.seed = 7;

@@ -161,6 +161,9 @@ Scenario ParseScenario(std::string_view text, const std::string& source, const S
   r.Bool("safety", "compensate_drag", s.hybrid.safety.compensate_drag);
   r.Bool("safety", "checked_exit", s.hybrid.safety.checked_exit);
   r.Number("safety", "return_margin_m", s.hybrid.safety.return_margin, 0.0, 1e3);
+  r.Number("safety", "risk_budget", s.hybrid.safety.risk_budget, 0.0, 1.0);
+  if (!(s.hybrid.safety.risk_budget < 1.0)) r.Fail("safety.risk_budget", "= 1 is out of range: must be in [0, 1)");
+  r.Number("safety", "own_position_sigma_m", s.hybrid.safety.own_position_sigma, 0.0, 1e3);
   double wind_bound = std::numeric_limits<double>::quiet_NaN();
   r.Number("safety", "wind_bound_mps", wind_bound, 0.0, 1e3);
   r.Bool("safety", "envelope_protection", s.hybrid.safety.envelope_protection);

@@ -80,6 +80,10 @@ struct CampaignParams {
   /// aircraft's independent errors of sigma each.
   double inflation = 5.0;
   double inflation_sigmas = 3.0 * 1.4142135623730951;
+  /// safety::SafetyParams::risk_budget: in (0, 1), the sets are inflated instead by the radius the
+  /// relative-position error (the ownship's GPS at the drawn sigma, the track's own covariance)
+  /// exceeds with this probability, at least `inflation`; 0: the fixed rule above.
+  double risk_budget = 1e-3;
   /// s: the ownship's GPS error is a Gauss-Markov process of this correlation time
   /// (sim::HybridParams::gps_correlation_time; 0: white, a new error each fix).
   double gps_correlation_time = 60.0;
@@ -182,6 +186,13 @@ struct EncounterRow {
   int unmitigated_near_mid_air_collision = -1;
   int unmitigated_well_clear_lost = -1;
   double unmitigated_min_separation = -1.0;
+  /// The largest error of the relative position the safety logic estimated at an activation
+  /// (GPS fix and track against the true positions), m, and that error over the inflation of the
+  /// set entered: above 1, the noise went beyond what the set was inflated for; 0 without
+  /// activation. A violation is the noise's when it is above 1, the logic's otherwise.
+  double activation_error = 0.0;
+  double activation_error_ratio = 0.0;
+  bool NoiseViolation() const { return violation && activation_error_ratio > 1.0; }
 };
 
 /// The campaign's sample period, s: the separation's error is below 1 cm at its closing speeds
@@ -211,6 +222,9 @@ std::optional<EncounterRow> ParseRow(const std::string& line);
 struct Summary {
   long encounters = 0;
   long violations = 0;
+  /// Of the violations, those where the estimated relative position at an activation was off by
+  /// more than the set's inflation (EncounterRow::NoiseViolation); the rest are the logic's.
+  long noise_violations = 0;
   double violation_rate = 0.0;
   double rate_lower = 0.0, rate_upper = 1.0;  ///< 95 % Clopper-Pearson
   long violations_3d = 0;  ///< rows with violation_3d (the same as violations when both fly at one altitude)

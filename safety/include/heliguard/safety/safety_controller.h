@@ -85,7 +85,18 @@ struct SafetyParams {
   bool envelope_protection = false;
   double envelope_margin = 1.0;  ///< m/s the cap keeps below the table's top air speed, >= 0
   double max_latency = 2.0;        ///< worst ADS-B latency, s, >= 0 (added under kAddToReactionTime)
-  double inflation = 5.0;          ///< position-uncertainty radius, m, >= 0
+  double inflation = 5.0;          ///< position-uncertainty radius, m, >= 0 (with risk_budget: the least)
+  /// The inflation from the position uncertainty itself, for a stated risk: in (0, 1), each
+  /// guarded set is inflated by the radius the error of the estimated relative position exceeds
+  /// with this probability when the set is built. That error is the ownship's fix error
+  /// (own_position_sigma per axis) less the track's (IntruderTrack::PositionSigmaAt, the
+  /// filter's own covariance, whose measurement sigma TrackParams::position_sigma is only the
+  /// prior), independent and Gaussian: |e| exceeds k sqrt(own^2 + track^2) with probability
+  /// exp(-k^2 / 2), so k = sqrt(2 ln(1 / risk_budget)) (3.72 for 1e-3). The radius is rounded up
+  /// to kInflationStep and is at least `inflation`. 0: `inflation` alone, whatever the noise.
+  double risk_budget = 0.0;
+  double own_position_sigma = 0.0;  ///< m per axis, >= 0: the ownship's fix error (with risk_budget)
+  static constexpr double kInflationStep = 0.5;  ///< m
   /// Guarded sets are built for the relative speed rounded up to this step (m/s, > 0) and kept
   /// while the rounded speed does not change: K_h and the early-reaction lift grow with the
   /// speed, so the rounding is conservative, and a steady encounter rebuilds (a CGAL offset)
@@ -148,7 +159,12 @@ struct SafetyParams {
   /// the set by, less the ownship's own velocity times the latency, which only a disk of
   /// max_latency times the ownship's speed covers (nothing at rest, the paper's analysis). The
   /// speed is rounded up to kOwnSpeedStep, so that a set is rebuilt only when that changes.
-  double InflationFor(double own_speed) const;
+  /// With risk_budget, the set's base inflation follows the track's 1-sigma radius `track_sigma`
+  /// (m) as risk_budget says; without it, `track_sigma` is not used.
+  double InflationFor(double own_speed, double track_sigma = 0.0) const;
+  /// The radius (m) the relative-position error exceeds with probability risk_budget, for the
+  /// track's 1-sigma radius `track_sigma` (m): see risk_budget. 0 without a risk budget.
+  double RiskRadius(double track_sigma) const;
   static constexpr double kOwnSpeedStep = 5.0;  ///< m/s
   /// The early-reaction time the guarded sets use without a table, s.
   double EffectiveReactionTime() const { return reaction_time + AddedLatency(); }
@@ -352,14 +368,15 @@ class SafetyController {
   bool UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_velocity, double range, const PutOff& put_off);
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
-  // What a set built now for relative speed `speed` (m/s) at `own_velocity` gets: the speed
-  // rounded up to speed_quantum, its reaction time and its inflation (m).
+  // What a set built now for relative speed `speed` (m/s) at `own_velocity`, with the track's
+  // 1-sigma radius `track_sigma` (m), gets: the speed rounded up to speed_quantum, its reaction
+  // time and its inflation (m).
   struct SetTerms {
     double rounded;
     WcertBound reaction;
     double inflation;
   };
-  SetTerms TermsFor(double speed, const Eigen::Vector2d& own_velocity) const;
+  SetTerms TermsFor(double speed, const Eigen::Vector2d& own_velocity, double track_sigma) const;
   // The maneuvering set's margin of e at time t with this reaction time (s) and inflation (m).
   reach::ManeuveringMargin TubeMargin(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                       const Eigen::Vector2d& own_velocity, double reaction_time, double inflation) const;

@@ -74,6 +74,13 @@ struct ActivationRecord {
   reach::RelativeState relative;
   /// The early-reaction time that set was built with (the WCERT table's, or the fixed one), s.
   double reaction_time = 0.0;
+  /// The ownship's GPS fix then (m NE), and its error (fix less true position, m NE): what the
+  /// simulation knows and the vehicle does not, to tell the noise's share of an outcome
+  /// (campaign::Fly).
+  Eigen::Vector2d own_fix = Eigen::Vector2d::Zero();
+  Eigen::Vector2d fix_error = Eigen::Vector2d::Zero();
+  /// The inflation of that set, m.
+  double inflation = 0.0;
 };
 
 /// A line of the controller's log (activations, returns, dropped tracks).

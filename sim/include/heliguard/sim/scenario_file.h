@@ -34,6 +34,8 @@ class ScenarioError : public std::invalid_argument {
 ///              max_latency_s = 2.0   inflation_m = 5.0   stale_after_s = 5.0   compensate_drag = false
 ///              checked_exit = false   return_margin_m = 5.0   (the maneuver ends once the predicted
 ///              return keeps this far clear of every guarded set: safety::SafetyParams)
+///              risk_budget = 0   own_position_sigma_m = 5.0   (an inflation from the fix's and the
+///              track's sigma that the error exceeds with this probability)
 ///              wcert_table = "wcert_ri_drag.json"   (relative to this file; each guarded set
 ///              then takes its reaction time from it, instead of wcert_s)
 ///              wind_bound_mps = 14.1   (the wind the safety logic assumes at most; default: [air]'s)
