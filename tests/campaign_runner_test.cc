@@ -395,6 +395,27 @@ TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
   EXPECT_GT(Violations(p, 1000), 0);
 }
 
+// Encounter 38049 of the seed-1 campaign, one of the logic's losses of the 100,000-encounter
+// campaign the checked exit was made for: a 27.4 m/s helicopter overtakes a 10.2 m/s
+// quadrotor on its own course (17.2 m/s of closing, 1.3 m of miss). Eq. 6 runs the quadrotor
+// ahead; the paper's exit rule ends the maneuver as soon as the range grows, the waypoint
+// controller slows back to cruise in front of the helicopter, and the next activation starts
+// decelerating and faster than cruise (sets outside the table's grid, three activations, 15.9 m
+// when this was written). The checked exit waits until slowing down is safe: r_min kept (36 m).
+TEST(CampaignTest, TheCheckedExitKeepsTheFormerLogicViolation) {
+  CampaignParams p;
+  p.wcert_table = Table();
+  p.Validate();
+  const EncounterRow checked = Fly(MakeEncounter(p, 38049));
+  EXPECT_FALSE(checked.violation) << checked.min_separation << " m";
+  EXPECT_LE(checked.activation_error_ratio, 1.0);  // the noise is inside the inflation
+  p.checked_exit = false;
+  const EncounterRow paper = Fly(MakeEncounter(p, 38049));
+  EXPECT_TRUE(paper.violation) << paper.min_separation << " m";
+  EXPECT_FALSE(paper.NoiseViolation());  // the logic's
+  EXPECT_GT(paper.activations, checked.activations);
+}
+
 // The paper's maneuver with the paper's table (at rest) on the same encounters: the violations
 // are crossing and overtaking encounters in which the uncompensated cruise drag (9 m/s^2 at
 // 28 m/s) eats a maneuver with a forward component, beyond what an at-rest WCERT covers.
