@@ -370,5 +370,37 @@ TEST(SafetyControllerTest, TheRiskBudgetsInflationIsTheErrorsQuantile) {
   EXPECT_THROW(bad.Validate(), std::invalid_argument);
 }
 
+// The exit check's margin is the least over the return's samples up to the settled one (from
+// there on the conflict guard watches a vehicle in cruise): a path that stays out of the way
+// (east of a helicopter flying north, and moving away) is clear; one that crosses the
+// helicopter's course just ahead of it is not; and each sample's set contains the one for its
+// own relative speed, so the margin is never above what those sets give.
+TEST(SafetyControllerTest, TheReturnMarginIsTheLeastOverThePredictedReturn) {
+  SafetyParams p;
+  SafetyController c(p);
+  const Eigen::Vector2d own_v(0.0, 0.0);
+  c.OnReport(Report(0.0, {-120.0, 0.0}, {40.0, 0.0}), own_v);
+  ASSERT_NE(c.guarded_set(0), nullptr);
+  control::PredictedReturn away, across;
+  for (int k = 0; k < 50; ++k) {
+    const double t = 0.1 * k;
+    away.samples[static_cast<std::size_t>(k)] = {t, {0.0, 300.0 + 20.0 * t}, {0.0, 20.0}};
+    across.samples[static_cast<std::size_t>(k)] = {t, {0.0, 60.0 - 20.0 * t}, {0.0, -20.0}};
+  }
+  away.count = across.count = 50;
+  away.settled = across.settled = 40;
+  EXPECT_GT(c.ReturnMargin(0.0, away), 100.0);
+  EXPECT_LT(c.ReturnMargin(0.0, across), 0.0);
+  double least = INFINITY;
+  for (int k = 0; k <= across.settled; ++k) {
+    const control::ReturnSample& s = across.samples[static_cast<std::size_t>(k)];
+    const reach::GuardedSet set(c.avoid_set(), std::ceil((s.velocity - Eigen::Vector2d(40.0, 0.0)).norm() / 0.5) * 0.5,
+                                p.EffectiveReactionTime(), p.inflation);
+    least = std::min(least, set.VerticalMargin(reach::RelativeState{
+                                s.position - c.track(0).PositionAt(s.time), s.velocity - c.track(0).velocity()}));
+  }
+  EXPECT_LE(c.ReturnMargin(0.0, across), least + 1e-9);
+}
+
 }  // namespace
 }  // namespace heliguard::safety
