@@ -1,9 +1,13 @@
 // Campaign speed: encounters per second on one core (both models), and the whole program on 1
 // and 2 MPI ranks (wall clock, one thread per rank), for the scaling.
+#include <heliguard/automaton/rk4.h>
 #include <heliguard/campaign/campaign.h>
+#include <heliguard/dynamics/quadrotor_plant.h>
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -29,11 +33,40 @@ void BM_Encounter(benchmark::State& state) {
     p.rotorcraft = std::make_shared<const hc::EncounterModel>(hc::EncounterModel::Load(HELIGUARD_MODEL_FILE));
   }
   long i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(hc::Fly(hc::MakeEncounter(p, i++ % 400)));
+  double simulated = 0.0;
+  for (auto _ : state) {
+    hc::FlightDetails details;
+    benchmark::DoNotOptimize(hc::Fly(hc::MakeEncounter(p, i++ % 400), details));
+    for (const auto& [mode, seconds] : details.time_in_mode) simulated += seconds;
+  }
   state.SetLabel(hc::ModelName(p.model));
   state.SetItemsProcessed(state.iterations());
+  // The flight's simulated seconds per encounter (the early stop included), for the ratio to
+  // BM_PlantRk4Flight.
+  state.counters["simulated_s"] = simulated / static_cast<double>(std::max<long>(1, state.iterations()));
 }
 BENCHMARK(BM_Encounter)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+
+// The baseline: the 6-DOF plant alone, RK4 at the campaign's 2 ms step with the motor speeds
+// held, over 35 s of flight (the ratio of an encounter to it is the cost of everything else:
+// controllers, tracks, guarded sets, the early stop's checks).
+void BM_PlantRk4Flight(benchmark::State& state) {
+  namespace hd = heliguard::dynamics;
+  const hd::QuadrotorPlant plant{hd::QuadrotorParams{}};
+  const hd::PlantInput in = plant.InputFromMotors(Eigen::Vector4d::Constant(860.0), {-10, -10, 0});
+  heliguard::automaton::Rk4<hd::QuadrotorState> rk4;
+  constexpr double kStep = 0.002, kFlight = 35.0;
+  for (auto _ : state) {
+    hd::QuadrotorState x = hd::RestState();
+    for (long k = 0; k < std::lround(kFlight / kStep); ++k) {
+      rk4.Step([&](double, const hd::QuadrotorState& s, hd::QuadrotorState& d) { plant.Derivative(s, in, d); },
+               0.0, kStep, x);
+    }
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["simulated_s"] = kFlight;
+}
+BENCHMARK(BM_PlantRk4Flight)->Unit(benchmark::kMillisecond);
 
 // The campaign program on K ranks, 200 encounters from scratch.
 void BM_CampaignRanks(benchmark::State& state) {
