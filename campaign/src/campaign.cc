@@ -339,11 +339,17 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
     row.reaction_time = std::max(row.reaction_time, a.reaction_time);
     for (const sim::IntruderTruth& m : intruders) {
       if (m.address != a.intruder || !m.motion->Covers(a.time)) continue;
-      // The estimated relative position (fix less track) less the true one (fix less its error,
-      // less the helicopter's true position).
+      // The estimated relative state (fix and true velocity less the track) less the true one,
+      // carried to the true closest approach: the error of the miss the set was built on.
+      const dynamics::IntruderState heli = m.motion->StateAt(a.time);
       const Eigen::Vector2d track = a.own_fix - a.relative.position;
-      const Eigen::Vector2d heli = m.motion->StateAt(a.time).position_ned.head<2>();
-      const double error = (a.fix_error - track + heli).norm();
+      const Eigen::Vector2d track_velocity = a.own_velocity - a.relative.velocity;
+      const Eigen::Vector2d p = a.own_fix - a.fix_error - heli.position_ned.head<2>();
+      const Eigen::Vector2d v = a.own_velocity - heli.velocity_ned.head<2>();
+      const double to_go = std::max(0.0, -p.dot(v) / std::max(v.squaredNorm(), 1e-12));
+      const Eigen::Vector2d dp = a.fix_error - track + heli.position_ned.head<2>();
+      const Eigen::Vector2d dv = heli.velocity_ned.head<2>() - track_velocity;
+      const double error = (dp + to_go * dv).norm();
       row.activation_error = std::max(row.activation_error, error);
       row.activation_error_ratio = std::max(row.activation_error_ratio, error / std::max(a.inflation, 1e-9));
     }

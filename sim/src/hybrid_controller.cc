@@ -373,6 +373,7 @@ void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha:
     record.inflation = set->inflation();
     record.own_fix = OwnFix(pre, d);
     record.fix_error = d.values().segment<2>(kGpsError);
+    record.own_velocity = Velocity2(pre);
     record.relative = {OwnFix(pre, d) - heli, rel_v};
     const Eigen::Vector2d p = reach::GuardedSet::ToEncounter(record.relative);
     double lo = 0.0, hi = 0.0;

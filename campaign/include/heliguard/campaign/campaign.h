@@ -186,10 +186,12 @@ struct EncounterRow {
   int unmitigated_near_mid_air_collision = -1;
   int unmitigated_well_clear_lost = -1;
   double unmitigated_min_separation = -1.0;
-  /// The largest error of the relative position the safety logic estimated at an activation
-  /// (GPS fix and track against the true positions), m, and that error over the inflation of the
-  /// set entered: above 1, the noise went beyond what the set was inflated for; 0 without
-  /// activation. A violation is the noise's when it is above 1, the logic's otherwise.
+  /// The largest error of the relative state the safety logic estimated at an activation (GPS
+  /// fix and track against the true positions and velocities), as the error of the miss it
+  /// predicts: position error plus velocity error times the time to the true closest approach,
+  /// m; and that error over the inflation of the set entered: above 1, the noise went beyond
+  /// what the set was inflated for; 0 without activation. A violation is the noise's when it is
+  /// above 1, the logic's otherwise.
   double activation_error = 0.0;
   double activation_error_ratio = 0.0;
   bool NoiseViolation() const { return violation && activation_error_ratio > 1.0; }

@@ -79,6 +79,7 @@ struct ActivationRecord {
   /// (campaign::Fly).
   Eigen::Vector2d own_fix = Eigen::Vector2d::Zero();
   Eigen::Vector2d fix_error = Eigen::Vector2d::Zero();
+  Eigen::Vector2d own_velocity = Eigen::Vector2d::Zero();  ///< its true velocity then, m/s NE
   /// The inflation of that set, m.
   double inflation = 0.0;
 };
