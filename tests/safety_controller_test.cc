@@ -346,8 +346,9 @@ TEST(SafetyControllerTest, TheRiskBudgetsInflationIsTheErrorsQuantile) {
     beyond += (fix - track).norm() > radius ? 1 : 0;
   }
   EXPECT_NEAR(static_cast<double>(beyond), 400.0, 90.0);
-  EXPECT_EQ(p.InflationFor(0.0, track_sigma), std::ceil(radius / SafetyParams::kInflationStep) * 0.5);
-  EXPECT_EQ(p.InflationFor(0.0, 0.0), std::max(p.inflation, std::ceil(p.RiskRadius(0.0) / 0.5) * 0.5));
+  const double step = SafetyParams::kInflationStep;
+  EXPECT_EQ(p.InflationFor(0.0, track_sigma), std::ceil(radius / step) * step);
+  EXPECT_EQ(p.InflationFor(0.0, 0.0), std::max(p.inflation, std::ceil(p.RiskRadius(0.0) / step) * step));
   p.own_position_sigma = 0.1;
   EXPECT_EQ(p.InflationFor(0.0, 0.1), p.inflation);  // the floor
   p.risk_budget = 0.0;

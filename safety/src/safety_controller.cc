@@ -194,7 +194,11 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
   const double speed = (own_velocity - e.track.velocity()).norm();
   e.threat = VerticalThreat(e.track, t, range, speed);
   const auto [rounded, reaction, inflation] = TermsFor(speed, own_velocity, e.track.PositionSigmaAt(t));
-  if (e.set && e.set_speed == rounded && e.set->reaction_time() == reaction.wcert && e.set->inflation() == inflation) {
+  // A set inflated by at most kInflationStep more than needed is kept (risk_budget): the track's
+  // sigma grows between reports and falls at each, and a rebuild per swing buys nothing.
+  const double spare = e.set ? e.set->inflation() - inflation : -1.0;
+  if (e.set && e.set_speed == rounded && e.set->reaction_time() == reaction.wcert && spare >= 0.0 &&
+      spare <= SafetyParams::kInflationStep) {
     e.confirmed_speed = speed;
     return false;
   }

@@ -93,10 +93,12 @@ struct SafetyParams {
   /// filter's own covariance, whose measurement sigma TrackParams::position_sigma is only the
   /// prior), independent and Gaussian: |e| exceeds k sqrt(own^2 + track^2) with probability
   /// exp(-k^2 / 2), so k = sqrt(2 ln(1 / risk_budget)) (3.72 for 1e-3). The radius is rounded up
-  /// to kInflationStep and is at least `inflation`. 0: `inflation` alone, whatever the noise.
+  /// to kInflationStep and is at least `inflation`; a set inflated by up to one step more than
+  /// needed is kept (each distinct inflation is a CGAL build, and the track's sigma swings
+  /// between reports). 0: `inflation` alone, whatever the noise.
   double risk_budget = 0.0;
   double own_position_sigma = 0.0;  ///< m per axis, >= 0: the ownship's fix error (with risk_budget)
-  static constexpr double kInflationStep = 0.5;  ///< m
+  static constexpr double kInflationStep = 2.0;  ///< m
   /// Guarded sets are built for the relative speed rounded up to this step (m/s, > 0) and kept
   /// while the rounded speed does not change: K_h and the early-reaction lift grow with the
   /// speed, so the rounding is conservative, and a steady encounter rebuilds (a CGAL offset)
