@@ -400,8 +400,8 @@ TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
 // quadrotor on its own course (17.2 m/s of closing, 1.3 m of miss). Eq. 6 runs the quadrotor
 // ahead; the paper's exit rule ends the maneuver as soon as the range grows, the waypoint
 // controller slows back to cruise in front of the helicopter, and the next activation starts
-// decelerating and faster than cruise (sets outside the table's grid, three activations, 15.9 m
-// when this was written). The checked exit waits until slowing down is safe: r_min kept (36 m).
+// decelerating and faster than cruise, from sets built outside the table's grid (14.0 m). The
+// checked exit waits until slowing down is safe: r_min kept (38.3 m).
 TEST(CampaignTest, TheCheckedExitKeepsTheFormerLogicViolation) {
   CampaignParams p;
   p.wcert_table = Table();
@@ -413,7 +413,29 @@ TEST(CampaignTest, TheCheckedExitKeepsTheFormerLogicViolation) {
   const EncounterRow paper = Fly(MakeEncounter(p, 38049));
   EXPECT_TRUE(paper.violation) << paper.min_separation << " m";
   EXPECT_FALSE(paper.NoiseViolation());  // the logic's
-  EXPECT_GT(paper.activations, checked.activations);
+  EXPECT_FALSE(paper.SideFlipViolation());
+  EXPECT_GT(paper.outside_envelope, checked.outside_envelope);
+}
+
+// What the 100,000-encounter campaign still loses (6, each with one activation), and how a row
+// tells it: in encounter 51163 (head-on at 72 m/s, 3.4 m of miss, 4.5 m of GPS sigma) the
+// estimated relative state is within the set's inflation (the error of the miss it predicts is
+// 0.66 of it), but on the other side of the helicopter's path: eq. 6 at the estimate dodges the
+// other way than at the truth, and r_min is lost by 0.35 m. The row says so (side_flipped), and
+// an encounter the maneuver keeps does not. This is the diagnosis of a known gap
+// (docs/campaigns.md): a side choice robust to the estimate's error changes this test.
+TEST(CampaignTest, TheRemainingLossIsTheNoiseFlippingTheManeuversSide) {
+  CampaignParams p;
+  p.wcert_table = Table();
+  const EncounterRow lost = Fly(MakeEncounter(p, 51163));
+  EXPECT_TRUE(lost.violation);
+  EXPECT_EQ(lost.activations, 1);
+  EXPECT_LE(lost.activation_error_ratio, 1.0);
+  EXPECT_TRUE(lost.side_flipped);
+  EXPECT_TRUE(lost.SideFlipViolation());
+  EXPECT_FALSE(lost.NoiseViolation());
+  const EncounterRow kept = Fly(MakeEncounter(p, 38049));
+  EXPECT_FALSE(kept.side_flipped);
 }
 
 // The paper's maneuver with the paper's table (at rest) on the same encounters: the violations

@@ -335,6 +335,7 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
   row.min_separation_3d = r.min_separation_3d;
   row.violation_3d = r.min_separation_3d < e.scenario.hybrid.safety.min_separation;
   const std::vector<sim::IntruderTruth> intruders = e.scenario.Intruders();
+  const std::shared_ptr<const reach::AvoidSetModel> avoid = safety::AvoidSetOf(e.scenario.hybrid.safety);
   for (const sim::ActivationRecord& a : details.activations) {
     row.reaction_time = std::max(row.reaction_time, a.reaction_time);
     for (const sim::IntruderTruth& m : intruders) {
@@ -351,6 +352,8 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
       const Eigen::Vector2d dv = heli.velocity_ned.head<2>() - track_velocity;
       const double error = (dp + to_go * dv).norm();
       row.activation_error = std::max(row.activation_error, error);
+      const double turn = std::remainder(a.heading - avoid->OptimalHeading(reach::RelativeState{p, v}), 2.0 * std::numbers::pi);
+      row.side_flipped = row.side_flipped || std::abs(turn) > 0.5 * std::numbers::pi;
       row.activation_error_ratio = std::max(row.activation_error_ratio, error / std::max(a.inflation, 1e-9));
     }
   }
@@ -385,6 +388,7 @@ Summary Summarize(const std::vector<EncounterRow>& rows) {
   for (const EncounterRow& r : rows) {
     s.violations += r.violation ? 1 : 0;
     s.noise_violations += r.NoiseViolation() ? 1 : 0;
+    s.side_flip_violations += r.SideFlipViolation() ? 1 : 0;
     s.violations_3d += r.violation_3d ? 1 : 0;
     separations.push_back(r.min_separation);
     s.min_separation_3d_min = separations.size() == 1 ? r.min_separation_3d

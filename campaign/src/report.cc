@@ -19,9 +19,11 @@ std::string SummaryText(const Summary& s) {
                     s.violations, s.violation_rate, s.rate_lower, s.rate_upper));
   if (s.violations > 0) {
     add(std::snprintf(line, sizeof line,
-                      "    %ld with the estimated relative position off by more than the inflation at an activation "
-                      "(noise), %ld within it (logic)\n",
-                      s.noise_violations, s.violations - s.noise_violations));
+                      "    %ld with the estimated relative state off by more than the inflation at an activation "
+                      "(noise), %ld within it but on the other side of the helicopter's path (noise: the maneuver "
+                      "dodged the wrong way), %ld neither (logic)\n",
+                      s.noise_violations, s.side_flip_violations,
+                      s.violations - s.noise_violations - s.side_flip_violations));
   }
   add(std::snprintf(line, sizeof line,
                     "  within r_min in 3-D %ld: 95 %% Clopper-Pearson [%.3g, %.3g]; smallest 3-D separation %.1f m\n",
@@ -75,7 +77,8 @@ Summary WriteReport(const std::filesystem::path& dir, const ReportHeader& header
       {"violations", s.violations},
       {"violation_rate", s.violation_rate},
       {"noise_violations", s.noise_violations},
-      {"logic_violations", s.violations - s.noise_violations},
+      {"side_flip_violations", s.side_flip_violations},
+      {"logic_violations", s.violations - s.noise_violations - s.side_flip_violations},
       {"violation_rate_ci95", {s.rate_lower, s.rate_upper}},
       {"violations_3d", s.violations_3d},
       {"violation_3d_rate_ci95", {s.rate_3d_lower, s.rate_3d_upper}},

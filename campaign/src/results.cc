@@ -57,6 +57,7 @@ const std::vector<RowField> kFields = {
     HELIGUARD_FIELD("unmitigated_min_separation_m", Kind::kReal, unmitigated_min_separation),
     HELIGUARD_FIELD("activation_error_m", Kind::kReal, activation_error),
     HELIGUARD_FIELD("activation_error_ratio", Kind::kReal, activation_error_ratio),
+    HELIGUARD_FIELD("side_flipped", Kind::kFlag, side_flipped),
 };
 #undef HELIGUARD_FIELD
 

@@ -140,7 +140,7 @@ struct HybridController::System {
   // the predicted return in "safety" once ClearRule holds, else -1.
   void CheckExit(double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) const;
 
-  static constexpr ha::ModeId kSafetyMode = 1;
+  static constexpr ha::ModeId kSafetyMode = 1;     // "position" is 0
   static constexpr ha::ModeId kFirstUserMode = 2;  // "position" and "safety" come first
   HybridParams params;
   Eigen::Vector3d waypoint;
@@ -303,7 +303,7 @@ void HybridController::System::AddBuiltIns() {
 double HybridController::System::ClearRule(double t, const ha::Vector& x, const ha::DiscreteState& d) {
   const HybridRun& run = Run(d);
   const std::optional<std::size_t> i = run.avoided ? run.safety.FindTrack(*run.avoided) : std::nullopt;
-  if (!i) return 1.0;  // no track (or it is gone): nothing left to avoid (logged as such below)
+  if (!i) return 1.0;  // no track (or it is gone): nothing left to avoid (the clear reset logs it)
   const safety::IntruderTrack& track = run.safety.track(*i);
   const Eigen::Vector2d rel = OwnFix(x, d) - track.PositionAt(t);
   const Eigen::Vector2d rel_v = Velocity2(x) - track.velocity();
@@ -318,13 +318,12 @@ double HybridController::System::ClearRule(double t, const ha::Vector& x, const 
   // Against an intruder the maneuvering set guards, also once its set, as it will be rebuilt
   // at the ownship's speed now, is maneuvering_clear clear (SafetyParams), and every other
   // intruder's set clear: from there on the conflict guard holds again.
-  double rule = paper;
   if (run.safety.maneuvering_guarded(*i)) {
     const double own = run.safety.ManeuveringMarginNow(*i, t, OwnFix(x, d), Velocity2(x));
     const double others = run.safety.MarginExcept(*run.avoided, t, OwnFix(x, d), Velocity2(x));
-    rule = std::max(paper, std::min(own - run.safety.params().maneuvering_clear, others));
+    return std::max(paper, std::min(own - run.safety.params().maneuvering_clear, others));
   }
-  return rule;
+  return paper;
 }
 
 void HybridController::System::CheckExit(double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) const {

@@ -194,7 +194,15 @@ struct EncounterRow {
   /// above 1, the logic's otherwise.
   double activation_error = 0.0;
   double activation_error_ratio = 0.0;
+  /// At an activation the maneuver's heading (eq. 6 at the estimated state) was more than 90 deg
+  /// from eq. 6's at the true state: the estimate's error put the ownship on the other side of
+  /// the helicopter's path and the maneuver dodged the wrong way, an error the inflation, which
+  /// covers the set's boundary, does not cover.
+  bool side_flipped = false;
+  /// The violation's cause: noise beyond the inflation, noise within it that flipped the
+  /// maneuver's side, or neither (the logic's).
   bool NoiseViolation() const { return violation && activation_error_ratio > 1.0; }
+  bool SideFlipViolation() const { return violation && !NoiseViolation() && side_flipped; }
 };
 
 /// The campaign's sample period, s: the separation's error is below 1 cm at its closing speeds
@@ -227,6 +235,7 @@ struct Summary {
   /// Of the violations, those where the estimated relative position at an activation was off by
   /// more than the set's inflation (EncounterRow::NoiseViolation); the rest are the logic's.
   long noise_violations = 0;
+  long side_flip_violations = 0;  ///< of the others, those whose maneuver's side the noise flipped (SideFlipViolation)
   double violation_rate = 0.0;
   double rate_lower = 0.0, rate_upper = 1.0;  ///< 95 % Clopper-Pearson
   long violations_3d = 0;  ///< rows with violation_3d (the same as violations when both fly at one altitude)
