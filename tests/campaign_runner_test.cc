@@ -111,7 +111,16 @@ TEST(CampaignTest, TheAssumptionGeometryIsAsDrawn) {
     ASSERT_TRUE(e.scenario.wind_bound.has_value());
     EXPECT_EQ(*e.scenario.wind_bound, d.wind_speed);
     EXPECT_EQ(d.wcert, Table()->Bound(d.max_acceleration, d.closing_speed, d.quad_speed + d.wind_speed).wcert);
-    EXPECT_EQ(e.scenario.hybrid.safety.inflation, std::max(5.0, 3.0 * std::sqrt(2.0) * d.position_sigma));
+    // The risk budget's inflation from the drawn GPS sigma and the track's, at least 5 m; without
+    // a budget, the fixed max(5 m, 3 sqrt(2) sigma).
+    EXPECT_EQ(e.scenario.hybrid.safety.risk_budget, 1e-3);
+    EXPECT_EQ(e.scenario.hybrid.safety.own_position_sigma, d.position_sigma);
+    EXPECT_EQ(e.scenario.hybrid.safety.inflation, 5.0);
+    CampaignParams fixed = p;
+    fixed.risk_budget = 0.0;
+    EXPECT_EQ(MakeEncounter(fixed, i).scenario.hybrid.safety.inflation,
+              std::max(5.0, 3.0 * std::sqrt(2.0) * d.position_sigma));
+    EXPECT_EQ(MakeEncounter(fixed, i).scenario.hybrid.safety.risk_budget, 0.0);
     EXPECT_TRUE(e.scenario.hybrid.safety.compensate_drag);
     EXPECT_EQ(e.scenario.hybrid.safety.max_acceleration, d.max_acceleration);
     EXPECT_EQ(e.scenario.link.latency, d.latency);
