@@ -1,5 +1,6 @@
-// The closed-loop quadrotor: attitude step response, waypoint flight, hover in wind, and a
-// step that neither allocates nor varies between runs.
+// The closed-loop quadrotor: attitude step response, waypoint flight, hover in wind, a step
+// that neither allocates nor varies between runs, and the waypoint controller's return from a
+// maneuver against its prediction (control::PredictReturn).
 #include <heliguard/sim/closed_loop.h>
 
 #include <gtest/gtest.h>
