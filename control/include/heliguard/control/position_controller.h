@@ -127,6 +127,14 @@ struct PredictedReturn {
   int settled = 0;
 };
 
+/// How PredictReturn integrates (see there).
+struct ReturnModel {
+  double response_time = 0.25;  ///< s, >= 0 (fitted to the 6-DOF: ClosedLoopTest)
+  double step = 0.01;           ///< s, > 0
+  double sample_period = 0.1;   ///< s, > 0
+  double horizon = 15.0;        ///< s, > 0
+};
+
 /// Predicts the waypoint controller's return from horizontal position `position` (m, NE) and
 /// ground velocity `velocity` (m/s, NE) toward `waypoint` (m, NE), with the wind drag it starts
 /// from (`disturbance`, Reset()'s), at a fixed altitude: DscPositionController's horizontal law
@@ -136,14 +144,8 @@ struct PredictedReturn {
 /// command through a first-order lag of `response_time` s (the attitude loop). Integrated at
 /// `step` s for at most `horizon` s (sample_period a multiple of step; at most kCapacity
 /// samples). What it leaves out, the attitude dynamics beyond the lag and the thrust's
-/// vertical share in a steep turn, is bounded in PositionControllerTest against the 6-DOF
-/// closed loop. Allocation-free.
-struct ReturnModel {
-  double response_time = 0.25;  ///< s, >= 0 (fitted to the 6-DOF: ClosedLoopTest)
-  double step = 0.01;           ///< s, > 0
-  double sample_period = 0.1;   ///< s, > 0
-  double horizon = 15.0;        ///< s, > 0
-};
+/// vertical share in a steep turn, is bounded against the 6-DOF closed loop in
+/// ClosedLoopTest.TheReturnIsWhatPredictReturnSays. Allocation-free.
 /// `force` is the horizontal specific force (m/s^2, NE) the thrust gives at the start
 /// (HorizontalSpecificForce of the state). Throws std::invalid_argument for a model out of range.
 void PredictReturn(const dynamics::QuadrotorParams& quad, const PositionControllerParams& params,

@@ -177,7 +177,7 @@ using ControllerSetup = std::function<void(HybridController&)>;
 /// (the paper's rule, with the first condition added: with 5 m GPS noise a fix can jump the
 /// range above its activation value right after activation), and it is outside every guarded
 /// set (else "position" would be entered inside one); the waypoint controller then restarts
-/// bumplessly. With SafetyParams::checked_exit (the default), "clear" also waits for the exit
+/// bumplessly. With SafetyParams::checked_exit (heliguard's configuration), "clear" also waits for the exit
 /// check, run with every GPS fix while the rest of its guard holds: the return the waypoint
 /// controller would fly from there (control::PredictReturn) keeps return_margin clear of every
 /// guarded set (SafetyController::ReturnMargin); its margin is kept in kReturnMargin, so the
