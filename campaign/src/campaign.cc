@@ -202,7 +202,9 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.hybrid.safety.track.latency_mode = params.latency_mode;
   sc.hybrid.safety.max_latency = params.latency.hi;
   const double fixed_inflation = std::max(params.inflation, params.inflation_sigmas * d.position_sigma);
-  sc.hybrid.safety.inflation = params.kinematic ? 0.0 : params.risk_budget > 0.0 ? params.inflation : fixed_inflation;
+  sc.hybrid.safety.inflation = params.kinematic            ? 0.0
+                                : params.risk_budget > 0.0 ? params.inflation
+                                                           : fixed_inflation;
   sc.hybrid.safety.risk_budget = params.kinematic ? 0.0 : params.risk_budget;
   sc.hybrid.safety.own_position_sigma = d.position_sigma;
   sc.hybrid.safety.speed_quantum = params.speed_quantum;
@@ -352,7 +354,8 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
       const Eigen::Vector2d dv = heli.velocity_ned.head<2>() - track_velocity;
       const double error = (dp + to_go * dv).norm();
       row.activation_error = std::max(row.activation_error, error);
-      const double turn = std::remainder(a.heading - avoid->OptimalHeading(reach::RelativeState{p, v}), 2.0 * std::numbers::pi);
+      const double truth = avoid->OptimalHeading(reach::RelativeState{p, v});
+      const double turn = std::remainder(a.heading - truth, 2.0 * std::numbers::pi);
       row.side_flipped = row.side_flipped || std::abs(turn) > 0.5 * std::numbers::pi;
       row.activation_error_ratio = std::max(row.activation_error_ratio, error / std::max(a.inflation, 1e-9));
     }
