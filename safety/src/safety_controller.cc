@@ -262,13 +262,14 @@ reach::ManeuveringMargin SafetyController::TubeMargin(const Entry& e, double t, 
   return params_.maneuvering->Evaluate(query);
 }
 
-double SafetyController::EntryMargin(const Entry& e, double t, const Eigen::Vector2d& own_position,
-                                     const Eigen::Vector2d& own_velocity, bool* maneuvering) const {
-  const double set_margin = e.set->VerticalMargin(Relative(e, t, own_position, own_velocity));
+double SafetyController::SetMargin(const Entry& e, const reach::GuardedSet& set, double t,
+                                   const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity,
+                                   bool* maneuvering) const {
+  const double set_margin = set.VerticalMargin(Relative(e, t, own_position, own_velocity));
   if (maneuvering) *maneuvering = false;
   if (!params_.UsesManeuveringSet(e.track.emitter_category())) return set_margin;
   const reach::ManeuveringMargin m =
-      TubeMargin(e, t, own_position, own_velocity, e.set->reaction_time(), e.set->inflation());
+      TubeMargin(e, t, own_position, own_velocity, set.reaction_time(), set.inflation());
   if (!m.covered || !(m.margin < set_margin)) return set_margin;
   if (maneuvering) *maneuvering = true;
   return m.margin;
@@ -330,18 +331,6 @@ double SafetyController::ManeuveringMarginNow(std::size_t i, double t, const Eig
   return m.covered ? m.margin : -INFINITY;
 }
 
-double SafetyController::SampleMargin(const Entry& e, const reach::GuardedSet& set, double t,
-                                      const control::ReturnSample& sample) const {
-  const double at = t + sample.time;
-  const Eigen::Vector2d heli = e.track.PositionAt(at), heli_v = e.track.velocity();
-  const double margin = set.VerticalMargin(reach::RelativeState{sample.position - heli, sample.velocity - heli_v});
-  if (!params_.UsesManeuveringSet(e.track.emitter_category())) return margin;
-  const reach::ManeuveringQuery query{sample.position - heli, sample.velocity, heli_v, at - e.track.estimate_time(),
-                                      set.reaction_time(), set.inflation()};
-  const reach::ManeuveringMargin m = params_.maneuvering->Evaluate(query);
-  return m.covered ? std::min(margin, m.margin) : margin;
-}
-
 double SafetyController::ReturnMargin(double t, const control::PredictedReturn& path) {
   double m = kNoThreat;
   if (path.count <= 0) return m;
@@ -363,12 +352,14 @@ double SafetyController::ReturnMargin(double t, const control::PredictedReturn& 
       const double reaction = params_.ReactionTimeFor(rounded, own + params_.wind_bound).wcert;
       const std::shared_ptr<const reach::GuardedSet> set = SetFor(rounded, reaction, params_.InflationFor(own, sigma));
       for (int k = 0; k < end; ++k) {
-        m = std::min(m, SampleMargin(e, *set, t, path.samples[static_cast<std::size_t>(k)]));
+        const control::ReturnSample& s = path.samples[static_cast<std::size_t>(k)];
+        m = std::min(m, SetMargin(e, *set, t + s.time, s.position, s.velocity));
       }
     }
     const control::ReturnSample& settled = path.samples[static_cast<std::size_t>(end)];
     const SetTerms terms = TermsFor((settled.velocity - heli_v).norm(), settled.velocity, sigma);
-    m = std::min(m, SampleMargin(e, *SetFor(terms.rounded, terms.reaction.wcert, terms.inflation), t, settled));
+    const std::shared_ptr<const reach::GuardedSet> set = SetFor(terms.rounded, terms.reaction.wcert, terms.inflation);
+    m = std::min(m, SetMargin(e, *set, t + settled.time, settled.position, settled.velocity));
   }
   return m;
 }

@@ -382,14 +382,16 @@ class SafetyController {
   // The maneuvering set's margin of e at time t with this reaction time (s) and inflation (m).
   reach::ManeuveringMargin TubeMargin(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                       const Eigen::Vector2d& own_velocity, double reaction_time, double inflation) const;
-  // The margin (m) of return sample `sample`, started at time t, to `set` (and the maneuvering
-  // set where it guards e) with e's intruder at its track's position then.
-  double SampleMargin(const Entry& e, const reach::GuardedSet& set, double t,
-                      const control::ReturnSample& sample) const;
-  // The smaller margin (m) of e's guarded set and, where it guards e, the maneuvering set's
-  // (then `maneuvering`, if given, says whether the latter was the smaller).
+  // The smaller margin (m) at time t of `set`, built for e, and, where it guards e, the
+  // maneuvering set's with that set's reaction time and inflation (then `maneuvering`, if given,
+  // says whether the latter was the smaller).
+  double SetMargin(const Entry& e, const reach::GuardedSet& set, double t, const Eigen::Vector2d& own_position,
+                   const Eigen::Vector2d& own_velocity, bool* maneuvering = nullptr) const;
+  // The same for e's own set.
   double EntryMargin(const Entry& e, double t, const Eigen::Vector2d& own_position, const Eigen::Vector2d& own_velocity,
-                     bool* maneuvering = nullptr) const;
+                     bool* maneuvering = nullptr) const {
+    return SetMargin(e, *e.set, t, own_position, own_velocity, maneuvering);
+  }
 
   SafetyParams params_;
   std::shared_ptr<const reach::AvoidSetModel> avoid_;
