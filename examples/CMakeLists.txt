@@ -14,7 +14,8 @@ heliguard_program(hj_maneuvering_set hj_maneuvering_set.cc LIBS heliguard::reach
 heliguard_program(validate_avoid_set validate_avoid_set.cc LIBS heliguard::reach heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(encounter encounter.cc LIBS heliguard::sim heliguard::traffic nlohmann_json::nlohmann_json heliguard::common CLI11::CLI11)
 target_compile_definitions(encounter PRIVATE
-  HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json")
+  HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
+  HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened")
 heliguard_program(safety_response safety_response.cc LIBS heliguard::sim heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(wcert_table wcert_table.cc LIBS heliguard::wcert heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(adsb_dump adsb_dump.cc LIBS heliguard::traffic CLI11::CLI11)
@@ -33,6 +34,7 @@ target_link_options(campaign PRIVATE -Wl,--as-needed)
 target_compile_definitions(campaign PRIVATE
   HELIGUARD_DEFAULT_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt"
   HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
+  HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened"
   HELIGUARD_NMAC_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/nmac/wcert_ri_drag.json")
 if(MPI_CXX_FOUND)
   target_compile_definitions(campaign PRIVATE HELIGUARD_HAVE_MPI)

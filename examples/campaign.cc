@@ -2,8 +2,9 @@
 // with the full 6-DOF hybrid controller, on threads and (when started by mpirun) MPI ranks.
 //
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
-//            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--paper-exit] [--model-file FILE]
-//            [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2] [--unmitigated] [--r-min R]
+//            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--paper-exit] [--disk-inflation]
+//            [--model-file FILE] [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2]
+//            [--unmitigated] [--r-min R]
 //   campaign --replay I [--out DIR] [--export-daa FILE [--reference LAT,LON,H]] ...   (the same
 //            flags: reruns encounter I with full outputs; with --export-daa also writes it, without
 //            avoidance, as a DAIDALUS .daa file)
@@ -64,6 +65,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   p.kinematic = cli.Switch("kinematic");
   p.compensate_drag = !cli.Switch("paper-maneuver");
   p.checked_exit = !cli.Switch("paper-exit");
+  p.widen_separation = !cli.Switch("disk-inflation");
   p.vertical = cli.Switch("vertical");
   p.fly_unmitigated = cli.Switch("unmitigated");
   p.min_separation = cli.Number("r-min", 0.0, 1000.0, true);
@@ -82,13 +84,15 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
     s.wcert_source = "none: the purely kinematic boundary (WCERT 0, no inflation)";
   } else if (!cli.String("wcert-table").empty() || p.compensate_drag) {
     // The drag-compensating maneuver: the flight-condition table shipped in campaign/data/wcert
-    // for r_min 20 m, or in campaign/data/wcert/nmac for ASTM F3442's NMAC distance (or the one
-    // named).
+    // for r_min 20 m (with its widened ones), or in .../nmac for ASTM F3442's NMAC distance.
     const bool nmac = p.min_separation == heliguard::sim::kNearMidAirCollision.horizontal;
     const std::string table = !cli.String("wcert-table").empty() ? cli.String("wcert-table")
                               : nmac ? HELIGUARD_NMAC_WCERT_TABLE : HELIGUARD_DEFAULT_WCERT_TABLE;
     p.wcert_table = std::make_shared<const hs::WcertTable>(hs::WcertTable::Read(table));
     s.wcert_source = table;
+    if (table == HELIGUARD_DEFAULT_WCERT_TABLE) {
+      p.widened_wcert_tables = hs::ReadWcertTables(hs::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR));
+    }
   } else {
     // The paper's maneuver and its table (RI + drag, at rest, head-on) over the campaign's
     // range of a_max and closing speeds, computed once into DIR. It says nothing of cruise: the
@@ -275,14 +279,13 @@ int main(int argc, char** argv) {
   cli.AddSwitch("kinematic", "the purely kinematic boundary: WCERT 0 and no inflation");
   cli.AddSwitch("paper-maneuver",
                 "fly the paper's maneuver (no drag compensation) with its at-rest table, computed into DIR unless --wcert-table");
-  cli.AddSwitch("vertical", "vertical geometry (the helicopter vertical_miss above at the closest approach, on the "
-                            "rotorcraft model's climbs and descents) and the vertical screening");
-  cli.AddValue("r-min", "20",
-               "r_min, the separation kept and measured, m (the WCERT table must be for it: the shipped ones are for "
-               "20 and 152.4, ASTM F3442's NMAC distance)");
-  cli.AddSwitch("unmitigated", "also fly every encounter without avoidance (no report heard), for the risk ratios "
-                               "of NMAC and loss of well clear");
-  cli.AddSwitch("paper-exit", "end maneuvers by the paper's exit rule, the waypoint controller's return unchecked");
+  cli.AddSwitch("vertical", "vertical geometry (the helicopter vertical_miss above the quadrotor at the closest "
+                            "approach) and the vertical screening");
+  cli.AddValue("r-min", "20", "r_min, the separation kept and measured, m (the WCERT table must be for it: the "
+                              "shipped ones are for 20 and 152.4, ASTM F3442's NMAC distance)");
+  cli.AddSwitch("unmitigated", "also fly every encounter unavoided, for the NMAC and well-clear risk ratios");
+  cli.AddSwitch("paper-exit", "end maneuvers by the paper's exit rule (the return unchecked)");
+  cli.AddSwitch("disk-inflation", "inflate the guarded sets by a disk offset (the paper's), not by widening r_min");
   cli.AddValue("ranges", "",
                "overrides of the drawn ranges, \"name=lo,hi;...\": helicopter_speed (10,70 m/s), relative_course "
                "(-180,180 deg), miss_distance (-100,100 m), cpa_time (15,25 s), quad_speed (5,28.3 m/s), latency "

@@ -60,7 +60,9 @@ std::string Seconds(double t) {
 int Run(const ex::CommandLine& cli) {
   // Heliguard's configuration by default; the paper's with --paper (Fig. 6 exactly as published).
   const bool paper = cli.Switch("paper");
-  const hsim::Scenario base = paper ? hsim::Fig6Scenario() : hsim::HeliguardScenario(HELIGUARD_DEFAULT_WCERT_TABLE);
+  const hsim::Scenario base =
+      paper ? hsim::Fig6Scenario()
+            : hsim::HeliguardScenario(HELIGUARD_DEFAULT_WCERT_TABLE, hs::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR));
   hsim::Scenario sc = cli.String("scenario").empty() ? base : hsim::LoadScenario(cli.String("scenario"), base);
   const bool demo = cli.String("scenario").empty() && cli.String("traffic").empty() && !paper;
   if (!cli.String("traffic").empty()) {
@@ -95,10 +97,14 @@ int Run(const ex::CommandLine& cli) {
   if (!cli.String("wcert-table").empty() && !cli.String("wcert").empty()) {
     throw ex::UsageError("--wcert and --wcert-table exclude each other");
   }
-  if (!cli.String("wcert-table").empty()) sc.wcert_table = cli.String("wcert-table");
+  if (!cli.String("wcert-table").empty()) {
+    sc.wcert_table = cli.String("wcert-table");
+    sc.widened_wcert_tables.clear();  // those were for the scenario's table
+  }
   if (!cli.String("wcert").empty()) {
     sc.hybrid.safety.reaction_time = cli.Number("wcert", 0.0, 100.0);
     sc.wcert_table.clear();  // a fixed reaction time instead of the scenario's table
+    sc.widened_wcert_tables.clear();
   }
   if (!cli.String("wind-bound").empty()) sc.wind_bound = cli.Number("wind-bound", 0.0, 1e3);
   std::string wcert_source = !cli.String("wcert").empty() ? "--wcert" : "scenario";

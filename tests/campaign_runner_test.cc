@@ -36,6 +36,13 @@ std::shared_ptr<const safety::WcertTable> NmacTable() {
   return table;
 }
 
+// The tables for the widened sets shipped beside it, in campaign/data/wcert/widened (the
+// campaign program's default with it).
+const std::vector<std::shared_ptr<const safety::WcertTable>>& WidenedTables() {
+  static const auto tables = safety::ReadWcertTables(safety::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR));
+  return tables;
+}
+
 // The paper's table (RI + drag, at rest, head-on, boundary apex), coarse (a 5..15 by 2.5, v
 // 5..115 by 10): enough for the lookups, cheap to compute in a test.
 std::shared_ptr<const safety::WcertTable> PaperTable() {
@@ -68,6 +75,7 @@ CampaignParams Params(ModelKind model = ModelKind::kAssumption) {
   p.model = model;
   p.seed = 42;
   p.wcert_table = Table();
+  p.widened_wcert_tables = WidenedTables();
   if (model == ModelKind::kRotorcraft) {
     p.rotorcraft = std::make_shared<const EncounterModel>(EncounterModel::Load(HELIGUARD_MODEL_FILE));
   }
@@ -275,7 +283,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   CampaignParams base = Params();
   base.kinematic = true;
   const std::string id = CampaignIdentity(base, "", "");
-  std::vector<CampaignParams> changed(18, base);
+  std::vector<CampaignParams> changed(19, base);
   changed[0].seed = 2;
   changed[1].quad_speed.hi = 20.0;
   changed[2].altitude = 120.0;
@@ -295,6 +303,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   changed[15].min_separation = 152.4;
   changed[16].checked_exit = false;
   changed[17].risk_budget = 1e-4;
+  changed[18].widen_separation = false;
   EXPECT_NE(CampaignIdentity(changed[13], "", ""), CampaignIdentity(changed[12], "", ""));
   for (std::size_t i = 0; i < changed.size(); ++i) EXPECT_NE(CampaignIdentity(changed[i], "", ""), id) << i;
   EXPECT_NE(id.find(RowHeader()), std::string::npos);  // a new column is a new campaign
@@ -353,6 +362,7 @@ TEST(CampaignTest, FlyAgreesWithTheFullRun) {
 TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
   CampaignParams p;
   p.wcert_table = Table();
+  p.widened_wcert_tables = WidenedTables();
   p.Validate();
   std::atomic<long> next{0}, violations{0}, activations{0}, late{0}, tight{0};
   std::mutex mutex;
@@ -410,11 +420,16 @@ TEST(CampaignTest, TheInAssumptionCampaignHasNoViolations) {
 // ahead; the paper's exit rule ends the maneuver as soon as the range grows, the waypoint
 // controller slows back to cruise in front of the helicopter, and the next activation starts
 // decelerating and faster than cruise, from sets built outside the table's grid (14.0 m). The
-// checked exit waits until slowing down is safe: r_min kept (38.3 m).
+// checked exit waits until slowing down is safe: r_min kept (38.3 m). (The widened sets, the
+// default now, keep it with either exit: they start the maneuver earlier.)
 TEST(CampaignTest, TheCheckedExitKeepsTheFormerLogicViolation) {
   CampaignParams p;
   p.wcert_table = Table();
+  p.widened_wcert_tables = WidenedTables();
   p.Validate();
+  EXPECT_FALSE(Fly(MakeEncounter(p, 38049)).violation);  // the default
+  // The checked exit alone, with the disk offset the loss was found with.
+  p.widen_separation = false;
   const EncounterRow checked = Fly(MakeEncounter(p, 38049));
   EXPECT_FALSE(checked.violation) << checked.min_separation << " m";
   EXPECT_LE(checked.activation_error_ratio, 1.0);  // the noise is inside the inflation
@@ -433,9 +448,10 @@ TEST(CampaignTest, TheCheckedExitKeepsTheFormerLogicViolation) {
 // other way than at the truth, and r_min is lost by 0.35 m. The row says so (side_flipped), and
 // an encounter the maneuver keeps does not. This is the diagnosis of a known gap
 // (docs/campaigns.md): a side choice robust to the estimate's error changes this test.
-TEST(CampaignTest, TheRemainingLossIsTheNoiseFlippingTheManeuversSide) {
+TEST(CampaignTest, TheDiskOffsetLosesToTheNoiseFlippingTheManeuversSide) {
   CampaignParams p;
   p.wcert_table = Table();
+  p.widen_separation = false;
   const EncounterRow lost = Fly(MakeEncounter(p, 51163));
   EXPECT_TRUE(lost.violation);
   EXPECT_EQ(lost.activations, 1);
@@ -447,6 +463,56 @@ TEST(CampaignTest, TheRemainingLossIsTheNoiseFlippingTheManeuversSide) {
   EXPECT_FALSE(kept.side_flipped);
 }
 
+// The six side flips of the 100,000-encounter campaign with the disk offset (51163 above, and
+// five like it: near head-on or steep crossings with 3-11 m of miss, high GPS sigma, low a_max),
+// flown with the widened sets, the default: each keeps r_min. The disk offset loses each.
+TEST(CampaignTest, TheWidenedSetsKeepTheFormerSideFlips) {
+  CampaignParams widened;
+  widened.wcert_table = Table();
+  widened.widened_wcert_tables = WidenedTables();
+  CampaignParams offset = widened;
+  offset.widen_separation = false;
+  for (const long i : {51163L, 67087L, 72243L, 97215L, 98440L, 98679L}) {
+    const EncounterRow kept = Fly(MakeEncounter(widened, i));
+    EXPECT_FALSE(kept.violation) << "encounter " << i << ": " << kept.min_separation << " m";
+    EXPECT_LE(kept.activation_error_ratio, 1.0) << "encounter " << i;
+    EXPECT_TRUE(Fly(MakeEncounter(offset, i)).SideFlipViolation()) << "encounter " << i;
+  }
+}
+
+// On the shipped tables, a widened set's reaction time is never below what any table of its
+// r_min or a smaller one says at that node: the searched values mostly rise with r_min, but two
+// nodes fall (at the top air speed, by 2-3 search steps), and the lookup takes the largest.
+TEST(CampaignTest, AWidenedSetsReactionTimeCoversEveryTableBelowIt) {
+  std::vector<std::shared_ptr<const safety::WcertTable>> tables = WidenedTables();
+  ASSERT_GE(tables.size(), 2u);
+  std::sort(tables.begin(), tables.end(), [](const auto& a, const auto& b) { return a->r_min < b->r_min; });
+  safety::SafetyParams p;
+  p.compensate_drag = true;
+  p.widen_separation = true;
+  p.wcert_table = Table();
+  p.widened_wcert_tables = WidenedTables();
+  const safety::WcertGrid& g = Table()->grid;
+  int falls = 0;
+  for (std::size_t n = 0; n < tables.size(); ++n) {
+    const double inflation = tables[n]->r_min - p.min_separation;
+    for (int i = 0; i < g.a_count(); ++i) {
+      p.max_acceleration = g.a(i);
+      for (int j = 0; j < g.v_count(); ++j) {
+        for (int k = 0; k < g.s_count(); ++k) {
+          const double wcert = p.WidenedReactionTimeFor(g.v(j), g.s(k), inflation).value().wcert;
+          EXPECT_GE(wcert, Table()->At(i, j, k));
+          for (std::size_t m = 0; m <= n; ++m) EXPECT_GE(wcert, tables[m]->At(i, j, k)) << tables[m]->r_min;
+          const double below = n == 0 ? Table()->At(i, j, k) : tables[n - 1]->At(i, j, k);
+          falls += tables[n]->At(i, j, k) < below - 1e-9 ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(falls, 0);  // what makes the largest-below rule more than a formality
+  EXPECT_LE(falls, 10);
+}
+
 // The paper's maneuver with the paper's table (at rest) on the same encounters: the violations
 // are crossing and overtaking encounters in which the uncompensated cruise drag (9 m/s^2 at
 // 28 m/s) eats a maneuver with a forward component, beyond what an at-rest WCERT covers.
@@ -454,6 +520,7 @@ TEST(CampaignTest, ThePapersManeuverAndTableDoNotCoverCruise) {
   CampaignParams paper = Params();
   paper.compensate_drag = false;
   paper.wcert_table = PaperTable();
+  paper.widened_wcert_tables.clear();  // those are for the drag-compensating maneuver
   paper.Validate();
   const CampaignParams ours = Params();
   const long with_paper = Violations(paper, 100), with_ours = Violations(ours, 100);
@@ -465,7 +532,13 @@ TEST(CampaignTest, ThePapersManeuverAndTableDoNotCoverCruise) {
 // recomputed. Never below it; a different build may differ in the last bits of a distance on
 // r_min and so move a node by one search step (dt), which a shipped value may stand above.
 TEST(CampaignTest, TheShippedTablesAreWhatTheCodeComputes) {
-  for (const auto& table : {Table(), NmacTable()}) {
+  std::vector<std::shared_ptr<const safety::WcertTable>> tables = {Table(), NmacTable()};
+  // The smallest and the largest widened table (the others lie between them, node by node).
+  const auto [smallest, largest] = std::minmax_element(
+      WidenedTables().begin(), WidenedTables().end(), [](const auto& a, const auto& b) { return a->r_min < b->r_min; });
+  tables.push_back(*smallest);
+  tables.push_back(*largest);
+  for (const auto& table : tables) {
     const safety::WcertTable& shipped = *table;
     SCOPED_TRACE("r_min " + std::to_string(shipped.r_min));
     ASSERT_TRUE(shipped.compensate_drag);
@@ -676,6 +749,25 @@ TEST(CampaignTest, ParametersAreChecked) {
   p.rotorcraft.reset();
   EXPECT_THROW(p.Validate(), std::invalid_argument);
   EXPECT_THROW(ParseModel("glider"), std::invalid_argument);
+  // Widened tables that do not fit name themselves.
+  auto refused = [](const CampaignParams& q, const std::string& what) {
+    try {
+      q.Validate();
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  p = Params();
+  p.widened_wcert_tables.push_back(Table());
+  refused(p, "widened_wcert_tables[" + std::to_string(WidenedTables().size()) + "] is for r_min 20 m, not above");
+  p = Params();
+  p.compensate_drag = false;
+  p.wcert_table = PaperTable();
+  refused(p, "widened_wcert_tables[0] was computed for the drag-compensating maneuver");
+  p = Params();
+  p.widened_wcert_tables[1] = nullptr;
+  refused(p, "widened_wcert_tables[1] is empty");
 }
 
 }  // namespace

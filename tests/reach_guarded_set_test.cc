@@ -1,10 +1,13 @@
 // The guarded set: polygon area against the closed form, the early-reaction lift, the CGAL disk
-// offset against the closed-form distance, rotated queries, no allocation.
+// offset against the closed-form distance, the widened separation against the disk offset and
+// the estimate's error, rotated queries, no allocation.
 #include <heliguard/reach/guarded_set.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -151,6 +154,134 @@ TEST(GuardedSetTest, ThePolygonContainsTheExactSetAndStandsOffItByLittle) {
       }
     }
   }
+}
+
+// How far a point is outside a polygon, m: 0 inside, else the distance to its nearest edge.
+double DistanceOutside(const GuardedSet& set, const Eigen::Vector2d& p) {
+  if (set.ContainsPoint(p)) return 0.0;
+  double d = INFINITY;
+  for (const std::vector<Eigen::Vector2d>& ring : set.polygon().rings()) {
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const Eigen::Vector2d a = ring[i], e = ring[(i + 1) % ring.size()] - a;
+      const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (a + t * e - p).norm());
+    }
+  }
+  return d;
+}
+
+// Widening r by rho contains the disk offset (a maneuver that fails r from q fails r + rho from
+// every point within rho of q): every vertex of the disk-offset polygon is in the widened one,
+// or within 2 cm of it (the offset polygon stands off the exact offset by up to the sagitta and
+// CGAL's and the flattening's tolerances; the widened one circumscribes K_h(r + rho)).
+TEST(GuardedSetTest, WideningContainsTheDiskOffset) {
+  GuardedSetOptions widen;
+  widen.widen_separation = true;
+  const double r = 20.0;
+  for (const Case& c : kCases) {
+    for (const double tau : {0.0, 0.65, 2.65}) {
+      for (const double rho : {5.0, 12.0, 24.0}) {
+        const AvoidSet avoid(c.a, r);
+        const GuardedSet offset(avoid, c.v, tau, rho), widened(avoid, c.v, tau, rho, widen);
+        ASSERT_NE(widened.widened_model(), nullptr);
+        EXPECT_EQ(offset.widened_model(), nullptr);
+        EXPECT_DOUBLE_EQ(widened.widened_model()->min_separation(), r + rho);
+        EXPECT_EQ(widened.inflation(), rho);
+        EXPECT_GE(widened.area(), offset.area() * (1.0 - 1e-4)) << c.a << " " << c.v << " " << tau << " " << rho;
+        double worst = -INFINITY;
+        for (const std::vector<Eigen::Vector2d>& ring : offset.polygon().rings()) {
+          for (const Eigen::Vector2d& p : ring) worst = std::max(worst, DistanceOutside(widened, p));
+        }
+        EXPECT_LE(worst, 0.02) << "a " << c.a << " v " << c.v << " tau " << tau << " rho " << rho;
+      }
+    }
+  }
+}
+
+// The smallest range over a maneuver from relative position p at relative velocity (0, -v) with
+// the constant acceleration `acc`, m: sampled every 1 ms over the horizon, the best sample refined
+// by golden section (the range is smooth).
+double MinimumRange(const Eigen::Vector2d& p, double v, const Eigen::Vector2d& acc, double horizon) {
+  const Eigen::Vector2d vel(0.0, -v);
+  auto range = [&](double t) { return (p + vel * t + 0.5 * t * t * acc).norm(); };
+  const double dt = 1e-3;
+  double best_t = 0.0, best = range(0.0);
+  for (double t = dt; t <= horizon; t += dt) {
+    if (range(t) < best) best = range(t), best_t = t;
+  }
+  double lo = std::max(0.0, best_t - dt), hi = best_t + dt;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < 100 && hi - lo > 1e-12; ++i) {
+    const double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    if (range(x1) < range(x2)) hi = x2; else lo = x1;
+  }
+  return std::min(best, range(0.5 * (lo + hi)));
+}
+
+// What widening buys, for the point mass of the closed form: from an estimate on the widened
+// set's boundary, the widened model's heading keeps every truth within rho of the estimate r
+// clear (the relative motion under one heading is the same from every start, shifted). The disk
+// offset promises less: from an estimate on its boundary near the apex, the r heading, which
+// picks a side by the estimate's lateral offset, loses r for truths on the other side of the
+// intruder's path that are outside K_h (some heading would save them, not that one).
+TEST(GuardedSetTest, TheWidenedHeadingSavesEveryTruthWithinTheInflation) {
+  const double r = 20.0;
+  int flipped_losses = 0;
+  for (const Case& c : kCases) {
+    for (const double rho : {5.0, 12.0}) {
+      const AvoidSet avoid(c.a, r);
+      const std::shared_ptr<const AvoidSetModel> widened = avoid.Widened(rho);
+      const AvoidSet& wide = dynamic_cast<const AvoidSet&>(*widened);
+      const double horizon = 2.0 * c.v / c.a + 10.0;
+      for (const BoundarySample& b : wide.SampleBoundary(c.v, 16)) {
+        const Eigen::Vector2d normal(std::cos(b.theta), std::sin(b.theta));
+        const Eigen::Vector2d estimate = b.point + 1e-6 * normal;
+        const double heading = wide.OptimalHeading({estimate, {0.0, -c.v}});
+        const Eigen::Vector2d acc = c.a * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+        for (int k = 0; k < 32; ++k) {
+          const double phi = 2.0 * M_PI * k / 32;
+          const Eigen::Vector2d truth = estimate + rho * Eigen::Vector2d(std::cos(phi), std::sin(phi));
+          EXPECT_GE(MinimumRange(truth, c.v, acc, horizon), r - 1e-6)
+              << "a " << c.a << " v " << c.v << " rho " << rho << " theta " << b.theta << " phi " << phi;
+        }
+      }
+      // The disk offset's boundary above the apex, and the r heading from there.
+      const double th_c = avoid.CriticalAngle(c.v);
+      for (const double th : {th_c - 0.02, th_c, M_PI - th_c, M_PI - th_c + 0.02}) {
+        const Eigen::Vector2d estimate =
+            avoid.BoundaryPoint(th, c.v) + (rho + 1e-6) * Eigen::Vector2d(std::cos(th), std::sin(th));
+        const double heading = avoid.OptimalHeading({estimate, {0.0, -c.v}});
+        const Eigen::Vector2d acc = c.a * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+        for (int k = 0; k < 32; ++k) {
+          const double phi = 2.0 * M_PI * k / 32;
+          const Eigen::Vector2d truth = estimate + rho * Eigen::Vector2d(std::cos(phi), std::sin(phi));
+          if (avoid.SignedDistance({truth, {0.0, -c.v}}) > 0.0 && MinimumRange(truth, c.v, acc, horizon) < r - 0.01) {
+            ++flipped_losses;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(flipped_losses, 0);
+}
+
+TEST(GuardedSetTest, AModelThatCannotWidenIsRefused) {
+  struct Fixed final : AvoidSetModel {
+    AvoidSet inner{5.0, 20.0};
+    double max_acceleration() const override { return inner.max_acceleration(); }
+    double min_separation() const override { return inner.min_separation(); }
+    std::vector<Eigen::Vector2d> CircumscribedBoundary(double v, double lift, int resolution) const override {
+      return inner.CircumscribedBoundary(v, lift, resolution);
+    }
+    double Extent(double v) const override { return inner.Extent(v); }
+    double Wcmmd(double v) const override { return inner.Wcmmd(v); }
+    double OptimalHeading(const RelativeState& s) const override { return inner.OptimalHeading(s); }
+  };
+  GuardedSetOptions widen;
+  widen.widen_separation = true;
+  EXPECT_THROW(GuardedSet(Fixed{}, 50.0, 0.1, 5.0, widen), std::invalid_argument);
+  EXPECT_NO_THROW(GuardedSet(Fixed{}, 50.0, 0.1, 5.0));
+  EXPECT_THROW(AvoidSet(5.0, 20.0).Widened(-1.0), std::invalid_argument);
 }
 
 TEST(GuardedSetTest, RotatedQueryAgreesWithTheClosedForm) {

@@ -161,6 +161,82 @@ TEST(SafetyControllerTest, ATableThatDoesNotFitIsRefused) {
   EXPECT_THROW(p.Validate(), std::invalid_argument);
 }
 
+// The graded table for another r_min, its values raised by `add` s.
+std::shared_ptr<const WcertTable> GradedTableFor(double r_min, double add) {
+  auto t = std::make_shared<WcertTable>(*GradedTable());
+  t->r_min = r_min;
+  for (double& w : t->wcert) w += add;
+  return t;
+}
+
+// widen_separation: a set widened to r + rho takes its reaction time from the widened table of
+// the smallest r_min at or above r + rho, is K_h at that separation (no CGAL offset), and the
+// maneuver's heading is that set's; with no table covering r + rho the set is the disk offset,
+// with the base table's reaction time, and its heading the r set's.
+TEST(SafetyControllerTest, AWidenedSetTakesTheTableThatCoversItsSeparation) {
+  SafetyParams p;
+  p.wcert_table = GradedTable();
+  p.widen_separation = true;
+  p.inflation = 5.0;
+  p.widened_wcert_tables = {GradedTableFor(40.0, 0.4), GradedTableFor(26.0, 0.1), GradedTableFor(30.0, 0.2)};
+  p.Validate();
+  const Eigen::Vector2d heli_v(-50.0, 0.0), own_v(4.0, 0.0);
+  const dynamics::AdsbReport report = Report(0.0, {300.0, 0.0}, heli_v);
+  SafetyController s(p);
+  s.OnReport(report, own_v);
+  const reach::GuardedSet& set = *s.guarded_set(0);
+  ASSERT_NE(set.widened_model(), nullptr);
+  EXPECT_EQ(set.widened_model()->min_separation(), 25.0);
+  EXPECT_EQ(set.reaction_time(), p.widened_wcert_tables[1]->Lookup(14.0, 54.0, 4.0));  // r_min 26, not 30 or 40
+  // A smaller r_min's table (here the base one) decides where it asks for more.
+  SafetyParams dip = p;
+  dip.widened_wcert_tables[1] = GradedTableFor(26.0, -0.1);
+  EXPECT_EQ(dip.WidenedReactionTimeFor(54.0, 4.0, 5.0)->wcert, p.wcert_table->Lookup(14.0, 54.0, 4.0));
+  EXPECT_EQ(set.inflation(), 5.0);
+  // The decision's heading is eq. 6 at 25 m, here on the right branch of a state 8 m to the side.
+  const Eigen::Vector2d own(90.0, 8.0);
+  const safety::SafetyDecision d = s.Decide(0.0, own, own_v);
+  const reach::RelativeState rel{own - Eigen::Vector2d(300.0, 0.0), own_v - heli_v};
+  EXPECT_DOUBLE_EQ(d.heading, reach::AvoidSet(14.0, 25.0).OptimalHeading(rel));
+  EXPECT_NE(d.heading, reach::AvoidSet(14.0, 20.0).OptimalHeading(rel));
+
+  // No widened table reaches 20 + 25 m: the disk offset with the base table's reaction time.
+  SafetyParams far = p;
+  far.inflation = 25.0;
+  SafetyController f(far);
+  f.OnReport(report, own_v);
+  EXPECT_EQ(f.guarded_set(0)->widened_model(), nullptr);
+  EXPECT_EQ(f.guarded_set(0)->reaction_time(), p.wcert_table->Lookup(14.0, 54.0, 4.0));
+  EXPECT_FALSE(far.WidenedReactionTimeFor(54.0, 4.0, 25.0).has_value());
+  // Without any table, the fixed reaction time is the widened set's too.
+  SafetyParams fixed;
+  fixed.widen_separation = true;
+  ASSERT_TRUE(fixed.WidenedReactionTimeFor(54.0, 4.0, 5.0).has_value());
+  EXPECT_EQ(fixed.WidenedReactionTimeFor(54.0, 4.0, 5.0)->wcert, fixed.EffectiveReactionTime());
+  SafetyParams off = p;
+  off.widen_separation = false;
+  EXPECT_FALSE(off.WidenedReactionTimeFor(54.0, 4.0, 5.0).has_value());
+
+  // Tables that do not fit are refused, naming themselves.
+  auto refused = [](SafetyParams q, const std::string& what) {
+    try {
+      q.Validate();
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  SafetyParams bad = p;
+  bad.widened_wcert_tables.push_back(GradedTableFor(20.0, 0.0));
+  refused(bad, "widened_wcert_tables[3] is for r_min 20 m, not above");
+  bad = p;
+  bad.wcert_table.reset();
+  refused(bad, "widened_wcert_tables[0] needs wcert_table");
+  bad = p;
+  bad.widened_wcert_tables[2] = nullptr;
+  refused(bad, "widened_wcert_tables[2] is empty");
+}
+
 // The vertical screening: an intruder far above or below, level, is no threat (no margin, no
 // decision); one near the ownship's heights, or whose vertical rate can bring it there within
 // the horizon, is. A barometric altitude widens the threshold unless the ownship's barometer

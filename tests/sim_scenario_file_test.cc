@@ -139,12 +139,14 @@ void ExpectSame(const std::string& what, const safety::VerticalParams& actual, c
 void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected,
                 double tolerance) {
   [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17,
-                                f18, f19, f20] = actual;
+                                f18, f19, f20, f21, f22] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(max_acceleration);
   HELIGUARD_EXPECT_SAME_FIELD(min_separation);
   HELIGUARD_EXPECT_SAME_FIELD(reaction_time);
   EXPECT_EQ(actual.wcert_table, expected.wcert_table)
       << what << ".wcert_table (the runner sets it, from Scenario::wcert_table)";
+  EXPECT_EQ(actual.widened_wcert_tables, expected.widened_wcert_tables)
+      << what << ".widened_wcert_tables (the runner sets them, from Scenario::widened_wcert_tables)";
   HELIGUARD_EXPECT_SAME_FIELD(wind_bound);
   HELIGUARD_EXPECT_SAME_FIELD(envelope_protection);
   HELIGUARD_EXPECT_SAME_FIELD(envelope_margin);
@@ -159,6 +161,7 @@ void ExpectSame(const std::string& what, const safety::SafetyParams& actual, con
   HELIGUARD_EXPECT_SAME_FIELD(maneuvering_for_unknown);
   HELIGUARD_EXPECT_SAME_FIELD(maneuvering_clear);
   HELIGUARD_EXPECT_SAME_FIELD(checked_exit);
+  HELIGUARD_EXPECT_SAME_FIELD(widen_separation);
   HELIGUARD_EXPECT_SAME_FIELD(return_margin);
   HELIGUARD_EXPECT_SAME_FIELD(risk_budget);
   HELIGUARD_EXPECT_SAME_FIELD(own_position_sigma);
@@ -236,7 +239,7 @@ void ExpectSame(const std::string& what, const TrafficSource& actual, const Traf
 }
 
 void ExpectSame(const std::string& what, const Scenario& actual, const Scenario& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(name);
   HELIGUARD_EXPECT_SAME_FIELD(start_ned);
   HELIGUARD_EXPECT_SAME_FIELD(start_velocity_ned);
@@ -249,6 +252,7 @@ void ExpectSame(const std::string& what, const Scenario& actual, const Scenario&
   HELIGUARD_EXPECT_SAME_FIELD(recorded_intruders);
   HELIGUARD_EXPECT_SAME_FIELD(traffic);
   HELIGUARD_EXPECT_SAME_FIELD(wcert_table);
+  HELIGUARD_EXPECT_SAME_FIELD(widened_wcert_tables);
   HELIGUARD_EXPECT_SAME_FIELD(wind_bound);
 }
 
@@ -408,6 +412,7 @@ TEST(ScenarioFileTest, HeliguardsConfigurationIsTheProgramsBase) {
   EXPECT_TRUE(h.hybrid.safety.envelope_protection);
   EXPECT_TRUE(h.hybrid.safety.vertical.enabled);
   EXPECT_TRUE(h.hybrid.safety.checked_exit);
+  EXPECT_TRUE(h.hybrid.safety.widen_separation);
   EXPECT_EQ(h.wcert_table, "tables/t.json");
   EXPECT_EQ(h.waypoint_ned, Fig6Scenario().waypoint_ned);
   EXPECT_EQ(h.wind_ned, Fig6Scenario().wind_ned);

@@ -130,6 +130,26 @@ void CampaignParams::Validate() const {
                                   " maneuver, the campaign flies the " +
                                   (compensate_drag ? "drag-compensating" : "paper's") + " one");
     }
+    for (std::size_t i = 0; i < widened_wcert_tables.size(); ++i) {
+      const safety::WcertTable* t = widened_wcert_tables[i].get();
+      std::ostringstream msg;
+      msg << "CampaignParams: widened_wcert_tables[" << i << "]";
+      if (t == nullptr) {
+        msg << " is empty";
+      } else if (!(t->r_min > min_separation)) {
+        msg << " is for r_min " << t->r_min << " m, not above the campaign's " << min_separation << " m";
+      } else if (t->compensate_drag != compensate_drag) {
+        msg << " was computed for the " << (t->compensate_drag ? "drag-compensating" : "paper's")
+            << " maneuver, the campaign flies the " << (compensate_drag ? "drag-compensating" : "paper's") << " one";
+      } else if (t->grid.a_min > max_acceleration.lo + 1e-9 ||
+                 t->grid.a(t->grid.a_count() - 1) < max_acceleration.hi - 1e-9) {
+        msg << " covers a_max [" << t->grid.a_min << ", " << t->grid.a(t->grid.a_count() - 1)
+            << "] m/s^2, the campaign draws [" << max_acceleration.lo << ", " << max_acceleration.hi << "]";
+      } else {
+        continue;
+      }
+      throw std::invalid_argument(msg.str());
+    }
   }
 }
 
@@ -210,6 +230,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.hybrid.safety.speed_quantum = params.speed_quantum;
   sc.hybrid.safety.compensate_drag = params.compensate_drag;
   sc.hybrid.safety.checked_exit = params.checked_exit;
+  sc.hybrid.safety.widen_separation = params.widen_separation;
   sc.hybrid.safety.vertical.enabled = params.vertical;
   sc.hybrid.safety.maneuvering = params.maneuvering;
   sc.hybrid.gps_sigma = d.position_sigma;
@@ -304,6 +325,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
     // Each guarded set takes its reaction time from the table as it is built; the draw records
     // the table's at the undisturbed closing speed and the leg's air-speed bound.
     sc.hybrid.safety.wcert_table = params.wcert_table;
+    sc.hybrid.safety.widened_wcert_tables = params.widened_wcert_tables;
     sc.wind_bound = d.wind_speed;
   }
   d.wcert = sc.hybrid.safety.ReactionTimeFor(d.closing_speed, d.quad_speed + d.wind_speed).wcert;

@@ -7,6 +7,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -192,7 +193,7 @@ std::string ContentHash(const std::filesystem::path& file) {
 
 std::string CampaignIdentity(const CampaignParams& p, const std::string& model_file, const std::string& wcert_file) {
   // A field added to CampaignParams changes its size: then add it here, and update the size.
-  static_assert(sizeof(CampaignParams) == 376, "CampaignParams changed: describe the new field in CampaignIdentity");
+  static_assert(sizeof(CampaignParams) == 400, "CampaignParams changed: describe the new field in CampaignIdentity");
   std::ostringstream id;
   id.precision(17);
   id << "heliguard campaign v5; model " << ModelName(p.model);
@@ -219,6 +220,17 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
     id << "; checked exit, return margin " << safety::SafetyParams{}.return_margin << " m";
   } else {
     id << "; the paper's exit rule";
+  }
+  id << (p.widen_separation ? "; inflation by widening r" : "; inflation by a disk offset");
+  for (const std::shared_ptr<const safety::WcertTable>& t : p.widened_wcert_tables) {
+    // The values themselves: a table is known by its content, wherever it was read from.
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (const double w : t->wcert) {
+      unsigned char bytes[sizeof w];
+      std::memcpy(bytes, &w, sizeof w);
+      for (const unsigned char b : bytes) h = (h ^ b) * 0x100000001b3ull;
+    }
+    id << "; widened table r_min " << t->r_min << " content " << std::hex << h << std::dec;
   }
   if (p.maneuvering) {
     const reach::ManeuveringSetParams& m = p.maneuvering->params();

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -57,6 +58,11 @@ AvoidSet::AvoidSet(double max_acceleration, double min_separation)
     : a_(max_acceleration), r_(min_separation) {
   Require(std::isfinite(a_) && a_ > 0.0, "max_acceleration", a_, "finite and > 0 m/s^2");
   Require(std::isfinite(r_) && r_ > 0.0, "min_separation", r_, "finite and > 0 m");
+}
+
+std::shared_ptr<const AvoidSetModel> AvoidSet::Widened(double inflation) const {
+  Require(std::isfinite(inflation) && inflation >= 0.0, "inflation", inflation, "finite and >= 0 m");
+  return std::make_shared<const AvoidSet>(a_, r_ + inflation);
 }
 
 void AvoidSet::CheckSpeed(double v) const {

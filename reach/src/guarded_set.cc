@@ -136,6 +136,12 @@ GuardedSet::GuardedSet(const AvoidSetModel& avoid, double speed, double reaction
   Require(options.offset_tolerance > 0.0, "offset_tolerance", options.offset_tolerance, "> 0 m");
   Require(options.arc_chord_error > 0.0, "arc_chord_error", options.arc_chord_error, "> 0 m");
 
+  if (options.widen_separation) {
+    widened_ = avoid.Widened(inflation);
+    if (!widened_) throw std::invalid_argument("GuardedSet: widen_separation with an avoid-set model that cannot widen");
+    polygon_ = FlatPolygon({widened_->CircumscribedBoundary(speed, speed * reaction_time, options.points_per_branch)});
+    return;
+  }
   std::vector<Eigen::Vector2d> ring =
       avoid.CircumscribedBoundary(speed, speed * reaction_time, options.points_per_branch);
   if (inflation == 0.0) {

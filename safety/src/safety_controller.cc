@@ -62,6 +62,31 @@ void SafetyParams::Validate() const {
     }
     if (!msg.str().empty()) throw std::invalid_argument(msg.str());
   }
+  for (std::size_t i = 0; i < widened_wcert_tables.size(); ++i) {
+    const WcertTable* t = widened_wcert_tables[i].get();
+    std::ostringstream msg;
+    msg << "SafetyParams.widened_wcert_tables[" << i << "]";
+    if (t == nullptr) {
+      msg << " is empty";
+    } else if (!wcert_table) {
+      msg << " needs wcert_table, the table for r_min itself";
+    } else if (t->compensate_drag != compensate_drag) {
+      msg << " was computed for the " << (t->compensate_drag ? "drag-compensating" : "paper's")
+          << " maneuver; compensate_drag says the other";
+    } else if (!(t->r_min > min_separation)) {
+      msg << " is for r_min " << t->r_min << " m, not above min_separation " << min_separation << " m";
+    } else if (!(max_acceleration >= t->grid.a_min - 1e-9 &&
+                 max_acceleration <= t->grid.a(t->grid.a_count() - 1) + 1e-9)) {
+      msg << " covers a_max " << t->grid.a_min << " to " << t->grid.a(t->grid.a_count() - 1)
+          << " m/s^2, max_acceleration is " << max_acceleration << " m/s^2";
+    } else {
+      continue;
+    }
+    throw std::invalid_argument(msg.str());
+  }
+  if (widen_separation && avoid_set && !avoid_set->Widened(0.0)) {
+    throw std::invalid_argument("SafetyParams.widen_separation: the avoid_set model cannot widen");
+  }
   if (avoid_set &&
       (avoid_set->max_acceleration() != max_acceleration || avoid_set->min_separation() != min_separation)) {
     std::ostringstream msg;
@@ -90,6 +115,28 @@ WcertBound SafetyParams::ReactionTimeFor(double v, double airspeed) const {
   if (!wcert_table) return {EffectiveReactionTime(), false};
   // Tables at rest alone (the paper's) are read at rest whatever the air speed, as the paper uses them.
   WcertBound b = wcert_table->Bound(max_acceleration, v, wcert_table->grid.s_max > 0.0 ? airspeed : 0.0);
+  b.wcert += AddedLatency();
+  return b;
+}
+
+std::optional<WcertBound> SafetyParams::WidenedReactionTimeFor(double v, double airspeed, double inflation) const {
+  if (!widen_separation) return std::nullopt;
+  if (!wcert_table) return WcertBound{EffectiveReactionTime(), false};
+  const WcertTable* best = nullptr;
+  for (const std::shared_ptr<const WcertTable>& t : widened_wcert_tables) {
+    if (t->r_min >= min_separation + inflation && (best == nullptr || t->r_min < best->r_min)) best = t.get();
+  }
+  if (best == nullptr) return std::nullopt;
+  // The largest of that table's and every smaller r_min's, the base table's included: the
+  // searched reaction times rise with r_min, but not at every node (a few fall by a search step
+  // or three where the maneuver saturates), and a larger separation never needs less.
+  auto bound = [&](const WcertTable& t) { return t.Bound(max_acceleration, v, t.grid.s_max > 0.0 ? airspeed : 0.0); };
+  WcertBound b = bound(*wcert_table);
+  for (const std::shared_ptr<const WcertTable>& t : widened_wcert_tables) {
+    if (t->r_min > best->r_min) continue;
+    const WcertBound w = bound(*t);
+    b = {std::max(b.wcert, w.wcert), b.outside || w.outside};
+  }
   b.wcert += AddedLatency();
   return b;
 }
@@ -150,8 +197,15 @@ void SafetyController::Maintain(double t, const Eigen::Vector2d& own_velocity, c
   }
 }
 
-double SafetyController::Extent(double v, double reaction_time, double inflation) const {
+double SafetyController::Extent(double v, double reaction_time, double inflation, bool widened) {
+  if (widened) return Widened(inflation).Extent(v) + v * reaction_time;
   return avoid_->Extent(v) + v * reaction_time + inflation;
+}
+
+const reach::AvoidSetModel& SafetyController::Widened(double inflation) {
+  auto it = widened_.find(inflation);
+  if (it == widened_.end()) it = widened_.emplace(inflation, avoid_->Widened(inflation)).first;
+  return *it->second;
 }
 
 bool SafetyController::VerticalThreat(const IntruderTrack& track, double t, double range, double speed) const {
@@ -183,9 +237,15 @@ bool SafetyController::VerticalThreat(const IntruderTrack& track, double t, doub
 SafetyController::SetTerms SafetyController::TermsFor(double speed, const Eigen::Vector2d& own_velocity,
                                                       double track_sigma) const {
   const double q = params_.speed_quantum;
-  const double rounded = std::ceil(speed / q) * q;
-  const WcertBound reaction = params_.ReactionTimeFor(rounded, own_velocity.norm() + params_.wind_bound);
-  return {rounded, reaction, params_.InflationFor(own_velocity.norm(), track_sigma)};
+  return TermsAt(std::ceil(speed / q) * q, own_velocity.norm() + params_.wind_bound,
+                 params_.InflationFor(own_velocity.norm(), track_sigma));
+}
+
+SafetyController::SetTerms SafetyController::TermsAt(double rounded_speed, double airspeed, double inflation) const {
+  if (const std::optional<WcertBound> w = params_.WidenedReactionTimeFor(rounded_speed, airspeed, inflation)) {
+    return {rounded_speed, *w, inflation, true};
+  }
+  return {rounded_speed, params_.ReactionTimeFor(rounded_speed, airspeed), inflation, false};
 }
 
 bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_velocity, double range,
@@ -193,12 +253,12 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
   if (e.set && frozen_ == e.track.address()) return false;
   const double speed = (own_velocity - e.track.velocity()).norm();
   e.threat = VerticalThreat(e.track, t, range, speed);
-  const auto [rounded, reaction, inflation] = TermsFor(speed, own_velocity, e.track.PositionSigmaAt(t));
+  const auto [rounded, reaction, inflation, widened] = TermsFor(speed, own_velocity, e.track.PositionSigmaAt(t));
   // A set inflated by at most kInflationStep more than needed is kept (risk_budget): the track's
   // sigma grows between reports and falls at each, and a rebuild per swing buys nothing.
   const double spare = e.set ? e.set->inflation() - inflation : -1.0;
   if (e.set && e.set_speed == rounded && e.set->reaction_time() == reaction.wcert && spare >= 0.0 &&
-      spare <= SafetyParams::kInflationStep) {
+      spare <= SafetyParams::kInflationStep && (e.set->widened_model() != nullptr) == widened) {
     e.confirmed_speed = speed;
     return false;
   }
@@ -208,8 +268,9 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
     const double h = put_off.horizon;
     const double shrink = (rounded + 20.0 * h) * h + put_off.fix_jump + 50.0;
     const double old_reaction = e.set ? e.set->reaction_time() : 0.0, old_inflation = e.set ? e.set->inflation() : 0.0;
+    const bool old_widened = e.set && e.set->widened_model() != nullptr;
     double extent = Extent(std::max(rounded, e.set_speed), std::max(reaction.wcert, old_reaction),
-                           std::max(inflation, old_inflation));
+                           std::max(inflation, old_inflation), widened || old_widened);
     if (params_.UsesManeuveringSet(e.track.emitter_category())) {
       // The maneuvering set reaches farther (the intruder may turn toward the ownship, and its
       // report ages): its bound at the end of the horizon, when the set is looked at next.
@@ -220,7 +281,7 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
     }
     if (range > extent + shrink) return false;
   }
-  e.set = SetFor(rounded, reaction.wcert, inflation);
+  e.set = SetFor(rounded, reaction.wcert, inflation, widened);
   e.set_speed = rounded;
   e.confirmed_speed = speed;
   e.outside = reaction.outside;
@@ -229,11 +290,13 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
 }
 
 std::shared_ptr<const reach::GuardedSet> SafetyController::SetFor(double rounded_speed, double reaction_time,
-                                                                  double inflation) {
-  const std::array<double, 3> key{rounded_speed, reaction_time, inflation};
+                                                                  double inflation, bool widened) {
+  const std::array<double, 4> key{rounded_speed, reaction_time, inflation, widened ? 1.0 : 0.0};
   if (auto it = cache_.find(key); it != cache_.end()) return it->second;
   if (cache_.size() >= kCacheSize) cache_.clear();  // tracks keep theirs alive
-  auto set = std::make_shared<const reach::GuardedSet>(*avoid_, rounded_speed, reaction_time, inflation);
+  reach::GuardedSetOptions options;
+  options.widen_separation = widened;
+  auto set = std::make_shared<const reach::GuardedSet>(*avoid_, rounded_speed, reaction_time, inflation, options);
   cache_.emplace(key, set);
   return set;
 }
@@ -314,7 +377,9 @@ SafetyDecision SafetyController::Decide(double t, const Eigen::Vector2d& own_pos
       // Eq. 6's heading, whichever set decides: the tube's gradient is optimal for its 2 s
       // game, which running ahead of the helicopter along its path wins by delaying the
       // encounter, not by resolving it (docs/reachability.md).
-      d.heading = avoid_->OptimalHeading(rel);
+      // With widen_separation, the widened set's heading: the one that covers the estimate's error.
+      const reach::AvoidSetModel* widened = e.set->widened_model();
+      d.heading = (widened ? *widened : *avoid_).OptimalHeading(rel);
     }
   }
   d.inside = d.intruder.has_value() && d.margin <= 0.0;
@@ -348,9 +413,10 @@ double SafetyController::ReturnMargin(double t, const control::PredictedReturn& 
         relative = std::max(relative, (s.velocity - heli_v).norm());
         own = std::max(own, s.velocity.norm());
       }
-      const double rounded = std::ceil(relative / kReturnSpeedStep) * kReturnSpeedStep;
-      const double reaction = params_.ReactionTimeFor(rounded, own + params_.wind_bound).wcert;
-      const std::shared_ptr<const reach::GuardedSet> set = SetFor(rounded, reaction, params_.InflationFor(own, sigma));
+      const SetTerms terms = TermsAt(std::ceil(relative / kReturnSpeedStep) * kReturnSpeedStep,
+                                     own + params_.wind_bound, params_.InflationFor(own, sigma));
+      const std::shared_ptr<const reach::GuardedSet> set =
+          SetFor(terms.rounded, terms.reaction.wcert, terms.inflation, terms.widened);
       for (int k = 0; k < end; ++k) {
         const control::ReturnSample& s = path.samples[static_cast<std::size_t>(k)];
         m = std::min(m, SetMargin(e, *set, t + s.time, s.position, s.velocity));
@@ -358,7 +424,8 @@ double SafetyController::ReturnMargin(double t, const control::PredictedReturn& 
     }
     const control::ReturnSample& settled = path.samples[static_cast<std::size_t>(end)];
     const SetTerms terms = TermsFor((settled.velocity - heli_v).norm(), settled.velocity, sigma);
-    const std::shared_ptr<const reach::GuardedSet> set = SetFor(terms.rounded, terms.reaction.wcert, terms.inflation);
+    const std::shared_ptr<const reach::GuardedSet> set =
+        SetFor(terms.rounded, terms.reaction.wcert, terms.inflation, terms.widened);
     m = std::min(m, SetMargin(e, *set, t + settled.time, settled.position, settled.velocity));
   }
   return m;

@@ -196,6 +196,27 @@ void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::
   if (!out) throw WcertTableError("cannot write " + json.string());
 }
 
+std::vector<std::string> WcertTableFiles(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw WcertTableError(dir.string() + ": not a directory of WCERT tables");
+  std::vector<std::string> files;
+  for (const auto& sub : std::filesystem::directory_iterator(dir)) {
+    if (!sub.is_directory()) continue;
+    for (const auto& f : std::filesystem::directory_iterator(sub.path())) {
+      if (f.is_regular_file() && f.path().extension() == ".json") files.push_back(f.path().string());
+    }
+  }
+  if (files.empty()) throw WcertTableError(dir.string() + ": holds no WCERT table (DIR/*/*.json)");
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::vector<std::shared_ptr<const WcertTable>> ReadWcertTables(const std::vector<std::string>& files) {
+  std::vector<std::shared_ptr<const WcertTable>> tables;
+  for (const std::string& f : files) tables.push_back(std::make_shared<const WcertTable>(WcertTable::Read(f)));
+  return tables;
+}
+
 WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
   const std::string who = json_path.string();
   std::ifstream in(json_path);

@@ -154,12 +154,16 @@ void RunOptions::Validate() const {
 std::shared_ptr<const safety::WcertTable> ApplyWcertTable(Scenario& sc) {
   auto table = std::make_shared<const safety::WcertTable>(safety::WcertTable::Read(sc.wcert_table));
   sc.hybrid.safety.wcert_table = table;
+  sc.hybrid.safety.widened_wcert_tables = safety::ReadWcertTables(sc.widened_wcert_tables);
   try {
     sc.hybrid.safety.Validate();
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(sc.wcert_table + ": " + e.what());
+    std::string files = sc.wcert_table;
+    for (const std::string& file : sc.widened_wcert_tables) files += ", " + file;
+    throw std::invalid_argument(files + ": " + e.what());
   }
   sc.wcert_table.clear();
+  sc.widened_wcert_tables.clear();
   return table;
 }
 
@@ -173,9 +177,19 @@ double FarRange(const Scenario& sc) {
   // The set's top (its WCMMD) plus r across bounds every point's range; Extent() is looser
   // (conservative for put-off rebuilds), and a larger range here only flies longer.
   const std::shared_ptr<const reach::AvoidSetModel> avoid = safety::AvoidSetOf(s);
-  const double reach = avoid->Wcmmd(v) + avoid->min_separation() +
-                       v * (reaction + 2.0 * sc.link.latency + 1.0) + s.InflationFor(v, s.track.position_sigma) +
-                       10.0 * sc.link.position_sigma;
+  const double inflation = s.InflationFor(v, s.track.position_sigma);
+  const double slack = v * (2.0 * sc.link.latency + 1.0) + 10.0 * sc.link.position_sigma;
+  double reach = avoid->Wcmmd(v) + avoid->min_separation() + v * reaction + inflation + slack;
+  // A widened set (SafetyParams::widen_separation) reaches farther: K_h's top at r + rho, and
+  // the widened table's reaction time, at the same two air speeds.
+  const double airspeeds[] = {sc.hybrid.control.position.cruise_speed + s.wind_bound,
+                              s.wcert_table ? s.wcert_table->grid.s_max : 0.0};
+  for (const double airspeed : airspeeds) {
+    if (const std::optional<safety::WcertBound> w = s.WidenedReactionTimeFor(v, airspeed, inflation)) {
+      const std::shared_ptr<const reach::AvoidSetModel> widened = avoid->Widened(inflation);
+      reach = std::max(reach, widened->Wcmmd(v) + widened->min_separation() + v * w->wcert + slack);
+    }
+  }
   return 2.0 * reach + 200.0;
 }
 

@@ -84,6 +84,9 @@ void Scenario::Validate() const {
     throw std::invalid_argument("Scenario.wind_bound = " + std::to_string(*wind_bound) +
                                 " m/s is out of range: must be finite and >= 0");
   }
+  if (!widened_wcert_tables.empty() && wcert_table.empty()) {
+    throw std::invalid_argument("Scenario.widened_wcert_tables: given without wcert_table, the table for r_min itself");
+  }
   hybrid.Validate();
   link.Validate();
   if (hybrid.safety.track.latency_mode == safety::LatencyMode::kAddToReactionTime &&
@@ -163,15 +166,17 @@ std::vector<IntruderTruth> Scenario::Intruders() const {
   return all;
 }
 
-Scenario HeliguardScenario(const std::string& wcert_table) {
+Scenario HeliguardScenario(const std::string& wcert_table, const std::vector<std::string>& widened_wcert_tables) {
   Scenario s = Fig6Scenario();
   s.name = "Fig. 6 mission, heliguard's configuration";
   s.duration = 90.0;
   s.hybrid.safety.compensate_drag = true;
   s.wcert_table = wcert_table;
+  s.widened_wcert_tables = widened_wcert_tables;
   s.hybrid.safety.envelope_protection = true;
   s.hybrid.safety.vertical.enabled = true;
   s.hybrid.safety.checked_exit = true;
+  s.hybrid.safety.widen_separation = true;
   return s;
 }
 
@@ -180,9 +185,12 @@ Scenario WithPapersConfiguration(Scenario s) {
   s.hybrid.safety.reaction_time = 0.1;
   s.wcert_table.clear();
   s.hybrid.safety.wcert_table.reset();
+  s.widened_wcert_tables.clear();
+  s.hybrid.safety.widened_wcert_tables.clear();
   s.hybrid.safety.envelope_protection = false;
   s.hybrid.safety.vertical.enabled = false;
   s.hybrid.safety.checked_exit = false;
+  s.hybrid.safety.widen_separation = false;
   return s;
 }
 

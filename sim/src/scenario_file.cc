@@ -75,6 +75,20 @@ class Reader {
     out = *v;
   }
 
+  void Strings(const std::string& table, const std::string& key, std::vector<std::string>& out) {
+    const toml::node* n = Find(table, key);
+    if (!n) return;
+    const std::string path = table.empty() ? key : table + "." + key;
+    const toml::array* a = n->as_array();
+    if (!a) Fail(path, "must be an array of strings");
+    out.clear();
+    for (const toml::node& e : *a) {
+      const std::optional<std::string> v = e.value<std::string>();
+      if (!v) Fail(path, "must be an array of strings");
+      out.push_back(*v);
+    }
+  }
+
   void Bool(const std::string& table, const std::string& key, bool& out) {
     const toml::node* n = Find(table, key);
     if (!n) return;
@@ -160,6 +174,7 @@ Scenario ParseScenario(std::string_view text, const std::string& source, const S
   r.Number("safety", "innovation_gate", s.hybrid.safety.track.innovation_gate, 0.0, 1e9, true);
   r.Bool("safety", "compensate_drag", s.hybrid.safety.compensate_drag);
   r.Bool("safety", "checked_exit", s.hybrid.safety.checked_exit);
+  r.Bool("safety", "widen_separation", s.hybrid.safety.widen_separation);
   r.Number("safety", "return_margin_m", s.hybrid.safety.return_margin, 0.0, 1e3);
   r.Number("safety", "risk_budget", s.hybrid.safety.risk_budget, 0.0, 1.0);
   if (!(s.hybrid.safety.risk_budget < 1.0)) r.Fail("safety.risk_budget", "= 1 is out of range: must be in [0, 1)");
@@ -178,10 +193,21 @@ Scenario ParseScenario(std::string_view text, const std::string& source, const S
   // A fixed reaction time without a table of the file's own: the base's table is not flown.
   const toml::table* safety_table = root["safety"].as_table();
   if (safety_table && safety_table->contains("wcert_s") && !safety_table->contains("wcert_table")) s.wcert_table.clear();
+  // Another table of the file's own: the base's widened tables are for the base's table.
+  if (safety_table && (safety_table->contains("wcert_s") || safety_table->contains("wcert_table"))) {
+    s.widened_wcert_tables.clear();
+  }
   r.String("safety", "wcert_table", s.wcert_table);
-  if (!s.wcert_table.empty() && std::filesystem::path(s.wcert_table).is_relative()) {
-    // Relative to the scenario file.
-    s.wcert_table = (std::filesystem::path(source).parent_path() / s.wcert_table).string();
+  r.Strings("safety", "widened_wcert_tables", s.widened_wcert_tables);
+  // Relative to the scenario file.
+  const auto relative_to_file = [&](std::string& file) {
+    if (!file.empty() && std::filesystem::path(file).is_relative()) {
+      file = (std::filesystem::path(source).parent_path() / file).string();
+    }
+  };
+  relative_to_file(s.wcert_table);
+  if (safety_table && safety_table->contains("widened_wcert_tables")) {
+    for (std::string& file : s.widened_wcert_tables) relative_to_file(file);
   }
   r.String("traffic", "file", s.traffic.file);
   if (!s.traffic.file.empty() && std::filesystem::path(s.traffic.file).is_relative()) {

@@ -72,6 +72,9 @@ struct CampaignParams {
   /// of the paper's case (at rest alone, WcertGrid::s_max = 0) is looked up at rest whatever the
   /// cruise, as the paper does; a flight-condition table must cover the air speeds.
   std::shared_ptr<const safety::WcertTable> wcert_table;
+  /// safety::SafetyParams::widened_wcert_tables: the reaction times of the sets widened for
+  /// r_min + inflation (widen_separation); a set none covers is the disk offset.
+  std::vector<std::shared_ptr<const safety::WcertTable>> widened_wcert_tables;
   bool kinematic = false;
   /// The guarded sets' position-uncertainty radius, m: the larger of `inflation` and
   /// `inflation_sigmas` times the encounter's drawn position sigma (0 when kinematic). The noise
@@ -102,6 +105,9 @@ struct CampaignParams {
   /// safety::SafetyParams::checked_exit: on by default (a maneuver ends once the waypoint
   /// controller's predicted return keeps clear of every guarded set); off: the paper's exit rule.
   bool checked_exit = true;
+  /// safety::SafetyParams::widen_separation: on by default (each set inflated by widening r,
+  /// and the maneuver's heading for the widened r); off: the disk offset.
+  bool widen_separation = true;
   std::shared_ptr<const EncounterModel> rotorcraft;  ///< required for kRotorcraft
   /// The helicopters (rotorcraft in both models) also guarded by this maneuvering set
   /// (safety::SafetyParams::maneuvering); empty: the closed form alone. Its tables are for one

@@ -98,6 +98,9 @@ class AvoidSet final : public AvoidSetModel {
   /// lateral offset x as it closes at constant relative velocity, so it meets the boundary at
   /// (x, Y(|x|)); the heading is that point's th. Exact for a state on the boundary.
   double OptimalHeading(const RelativeState& s) const override;
+  /// AvoidSet(max_acceleration(), min_separation() + inflation). Throws std::invalid_argument
+  /// for a negative or non-finite inflation.
+  std::shared_ptr<const AvoidSetModel> Widened(double inflation) const override;
   /// The paper's rule: th of the nearest of `grid_points` boundary points (half per branch,
   /// evenly spaced in th), world frame. Off the boundary it picks the point closest in the
   /// plane, not the one the state will reach: the two agree on the boundary up to half a grid

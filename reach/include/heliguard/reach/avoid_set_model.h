@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 namespace heliguard::reach {
@@ -34,6 +35,15 @@ class AvoidSetModel {
   virtual double Wcmmd(double v) const = 0;
   /// The heading (rad from north, world frame) to accelerate along from relative state `s`.
   virtual double OptimalHeading(const RelativeState& s) const = 0;
+  /// The same model at separation min_separation() + `inflation` (m, finite, >= 0), or null when
+  /// the model cannot give one (the guarded set then offsets it by a disk instead). A model that
+  /// returns one promises that its set at r + rho contains its set at r offset by a disk of
+  /// radius rho, which holds for every set of the form "no maneuver keeps the range above r":
+  /// a maneuver that fails r from q fails r + rho from every point within rho of q.
+  virtual std::shared_ptr<const AvoidSetModel> Widened(double inflation) const {
+    static_cast<void>(inflation);
+    return nullptr;
+  }
 };
 
 }  // namespace heliguard::reach

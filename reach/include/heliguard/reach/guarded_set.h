@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <memory>
+
 namespace heliguard::reach {
 
 /// How a GuardedSet is built.
@@ -17,10 +19,18 @@ struct GuardedSetOptions {
   /// How far the flattened offset arcs may stand off the exact arcs, m, > 0 (outward for the
   /// arcs that bulge out of the set, so the polygon never cuts into it).
   double arc_chord_error = 1e-3;
+  /// Inflate by widening the separation instead of offsetting by a disk: G = K_h(r + rho) (+)
+  /// [0, v tau] e_y, from AvoidSetModel::Widened (a model that cannot widen is an error). It
+  /// contains the disk offset (a maneuver that fails r from q fails r + rho from every point
+  /// within rho of q), needs no CGAL, and its boundary is the widened model's: the heading that
+  /// model gives at an estimate within rho of the truth keeps the truth r clear in the closed
+  /// form, which the disk offset promises only for some heading, not for the estimate's.
+  bool widen_separation = false;
 };
 
 /// G = K_h (+) [0, v tau] e_y (+) disk(rho), in the encounter frame at relative speed v, for any
-/// AvoidSetModel K_h (the closed form's is described here).
+/// AvoidSetModel K_h (the closed form's is described here); with
+/// GuardedSetOptions::widen_separation, K_h at r + rho raised by v tau instead.
 ///
 /// Early reaction by tau (s) is the Minkowski sum with the segment v tau along +y. K_h is
 /// vertically convex ({lower(x) < y < upper(x)} over |x| < r), so that sum is exactly K_h with
@@ -38,7 +48,8 @@ struct GuardedSetOptions {
 /// branch) plus offset_tolerance plus arc_chord_error.
 class GuardedSet {
  public:
-  /// Throws std::invalid_argument for v < 0 or non-finite, tau < 0, rho < 0, bad options.
+  /// Throws std::invalid_argument for v < 0 or non-finite, tau < 0, rho < 0, bad options, or
+  /// widen_separation with a model that cannot widen.
   GuardedSet(const AvoidSetModel& avoid, double speed, double reaction_time, double inflation,
              const GuardedSetOptions& options = {});
 
@@ -67,8 +78,12 @@ class GuardedSet {
   double speed() const { return speed_; }
   double reaction_time() const { return reaction_time_; }
   double inflation() const { return inflation_; }
+  /// The widened model whose boundary this set is (widen_separation), or null (disk offset):
+  /// the one to take the maneuver's heading from.
+  const AvoidSetModel* widened_model() const { return widened_.get(); }
 
  private:
+  std::shared_ptr<const AvoidSetModel> widened_;
   FlatPolygon polygon_;
   double speed_, reaction_time_, inflation_;
 };

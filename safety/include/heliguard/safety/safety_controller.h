@@ -76,6 +76,14 @@ struct SafetyParams {
   /// grid is counted, SafetyController::outside_envelope_builds). The table must be for this
   /// maneuver (compensate_drag), r_min, and cover a_max.
   std::shared_ptr<const WcertTable> wcert_table;
+  /// Tables for separations above r_min, for the sets widen_separation widens: a set widened to
+  /// r + rho takes its reaction time from the table of the smallest r_min at or above r + rho,
+  /// or, where more, from wcert_table or a widened table of a smaller r_min (the searched
+  /// reaction times rise with r_min, the maneuver being longer, but not at every node: taking
+  /// the largest is the lookup's "largest surrounding value" along r_min). A set no table
+  /// covers is the disk offset, with wcert_table's reaction time. Used only with wcert_table;
+  /// each must be for this maneuver and cover a_max, like it.
+  std::vector<std::shared_ptr<const WcertTable>> widened_wcert_tables;
   /// What the wind can add to the ownship's ground speed to give its air speed, m/s, >= 0: the
   /// wind the mission is flown in (forecast or measured), as a bound on its speed.
   double wind_bound = 0.0;
@@ -94,7 +102,7 @@ struct SafetyParams {
   /// prior), independent and Gaussian: |e| exceeds k sqrt(own^2 + track^2) with probability
   /// exp(-k^2 / 2), so k = sqrt(2 ln(1 / risk_budget)) (3.72 for 1e-3). The radius is rounded up
   /// to kInflationStep and is at least `inflation`; a set inflated by up to one step more than
-  /// needed is kept (each distinct inflation is a CGAL build, and the track's sigma swings
+  /// needed is kept (each distinct inflation is a new set, and the track's sigma swings
   /// between reports). 0: `inflation` alone, whatever the noise.
   double risk_budget = 0.0;
   double own_position_sigma = 0.0;  ///< m per axis, >= 0: the ownship's fix error (with risk_budget)
@@ -144,6 +152,16 @@ struct SafetyParams {
   /// prediction's error against the 6-DOF closed loop (under 3.5 m after the maneuvers of
   /// ClosedLoopTest.TheReturnIsWhatPredictReturnSays) with room to spare.
   double return_margin = 5.0;
+  /// On: each guarded set is inflated by widening the separation, K_h for r + inflation raised
+  /// by the early reaction (reach::GuardedSetOptions::widen_separation), and the maneuver flies
+  /// eq. 6's heading for r + inflation. That set contains the disk offset, and the heading it
+  /// gives at an estimate within the inflation of the truth keeps the truth r clear (the
+  /// relative motion under one heading is the same from every start, shifted), where the disk
+  /// offset only promises that some heading would: near head-on, the estimate's error can make
+  /// eq. 6 dodge to the wrong side of the intruder's path. Off: the disk offset (the paper's
+  /// inflation), the default. On in heliguard's configuration (sim::HeliguardScenario) and the
+  /// campaigns. Needs an avoid-set model that can widen (reach::AvoidSetModel::Widened).
+  bool widen_separation = false;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;
@@ -174,6 +192,11 @@ struct SafetyParams {
   /// `airspeed` (m/s): the table's (WcertTable::Bound) plus the latency added, or
   /// EffectiveReactionTime() without a table. `outside`: the table's grid did not hold the point.
   WcertBound ReactionTimeFor(double v, double airspeed) const;
+  /// The same for a set widened by `inflation` (m), when widen_separation can widen it: from the
+  /// widened table that covers r + inflation (widened_wcert_tables), or EffectiveReactionTime()
+  /// without a table. Empty when the set is to be the disk offset instead (widen_separation off,
+  /// or no widened table covers it).
+  std::optional<WcertBound> WidenedReactionTimeFor(double v, double airspeed, double inflation) const;
   /// The cruise speed the envelope allows, m/s: the table's top air speed less wind_bound and
   /// envelope_margin, but at least kSlowestCruise (a wind that alone leaves the envelope is not
   /// cured by hovering: those sets are built outside the grid and counted). Infinite without
@@ -262,10 +285,12 @@ class SafetyController {
                 std::vector<std::uint32_t>* outside = nullptr);
   /// A bound on the range (m) from the intruder of any point of a guarded set for relative
   /// speed v (m/s), early-reaction time `reaction_time` (s) and inflation (m): the avoid set's
-  /// (AvoidSetModel::Extent), plus v times the reaction time and the inflation.
-  double Extent(double v, double reaction_time, double inflation) const;
+  /// (AvoidSetModel::Extent), plus v times the reaction time and the inflation; for a `widened`
+  /// set (widen_separation), the widened set's plus v times the reaction time (which bounds the
+  /// disk offset's too: K_h's extent grows by at least rho when r does).
+  double Extent(double v, double reaction_time, double inflation, bool widened = false);
   /// The same at the fixed reaction time (SafetyParams::EffectiveReactionTime) and inflation.
-  double Extent(double v) const { return Extent(v, params_.EffectiveReactionTime(), params_.inflation); }
+  double Extent(double v) { return Extent(v, params_.EffectiveReactionTime(), params_.inflation); }
   /// While a maneuver avoids `address`, its guarded set is kept as it is on reports: the maneuver
   /// sweeps the relative speed (a rebuild per speed_quantum), and no guard reads that set then
   /// ("retarget" and "clear" look at the others').
@@ -360,8 +385,11 @@ class SafetyController {
   // The set for a rounded speed and reaction time, built once per controller: a track whose
   // speed estimate wanders across a quantum boundary and back reuses what it had (at most
   // kCacheSize sets).
-  std::shared_ptr<const reach::GuardedSet> SetFor(double rounded_speed, double reaction_time, double inflation);
+  std::shared_ptr<const reach::GuardedSet> SetFor(double rounded_speed, double reaction_time, double inflation,
+                                                  bool widened);
   static constexpr std::size_t kCacheSize = 64;
+  // The avoid set widened by `inflation` (m), made once per inflation (widen_separation).
+  const reach::AvoidSetModel& Widened(double inflation);
   // Rebuilds e's set if its rounded relative speed for `own_velocity`, or the reaction time
   // for it, changed, unless it is frozen or the intruder at `range` (m; not finite: not known,
   // build) is too far for either set (see PutOff). Returns whether a set was built outside the
@@ -372,13 +400,16 @@ class SafetyController {
                                 const Eigen::Vector2d& own_velocity) const;
   // What a set built now for relative speed `speed` (m/s) at `own_velocity`, with the track's
   // 1-sigma radius `track_sigma` (m), gets: the speed rounded up to speed_quantum, its reaction
-  // time and its inflation (m).
+  // time, its inflation (m) and whether it is widened (widen_separation) or the disk offset.
   struct SetTerms {
     double rounded;
     WcertBound reaction;
     double inflation;
+    bool widened;
   };
   SetTerms TermsFor(double speed, const Eigen::Vector2d& own_velocity, double track_sigma) const;
+  // The same for an already rounded speed (m/s), air-speed bound (m/s) and inflation (m).
+  SetTerms TermsAt(double rounded_speed, double airspeed, double inflation) const;
   // The maneuvering set's margin of e at time t with this reaction time (s) and inflation (m).
   reach::ManeuveringMargin TubeMargin(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                       const Eigen::Vector2d& own_velocity, double reaction_time, double inflation) const;
@@ -396,7 +427,8 @@ class SafetyController {
   SafetyParams params_;
   std::shared_ptr<const reach::AvoidSetModel> avoid_;
   std::vector<Entry> tracks_;
-  std::map<std::array<double, 3>, std::shared_ptr<const reach::GuardedSet>> cache_;
+  std::map<std::array<double, 4>, std::shared_ptr<const reach::GuardedSet>> cache_;
+  std::map<double, std::shared_ptr<const reach::AvoidSetModel>> widened_;
   std::optional<std::uint32_t> frozen_;
   long outside_builds_ = 0;
   std::optional<OwnVertical> own_vertical_;

@@ -5,6 +5,7 @@
 
 
 #include <filesystem>
+#include <memory>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -106,5 +107,12 @@ class WcertTable {
   /// value, or a CSV whose checksum differs (truncated or edited) with WcertTableError.
   static WcertTable Read(const std::filesystem::path& json);
 };
+
+/// The tables of a directory of tables, one per subdirectory (as campaign/data/wcert/widened
+/// ships them): every subdirectory's .json files, sorted by path. Throws WcertTableError when
+/// `dir` is not a directory or holds none.
+std::vector<std::string> WcertTableFiles(const std::filesystem::path& dir);
+/// Reads each of `files` (WcertTable::Read).
+std::vector<std::shared_ptr<const WcertTable>> ReadWcertTables(const std::vector<std::string>& files);
 
 }  // namespace heliguard::safety

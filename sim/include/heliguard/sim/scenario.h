@@ -82,6 +82,10 @@ struct Scenario {
   /// Optional WCERT table (its .json file, from wcert_table): each guarded set then takes its
   /// reaction time from it when it is built (SafetyParams::wcert_table).
   std::string wcert_table;
+  /// Optional WCERT tables for separations above r_min (their .json files), for the sets
+  /// SafetyParams::widen_separation widens (SafetyParams::widened_wcert_tables); only with
+  /// wcert_table.
+  std::vector<std::string> widened_wcert_tables;
   /// The wind speed the safety logic assumes at most (SafetyParams::wind_bound, which the
   /// runner sets from this), m/s; empty: the scenario's own wind speed, as a forecast that is right.
   std::optional<double> wind_bound;
@@ -108,9 +112,11 @@ Scenario Fig6Scenario();
 /// Fig. 6's mission, air and helicopter flown with heliguard's own configuration, the encounter
 /// program's default: the drag-compensating maneuver, every guarded set's reaction time from
 /// the flight-condition table `wcert_table` (its .json file; the shipped one is
-/// campaign/data/wcert/wcert_ri_drag.json), the envelope protection and the vertical screening;
-/// 90 s, for the delivery to end after a maneuver.
-Scenario HeliguardScenario(const std::string& wcert_table);
+/// campaign/data/wcert/wcert_ri_drag.json), the envelope protection, the vertical screening,
+/// the checked exit and the sets widened for the estimate's error, with reaction times from
+/// `widened_wcert_tables` (the shipped one is campaign/data/wcert/widened/wcert_ri_drag.json;
+/// without them every set is the disk offset); 90 s, for the delivery to end after a maneuver.
+Scenario HeliguardScenario(const std::string& wcert_table, const std::vector<std::string>& widened_wcert_tables = {});
 
 /// `scenario` with the paper's configuration instead of its own: the paper's maneuver (no drag
 /// compensation), the fixed WCERT 0.1 s, no table, no envelope protection, horizontal only.

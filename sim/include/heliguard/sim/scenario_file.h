@@ -34,6 +34,9 @@ class ScenarioError : public std::invalid_argument {
 ///              max_latency_s = 2.0   inflation_m = 5.0   stale_after_s = 5.0   compensate_drag = false
 ///              checked_exit = false   return_margin_m = 5.0   (the maneuver ends once the predicted
 ///              return keeps this far clear of every guarded set: safety::SafetyParams)
+///              widen_separation = false   (inflate by widening r_min, not by a disk offset)
+///              widened_wcert_tables = ["r44.json"]   (tables for the widened sets' r_min + rho;
+///              relative to this file; a file that sets wcert_s or wcert_table drops the base's)
 ///              risk_budget = 0   own_position_sigma_m = 5.0   (an inflation from the fix's and the
 ///              track's sigma that the error exceeds with this probability)
 ///              wcert_table = "wcert_ri_drag.json"   (relative to this file; each guarded set
