@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -23,12 +24,22 @@ std::shared_ptr<const heliguard::safety::WcertTable> Table() {
   return table;
 }
 
+// And its tables for the widened sets, in campaign/data/wcert/widened.
+const std::vector<std::shared_ptr<const heliguard::safety::WcertTable>>& WidenedTables() {
+  static const auto tables =
+      heliguard::safety::ReadWcertTables(heliguard::safety::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR));
+  return tables;
+}
+
 // Flies encounters 0, 1, 2, ... of a campaign, one per iteration (the mix of conflicts and
-// clear passes of the campaign itself).
+// clear passes of the campaign itself). Arguments: the model, and the inflation (0: the disk
+// offset, CGAL's, which the campaign used before; 1: the widened separation, its default).
 void BM_Encounter(benchmark::State& state) {
   hc::CampaignParams p;
   p.model = static_cast<hc::ModelKind>(state.range(0));
   p.wcert_table = Table();
+  p.widen_separation = state.range(1) == 1;
+  if (p.widen_separation) p.widened_wcert_tables = WidenedTables();
   if (p.model == hc::ModelKind::kRotorcraft) {
     p.rotorcraft = std::make_shared<const hc::EncounterModel>(hc::EncounterModel::Load(HELIGUARD_MODEL_FILE));
   }
@@ -39,13 +50,13 @@ void BM_Encounter(benchmark::State& state) {
     benchmark::DoNotOptimize(hc::Fly(hc::MakeEncounter(p, i++ % 400), details));
     for (const auto& [mode, seconds] : details.time_in_mode) simulated += seconds;
   }
-  state.SetLabel(hc::ModelName(p.model));
+  state.SetLabel(std::string(hc::ModelName(p.model)) + (p.widen_separation ? ", widened" : ", disk offset"));
   state.SetItemsProcessed(state.iterations());
   // The flight's simulated seconds per encounter (the early stop included), for the ratio to
   // BM_PlantRk4Flight.
   state.counters["simulated_s"] = simulated / static_cast<double>(std::max<long>(1, state.iterations()));
 }
-BENCHMARK(BM_Encounter)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+BENCHMARK(BM_Encounter)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->MinTime(5.0);
 
 // The baseline: the 6-DOF plant alone, RK4 at the campaign's 2 ms step with the motor speeds
 // held, over 35 s of flight (the ratio of an encounter to it is the cost of everything else:

@@ -50,14 +50,18 @@ void BM_ClosedFormContains(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosedFormContains);
 
+// Argument 0: the disk offset (CGAL); 1: the widened separation (GuardedSetOptions::widen_separation).
 void BM_BuildInflatedSet(benchmark::State& state) {
   const hr::AvoidSet avoid(kA, kR);
+  hr::GuardedSetOptions options;
+  options.widen_separation = state.range(0) == 1;
   for (auto _ : state) {
-    const hr::GuardedSet set(avoid, kV, kTau, kRho);
+    const hr::GuardedSet set(avoid, kV, kTau, kRho, options);
     benchmark::DoNotOptimize(set.area());
   }
+  state.SetLabel(options.widen_separation ? "widened separation" : "disk offset");
 }
-BENCHMARK(BM_BuildInflatedSet)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildInflatedSet)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void SolveCheck2(benchmark::State& state, bool quasi_newton) {
   const double a = 5.0, v = 100.0, x0 = 10.0;

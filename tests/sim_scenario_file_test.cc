@@ -450,6 +450,31 @@ TEST(ScenarioFileTest, WcertTablePathIsRelativeToTheScenarioFile) {
   EXPECT_NEAR(s.WorstClosingSpeed(), 28.3 + 70.0, 1e-9);  // cruise + the Fig. 6 helicopter
 }
 
+// The widened sets' tables: relative to the file too; a file that sets its own reaction time
+// or table drops the base's (they were for the base's table); not an array of strings: an error.
+TEST(ScenarioFileTest, WidenedTablesAreTheFilesOrTheBases) {
+  const Scenario s = ParseScenario(
+      "[safety]\nwcert_table = \"t.json\"\nwidened_wcert_tables = [\"w/r28.json\", \"/abs/r44.json\"]\n", "cases/s.toml");
+  EXPECT_EQ(s.widened_wcert_tables, (std::vector<std::string>{"cases/w/r28.json", "/abs/r44.json"}));
+  const Scenario h = HeliguardScenario("tables/t.json", {"tables/r28.json"});
+  EXPECT_EQ(ParseScenario("[mission]\ncruise_speed_mps = 20\n", "t.toml", h).widened_wcert_tables,
+            h.widened_wcert_tables);
+  EXPECT_TRUE(ParseScenario("[safety]\nwcert_s = 0.65\n", "t.toml", h).widened_wcert_tables.empty());
+  EXPECT_TRUE(ParseScenario("[safety]\nwcert_table = \"u.json\"\n", "t.toml", h).widened_wcert_tables.empty());
+  EXPECT_TRUE(WithPapersConfiguration(h).widened_wcert_tables.empty());
+  for (const char* bad : {"[safety]\nwidened_wcert_tables = \"r28.json\"\n", "[safety]\nwidened_wcert_tables = [1]\n"}) {
+    try {
+      ParseScenario(bad, "t.toml");
+      ADD_FAILURE() << bad;
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("safety.widened_wcert_tables"), std::string::npos) << e.what();
+    }
+  }
+  Scenario orphan = Fig6Scenario();
+  orphan.widened_wcert_tables = {"r28.json"};
+  EXPECT_THROW(orphan.Validate(), std::invalid_argument);
+}
+
 TEST(ScenarioFileTest, TrafficTable) {
   const Scenario s = ParseScenario(
       "[traffic]\nfile = \"rec/heli.tlog\"\nformat = \"mavlink\"\nreference_latitude_deg = 48.5\n"
