@@ -478,6 +478,11 @@ TEST(CampaignTest, TheWidenedSetsKeepTheFormerSideFlips) {
     EXPECT_LE(kept.activation_error_ratio, 1.0) << "encounter " << i;
     EXPECT_TRUE(Fly(MakeEncounter(offset, i)).SideFlipViolation()) << "encounter " << i;
   }
+  // A slow overtake (a 44 m/s helicopter, 21 m/s of closing) is below the widened set's braking
+  // speed, so its set is the disk offset: widened, eq. 6 braked it into a 38 s chase the drag
+  // lost (7.8 m); this way it passes at 69 m.
+  const EncounterRow overtake = Fly(MakeEncounter(widened, 7243));
+  EXPECT_FALSE(overtake.violation) << overtake.min_separation << " m";
 }
 
 // On the shipped tables, a widened set's reaction time is never below what any table of its
@@ -499,6 +504,10 @@ TEST(CampaignTest, AWidenedSetsReactionTimeCoversEveryTableBelowIt) {
     for (int i = 0; i < g.a_count(); ++i) {
       p.max_acceleration = g.a(i);
       for (int j = 0; j < g.v_count(); ++j) {
+        // Below the widened set's braking speed the set is the disk offset, with no widened table.
+        const bool braking = g.v(j) * g.v(j) <= 2.0 * g.a(i) * tables[n]->r_min;
+        EXPECT_EQ(p.WidenedReactionTimeFor(g.v(j), 0.0, inflation).has_value(), !braking);
+        if (braking) continue;
         for (int k = 0; k < g.s_count(); ++k) {
           const double wcert = p.WidenedReactionTimeFor(g.v(j), g.s(k), inflation).value().wcert;
           EXPECT_GE(wcert, Table()->At(i, j, k));

@@ -213,6 +213,14 @@ TEST(SafetyControllerTest, AWidenedSetTakesTheTableThatCoversItsSeparation) {
   fixed.widen_separation = true;
   ASSERT_TRUE(fixed.WidenedReactionTimeFor(54.0, 4.0, 5.0).has_value());
   EXPECT_EQ(fixed.WidenedReactionTimeFor(54.0, 4.0, 5.0)->wcert, fixed.EffectiveReactionTime());
+  // At or below the widened set's braking speed, sqrt(2 a_max (r + rho)) = sqrt(700) m/s here,
+  // the set is the disk offset: eq. 6 brakes there, with no side to flip.
+  EXPECT_FALSE(p.WidenedReactionTimeFor(26.0, 4.0, 5.0).has_value());
+  EXPECT_TRUE(p.WidenedReactionTimeFor(27.0, 4.0, 5.0).has_value());
+  const dynamics::AdsbReport slow = Report(0.0, {300.0, 0.0}, {-20.0, 0.0});  // 24 m/s of closing
+  SafetyController b(p);
+  b.OnReport(slow, own_v);
+  EXPECT_EQ(b.guarded_set(0)->widened_model(), nullptr);
   SafetyParams off = p;
   off.widen_separation = false;
   EXPECT_FALSE(off.WidenedReactionTimeFor(54.0, 4.0, 5.0).has_value());

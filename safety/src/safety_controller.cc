@@ -120,7 +120,8 @@ WcertBound SafetyParams::ReactionTimeFor(double v, double airspeed) const {
 }
 
 std::optional<WcertBound> SafetyParams::WidenedReactionTimeFor(double v, double airspeed, double inflation) const {
-  if (!widen_separation) return std::nullopt;
+  // Widened above the braking speed of K_h for r + rho only (see widen_separation).
+  if (!widen_separation || !(v * v > 2.0 * max_acceleration * (min_separation + inflation))) return std::nullopt;
   if (!wcert_table) return WcertBound{EffectiveReactionTime(), false};
   const WcertTable* best = nullptr;
   for (const std::shared_ptr<const WcertTable>& t : widened_wcert_tables) {

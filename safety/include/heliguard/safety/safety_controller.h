@@ -161,6 +161,12 @@ struct SafetyParams {
   /// eq. 6 dodge to the wrong side of the intruder's path. Off: the disk offset (the paper's
   /// inflation), the default. On in heliguard's configuration (sim::HeliguardScenario) and the
   /// campaigns. Needs an avoid-set model that can widen (reach::AvoidSetModel::Widened).
+  /// Only a set whose relative speed v is above the braking speed of the widened set,
+  /// v^2 > 2 a_max (r_min + rho), is widened; slower ones are the disk offset. Below it eq. 6
+  /// brakes the relative velocity, its heading continuous across the intruder's path (no side
+  /// to flip), and the widened set would ask that braking of more encounters and for longer:
+  /// in a slow overtake, matching a helicopter's speed the drag does not let the quadrotor reach
+  /// (AvoidSet's vehicle has no top speed; see docs/safety-claims.md).
   bool widen_separation = false;
 
   /// Throws std::invalid_argument naming the first field out of range.
@@ -195,7 +201,7 @@ struct SafetyParams {
   /// The same for a set widened by `inflation` (m), when widen_separation can widen it: from the
   /// widened table that covers r + inflation (widened_wcert_tables), or EffectiveReactionTime()
   /// without a table. Empty when the set is to be the disk offset instead (widen_separation off,
-  /// or no widened table covers it).
+  /// v at or below the widened set's braking speed, or no widened table covers it).
   std::optional<WcertBound> WidenedReactionTimeFor(double v, double airspeed, double inflation) const;
   /// The cruise speed the envelope allows, m/s: the table's top air speed less wind_bound and
   /// envelope_margin, but at least kSlowestCruise (a wind that alone leaves the envelope is not
