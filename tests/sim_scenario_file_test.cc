@@ -454,7 +454,8 @@ TEST(ScenarioFileTest, WcertTablePathIsRelativeToTheScenarioFile) {
 // or table drops the base's (they were for the base's table); not an array of strings: an error.
 TEST(ScenarioFileTest, WidenedTablesAreTheFilesOrTheBases) {
   const Scenario s = ParseScenario(
-      "[safety]\nwcert_table = \"t.json\"\nwidened_wcert_tables = [\"w/r28.json\", \"/abs/r44.json\"]\n", "cases/s.toml");
+      "[safety]\nwcert_table = \"t.json\"\nwidened_wcert_tables = [\"w/r28.json\", \"/abs/r44.json\"]\n",
+      "cases/s.toml");
   EXPECT_EQ(s.widened_wcert_tables, (std::vector<std::string>{"cases/w/r28.json", "/abs/r44.json"}));
   const Scenario h = HeliguardScenario("tables/t.json", {"tables/r28.json"});
   EXPECT_EQ(ParseScenario("[mission]\ncruise_speed_mps = 20\n", "t.toml", h).widened_wcert_tables,
@@ -462,7 +463,8 @@ TEST(ScenarioFileTest, WidenedTablesAreTheFilesOrTheBases) {
   EXPECT_TRUE(ParseScenario("[safety]\nwcert_s = 0.65\n", "t.toml", h).widened_wcert_tables.empty());
   EXPECT_TRUE(ParseScenario("[safety]\nwcert_table = \"u.json\"\n", "t.toml", h).widened_wcert_tables.empty());
   EXPECT_TRUE(WithPapersConfiguration(h).widened_wcert_tables.empty());
-  for (const char* bad : {"[safety]\nwidened_wcert_tables = \"r28.json\"\n", "[safety]\nwidened_wcert_tables = [1]\n"}) {
+  for (const char* bad :
+       {"[safety]\nwidened_wcert_tables = \"r28.json\"\n", "[safety]\nwidened_wcert_tables = [1]\n"}) {
     try {
       ParseScenario(bad, "t.toml");
       ADD_FAILURE() << bad;

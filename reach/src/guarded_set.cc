@@ -138,7 +138,9 @@ GuardedSet::GuardedSet(const AvoidSetModel& avoid, double speed, double reaction
 
   if (options.widen_separation) {
     widened_ = avoid.Widened(inflation);
-    if (!widened_) throw std::invalid_argument("GuardedSet: widen_separation with an avoid-set model that cannot widen");
+    if (!widened_) {
+      throw std::invalid_argument("GuardedSet: widen_separation with an avoid-set model that cannot widen");
+    }
     polygon_ = FlatPolygon({widened_->CircumscribedBoundary(speed, speed * reaction_time, options.points_per_branch)});
     return;
   }

@@ -198,7 +198,9 @@ void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::
 
 std::vector<std::string> WcertTableFiles(const std::filesystem::path& dir) {
   std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) throw WcertTableError(dir.string() + ": not a directory of WCERT tables");
+  if (!std::filesystem::is_directory(dir, ec)) {
+    throw WcertTableError(dir.string() + ": not a directory of WCERT tables");
+  }
   std::vector<std::string> files;
   for (const auto& sub : std::filesystem::directory_iterator(dir)) {
     if (!sub.is_directory()) continue;
