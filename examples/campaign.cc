@@ -28,7 +28,6 @@
 #include <heliguard/campaign/results.h>
 #include <heliguard/common/parallel.h>
 #include <heliguard/safety/wcert_table.h>
-#include <heliguard/traffic/traffic_log.h>
 #include <heliguard/wcert/compute_table.h>
 
 #include <algorithm>
@@ -156,17 +155,9 @@ int Replay(const ex::CommandLine& cli, const Setup& setup) {
   writer.Finish(r, *controller);
   const hc::EncounterRow row = hc::Fly(e);
   if (!cli.String("export-daa").empty()) {
-    // The encounter without avoidance, as DAIDALUS reads it; written whole or not at all.
-    const heliguard::traffic::LocalNed frame({reference[0], reference[1], reference[2]});
-    const std::vector<std::uint8_t> bytes =
-        heliguard::traffic::EncodeTraffic(hc::EncounterRecords(e, frame), heliguard::traffic::Format::kDaa);
-    const std::string path = cli.String("export-daa"), partial = path + ".partial";
-    {
-      std::ofstream f(partial, std::ios::binary);
-      f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-      if (!f) throw std::runtime_error("cannot write " + partial);
-    }
-    fs::rename(partial, path);
+    // The encounter without avoidance, as DAIDALUS reads it.
+    const std::string path = cli.String("export-daa");
+    hc::WriteEncounterDaa(e, heliguard::traffic::LocalNed({reference[0], reference[1], reference[2]}), path);
     std::printf("  encounter %ld without avoidance written to %s (DAIDALUS .daa, origin %s)\n", index, path.c_str(),
                 cli.String("reference").c_str());
   }

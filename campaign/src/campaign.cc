@@ -131,24 +131,11 @@ void CampaignParams::Validate() const {
                                   (compensate_drag ? "drag-compensating" : "paper's") + " one");
     }
     for (std::size_t i = 0; i < widened_wcert_tables.size(); ++i) {
-      const safety::WcertTable* t = widened_wcert_tables[i].get();
-      std::ostringstream msg;
-      msg << "CampaignParams: widened_wcert_tables[" << i << "]";
-      if (t == nullptr) {
-        msg << " is empty";
-      } else if (!(t->r_min > min_separation)) {
-        msg << " is for r_min " << t->r_min << " m, not above the campaign's " << min_separation << " m";
-      } else if (t->compensate_drag != compensate_drag) {
-        msg << " was computed for the " << (t->compensate_drag ? "drag-compensating" : "paper's")
-            << " maneuver, the campaign flies the " << (compensate_drag ? "drag-compensating" : "paper's") << " one";
-      } else if (t->grid.a_min > max_acceleration.lo + 1e-9 ||
-                 t->grid.a(t->grid.a_count() - 1) < max_acceleration.hi - 1e-9) {
-        msg << " covers a_max [" << t->grid.a_min << ", " << t->grid.a(t->grid.a_count() - 1)
-            << "] m/s^2, the campaign draws [" << max_acceleration.lo << ", " << max_acceleration.hi << "]";
-      } else {
-        continue;
+      const std::string why = safety::WidenedTableMismatch(widened_wcert_tables[i].get(), min_separation,
+                                                           compensate_drag, max_acceleration.lo, max_acceleration.hi);
+      if (!why.empty()) {
+        throw std::invalid_argument("CampaignParams: widened_wcert_tables[" + std::to_string(i) + "]" + why);
       }
-      throw std::invalid_argument(msg.str());
     }
   }
 }

@@ -1,7 +1,10 @@
 // A campaign encounter's undisturbed traffic as records (see daa_export.h).
 #include <heliguard/campaign/daa_export.h>
 
+#include <heliguard/traffic/traffic_log.h>
+
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -49,6 +52,18 @@ std::vector<traffic::TrafficRecord> EncounterRecords(const Encounter& encounter,
     }
   }
   return records;
+}
+
+void WriteEncounterDaa(const Encounter& encounter, const traffic::LocalNed& frame, const std::filesystem::path& path) {
+  const std::vector<std::uint8_t> bytes =
+      traffic::EncodeTraffic(EncounterRecords(encounter, frame), traffic::Format::kDaa);
+  const std::filesystem::path partial = path.string() + ".partial";
+  {
+    std::ofstream f(partial, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!f) throw std::runtime_error("cannot write " + partial.string());
+  }
+  std::filesystem::rename(partial, path);
 }
 
 }  // namespace heliguard::campaign

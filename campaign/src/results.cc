@@ -7,7 +7,6 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -179,15 +178,23 @@ std::map<long, EncounterRow> ReadResults(const std::filesystem::path& file, bool
   return rows;
 }
 
+namespace {
+
+// FNV-1a (64 bits) over `bytes`.
+std::uint64_t Fnv1a(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+  return h;
+}
+
+}  // namespace
+
 std::string ContentHash(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::invalid_argument(file.string() + ": cannot be read");
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (std::istreambuf_iterator<char> c(in), end; c != end; ++c) {
-    h = (h ^ static_cast<unsigned char>(*c)) * 0x100000001b3ull;
-  }
   char text[20];
-  std::snprintf(text, sizeof text, "%016" PRIx64, h);
+  std::snprintf(text, sizeof text, "%016" PRIx64,
+                Fnv1a(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())));
   return text;
 }
 
@@ -224,13 +231,8 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
   id << (p.widen_separation ? "; inflation by widening r" : "; inflation by a disk offset");
   for (const std::shared_ptr<const safety::WcertTable>& t : p.widened_wcert_tables) {
     // The values themselves: a table is known by its content, wherever it was read from.
-    std::uint64_t h = 0xcbf29ce484222325ull;
-    for (const double w : t->wcert) {
-      unsigned char bytes[sizeof w];
-      std::memcpy(bytes, &w, sizeof w);
-      for (const unsigned char b : bytes) h = (h ^ b) * 0x100000001b3ull;
-    }
-    id << "; widened table r_min " << t->r_min << " content " << std::hex << h << std::dec;
+    const std::string values(reinterpret_cast<const char*>(t->wcert.data()), t->wcert.size() * sizeof(double));
+    id << "; widened table r_min " << t->r_min << " content " << std::hex << Fnv1a(values) << std::dec;
   }
   if (p.maneuvering) {
     const reach::ManeuveringSetParams& m = p.maneuvering->params();

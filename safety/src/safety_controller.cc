@@ -63,26 +63,12 @@ void SafetyParams::Validate() const {
     if (!msg.str().empty()) throw std::invalid_argument(msg.str());
   }
   for (std::size_t i = 0; i < widened_wcert_tables.size(); ++i) {
-    const WcertTable* t = widened_wcert_tables[i].get();
-    std::ostringstream msg;
-    msg << "SafetyParams.widened_wcert_tables[" << i << "]";
-    if (t == nullptr) {
-      msg << " is empty";
-    } else if (!wcert_table) {
-      msg << " needs wcert_table, the table for r_min itself";
-    } else if (t->compensate_drag != compensate_drag) {
-      msg << " was computed for the " << (t->compensate_drag ? "drag-compensating" : "paper's")
-          << " maneuver; compensate_drag says the other";
-    } else if (!(t->r_min > min_separation)) {
-      msg << " is for r_min " << t->r_min << " m, not above min_separation " << min_separation << " m";
-    } else if (!(max_acceleration >= t->grid.a_min - 1e-9 &&
-                 max_acceleration <= t->grid.a(t->grid.a_count() - 1) + 1e-9)) {
-      msg << " covers a_max " << t->grid.a_min << " to " << t->grid.a(t->grid.a_count() - 1)
-          << " m/s^2, max_acceleration is " << max_acceleration << " m/s^2";
-    } else {
-      continue;
+    std::string why = WidenedTableMismatch(widened_wcert_tables[i].get(), min_separation, compensate_drag,
+                                           max_acceleration, max_acceleration);
+    if (why.empty() && !wcert_table) why = " needs wcert_table, the table for r_min itself";
+    if (!why.empty()) {
+      throw std::invalid_argument("SafetyParams.widened_wcert_tables[" + std::to_string(i) + "]" + why);
     }
-    throw std::invalid_argument(msg.str());
   }
   if (widen_separation && avoid_set && !avoid_set->Widened(0.0)) {
     throw std::invalid_argument("SafetyParams.widen_separation: the avoid_set model cannot widen");
@@ -109,6 +95,23 @@ void SafetyParams::Validate() const {
     }
     if (!msg.str().empty()) throw std::invalid_argument(msg.str());
   }
+}
+
+std::string WidenedTableMismatch(const WcertTable* table, double r_min, bool compensate_drag, double a_lo,
+                                 double a_hi) {
+  std::ostringstream msg;
+  if (table == nullptr) {
+    msg << " is empty";
+  } else if (!(table->r_min > r_min)) {
+    msg << " is for r_min " << table->r_min << " m, not above r_min " << r_min << " m";
+  } else if (table->compensate_drag != compensate_drag) {
+    msg << " was computed for the " << (table->compensate_drag ? "drag-compensating" : "paper's")
+        << " maneuver, not the " << (compensate_drag ? "drag-compensating" : "paper's") << " one";
+  } else if (table->grid.a_min > a_lo + 1e-9 || table->grid.a(table->grid.a_count() - 1) < a_hi - 1e-9) {
+    msg << " covers a_max [" << table->grid.a_min << ", " << table->grid.a(table->grid.a_count() - 1)
+        << "] m/s^2, not [" << a_lo << ", " << a_hi << "]";
+  }
+  return msg.str();
 }
 
 WcertBound SafetyParams::ReactionTimeFor(double v, double airspeed) const {

@@ -7,6 +7,7 @@
 #include <heliguard/traffic/geodesy.h>
 #include <heliguard/traffic/record.h>
 
+#include <filesystem>
 #include <vector>
 
 namespace heliguard::campaign {
@@ -18,5 +19,10 @@ namespace heliguard::campaign {
 /// vertical rate from the velocities. Throws std::invalid_argument for a period that is not > 0.
 std::vector<traffic::TrafficRecord> EncounterRecords(const Encounter& encounter, const traffic::LocalNed& frame,
                                                      double period = 1.0);
+
+/// Writes EncounterRecords(encounter, frame) to `path` as a DAIDALUS .daa file, whole or not at
+/// all (written beside it as `path`.partial, then renamed). Throws std::runtime_error naming the
+/// file when it cannot be written.
+void WriteEncounterDaa(const Encounter& encounter, const traffic::LocalNed& frame, const std::filesystem::path& path);
 
 }  // namespace heliguard::campaign

@@ -19,6 +19,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace heliguard::safety {
@@ -63,6 +64,12 @@ struct OwnVertical {
   /// the threshold needs no widening.
   std::optional<double> pressure_offset;
 };
+
+/// Why `table` cannot serve as a widened table (SafetyParams::widened_wcert_tables) for r_min
+/// `r_min` (m), the maneuver `compensate_drag` and a_max over [a_lo, a_hi] (m/s^2): " is empty",
+/// " is for r_min ...", " was computed for ...", " covers a_max ..."; empty when it can.
+std::string WidenedTableMismatch(const WcertTable* table, double r_min, bool compensate_drag, double a_lo,
+                                 double a_hi);
 
 /// Safety-controller parameters (SI units). Defaults: the paper's Fig. 6 (a_max 14 m/s^2,
 /// r_min 20 m, WCERT 0.1 s) with the 5 m GPS error as the inflation radius.
