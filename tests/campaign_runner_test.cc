@@ -311,29 +311,45 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
 
 // Fly samples every 10 ms and stops early once nothing can come near: it must tell the same
 // story as the full recorded run to the scenario's end (RunEncounter, every integration step):
-// the same violation verdict and activations, and the separation within what 10 ms of closing
-// can hide at a closest approach.
+// the same violation verdict, activations, near mid-air collision and loss of well clear, and
+// the separation within what 10 ms of closing can hide at a closest approach. With the
+// kinematic boundary (violations happen: the verdicts are compared on both sides) and with the
+// campaign's own sets (inflated, widened, with the tables' reaction times), whose receding test
+// (RunEncounter) ends most clear passes a few seconds after the closest approach.
 TEST(CampaignTest, FlyAgreesWithTheFullRun) {
-  for (ModelKind model : {ModelKind::kAssumption, ModelKind::kRotorcraft}) {
-    CampaignParams p = Params(model);
-    p.kinematic = true;  // violations happen: the verdicts are compared on both sides
-    p.wcert_table.reset();
-    for (long i = 0; i < 12; ++i) {
-      const Encounter e = MakeEncounter(p, i);
-      const EncounterRow row = Fly(e);
-      std::unique_ptr<sim::HybridController> hc;
-      const sim::EncounterResult full = sim::RunEncounter(e.scenario, {.baseline = sim::Baseline::kNone}, nullptr, &hc);
-      SCOPED_TRACE(std::string(ModelName(model)) + " encounter " + std::to_string(i));
-      EXPECT_EQ(row.violation, full.separation_violated);
-      EXPECT_EQ(row.activations, static_cast<int>(full.activations.size()));
-      // A closest approach at d sampled every 10 ms at up to 150 m/s of closing (85 m/s of
-      // rotorcraft, a quadrotor sped up by its maneuver) misses it by at most
-      // sqrt(d^2 + 0.75^2) - d (half a sample spacing of 1.5 m, across).
-      const double d = full.min_separation;
-      EXPECT_NEAR(row.min_separation, d, std::sqrt(d * d + 0.5625) - d + 1e-6);
-      if (row.activations > 0) {
-        EXPECT_NEAR(row.flight_time, full.flight_time, 0.011);
+  for (const bool kinematic : {true, false}) {
+    for (ModelKind model : {ModelKind::kAssumption, ModelKind::kRotorcraft}) {
+      CampaignParams p = Params(model);
+      p.kinematic = kinematic;
+      if (kinematic) p.wcert_table.reset();
+      int clear = 0, ended_soon = 0;  // clear passes, and those ended within 12 s of the closest approach
+      for (long i = 0; i < 12; ++i) {
+        const Encounter e = MakeEncounter(p, i);
+        FlightDetails details;
+        const EncounterRow row = Fly(e, details);
+        double flown = 0.0;
+        for (const auto& [mode, seconds] : details.time_in_mode) flown += seconds;
+        clear += row.activations == 0;
+        ended_soon += row.activations == 0 && flown < e.draw.cpa_time + 12.0;
+        std::unique_ptr<sim::HybridController> hc;
+        const sim::EncounterResult full = sim::RunEncounter(e.scenario, {.baseline = sim::Baseline::kNone}, nullptr, &hc);
+        SCOPED_TRACE(std::string(ModelName(model)) + (kinematic ? " kinematic" : "") + " encounter " + std::to_string(i));
+        EXPECT_EQ(row.violation, full.separation_violated);
+        EXPECT_EQ(row.activations, static_cast<int>(full.activations.size()));
+        EXPECT_EQ(row.near_mid_air_collision, full.near_mid_air_collision);
+        EXPECT_EQ(row.well_clear_lost, full.well_clear_lost);
+        // A closest approach at d sampled every 10 ms at up to 150 m/s of closing (85 m/s of
+        // rotorcraft, a quadrotor sped up by its maneuver) misses it by at most
+        // sqrt(d^2 + 0.75^2) - d (half a sample spacing of 1.5 m, across).
+        const double d = full.min_separation;
+        EXPECT_NEAR(row.min_separation, d, std::sqrt(d * d + 0.5625) - d + 1e-6);
+        if (row.activations > 0) {
+          EXPECT_NEAR(row.flight_time, full.flight_time, 0.011);
+        }
       }
+      // FarRange alone ends a clear pass only once the helicopter is kilometres off.
+      EXPECT_GE(clear, 4);
+      EXPECT_GE(2 * ended_soon, clear) << ended_soon << " of " << clear << " clear passes ended soon";
     }
   }
 }

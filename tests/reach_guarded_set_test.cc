@@ -198,6 +198,42 @@ TEST(GuardedSetTest, WideningContainsTheDiskOffset) {
   }
 }
 
+// Every guarded set lies in {|x| <= R, y >= -R} of its frame, R = r + rho, whichever inflation:
+// K_h lies over |x| < r above the near half of the disk of radius r (a receding point outside
+// the disk only recedes), the early reaction raises only its far side, and either inflation
+// grows it by rho. The campaign's early stop (RunEncounter's receding test) counts on it. The
+// polygons circumscribe the exact sets by millimetres: 1 cm of slack.
+TEST(GuardedSetTest, EverySetLiesBelowTheFarSideOfItsWidenedDisk) {
+  GuardedSetOptions widen;
+  widen.widen_separation = true;
+  const double r = 20.0;
+  std::vector<Case> cases(std::begin(kCases), std::end(kCases));
+  cases.push_back({10, 5});  // braking: v^2 < 2 a r
+  cases.push_back({15, 2});
+  for (const Case& c : cases) {
+    for (const double tau : {0.0, 2.65}) {
+      for (const double rho : {0.0, 5.0, 24.0}) {
+        const AvoidSet avoid(c.a, r);
+        for (const GuardedSetOptions& options : {GuardedSetOptions{}, widen}) {
+          const GuardedSet set(avoid, c.v, tau, rho, options);
+          double x_far = 0.0, y_low = INFINITY;
+          for (const std::vector<Eigen::Vector2d>& ring : set.polygon().rings()) {
+            for (const Eigen::Vector2d& p : ring) {
+              x_far = std::max(x_far, std::abs(p.x()));
+              y_low = std::min(y_low, p.y());
+            }
+          }
+          SCOPED_TRACE(::testing::Message() << "a " << c.a << " v " << c.v << " tau " << tau << " rho " << rho
+                                            << (options.widen_separation ? " widened" : " disk offset"));
+          EXPECT_LE(x_far, r + rho + 0.01);
+          EXPECT_GE(y_low, -(r + rho) - 0.01);
+          EXPECT_LT(y_low, -(r + rho) + 0.5);  // the near half disk is the set's
+        }
+      }
+    }
+  }
+}
+
 // The smallest range over a maneuver from relative position p at relative velocity (0, -v) with
 // the constant acceleration `acc`, m: sampled every 1 ms over the horizon, the best sample refined
 // by golden section (the range is smooth).

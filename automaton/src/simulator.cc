@@ -258,12 +258,12 @@ void Simulator::AdvanceTo(double t_final) {
 }
 
 void Simulator::ProcessInputsAt(double t) {
-  bool any = false;
+  bool periodic = false, scheduled = false;
   for (Input& p : periodic_) {
     while (p.first + static_cast<double>(p.count) * p.period <= t) {
       p.update(t, state_.mode, state_.x, state_.discrete);
       ++p.count;
-      any = true;
+      periodic = true;
     }
   }
   while (!scheduled_.empty() && scheduled_.begin()->first <= t) {
@@ -271,10 +271,12 @@ void Simulator::ProcessInputsAt(double t) {
     node.mapped().update(t, state_.mode, state_.x, state_.discrete);
     inputs_.Append(t, std::move(node.mapped().name), state_.mode, state_.x);
     log_order_.emplace_back(true, inputs_.size() - 1);
-    any = true;
+    scheduled = true;
   }
-  if (!any) return;
-  Record(t, state_.mode, PointKind::kInput, state_.x);
+  if (!periodic && !scheduled) return;
+  // A periodic input's point is kept like a step's (a 500 Hz controller ticks every step); a
+  // scheduled input's, like a jump's, always.
+  Record(t, state_.mode, PointKind::kInput, state_.x, scheduled || options_.record_steps);
   ReevaluateAfterDiscreteChange(t);
 }
 

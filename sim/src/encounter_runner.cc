@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace heliguard::sim {
@@ -68,6 +69,141 @@ bool NothingCanComeNear(const Scenario& sc, const std::vector<IntruderTruth>& tr
   return true;
 }
 
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Distance from q to the ray {s u : s >= 0} (u a unit vector).
+double DistanceToRay(const Eigen::Vector2d& q, const Eigen::Vector2d& u) {
+  return (q - std::max(0.0, q.dot(u)) * u).norm();
+}
+
+// The wedge {s e : s >= 0, e between the unit vectors lo and hi counterclockwise}, narrower
+// than a half turn.
+struct Wedge {
+  Eigen::Vector2d lo, hi;
+  bool Contains(const Eigen::Vector2d& q) const { return Cross(lo, q) >= 0.0 && Cross(q, hi) >= 0.0; }
+  double DistanceTo(const Eigen::Vector2d& q) const {
+    return Contains(q) ? 0.0 : std::min(DistanceToRay(q, lo), DistanceToRay(q, hi));
+  }
+};
+
+// Whether the segment a-b meets the ray {s u : s >= 0}.
+bool SegmentMeetsRay(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& u) {
+  const Eigen::Vector2d d = b - a;
+  const double denom = Cross(d, u);
+  if (denom == 0.0) return DistanceToRay(a, u) == 0.0 || DistanceToRay(b, u) == 0.0;
+  const double s = -Cross(a, u) / denom;
+  return s >= 0.0 && s <= 1.0 && (a + s * d).dot(u) >= 0.0;
+}
+
+// Distance between the segment a-b and a wedge (both convex: the nearest pair is a vertex of one
+// and a side of the other), 0 where they meet.
+double SegmentToWedge(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Wedge& w) {
+  if (w.Contains(a) || w.Contains(b) || SegmentMeetsRay(a, b, w.lo) || SegmentMeetsRay(a, b, w.hi)) return 0.0;
+  return std::min({w.DistanceTo(a), w.DistanceTo(b), DistanceToSegment(Eigen::Vector2d::Zero(), a, b)});
+}
+
+// The wedge of the directions -w over every w within `error` (m/s) of the triangle of relative
+// velocities own - heli, own among `own`: where a relative position must lie to approach the
+// helicopter. Empty where the velocities come within `error` of zero, or span half a turn.
+std::optional<Wedge> UpstreamWedge(const Eigen::Vector2d (&own)[3], const Eigen::Vector2d& heli, double error) {
+  const Eigen::Vector2d w[3] = {own[0] - heli, own[1] - heli, own[2] - heli};
+  double nearest = INFINITY;
+  bool left = true, right = true;  // 0 on that side of (or on) every edge
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector2d& a = w[k];
+    const Eigen::Vector2d& b = w[(k + 1) % 3];
+    nearest = std::min(nearest, DistanceToSegment(Eigen::Vector2d::Zero(), a, b));
+    const double side = Cross(b - a, -a);
+    left = left && side >= 0.0;
+    right = right && side <= 0.0;
+  }
+  if (left || right || !(nearest > error)) return std::nullopt;
+  // 0 is outside the triangle: its vertices lie within a half turn of their mean's direction.
+  const Eigen::Vector2d mean = (w[0] + w[1] + w[2]) / 3.0;
+  if (mean.squaredNorm() == 0.0) return std::nullopt;
+  const Eigen::Vector2d c = mean.normalized();
+  double lo = 0.0, hi = 0.0;
+  for (const Eigen::Vector2d& v : w) {
+    const double angle = std::atan2(Cross(c, v), c.dot(v));
+    lo = std::min(lo, angle);
+    hi = std::max(hi, angle);
+  }
+  const double widen = std::asin(error / nearest);
+  lo -= widen;
+  hi += widen;
+  if (!(hi - lo < 0.95 * M_PI)) return std::nullopt;
+  const double base = std::atan2(-c.y(), -c.x());
+  return Wedge{{std::cos(base + lo), std::sin(base + lo)}, {std::cos(base + hi), std::sin(base + hi)}};
+}
+
+// Whether, for the rest of the run, no guarded set an intruder's track can have can hold the
+// ownship: the receding test, much nearer than FarRange once the helicopters have passed.
+//
+// A guarded set of the closed form (either inflation) lies in {|x| <= R, y >= -R} of its
+// encounter frame, R = r_min + rho (K_h lies over |x| < r above the near half of the disk of
+// radius r, and the early reaction raises only its far side): within sqrt(2) R of the ray from
+// the helicopter against the relative velocity. So an estimated relative position farther than
+// that from every such ray, for every relative velocity the estimate can hold, is outside every
+// set. The ownship is anywhere on the line from p to its waypoint (or off it by `drift`), at
+// any velocity between its present one, the waypoint controller's target and rest; the
+// estimate's velocity within kVelocityError (and the helicopter's own change over the track's
+// lag) of the truth, its position within ten sigma of the link and that velocity error over the
+// lag. The inflation is bounded by the risk radius of four times the link's sigma.
+bool EveryIntruderRecedes(const Scenario& sc, const std::vector<IntruderTruth>& truth, double t,
+                          const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector2d& target,
+                          double drift) {
+  constexpr double kVelocityError = 10.0;  // m/s
+  const safety::SafetyParams& s = sc.hybrid.safety;
+  const double cruise = sc.hybrid.control.position.cruise_speed;
+  const Eigen::Vector2d own = p.head<2>();
+  const Eigen::Vector2d velocities[3] = {v.head<2>(), target, Eigen::Vector2d::Zero()};
+  const double lag = 2.0 * s.max_latency + 3.0;
+  const double sigma = std::max(sc.link.position_sigma, 1.0);
+  const double reach = std::sqrt(2.0) * (s.min_separation + s.InflationFor(v.norm() + cruise, 4.0 * sigma) + 10.0);
+  for (const IntruderTruth& h : truth) {
+    if (!h.outliers.empty()) return false;  // a glitching report can start a track anywhere
+    for (double tau = t; tau <= sc.duration + 0.25; tau += 0.5) {
+      const double at = std::min(tau, sc.duration);
+      if (!h.motion->Covers(at)) continue;
+      const dynamics::IntruderState now = h.motion->StateAt(at);
+      const Eigen::Vector2d heli_v = now.velocity_ned.head<2>();
+      double turn = 0.0;  // the helicopter's change of velocity over the lag
+      for (double back = 0.5; back <= lag; back += 0.5) {
+        if (h.motion->Covers(at - back)) {
+          turn = std::max(turn, (h.motion->StateAt(at - back).velocity_ned.head<2>() - heli_v).norm());
+        }
+      }
+      const double error = kVelocityError + turn;
+      const std::optional<Wedge> upstream = UpstreamWedge(velocities, heli_v, error);
+      if (!upstream) return false;
+      const Eigen::Vector2d heli = now.position_ned.head<2>();
+      const double clearance = reach + 10.0 * sigma + error * lag + drift + 0.25 * heli_v.norm();
+      if (SegmentToWedge(own - heli, sc.waypoint_ned.head<2>() - heli, *upstream) <= clearance) return false;
+    }
+  }
+  return true;
+}
+
+// EveryIntruderRecedes, and no intruder can come nearer than it has been (horizontally, and in
+// 3-D), nor within kNearMidAirCollision's horizontal distance unless it has been: nothing the
+// result records can change any more.
+bool Receded(const Scenario& sc, const std::vector<IntruderTruth>& truth, double t, const automaton::Vector& x,
+             const EncounterResult& r) {
+  const Eigen::Vector3d p = x.head<3>(), v = x.segment<3>(dynamics::kVelocityIndex);
+  // The waypoint controller's velocity (at cruise towards the waypoint, or rest there), and how
+  // far from the straight line the ownship can drift while it gets to it.
+  const Eigen::Vector2d to = (sc.waypoint_ned - p).head<2>();
+  const Eigen::Vector2d target =
+      to.norm() > 5.0 ? Eigen::Vector2d(sc.hybrid.control.position.cruise_speed * to.normalized())
+                      : Eigen::Vector2d::Zero();
+  const double drift = 10.0 + 5.0 * (v.head<2>() - target).norm();
+  if (!EveryIntruderRecedes(sc, truth, t, p, v, target, drift)) return false;
+  double nearest = r.near_mid_air_collision ? r.min_separation_3d
+                                            : std::max(r.min_separation_3d, kNearMidAirCollision.horizontal);
+  for (const EncounterResult::IntruderSeparation& own : r.per_intruder) nearest = std::max(nearest, own.min_separation);
+  return NothingCanComeNear(sc, truth, t, p, nearest + drift);
+}
+
 // One flight, recorded or sampled; the arrival and (with intruders) the separation.
 void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, HybridController& hc,
              EncounterResult& r) {
@@ -78,6 +214,9 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
   r.per_intruder.clear();
   for (const IntruderTruth& h : truth) r.per_intruder.push_back({h.address, h.callsign});
   const automaton::ModeId safety_mode = hc.simulator().automaton().FindMode("safety");
+  // The receding test knows the closed form's sets and the two built-in modes only.
+  const bool receding_applies = !sc.hybrid.safety.avoid_set && !sc.hybrid.safety.maneuvering &&
+                                hc.simulator().automaton().mode_count() == 2;
   if (options.sample_period == 0.0) {
     hc.ReserveUntil(sc.duration);
     hc.AdvanceTo(sc.duration);
@@ -99,7 +238,7 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
         if (baseline && options.stop_early) break;
       }
       if (!options.stop_early || k % per_second != 0 || st.mode == safety_mode || truth.empty()) continue;
-      if (!NothingCanComeNear(sc, truth, t, p, far)) continue;
+      if (!(receding_applies && Receded(sc, truth, t, st.x, r)) && !NothingCanComeNear(sc, truth, t, p, far)) continue;
       if (!r.well_clear_lost && !NothingCanComeNear(sc, truth, t, p, kWellClear.horizontal)) continue;
       // A run that used the safety mode goes on to its arrival (the navigation delay needs it).
       bool activated = false;

@@ -34,7 +34,9 @@ struct SimulatorOptions {
   /// accumulation is caught long before its inter-jump times fall below the resolution.
   int zeno_max_jumps = 10;
   double zeno_window = 1e-3;  ///< s, > 0
-  bool record_steps = true;   ///< a trajectory point per accepted step (events are always kept)
+  /// A trajectory point per accepted step and per periodic input (jumps and scheduled inputs
+  /// are always kept; observers see every point either way).
+  bool record_steps = true;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;

@@ -57,6 +57,17 @@ struct RunOptions {
 /// outside a maneuver; after an activation, only once the quadrotor has also arrived. While well
 /// clear is kept, the run also goes on as long as an intruder can still come within
 /// kWellClear's horizontal distance of that line (its loss is measured whole).
+///
+/// Or, sooner, once every intruder recedes (the receding test, for the closed form's sets and
+/// the two built-in modes, without the maneuvering set or glitching reports): a guarded set
+/// lies in {|x| <= r + rho, y >= -(r + rho)} of its encounter frame, so it holds no relative
+/// position farther than sqrt(2) (r + rho) from the ray against the relative velocity. The run
+/// ends when, at every remaining 0.5 s, the line to the waypoint stays clear of that ray's
+/// wedge over every relative velocity the ownship (between its velocity, the waypoint
+/// controller's target and rest) and the helicopter's estimate (its truth within 10 m/s, and
+/// its turn over the track's lag) can give, by that distance plus the estimate's position
+/// error; and no intruder can come nearer than it has been, nor within kNearMidAirCollision's
+/// horizontal distance unless it has been.
 EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options = {},
                              RunObserver* observer = nullptr, std::unique_ptr<HybridController>* keep = nullptr);
 

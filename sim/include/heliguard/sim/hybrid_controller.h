@@ -37,8 +37,8 @@ struct HybridParams {
   double telemetry_period = 0.02;   ///< commanded attitude and thrust log, s, > 0
   std::uint64_t seed = 1;          ///< GPS noise
   /// A trajectory point per integration step (RunEncounter's separation source without a sample
-  /// period, and the plots'); off, only jumps are recorded and the caller samples the state
-  /// itself (a campaign).
+  /// period, and the plots'); off, only jumps and the reports' arrivals are recorded and the
+  /// caller samples the state itself (a campaign).
   bool record_steps = true;
 
   /// Throws std::invalid_argument naming the first field out of range.
