@@ -105,6 +105,9 @@ struct Simulator::ModeData {
   std::optional<Rk4<Vector>> rk4;
   Vector x1, x_at, f0, f1, x_post;  // step end, interpolation scratch, Hermite slopes, reset out
   bool f0_valid = false;
+  // Whether f1 is the flow at the step's end. It is made when the dense output first needs it:
+  // a discrete input after the step (a controller tick) invalidates it unused otherwise.
+  bool f1_valid = false;
 };
 
 Simulator::Simulator(HybridAutomaton automaton, SimulatorOptions options)
@@ -367,11 +370,15 @@ bool Simulator::PastCrossing(std::size_t i, double g) const {
 
 // ---- one step -----------------------------------------------------------------------------
 
-void Simulator::InterpolateStep(double t, Vector& out) const {
-  const ModeData& m = modes_[state_.mode];
+void Simulator::InterpolateStep(double t, Vector& out) {
+  ModeData& m = modes_[state_.mode];
   if (m.dp) {
     m.dp->Interpolate(t, out);
     return;
+  }
+  if (!m.f1_valid) {
+    m.mode->Flow(step_t1_, m.x1, state_.discrete, m.f1);
+    m.f1_valid = true;
   }
   // Cubic Hermite on (x0, f0) at t0 and (x1, f1) at t1: third order, exact at both ends.
   const double h = step_t1_ - step_t0_;
@@ -517,7 +524,7 @@ void Simulator::StepOnce(double t_stop) {
     m.x1 = state_.x;
     m.rk4->Step(flow, t0, h, m.x1, m.f0);
     t1 = last ? t_stop : t0 + h;
-    flow(t1, m.x1, m.f1);
+    m.f1_valid = false;
   }
   step_t0_ = t0;
   step_t1_ = t1;
@@ -597,7 +604,7 @@ void Simulator::StepOnce(double t_stop) {
   std::swap(state_.x, m.x1);  // same size: the buffers trade places, nothing is allocated
   if (m.rk4) {
     std::swap(m.f0, m.f1);
-    m.f0_valid = true;
+    m.f0_valid = m.f1_valid;
   }
   for (std::size_t i = 0; i < m.urgent.size(); ++i) {
     const double g = guard_end_[i];

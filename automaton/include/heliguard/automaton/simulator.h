@@ -266,7 +266,7 @@ class Simulator {
   bool StrictlyPreCrossing(std::size_t urgent_index, double g) const;
   bool PastCrossing(std::size_t urgent_index, double g) const;
   void CheckZeno(double t, std::size_t transition);
-  void InterpolateStep(double t, Vector& out) const;
+  void InterpolateStep(double t, Vector& out);
   double Evaluate(WitnessRef w, double t, const Vector& x);
   double EvaluateInStep(WitnessRef w, double t);
   bool Side(WitnessRef w, double g) const;
