@@ -31,8 +31,8 @@ const std::vector<std::shared_ptr<const heliguard::safety::WcertTable>>& Widened
   return tables;
 }
 
-// Flies encounters 0, 1, 2, ... of a campaign, one per iteration (the mix of conflicts and
-// clear passes of the campaign itself). Arguments: the model, and the inflation (0: the disk
+// Flies encounters 0 to 399 of a campaign, one per iteration, the same 400 in every run (the
+// mix of conflicts and clear passes of the campaign itself). Arguments: the model, and the inflation (0: the disk
 // offset, CGAL's, which the campaign used before; 1: the widened separation, its default).
 void BM_Encounter(benchmark::State& state) {
   hc::CampaignParams p;
@@ -56,11 +56,12 @@ void BM_Encounter(benchmark::State& state) {
   // BM_PlantRk4Flight.
   state.counters["simulated_s"] = simulated / static_cast<double>(std::max<long>(1, state.iterations()));
 }
-BENCHMARK(BM_Encounter)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->MinTime(5.0);
+BENCHMARK(BM_Encounter)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(400);
 
 // The baseline: the 6-DOF plant alone, RK4 at the campaign's 2 ms step with the motor speeds
 // held, over 35 s of flight (the ratio of an encounter to it is the cost of everything else:
-// controllers, tracks, guarded sets, the early stop's checks).
+// controllers, tracks, guarded sets, the early stop's checks). It turns slowly in yaw, so that
+// every RK4 stage sees a new attitude, as in flight (dynamics::TrigOf pays once per attitude).
 void BM_PlantRk4Flight(benchmark::State& state) {
   namespace hd = heliguard::dynamics;
   const hd::QuadrotorPlant plant{hd::QuadrotorParams{}};
@@ -69,6 +70,7 @@ void BM_PlantRk4Flight(benchmark::State& state) {
   constexpr double kStep = 0.002, kFlight = 35.0;
   for (auto _ : state) {
     hd::QuadrotorState x = hd::RestState();
+    x[hd::kBodyRateIndex + 2] = 0.5;  // rad/s
     for (long k = 0; k < std::lround(kFlight / kStep); ++k) {
       rk4.Step([&](double, const hd::QuadrotorState& s, hd::QuadrotorState& d) { plant.Derivative(s, in, d); },
                0.0, kStep, x);

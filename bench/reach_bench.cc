@@ -50,7 +50,7 @@ void BM_ClosedFormContains(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosedFormContains);
 
-// Argument 0: the disk offset (CGAL); 1: the widened separation (GuardedSetOptions::widen_separation).
+// Argument 0: the disk offset; 1: the widened separation (GuardedSetOptions::widen_separation).
 void BM_BuildInflatedSet(benchmark::State& state) {
   const hr::AvoidSet avoid(kA, kR);
   hr::GuardedSetOptions options;

@@ -1,6 +1,6 @@
-# heliguard::reach: avoid sets (closed form, CGAL polygons, Ipopt validation) and a Hamilton-Jacobi
-# level-set solver (hj/). CGAL and Ipopt are private: no public header includes them; Ipopt is in
-# one translation unit, CGAL in two (guarded_set.cc, hj_slice.cc).
+# heliguard::reach: avoid sets (closed form, guarded-set polygons, Ipopt validation) and a
+# Hamilton-Jacobi level-set solver (hj/). CGAL and Ipopt are private: no public header includes
+# them; each is in one translation unit (hj_slice.cc, ipopt_validation.cc).
 find_package(CGAL REQUIRED)
 
 heliguard_library(reach
@@ -28,12 +28,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 target_sources(heliguard_reach PRIVATE src/ipopt_validation.cc)
 target_link_libraries(heliguard_reach PRIVATE PkgConfig::IPOPT)
-
-# CGAL's arrangement iterators downcast from base face records (Arrangement_2_iterators.h), which
-# UBSan's vptr check reports inside CGAL's headers. Keep every other check on that file.
-if(HELIGUARD_SANITIZE)
-  set_source_files_properties(src/guarded_set.cc PROPERTIES COMPILE_OPTIONS "-fno-sanitize=vptr")
-endif()
 
 # The level-set sweeps are compiled for two instruction sets (target_clones in hj_solver.cc);
 # without FMA contraction both clones round alike, so a value function is the same bits on

@@ -1,4 +1,4 @@
-// The guarded set: polygon area against the closed form, the early-reaction lift, the CGAL disk
+// The guarded set: polygon area against the closed form, the early-reaction lift, the disk
 // offset against the closed-form distance, the widened separation against the disk offset and
 // the estimate's error, rotated queries, no allocation.
 #include <heliguard/reach/guarded_set.h>
@@ -48,8 +48,8 @@ TEST(GuardedSetTest, EarlyReactionAddsTheSweptStrip) {
 }
 
 // Inflated by rho: a point is inside when its distance to K_h is below rho and outside when
-// above, except within delta of the offset boundary. delta = 0.05 m covers CGAL's offset bound
-// (1e-3 m), the arc flattening (1e-3 m) and the sagitta of the branch sampling (< 0.03 m for
+// above, except within delta of the offset boundary. delta = 0.05 m covers the arc flattening
+// (1e-3 m) and the sagitta of the branch sampling (< 0.03 m for
 // 64 samples: chords of <= 5 m on curvature radii >= 100 m).
 TEST(GuardedSetTest, DiskOffsetMatchesTheClosedFormDistance) {
   std::mt19937_64 rng(21);
@@ -125,7 +125,7 @@ std::vector<BoundaryPoint> Boundary(double a, double r, double v, double lift, d
 // maneuvering and in the braking regime (v^2 <= 2 a r: (5, 5), (10, 15)). The polygon may stand
 // off G, but by little: points 2 cm outside must be outside. That bound is the tangent
 // polylines' standoff from the branches (about their chords' sagitta, under 5 mm for 64 samples
-// over these cases) plus CGAL's offset tolerance (1 mm) plus the flattened arcs' (1 mm).
+// over these cases) plus the flattened arcs' (1 mm).
 TEST(GuardedSetTest, ThePolygonContainsTheExactSetAndStandsOffItByLittle) {
   const Case cases[] = {{2, 20}, {5, 50}, {5, 100}, {10, 70}, {15, 100}, {14, 98.3}, {10, 15}, {5, 5}, {5, 25}};
   const double r = 20.0, inside = 1e-3, outside = 2e-2;
@@ -173,7 +173,7 @@ double DistanceOutside(const GuardedSet& set, const Eigen::Vector2d& p) {
 // Widening r by rho contains the disk offset (a maneuver that fails r from q fails r + rho from
 // every point within rho of q): every vertex of the disk-offset polygon is in the widened one,
 // or within 2 cm of it (the offset polygon stands off the exact offset by up to the sagitta and
-// CGAL's and the flattening's tolerances; the widened one circumscribes K_h(r + rho)).
+// the flattening's tolerance; the widened one circumscribes K_h(r + rho)).
 TEST(GuardedSetTest, WideningContainsTheDiskOffset) {
   GuardedSetOptions widen;
   widen.widen_separation = true;

@@ -170,7 +170,7 @@ std::shared_ptr<const WcertTable> GradedTableFor(double r_min, double add) {
 }
 
 // widen_separation: a set widened to r + rho takes its reaction time from the widened table of
-// the smallest r_min at or above r + rho, is K_h at that separation (no CGAL offset), and the
+// the smallest r_min at or above r + rho, is K_h at that separation (no disk offset), and the
 // maneuver's heading is that set's; with no table covering r + rho the set is the disk offset,
 // with the base table's reaction time, and its heading the r set's.
 TEST(SafetyControllerTest, AWidenedSetTakesTheTableThatCoversItsSeparation) {

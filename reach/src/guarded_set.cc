@@ -1,79 +1,86 @@
-// Building the guarded set: polygon of K_h, early-reaction lift, CGAL disk offset, flattening.
-// With hj_slice.cc, one of the two translation units of heliguard that include CGAL.
+// Building the guarded set: polygon of K_h, early-reaction lift, disk offset, flattening.
 #include <heliguard/reach/guarded_set.h>
 
 #include <heliguard/common/validate.h>
 
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/Gps_circle_segment_traits_2.h>
-#include <CGAL/Polygon_2.h>
-#include <CGAL/approximated_offset_2.h>
-#include <CGAL/convex_hull_2.h>
-
+#include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 
 namespace heliguard::reach {
 namespace {
 
-using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
-using ExactPolygon = CGAL::Polygon_2<Kernel>;
-using OffsetTraits = CGAL::Gps_circle_segment_traits_2<Kernel>;
-using OffsetPolygon = OffsetTraits::Polygon_2;
-
 void Require(bool ok, const char* field, double value, const char* range) {
   common::Require(ok, "GuardedSet", field, value, range);
 }
 
-// Appends the curve's points from its source towards (not including) its target, never inside
-// the region the curve bounds (on its left: CGAL orients outer boundaries counter-clockwise and
-// holes clockwise). A counter-clockwise arc bulges out of the region, so a chord would cut into
-// it: it becomes the circumscribed polyline instead (vertices at radius R / cos(h/2), midway
-// between tangent points h apart, each edge tangent to the arc). A clockwise arc bulges into
-// the region, so its chords already lie outside it.
-void FlattenCurve(const OffsetTraits::X_monotone_curve_2& c, double chord_error,
-                  std::vector<Eigen::Vector2d>& out) {
-  const Eigen::Vector2d s(CGAL::to_double(c.source().x()), CGAL::to_double(c.source().y()));
-  out.push_back(s);
-  if (c.is_linear()) return;
-  const auto& circle = c.supporting_circle();
-  const Eigen::Vector2d center(CGAL::to_double(circle.center().x()),
-                               CGAL::to_double(circle.center().y()));
-  const double radius = std::sqrt(CGAL::to_double(circle.squared_radius()));
-  const Eigen::Vector2d t(CGAL::to_double(c.target().x()), CGAL::to_double(c.target().y()));
-  const double a0 = std::atan2(s.y() - center.y(), s.x() - center.x());
-  double a1 = std::atan2(t.y() - center.y(), t.x() - center.x());
-  const bool ccw = c.orientation() == CGAL::COUNTERCLOCKWISE;
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  if (ccw && a1 < a0) a1 += kTwoPi;
-  if (!ccw && a1 > a0) a1 -= kTwoPi;
-  if (ccw) {
-    // Circumscribed: the vertices stand R (1 / cos(h/2) - 1) <= chord_error off the arc.
-    const double max_step = 2.0 * std::acos(radius / (radius + chord_error));
-    const int n = std::max(1, static_cast<int>(std::ceil((a1 - a0) / max_step)));
-    const double h = (a1 - a0) / n;
-    const double outer = radius / std::cos(0.5 * h);
-    for (int i = 0; i < n; ++i) {
-      const double a = a0 + (i + 0.5) * h;
-      out.emplace_back(center.x() + outer * std::cos(a), center.y() + outer * std::sin(a));
-    }
-    return;
+double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// The convex hull of `points`, counter-clockwise without repeated or collinear vertices
+// (Andrew's monotone chain). Rounding in the orientation tests can drop a point that lies
+// outside an edge by a few ulps of the coordinates: the offset grows by a slack for it.
+std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points) {
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (const Eigen::Vector2d& p : points) {  // the lower chain, left to right
+    while (k >= 2 && Cross(hull[k - 2], hull[k - 1], p) <= 0.0) --k;
+    hull[k++] = p;
   }
-  // Inscribed: the chord sagitta R (1 - cos(h/2)) <= chord_error.
-  const double max_step = 2.0 * std::acos(std::max(-1.0, 1.0 - chord_error / radius));
-  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(a1 - a0) / max_step)));
-  for (int i = 1; i < n; ++i) {
-    const double a = a0 + (a1 - a0) * i / n;
-    out.emplace_back(center.x() + radius * std::cos(a), center.y() + radius * std::sin(a));
+  const std::size_t lower = k + 1;
+  for (std::size_t i = points.size() - 1; i-- > 0;) {  // the upper chain, right to left
+    while (k >= lower && Cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k > 1 ? k - 1 : k);  // the first point closes the upper chain too
+  return hull;
+}
+
+// Appends the arc of radius `radius` about `center` from angle a0 counter-clockwise to a1, from
+// its start on the arc and circumscribed: vertices at radius / cos(h/2), midway between tangent
+// points h apart, so that every edge is tangent to the arc and stands off it by
+// radius (1 / cos(h/2) - 1) <= chord_error. The arc's end is the next edge's start.
+void AppendArc(const Eigen::Vector2d& center, double radius, double a0, double a1, double chord_error,
+               std::vector<Eigen::Vector2d>& out) {
+  out.emplace_back(center.x() + radius * std::cos(a0), center.y() + radius * std::sin(a0));
+  const double max_step = 2.0 * std::acos(radius / (radius + chord_error));
+  const int n = std::max(1, static_cast<int>(std::ceil((a1 - a0) / max_step)));
+  const double h = (a1 - a0) / n;
+  const double outer = radius / std::cos(0.5 * h);
+  for (int i = 0; i < n; ++i) {
+    const double a = a0 + (i + 0.5) * h;
+    out.emplace_back(center.x() + outer * std::cos(a), center.y() + outer * std::sin(a));
   }
 }
 
-std::vector<Eigen::Vector2d> FlattenOffset(const OffsetPolygon& poly, double chord_error) {
+// The disk offset of a convex counter-clockwise polygon: each edge moved out by rho along its
+// normal, and between two edges the arc of radius rho about their common vertex, flattened by
+// AppendArc. The exact offset is convex and bounded by those edges and arcs, so the polygon
+// contains it and stands off it by at most chord_error.
+std::vector<Eigen::Vector2d> ConvexOffset(const std::vector<Eigen::Vector2d>& hull, double rho,
+                                          double chord_error) {
+  const std::size_t n = hull.size();
   std::vector<Eigen::Vector2d> ring;
-  for (auto it = poly.curves_begin(); it != poly.curves_end(); ++it) FlattenCurve(*it, chord_error, ring);
+  if (n == 1) {
+    AppendArc(hull[0], rho, 0.0, 2.0 * std::numbers::pi, chord_error, ring);
+    return ring;
+  }
+  auto normal_angle = [&](std::size_t i) {  // of the edge from vertex i to i + 1, outward
+    const Eigen::Vector2d e = hull[(i + 1) % n] - hull[i];
+    return std::atan2(-e.x(), e.y());
+  };
+  ring.reserve(4 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a0 = normal_angle((i + n - 1) % n);
+    double a1 = normal_angle(i);
+    while (a1 < a0) a1 += 2.0 * std::numbers::pi;  // a convex polygon turns left, by less than pi
+    AppendArc(hull[i], rho, a0, a1, chord_error, ring);
+  }
   return ring;
 }
 
@@ -133,7 +140,6 @@ GuardedSet::GuardedSet(const AvoidSetModel& avoid, double speed, double reaction
           "finite and >= 0 s");
   Require(std::isfinite(inflation) && inflation >= 0.0, "inflation", inflation, "finite and >= 0 m");
   Require(options.points_per_branch >= 8, "points_per_branch", options.points_per_branch, ">= 8");
-  Require(options.offset_tolerance > 0.0, "offset_tolerance", options.offset_tolerance, "> 0 m");
   Require(options.arc_chord_error > 0.0, "arc_chord_error", options.arc_chord_error, "> 0 m");
 
   if (options.widen_separation) {
@@ -150,21 +156,14 @@ GuardedSet::GuardedSet(const AvoidSetModel& avoid, double speed, double reaction
     polygon_ = FlatPolygon({std::move(ring)});
     return;
   }
-  // The set is convex, but the rounded tangent intersections can leave vertices a hair reflex,
-  // and CGAL offsets a non-convex polygon by decomposing it (some 15 times slower). Their convex
-  // hull (exact predicates) still contains the ring, so it still contains K_h.
-  std::vector<Kernel::Point_2> points, hull;
-  points.reserve(ring.size());
-  for (const Eigen::Vector2d& p : ring) points.emplace_back(p.x(), p.y());
-  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull));
-  const ExactPolygon exact(hull.begin(), hull.end());
-  const auto offset = CGAL::approximated_offset_2(exact, Kernel::FT(inflation), options.offset_tolerance);
-  std::vector<std::vector<Eigen::Vector2d>> rings;
-  rings.push_back(FlattenOffset(offset.outer_boundary(), options.arc_chord_error));
-  for (auto h = offset.holes_begin(); h != offset.holes_end(); ++h) {
-    rings.push_back(FlattenOffset(*h, options.arc_chord_error));
-  }
-  polygon_ = FlatPolygon(std::move(rings));
+  // The closed form's set is convex, but the rounded tangent intersections can leave vertices a
+  // hair reflex; another model's need not be convex at all. Their convex hull contains the
+  // ring, so it contains K_h, and its offset is made in closed form.
+  std::vector<Eigen::Vector2d> hull = ConvexHull(std::move(ring));
+  double size = 0.0;
+  for (const Eigen::Vector2d& p : hull) size = std::max(size, p.cwiseAbs().maxCoeff());
+  const double hull_slack = 1e-9 * (1.0 + size);
+  polygon_ = FlatPolygon({ConvexOffset(hull, inflation + hull_slack, options.arc_chord_error)});
 }
 
 Eigen::Vector2d GuardedSet::ToEncounter(const RelativeState& s) {

@@ -1,5 +1,5 @@
-// Marching squares over a plane of a value function, rings checked with CGAL. With guarded_set.cc,
-// one of the two translation units of heliguard that include CGAL.
+// Marching squares over a plane of a value function, rings checked with CGAL: the one translation
+// unit of heliguard that includes it.
 #include <heliguard/reach/hj/slice.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

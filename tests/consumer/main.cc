@@ -1,5 +1,5 @@
 // Consumer of the installed package: hovers the quadrotor for a second and checks it stayed put;
-// builds a guarded set (CGAL) and converts a geodetic point (GeographicLib), so that every
+// builds a guarded set and converts a geodetic point (GeographicLib), so that every
 // private dependency of the static libraries is linked through the package's imported targets.
 #include <heliguard/campaign/campaign.h>
 #include <heliguard/reach/guarded_set.h>

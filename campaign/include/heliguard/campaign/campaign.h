@@ -96,7 +96,7 @@ struct CampaignParams {
   double step = 0.002;
   /// m/s: guarded sets are built for the relative speed rounded up to this (conservative: the
   /// boundary rises with speed); coarser than a single encounter's 0.5 m/s, because a
-  /// maneuvering quadrotor sweeps its relative speed and every new value is a CGAL build.
+  /// maneuvering quadrotor sweeps its relative speed and every new value is a set build.
   double speed_quantum = 2.0;
   /// safety::SafetyParams::compensate_drag: on by default (the closed form's "cruise velocity
   /// plus a_max" then holds in cruise and wind); off flies the paper's maneuver. The WCERT table

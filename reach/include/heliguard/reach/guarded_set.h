@@ -15,14 +15,13 @@ struct GuardedSetOptions {
   /// Samples of each branch of dK_h (and of the half circle), >= 8. 64 keeps the polygon's area
   /// within 1.2e-4 above the exact area over a_max 2..15 m/s^2, v 15..100 m/s, and the build fast.
   int points_per_branch = 64;
-  double offset_tolerance = 1e-3;  ///< CGAL's approximation bound for the disk offset, m, > 0
-  /// How far the flattened offset arcs may stand off the exact arcs, m, > 0 (outward for the
-  /// arcs that bulge out of the set, so the polygon never cuts into it).
+  /// How far the flattened offset arcs may stand off the exact arcs, m, > 0 (outward: they are
+  /// circumscribed, so the polygon never cuts into the set).
   double arc_chord_error = 1e-3;
   /// Inflate by widening the separation instead of offsetting by a disk: G = K_h(r + rho) (+)
   /// [0, v tau] e_y, from AvoidSetModel::Widened (a model that cannot widen is an error). It
   /// contains the disk offset (a maneuver that fails r from q fails r + rho from every point
-  /// within rho of q), needs no CGAL, and its boundary is the widened model's: the heading that
+  /// within rho of q), and its boundary is the widened model's: the heading that
   /// model gives at an estimate within rho of the truth keeps the truth r clear in the closed
   /// form, which the disk offset promises only for some heading, not for the estimate's.
   bool widen_separation = false;
@@ -36,16 +35,15 @@ struct GuardedSetOptions {
 /// vertically convex ({lower(x) < y < upper(x)} over |x| < r), so that sum is exactly K_h with
 /// its upper boundary raised by v tau (and vertical sides from (+-r, 0) to (+-r, v tau)): it is
 /// built that way, without approximation. The position uncertainty rho (m) is then the
-/// Minkowski sum with a disk, CGAL's approximated_offset_2 on the exact-constructions kernel
-/// (which returns a superset of the exact offset, within offset_tolerance). The result is
-/// flattened to doubles once; all queries run on doubles and never allocate. CGAL appears in no
-/// public header.
+/// Minkowski sum with a disk, made in closed form on the convex hull of that polygon (the closed
+/// form's K_h, raised, is convex; another model's set is replaced by its hull): every edge moved
+/// out by rho along its normal, and between two edges the arc of radius rho about their vertex.
+/// All queries run on doubles and never allocate.
 ///
 /// The polygon contains the exact set G: K_h's curved pieces are circumscribed by tangent
-/// polylines (AvoidSetPolygon), CGAL's offset contains the exact offset, and offset arcs that
-/// bulge out of the set are flattened to circumscribed polylines (those that bulge into it, to
-/// chords). It stands off G by at most the tangent polylines' gap (a few mm at 64 samples per
-/// branch) plus offset_tolerance plus arc_chord_error.
+/// polylines (AvoidSetPolygon), and the offset's arcs by polylines whose edges are tangent to
+/// them. It stands off G by at most the tangent polylines' gap (a few mm at 64 samples per
+/// branch) plus arc_chord_error.
 class GuardedSet {
  public:
   /// Throws std::invalid_argument for v < 0 or non-finite, tau < 0, rho < 0, bad options, or

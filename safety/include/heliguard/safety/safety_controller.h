@@ -116,8 +116,8 @@ struct SafetyParams {
   static constexpr double kInflationStep = 2.0;  ///< m
   /// Guarded sets are built for the relative speed rounded up to this step (m/s, > 0) and kept
   /// while the rounded speed does not change: K_h and the early-reaction lift grow with the
-  /// speed, so the rounding is conservative, and a steady encounter rebuilds (a CGAL offset)
-  /// only when the speed really changes.
+  /// speed, so the rounding is conservative, and a steady encounter rebuilds only when the
+  /// speed really changes.
   double speed_quantum = 0.5;
   /// Off: the paper's maneuver (a_max along theta*, nothing else). On: the maneuver also cancels
   /// the translational drag of the air velocity, (ct/m) v of the ground velocity plus the wind's
