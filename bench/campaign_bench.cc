@@ -32,8 +32,9 @@ const std::vector<std::shared_ptr<const heliguard::safety::WcertTable>>& Widened
 }
 
 // Flies encounters 0 to 399 of a campaign, one per iteration, the same 400 in every run (the
-// mix of conflicts and clear passes of the campaign itself). Arguments: the model, and the inflation (0: the disk
-// offset, CGAL's, which the campaign used before; 1: the widened separation, its default).
+// mix of conflicts and clear passes of the campaign itself). Arguments: the model, and the
+// inflation (0: the disk offset, which the campaign used before; 1: the widened separation, its
+// default).
 void BM_Encounter(benchmark::State& state) {
   hc::CampaignParams p;
   p.model = static_cast<hc::ModelKind>(state.range(0));

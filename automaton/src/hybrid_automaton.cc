@@ -91,4 +91,11 @@ void HybridAutomaton::Validate() const {
   }
 }
 
+PeriodicInput& HybridAutomaton::periodic_input(std::string_view name) {
+  for (PeriodicInput& p : periodic_) {
+    if (p.name == name) return p;
+  }
+  throw std::out_of_range("HybridAutomaton: no periodic input '" + std::string(name) + "'");
+}
+
 }  // namespace heliguard::automaton

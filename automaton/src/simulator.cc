@@ -115,7 +115,7 @@ Simulator::Simulator(HybridAutomaton automaton, SimulatorOptions options)
   options_.Validate();
   automaton_.Validate();
   for (const PeriodicInput& p : automaton_.periodic_inputs()) {
-    periodic_.push_back(Input{p.name, p.period, p.offset, p.offset, 0, p.update});
+    periodic_.push_back(Input{p.name, p.period, p.offset, p.offset, 0, p.update, p.leaves_guards});
   }
   std::size_t most_urgent = 0;
   for (ModeId id = 0; id < automaton_.mode_count(); ++id) {
@@ -261,12 +261,13 @@ void Simulator::AdvanceTo(double t_final) {
 }
 
 void Simulator::ProcessInputsAt(double t) {
-  bool periodic = false, scheduled = false;
+  bool periodic = false, scheduled = false, guards_left = true;
   for (Input& p : periodic_) {
     while (p.first + static_cast<double>(p.count) * p.period <= t) {
       p.update(t, state_.mode, state_.x, state_.discrete);
       ++p.count;
       periodic = true;
+      guards_left = guards_left && p.leaves_guards;
     }
   }
   while (!scheduled_.empty() && scheduled_.begin()->first <= t) {
@@ -280,7 +281,15 @@ void Simulator::ProcessInputsAt(double t) {
   // A periodic input's point is kept like a step's (a 500 Hz controller ticks every step); a
   // scheduled input's, like a jump's, always.
   Record(t, state_.mode, PointKind::kInput, state_.x, scheduled || options_.record_steps);
-  ReevaluateAfterDiscreteChange(t);
+  if (scheduled || !guards_left) {
+    ReevaluateAfterDiscreteChange(t);
+    return;
+  }
+  // Only the flow's inputs changed: forget its cached derivatives; every guard and the
+  // invariant keep the values the step left (or the jump found).
+  ModeData& m = modes_[state_.mode];
+  if (m.dp) m.dp->Reset();
+  m.f0_valid = false;
 }
 
 void Simulator::ReevaluateAfterDiscreteChange(double t) {

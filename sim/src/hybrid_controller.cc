@@ -504,6 +504,9 @@ void HybridController::AddObserver(RunObserver& observer) {
 
 ha::HybridAutomaton HybridController::System::BuildAutomaton() const {
   ha::HybridAutomaton built = automaton;
+  // The built-in laws write the motors alone, which no built-in guard reads; a user's mode or
+  // transition may read what its law writes.
+  if (built.mode_count() == 2 && user_transitions.empty()) built.periodic_input("controller").leaves_guards = true;
   for (const ha::Transition& tr : user_transitions) built.AddTransition(WithModeSemantics(tr));
   return built;
 }

@@ -31,6 +31,10 @@ struct PeriodicInput {
   double period = 0.0;  ///< s, finite and > 0
   double offset = 0.0;  ///< s after the run's start, finite and >= 0
   ModeAwareUpdate update{};
+  /// A promise that the update changes nothing a guard or an invariant reads (only what the
+  /// flow reads: a controller's held command). The simulator then does not evaluate them again
+  /// after it, which would find each where the step left it.
+  bool leaves_guards = false;
 };
 
 /// A description, built once and not changed by runs: modes, the transitions between them and
@@ -57,6 +61,9 @@ class HybridAutomaton {
   ModeId FindMode(std::string_view name) const;
   const std::vector<Transition>& transitions() const { return transitions_; }
   const std::vector<PeriodicInput>& periodic_inputs() const { return periodic_; }
+  /// The periodic input named `name`, to change before a simulator takes the automaton. Throws
+  /// std::out_of_range if there is none.
+  PeriodicInput& periodic_input(std::string_view name);
 
  private:
   std::vector<std::shared_ptr<const Mode>> modes_;

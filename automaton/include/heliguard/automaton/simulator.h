@@ -236,6 +236,7 @@ class Simulator {
     double first = 0.0;   // the first sample's time (the run's start plus the offset)
     long count = 0;       // periodic: how many have run
     ModeAwareUpdate update;
+    bool leaves_guards = false;  // PeriodicInput::leaves_guards
   };
 
   struct Candidate {
