@@ -62,7 +62,7 @@ BENCHMARK(BM_Encounter)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillise
 // The baseline: the 6-DOF plant alone, RK4 at the campaign's 2 ms step with the motor speeds
 // held, over 35 s of flight (the ratio of an encounter to it is the cost of everything else:
 // controllers, tracks, guarded sets, the early stop's checks). It turns slowly in yaw, so that
-// every RK4 stage sees a new attitude, as in flight (dynamics::TrigOf pays once per attitude).
+// every RK4 stage sees a new attitude, as in flight (sin and cos of zero are cheaper).
 void BM_PlantRk4Flight(benchmark::State& state) {
   namespace hd = heliguard::dynamics;
   const hd::QuadrotorPlant plant{hd::QuadrotorParams{}};

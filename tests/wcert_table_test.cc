@@ -224,7 +224,7 @@ TEST_F(TableFile, ExtraRowsAreRejected) {
   std::string csv = Read("t.csv") + "20,50,0.1,1\n";
   WriteFile("t.csv", csv);
   std::string json = Read("t.json");
-  // Recompute the checksum the way Write() does (FNV-1a 64 of the CSV text).
+  // Recompute the checksum the way Write() does (FNV-1a 64 of the CSV text, from the tables' basis).
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : csv) h = (h ^ c) * 1099511628211ULL;
   const auto at = json.find("\"fnv1a64\": \"") + 12;

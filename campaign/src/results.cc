@@ -1,6 +1,8 @@
 // The results file: the row field list, reading and repairing, the campaign's identity.
 #include <heliguard/campaign/results.h>
 
+#include <heliguard/common/hash.h>
+
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
@@ -180,12 +182,7 @@ std::map<long, EncounterRow> ReadResults(const std::filesystem::path& file, bool
 
 namespace {
 
-// FNV-1a (64 bits) over `bytes`.
-std::uint64_t Fnv1a(const std::string& bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
-  return h;
-}
+using common::Fnv1a64;
 
 }  // namespace
 
@@ -194,7 +191,7 @@ std::string ContentHash(const std::filesystem::path& file) {
   if (!in) throw std::invalid_argument(file.string() + ": cannot be read");
   char text[20];
   std::snprintf(text, sizeof text, "%016" PRIx64,
-                Fnv1a(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())));
+                Fnv1a64(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())));
   return text;
 }
 
@@ -232,7 +229,7 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
   for (const std::shared_ptr<const safety::WcertTable>& t : p.widened_wcert_tables) {
     // The values themselves: a table is known by its content, wherever it was read from.
     const std::string values(reinterpret_cast<const char*>(t->wcert.data()), t->wcert.size() * sizeof(double));
-    id << "; widened table r_min " << t->r_min << " content " << std::hex << Fnv1a(values) << std::dec;
+    id << "; widened table r_min " << t->r_min << " content " << std::hex << Fnv1a64(values) << std::dec;
   }
   if (p.maneuvering) {
     const reach::ManeuveringSetParams& m = p.maneuvering->params();

@@ -116,8 +116,8 @@ const PositionControlOutput& DscPositionController::Update(const dynamics::Quadr
   }
 
   // Acceleration to attitude in the yaw frame.
-  const dynamics::EulerTrig trig = dynamics::TrigOf(x);
-  const double c = trig.cpsi, s = trig.spsi;
+  const double psi = x[dynamics::kAttitudeIndex + 2];
+  const double c = std::cos(psi), s = std::sin(psi);
   const double ax = c * acc[0] + s * acc[1];
   const double ay = -s * acc[0] + c * acc[1];
   // f_z > 0, so atan2(-ax, f_z) = atan(-ax / f_z), and cos of it is f_z / |(ax, f_z)|.
@@ -203,8 +203,10 @@ void PredictReturn(const dynamics::QuadrotorParams& quad, const PositionControll
 }
 
 Eigen::Vector2d HorizontalSpecificForce(const dynamics::QuadrotorState& x, double gravity) {
-  const dynamics::EulerTrig trig = dynamics::TrigOf(x);
-  const double cf = trig.cphi, sf = trig.sphi, ct = trig.cth, st = trig.sth, cp = trig.cpsi, sp = trig.spsi;
+  const double phi = x[dynamics::kAttitudeIndex], theta = x[dynamics::kAttitudeIndex + 1];
+  const double psi = x[dynamics::kAttitudeIndex + 2];
+  const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta), st = std::sin(theta);
+  const double cp = std::cos(psi), sp = std::sin(psi);
   // The body z axis in NED (ZYX angles); the thrust is along -z and holds g vertically.
   const Eigen::Vector2d z_ne(cp * st * cf + sp * sf, sp * st * cf - cp * sf);
   return -gravity / std::max(ct * cf, 1e-6) * z_ne;

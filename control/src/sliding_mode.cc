@@ -47,8 +47,9 @@ SlidingModeAttitudeController::SlidingModeAttitudeController(const dynamics::Qua
 Eigen::Vector3d SlidingModeAttitudeController::Compute(const dynamics::QuadrotorState& x,
                                                        const AttitudeReference& ref,
                                                        double rotor_speed_sum) const {
-  const dynamics::EulerTrig trig = dynamics::TrigOf(x);
-  const double sphi = trig.sphi, cphi = trig.cphi, sth = trig.sth, cth = trig.cth;
+  const double phi = x[dynamics::kAttitudeIndex], theta = x[dynamics::kAttitudeIndex + 1];
+  const double sphi = std::sin(phi), cphi = std::cos(phi);
+  const double sth = std::sin(theta), cth = std::cos(theta);
   const double inv_cth = 1.0 / cth;
   const double tth = sth * inv_cth;
   const Eigen::Vector3d w = dynamics::BodyRates(x);
@@ -106,8 +107,7 @@ double SlidingModeAltitudeController::Compute(const dynamics::QuadrotorState& x,
   const double z_acc = ref.z_acceleration - gains_.lambda * edot -
                        gains_.k * Sat(s / gains_.boundary);
   // VZdot = g - (ct VZ + U1 cos(phi) cos(theta)) / m  (no vertical wind known to the controller).
-  const dynamics::EulerTrig trig = dynamics::TrigOf(x);
-  const double tilt = trig.cphi * trig.cth;
+  const double tilt = std::cos(x[dynamics::kAttitudeIndex]) * std::cos(x[dynamics::kAttitudeIndex + 1]);
   // Below ~72 deg of combined tilt, the vertical component is too small to divide by safely.
   const double vertical = std::max(tilt, 0.3);
   const double u1 =

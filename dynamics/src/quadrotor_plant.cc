@@ -1,31 +1,9 @@
 // Eq. (2): translational and rotational dynamics of the quadrotor.
 #include <heliguard/dynamics/quadrotor_plant.h>
 
-#include <bit>
 #include <cmath>
-#include <cstdint>
 
 namespace heliguard::dynamics {
-
-EulerTrig TrigOf(const QuadrotorState& x) {
-  // Keyed by the angles' bits: -0.0 == 0.0, but their sines differ in sign.
-  thread_local struct {
-    bool valid = false;
-    std::uint64_t bits[3] = {};
-    EulerTrig trig{};
-  } memo;
-  const std::uint64_t bits[3] = {std::bit_cast<std::uint64_t>(x[kAttitudeIndex]),
-                                 std::bit_cast<std::uint64_t>(x[kAttitudeIndex + 1]),
-                                 std::bit_cast<std::uint64_t>(x[kAttitudeIndex + 2])};
-  if (memo.valid && bits[0] == memo.bits[0] && bits[1] == memo.bits[1] && bits[2] == memo.bits[2]) {
-    return memo.trig;
-  }
-  const double phi = x[kAttitudeIndex], theta = x[kAttitudeIndex + 1], psi = x[kAttitudeIndex + 2];
-  memo.trig = {std::sin(phi), std::cos(phi), std::sin(theta), std::cos(theta), std::sin(psi), std::cos(psi)};
-  for (int i = 0; i < 3; ++i) memo.bits[i] = bits[i];
-  memo.valid = true;
-  return memo.trig;
-}
 
 QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params)
     : params_(params), mixer_(params) {
@@ -37,7 +15,12 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params)
 
 void QuadrotorPlant::Derivative(const QuadrotorState& x, const PlantInput& in,
                                 QuadrotorState& xdot) const {
-  const auto [sphi, cphi, sth, cth, spsi, cpsi] = TrigOf(x);
+  const double phi = x[kAttitudeIndex];
+  const double theta = x[kAttitudeIndex + 1];
+  const double psi = x[kAttitudeIndex + 2];
+  const double sphi = std::sin(phi), cphi = std::cos(phi);
+  const double sth = std::sin(theta), cth = std::cos(theta);
+  const double spsi = std::sin(psi), cpsi = std::cos(psi);
   const double p = x[kBodyRateIndex], q = x[kBodyRateIndex + 1], r = x[kBodyRateIndex + 2];
 
   // Position.

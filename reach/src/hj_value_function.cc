@@ -1,6 +1,7 @@
 // Value functions: multilinear queries, and the strict file format they are kept in.
 #include <heliguard/reach/hj/value_function.h>
 
+#include <heliguard/common/hash.h>
 #include <heliguard/common/validate.h>
 
 #include <bit>
@@ -20,12 +21,7 @@ namespace {
 constexpr const char* kFormat = "heliguard-value-function 1";
 
 std::uint64_t Fnv1a(const unsigned char* bytes, std::size_t count) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (std::size_t i = 0; i < count; ++i) {
-    h ^= bytes[i];
-    h *= 0x100000001b3ull;
-  }
-  return h;
+  return common::Fnv1a64({reinterpret_cast<const char*>(bytes), count});
 }
 
 std::string Hex(std::uint64_t h) {

@@ -1,6 +1,7 @@
 // WCERT tables: files and conservative lookup.
 #include <heliguard/safety/wcert_table.h>
 
+#include <heliguard/common/hash.h>
 #include <heliguard/common/parallel.h>
 
 #include <heliguard/reach/avoid_set.h>
@@ -35,11 +36,9 @@ int Count(double lo, double hi, double step, const char* field, bool zero_allowe
   return static_cast<int>(std::lround(n)) + 1;
 }
 
-std::uint64_t Fnv1a(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
+// The CSV's checksum: FNV-1a from this basis, FNV's own (14695981039346656037) with its last
+// digit lost. Every table written so far carries it, so it stays.
+constexpr std::uint64_t kChecksumBasis = 1469598103934665603ull;
 
 std::string CsvText(const WcertTable& t) {
   std::ostringstream out;
@@ -190,7 +189,7 @@ void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::
   meta["case"] = Case();
   meta["csv"] = csv_name.empty() ? csv.filename().string() : csv_name;
   meta["rows"] = static_cast<int>(wcert.size());
-  meta["fnv1a64"] = std::to_string(Fnv1a(text));
+  meta["fnv1a64"] = std::to_string(common::Fnv1a64(text, kChecksumBasis));
   std::ofstream out(json);
   out << meta.dump(2) << '\n';
   if (!out) throw WcertTableError("cannot write " + json.string());
@@ -269,7 +268,7 @@ WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
     if (!c) throw WcertTableError(who + ": its CSV " + csv.string() + " cannot be read");
     std::ostringstream text;
     text << c.rdbuf();
-    if (std::to_string(Fnv1a(text.str())) != meta.at("fnv1a64").get<std::string>()) {
+    if (std::to_string(common::Fnv1a64(text.str(), kChecksumBasis)) != meta.at("fnv1a64").get<std::string>()) {
       throw WcertTableError(who + ": " + csv.string() + " does not match its checksum (truncated or edited)");
     }
     std::istringstream lines(text.str());

@@ -30,18 +30,6 @@ inline auto Velocity(const QuadrotorState& x) { return x.segment<3>(kVelocityInd
 inline auto BodyRates(QuadrotorState& x) { return x.segment<3>(kBodyRateIndex); }
 inline auto BodyRates(const QuadrotorState& x) { return x.segment<3>(kBodyRateIndex); }
 
-/// sin and cos of the ZYX Euler angles of a state.
-struct EulerTrig {
-  double sphi, cphi;  ///< roll
-  double sth, cth;    ///< pitch
-  double spsi, cpsi;  ///< yaw
-};
-
-/// std::sin and std::cos of x's Euler angles, bit for bit, remembered for the last attitude
-/// asked for on this thread: the plant's first RK4 stage of a step and the controllers ticking
-/// before it all ask for the same state's, and only the first pays. Allocation-free.
-EulerTrig TrigOf(const QuadrotorState& x);
-
 /// A state at rest at `position_ned` (m), level, yaw `yaw` (rad).
 inline QuadrotorState RestState(const Eigen::Vector3d& position_ned = Eigen::Vector3d::Zero(),
                                 double yaw = 0.0) {
