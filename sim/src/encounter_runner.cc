@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 
@@ -131,7 +132,7 @@ std::optional<Wedge> UpstreamWedge(const Eigen::Vector2d (&own)[3], const Eigen:
   const double widen = std::asin(error / nearest);
   lo -= widen;
   hi += widen;
-  if (!(hi - lo < 0.95 * M_PI)) return std::nullopt;
+  if (!(hi - lo < 0.95 * std::numbers::pi)) return std::nullopt;
   const double base = std::atan2(-c.y(), -c.x());
   return Wedge{{std::cos(base + lo), std::sin(base + lo)}, {std::cos(base + hi), std::sin(base + hi)}};
 }
@@ -214,9 +215,14 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
   r.per_intruder.clear();
   for (const IntruderTruth& h : truth) r.per_intruder.push_back({h.address, h.callsign});
   const automaton::ModeId safety_mode = hc.simulator().automaton().FindMode("safety");
-  // The receding test knows the closed form's sets and the two built-in modes only.
-  const bool receding_applies = !sc.hybrid.safety.avoid_set && !sc.hybrid.safety.maneuvering &&
-                                hc.simulator().automaton().mode_count() == 2;
+  // The receding test knows the closed form's sets and the built-in modes and transitions only.
+  const automaton::HybridAutomaton& hybrid = hc.simulator().automaton();
+  const bool built_ins_only =
+      hybrid.mode_count() == 2 &&
+      std::all_of(hybrid.transitions().begin(), hybrid.transitions().end(), [](const automaton::Transition& tr) {
+        return tr.name == "conflict" || tr.name == "retarget" || tr.name == "clear";
+      });
+  const bool receding_applies = !sc.hybrid.safety.avoid_set && !sc.hybrid.safety.maneuvering && built_ins_only;
   if (options.sample_period == 0.0) {
     hc.ReserveUntil(sc.duration);
     hc.AdvanceTo(sc.duration);
