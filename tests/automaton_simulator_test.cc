@@ -458,6 +458,51 @@ TEST(SimulatorTest, PeriodicAndExternalInputsChangeDiscreteVariables) {
   EXPECT_NEAR(sim.state().x[0], 1.5, 1e-12);
 }
 
+// PeriodicInput::leaves_guards: the same 10 Hz rate-setting controller, promised to leave the
+// guards, still changes the flow at once (the same exact state), and without record_steps its
+// ticks keep no trajectory point. An input that breaks the promise (it raises the guard's flag
+// at 0.3 s) is seen only at the end of the next step, as a crossing localized inside it (here
+// an ulp after 0.3 s), instead of as a jump at the input's own time.
+TEST(SimulatorTest, AnInputThatLeavesTheGuardsChangesTheFlowAlone) {
+  for (const bool promised : {false, true}) {
+    HybridAutomaton a;
+    auto rate = [](double, const Vector&, const Vector& d, Vector& xd) { xd[0] = d[0]; };
+    a.AddMode(std::make_shared<LambdaMode>("wait", 1, rate));
+    a.AddMode(std::make_shared<LambdaMode>("alert", 1, rate));
+    Transition t{"flag", "wait", "alert", {}, {}, 0, TransitionKind::kUrgent};
+    t.guard.function = [](double, const Vector&, const Vector& d) { return d[1] - 0.5; };
+    t.guard.direction = TriggerDirection::kNonPositiveToPositive;
+    a.AddTransition(t);
+    int ticks = 0;
+    PeriodicInput controller{"controller", 0.1, 0.0, [&ticks](double, ModeId, const Vector&, DiscreteState& d) {
+                               d[0] = (ticks++ % 2 == 0) ? 1.0 : 2.0;
+                             }};
+    controller.leaves_guards = true;
+    a.AddPeriodicInput(controller);
+    PeriodicInput flag{"flag", 10.0, 0.3, [](double, ModeId, const Vector&, DiscreteState& d) { d[1] = 1.0; }};
+    flag.leaves_guards = promised;
+    a.AddPeriodicInput(flag);
+    SimulatorOptions options = Tight(Integrator::kRk4);
+    options.record_steps = false;
+    Simulator sim(a, options);
+    sim.Initialize("wait", 0.0, Vector{{0.0}}, Vector{{0.0, 0.0}});
+    sim.AdvanceTo(1.0);
+    SCOPED_TRACE(promised ? "the flag promised to leave the guards" : "the flag announced");
+    ASSERT_EQ(sim.events().size(), 1u);
+    if (promised) {
+      EXPECT_GT(sim.events().time(0), 0.3);
+      EXPECT_LE(sim.events().time(0), 0.3 + options.rk4_step + 1e-12);
+    } else {
+      EXPECT_EQ(sim.events().time(0), 0.3);  // the input's own time, not a localized crossing
+    }
+    EXPECT_EQ(ticks, 11);
+    EXPECT_NEAR(sim.state().x[0], 1.5, 1e-12);
+    for (std::size_t i = 0; i < sim.trajectory().size(); ++i) {
+      EXPECT_NE(sim.trajectory().kind(i), PointKind::kInput) << "at " << sim.trajectory().time(i) << " s";
+    }
+  }
+}
+
 TEST(SimulatorTest, SpecificationErrorsNameWhatIsWrong) {
   EXPECT_THROW(Simulator(HybridAutomaton{}), EmptyAutomatonError);
 
