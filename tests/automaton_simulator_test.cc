@@ -430,10 +430,9 @@ TEST(SimulatorTest, InvariantExitWithNoEnabledTransitionIsBlocked) {
   }
 }
 
-// Discrete inputs: a 10 Hz zero-order-hold "controller" sets the clock's rate to 1 or 2
-// alternately; an external event at 0.55 s raises a flag that the guard watches. The state is
-// then piecewise linear and known exactly, and the jump happens at the event's time exactly.
-TEST(SimulatorTest, PeriodicAndExternalInputsChangeDiscreteVariables) {
+// A clock whose rate is discrete[0], in mode "wait" until the flag discrete[1] rises above 0.5,
+// then in "alert".
+HybridAutomaton FlaggedClock() {
   HybridAutomaton a;
   auto rate = [](double, const Vector&, const Vector& d, Vector& xd) { xd[0] = d[0]; };
   a.AddMode(std::make_shared<LambdaMode>("wait", 1, rate));
@@ -442,6 +441,14 @@ TEST(SimulatorTest, PeriodicAndExternalInputsChangeDiscreteVariables) {
   t.guard.function = [](double, const Vector&, const Vector& d) { return d[1] - 0.5; };
   t.guard.direction = TriggerDirection::kNonPositiveToPositive;
   a.AddTransition(t);
+  return a;
+}
+
+// Discrete inputs: a 10 Hz zero-order-hold "controller" sets the clock's rate to 1 or 2
+// alternately; an external event at 0.55 s raises a flag that the guard watches. The state is
+// then piecewise linear and known exactly, and the jump happens at the event's time exactly.
+TEST(SimulatorTest, PeriodicAndExternalInputsChangeDiscreteVariables) {
+  HybridAutomaton a = FlaggedClock();
   int ticks = 0;
   a.AddPeriodicInput({"controller", 0.1, 0.0, [&ticks](double, ModeId, const Vector&, DiscreteState& d) {
                         d[0] = (ticks++ % 2 == 0) ? 1.0 : 2.0;
@@ -465,14 +472,7 @@ TEST(SimulatorTest, PeriodicAndExternalInputsChangeDiscreteVariables) {
 // an ulp after 0.3 s), instead of as a jump at the input's own time.
 TEST(SimulatorTest, AnInputThatLeavesTheGuardsChangesTheFlowAlone) {
   for (const bool promised : {false, true}) {
-    HybridAutomaton a;
-    auto rate = [](double, const Vector&, const Vector& d, Vector& xd) { xd[0] = d[0]; };
-    a.AddMode(std::make_shared<LambdaMode>("wait", 1, rate));
-    a.AddMode(std::make_shared<LambdaMode>("alert", 1, rate));
-    Transition t{"flag", "wait", "alert", {}, {}, 0, TransitionKind::kUrgent};
-    t.guard.function = [](double, const Vector&, const Vector& d) { return d[1] - 0.5; };
-    t.guard.direction = TriggerDirection::kNonPositiveToPositive;
-    a.AddTransition(t);
+    HybridAutomaton a = FlaggedClock();
     int ticks = 0;
     PeriodicInput controller{"controller", 0.1, 0.0, [&ticks](double, ModeId, const Vector&, DiscreteState& d) {
                                d[0] = (ticks++ % 2 == 0) ? 1.0 : 2.0;
