@@ -10,6 +10,7 @@
 #include <numbers>
 #include <optional>
 #include <stdexcept>
+#include <vector>
 
 namespace heliguard::sim {
 namespace {
@@ -161,18 +162,32 @@ bool EveryIntruderRecedes(const Scenario& sc, const std::vector<IntruderTruth>& 
   const double lag = 2.0 * s.max_latency + 3.0;
   const double sigma = std::max(sc.link.position_sigma, 1.0);
   const double reach = std::sqrt(2.0) * (s.min_separation + s.InflationFor(v.norm() + cruise, 4.0 * sigma) + 10.0);
+  // The samples every 0.5 s from t to the run's end, and the lag back from each: one grid, whose
+  // velocities are each read once (grid[i] at t + 0.5 (i - before); none where not covered).
+  const int before = static_cast<int>(std::floor(lag / 0.5));
+  const int samples = static_cast<int>(std::floor((sc.duration + 0.25 - t) / 0.5)) + 1;
+  std::vector<std::optional<Eigen::Vector2d>> grid;
+  grid.reserve(static_cast<std::size_t>(before + std::max(samples, 0)));
   for (const IntruderTruth& h : truth) {
     if (!h.outliers.empty()) return false;  // a glitching report can start a track anywhere
-    for (double tau = t; tau <= sc.duration + 0.25; tau += 0.5) {
+    auto velocity_at = [&h](double time) -> std::optional<Eigen::Vector2d> {
+      if (!h.motion->Covers(time)) return std::nullopt;
+      return h.motion->StateAt(time).velocity_ned.head<2>();
+    };
+    grid.clear();
+    for (int i = 0; i < before + samples; ++i) grid.push_back(velocity_at(t + 0.5 * (i - before)));
+    for (int n = 0; n < samples; ++n) {
+      const double tau = t + 0.5 * n;
       const double at = std::min(tau, sc.duration);
       if (!h.motion->Covers(at)) continue;
       const dynamics::IntruderState now = h.motion->StateAt(at);
       const Eigen::Vector2d heli_v = now.velocity_ned.head<2>();
       double turn = 0.0;  // the helicopter's change of velocity over the lag
-      for (double back = 0.5; back <= lag; back += 0.5) {
-        if (h.motion->Covers(at - back)) {
-          turn = std::max(turn, (h.motion->StateAt(at - back).velocity_ned.head<2>() - heli_v).norm());
-        }
+      for (int j = 1; j <= before; ++j) {
+        // The last sample, moved back to the run's end, looks back from there.
+        const std::optional<Eigen::Vector2d> then =
+            at == tau ? grid[static_cast<std::size_t>(before + n - j)] : velocity_at(at - 0.5 * j);
+        if (then) turn = std::max(turn, (*then - heli_v).norm());
       }
       const double error = kVelocityError + turn;
       const std::optional<Wedge> upstream = UpstreamWedge(velocities, heli_v, error);
