@@ -180,18 +180,12 @@ std::map<long, EncounterRow> ReadResults(const std::filesystem::path& file, bool
   return rows;
 }
 
-namespace {
-
-using common::Fnv1a64;
-
-}  // namespace
-
 std::string ContentHash(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::invalid_argument(file.string() + ": cannot be read");
   char text[20];
   std::snprintf(text, sizeof text, "%016" PRIx64,
-                Fnv1a64(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())));
+                common::Fnv1a64(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())));
   return text;
 }
 
@@ -229,7 +223,7 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
   for (const std::shared_ptr<const safety::WcertTable>& t : p.widened_wcert_tables) {
     // The values themselves: a table is known by its content, wherever it was read from.
     const std::string values(reinterpret_cast<const char*>(t->wcert.data()), t->wcert.size() * sizeof(double));
-    id << "; widened table r_min " << t->r_min << " content " << std::hex << Fnv1a64(values) << std::dec;
+    id << "; widened table r_min " << t->r_min << " content " << std::hex << common::Fnv1a64(values) << std::dec;
   }
   if (p.maneuvering) {
     const reach::ManeuveringSetParams& m = p.maneuvering->params();
