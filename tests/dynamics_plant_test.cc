@@ -1,11 +1,15 @@
 // The 6-DOF plant (eq. 2): hover equilibrium, thrust direction, drag, terminal speed.
 #include <heliguard/automaton/rk4.h>
 #include <heliguard/dynamics/quadrotor_plant.h>
+#include <heliguard/dynamics/sin_cos.h>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
 
 namespace heliguard::dynamics {
@@ -111,6 +115,45 @@ TEST_F(PlantTest, RotationMatrixIsOrthonormalZyx) {
                                Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
                                   .toRotationMatrix();
   EXPECT_LT((r - zyx).norm(), 1e-14);
+}
+
+TEST(SinCosTest, AgreesWithLibmToAFewUnitsInTheLastPlace) {
+  // Each value is a table node (libm's, within half an ulp) times a series term plus another
+  // such product: three roundings of numbers at most 1 in size, 3 x 2^-53 ~ 3.3e-16, and libm's
+  // own half ulp on top. A wrong series coefficient or a node off by one shows as 1e-9 or more.
+  double worst = 0.0;
+  const double step = 1e-6 * std::numbers::sqrt2;  // no relation to the 1/64 rad nodes
+  for (double a = -8.5; a <= 8.5; a += step) {
+    const SinCos sc = SinCosOf(a);
+    worst = std::max({worst, std::abs(sc.sin - std::sin(a)), std::abs(sc.cos - std::cos(a))});
+  }
+  // The edges of each node's interval, where the remainder is largest (|d| = 1/128).
+  for (int k = -512; k <= 512; ++k) {
+    for (const double a : {(k + 0.5) / 64.0, std::nextafter((k + 0.5) / 64.0, 0.0), k / 64.0}) {
+      const SinCos sc = SinCosOf(a);
+      worst = std::max({worst, std::abs(sc.sin - std::sin(a)), std::abs(sc.cos - std::cos(a))});
+    }
+  }
+  EXPECT_LT(worst, 4.5e-16);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", worst);
+  RecordProperty("worst_absolute_difference", text);
+}
+
+TEST(SinCosTest, OutsideTheTableItIsLibmAndNothingBreaks) {
+  for (const double a : {8.0001, -9.5, 1e6, -1e300}) {
+    EXPECT_EQ(SinCosOf(a).sin, std::sin(a));
+    EXPECT_EQ(SinCosOf(a).cos, std::cos(a));
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(SinCosOf(nan).sin) && std::isnan(SinCosOf(nan).cos));
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(std::isnan(SinCosOf(inf).sin) && std::isnan(SinCosOf(-inf).cos));
+  // Signs and exact values where they are known: 0, and the table's own nodes.
+  EXPECT_EQ(SinCosOf(0.0).sin, 0.0);
+  EXPECT_EQ(SinCosOf(0.0).cos, 1.0);
+  EXPECT_EQ(SinCosOf(-0.5).sin, std::sin(-0.5));
+  EXPECT_EQ(SinCosOf(1.0).cos, std::cos(1.0));
 }
 
 }  // namespace

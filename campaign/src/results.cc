@@ -194,7 +194,8 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
   static_assert(sizeof(CampaignParams) == 400, "CampaignParams changed: describe the new field in CampaignIdentity");
   std::ostringstream id;
   id.precision(17);
-  id << "heliguard campaign v5; model " << ModelName(p.model);
+  // The behaviour version, raised by every change that moves a row (results.h).
+  id << "heliguard campaign v6; model " << ModelName(p.model);
   if (p.model == ModelKind::kRotorcraft) id << " (file content " << ContentHash(model_file) << ")";
   id << "; seed " << p.seed << "; ranges";
   const std::pair<const char*, const Range*> ranges[] = {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <heliguard/common/validate.h>
+#include <heliguard/dynamics/sin_cos.h>
 
 namespace heliguard::control {
 
@@ -117,7 +118,7 @@ const PositionControlOutput& DscPositionController::Update(const dynamics::Quadr
 
   // Acceleration to attitude in the yaw frame.
   const double psi = x[dynamics::kAttitudeIndex + 2];
-  const double c = std::cos(psi), s = std::sin(psi);
+  const auto [s, c] = dynamics::SinCosOf(psi);
   const double ax = c * acc[0] + s * acc[1];
   const double ay = -s * acc[0] + c * acc[1];
   // f_z > 0, so atan2(-ax, f_z) = atan(-ax / f_z), and cos of it is f_z / |(ax, f_z)|.
@@ -205,8 +206,9 @@ void PredictReturn(const dynamics::QuadrotorParams& quad, const PositionControll
 Eigen::Vector2d HorizontalSpecificForce(const dynamics::QuadrotorState& x, double gravity) {
   const double phi = x[dynamics::kAttitudeIndex], theta = x[dynamics::kAttitudeIndex + 1];
   const double psi = x[dynamics::kAttitudeIndex + 2];
-  const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta), st = std::sin(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
+  const auto [sf, cf] = dynamics::SinCosOf(phi);
+  const auto [st, ct] = dynamics::SinCosOf(theta);
+  const auto [sp, cp] = dynamics::SinCosOf(psi);
   // The body z axis in NED (ZYX angles); the thrust is along -z and holds g vertically.
   const Eigen::Vector2d z_ne(cp * st * cf + sp * sf, sp * st * cf - cp * sf);
   return -gravity / std::max(ct * cf, 1e-6) * z_ne;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include <heliguard/common/validate.h>
+#include <heliguard/dynamics/sin_cos.h>
 
 namespace heliguard::control {
 namespace {
@@ -48,8 +49,8 @@ Eigen::Vector3d SlidingModeAttitudeController::Compute(const dynamics::Quadrotor
                                                        const AttitudeReference& ref,
                                                        double rotor_speed_sum) const {
   const double phi = x[dynamics::kAttitudeIndex], theta = x[dynamics::kAttitudeIndex + 1];
-  const double sphi = std::sin(phi), cphi = std::cos(phi);
-  const double sth = std::sin(theta), cth = std::cos(theta);
+  const auto [sphi, cphi] = dynamics::SinCosOf(phi);
+  const auto [sth, cth] = dynamics::SinCosOf(theta);
   const double inv_cth = 1.0 / cth;
   const double tth = sth * inv_cth;
   const Eigen::Vector3d w = dynamics::BodyRates(x);
@@ -107,7 +108,8 @@ double SlidingModeAltitudeController::Compute(const dynamics::QuadrotorState& x,
   const double z_acc = ref.z_acceleration - gains_.lambda * edot -
                        gains_.k * Sat(s / gains_.boundary);
   // VZdot = g - (ct VZ + U1 cos(phi) cos(theta)) / m  (no vertical wind known to the controller).
-  const double tilt = std::cos(x[dynamics::kAttitudeIndex]) * std::cos(x[dynamics::kAttitudeIndex + 1]);
+  const double tilt =
+      dynamics::SinCosOf(x[dynamics::kAttitudeIndex]).cos * dynamics::SinCosOf(x[dynamics::kAttitudeIndex + 1]).cos;
   // Below ~72 deg of combined tilt, the vertical component is too small to divide by safely.
   const double vertical = std::max(tilt, 0.3);
   const double u1 =

@@ -1,6 +1,8 @@
 // Eq. (2): translational and rotational dynamics of the quadrotor.
 #include <heliguard/dynamics/quadrotor_plant.h>
 
+#include <heliguard/dynamics/sin_cos.h>
+
 #include <cmath>
 
 namespace heliguard::dynamics {
@@ -18,9 +20,9 @@ void QuadrotorPlant::Derivative(const QuadrotorState& x, const PlantInput& in,
   const double phi = x[kAttitudeIndex];
   const double theta = x[kAttitudeIndex + 1];
   const double psi = x[kAttitudeIndex + 2];
-  const double sphi = std::sin(phi), cphi = std::cos(phi);
-  const double sth = std::sin(theta), cth = std::cos(theta);
-  const double spsi = std::sin(psi), cpsi = std::cos(psi);
+  const auto [sphi, cphi] = SinCosOf(phi);
+  const auto [sth, cth] = SinCosOf(theta);
+  const auto [spsi, cpsi] = SinCosOf(psi);
   const double p = x[kBodyRateIndex], q = x[kBodyRateIndex + 1], r = x[kBodyRateIndex + 2];
 
   // Position.
@@ -65,9 +67,9 @@ PlantInput QuadrotorPlant::InputFromMotors(const Eigen::Vector4d& motor_speeds,
 }
 
 Eigen::Matrix3d RotationBodyToWorld(const Eigen::Vector3d& euler) {
-  const double sphi = std::sin(euler[0]), cphi = std::cos(euler[0]);
-  const double sth = std::sin(euler[1]), cth = std::cos(euler[1]);
-  const double spsi = std::sin(euler[2]), cpsi = std::cos(euler[2]);
+  const auto [sphi, cphi] = SinCosOf(euler[0]);
+  const auto [sth, cth] = SinCosOf(euler[1]);
+  const auto [spsi, cpsi] = SinCosOf(euler[2]);
   Eigen::Matrix3d r;
   r << cpsi * cth, cpsi * sth * sphi - spsi * cphi, cpsi * sth * cphi + spsi * sphi,  //
       spsi * cth, spsi * sth * sphi + cpsi * cphi, spsi * sth * cphi - cpsi * sphi,   //

@@ -35,7 +35,10 @@ std::map<long, EncounterRow> ReadResults(const std::filesystem::path& file, bool
 
 /// What a campaign's rows depend on, as text: every CampaignParams field that changes what is
 /// flown, the contents (not names) of the model and WCERT files, and the row header (a new
-/// column is a new campaign). `model_file` and `wcert_file` may be empty (not used).
+/// column is a new campaign). `model_file` and `wcert_file` may be empty (not used). The code is
+/// not hashed: the leading "heliguard campaign vN" names the flying code's behaviour, and a change
+/// that moves any row (however little) raises N, so that no campaign is resumed by code that
+/// would have flown its first rows differently.
 std::string CampaignIdentity(const CampaignParams& params, const std::string& model_file,
                              const std::string& wcert_file);
 /// The identity in `dir`/campaign.json: written if absent (atomically); otherwise it must
