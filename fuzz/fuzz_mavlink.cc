@@ -1,12 +1,14 @@
 // MAVLink under libFuzzer: arbitrary bytes (raw or .tlog) never crash the decoder; fed in two
 // pieces, or in chunks through a decoder that compacts its buffer often, they decode as fed whole;
 // the input as an ADSB_VEHICLE payload with a valid checksum reaches the message decoder; a
-// decoded message re-encodes to itself.
+// decoded message re-encodes to itself; walked as one UDP datagram, every frame lies inside it.
 #include <heliguard/traffic/mavlink.h>
+#include <heliguard/traffic/mavlink_autopilot.h>
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 
 #include "require.h"
@@ -65,5 +67,29 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::vector<mavlink::AdsbVehicle> back = again.TakeVehicles();
     Require(back.size() == 1 && mavlink::EncodeAdsbVehicle(back[0]) == once);
   }
+
+  // The input as one UDP datagram: every frame found lies inside it, each step moves forward, and
+  // the autopilot-side decoders take any payload of their ids (a field out of range is a reason,
+  // not a crash).
+  mavlink::DatagramReader reader(bytes);
+  heliguard::traffic::SkipCounts skipped;
+  const std::uint8_t* last = data;
+  while (const std::optional<mavlink::FrameView> f = reader.Next(skipped)) {
+    Require(f->payload.data() > last && f->payload.data() + f->payload.size() + 2 <= data + size);
+    last = f->payload.data();
+    heliguard::traffic::SkipReason reason{};
+    switch (f->id) {
+      case mavlink::kHeartbeatId: Require(mavlink::DecodeHeartbeat(f->payload, reason).has_value()); break;
+      case mavlink::kAttitudeId: (void)mavlink::DecodeAttitude(f->payload, reason); break;
+      case mavlink::kLocalPositionNedId: (void)mavlink::DecodeLocalPositionNed(f->payload, reason); break;
+      case mavlink::kGlobalPositionIntId: (void)mavlink::DecodeGlobalPositionInt(f->payload, reason); break;
+      case mavlink::kSetPositionTargetLocalNedId:
+        (void)mavlink::DecodeSetPositionTargetLocalNed(f->payload, reason);
+        break;
+      case mavlink::kCollisionId: (void)mavlink::DecodeCollision(f->payload, reason); break;
+      default: break;
+    }
+  }
+  Require(skipped.total() <= static_cast<long>(size));
   return 0;
 }

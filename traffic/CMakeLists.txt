@@ -15,6 +15,7 @@ heliguard_library(traffic
     src/wire_formats.cc
     src/geodesy.cc
     src/mavlink.cc
+    src/mavlink_autopilot.cc
     src/opensky.cc
     src/traffic_log.cc
   DEPENDS

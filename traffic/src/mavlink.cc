@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "callsign.h"
+#include "little_endian.h"
 
 namespace heliguard::traffic::mavlink {
 namespace {
@@ -19,16 +20,13 @@ constexpr std::size_t kTlogTime = 8;
 // A .tlog time is accepted when it reads as 2000-01-01 .. 2099-12-31 (UNIX microseconds).
 
 template <typename T>
-T Read(const std::uint8_t* p) {  // little-endian, as MAVLink sends every field
-  std::uint64_t v = 0;
-  for (std::size_t i = 0; i < sizeof(T); ++i) v |= std::uint64_t{p[i]} << (8 * i);
-  return static_cast<T>(v);
+T Read(const std::uint8_t* p) {
+  return ReadLittleEndian<T>(p);
 }
 
 template <typename T>
 void Write(std::uint8_t* p, T value) {
-  const auto v = static_cast<std::uint64_t>(static_cast<std::make_unsigned_t<T>>(value));
-  for (std::size_t i = 0; i < sizeof(T); ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
+  WriteLittleEndian(p, value);
 }
 
 }  // namespace
@@ -52,6 +50,8 @@ std::optional<std::uint8_t> CrcExtra(std::uint32_t id) {
     case 31: return 246;   // ATTITUDE_QUATERNION
     case 32: return 185;   // LOCAL_POSITION_NED
     case 33: return 104;   // GLOBAL_POSITION_INT
+    case 84: return 143;   // SET_POSITION_TARGET_LOCAL_NED
+    case 247: return 81;   // COLLISION
     case kAdsbVehicleId: return kAdsbVehicleCrcExtra;
     default: return std::nullopt;
   }
@@ -106,11 +106,18 @@ std::optional<AdsbVehicle> DecodeAdsbVehicle(std::span<const std::uint8_t> paylo
 
 std::vector<std::uint8_t> EncodeFrame(std::uint32_t id, std::uint8_t crc_extra, std::span<const std::uint8_t> payload,
                                       std::uint8_t sequence, std::uint8_t system_id, std::uint8_t component_id) {
+  FrameBytes f;
+  const std::size_t n = EncodeFrameInto(id, crc_extra, payload, {sequence, system_id, component_id}, f);
+  return {f.begin(), f.begin() + static_cast<std::ptrdiff_t>(n)};
+}
+
+std::size_t EncodeFrameInto(std::uint32_t id, std::uint8_t crc_extra, std::span<const std::uint8_t> payload,
+                            const FrameHeader& header, FrameBytes& f) {
   if (payload.size() > 255) throw std::invalid_argument("mavlink::EncodeFrame: payload longer than 255 bytes");
   if (id > 0xFFFFFF) throw std::invalid_argument("mavlink::EncodeFrame: message id beyond 24 bits");
   std::size_t len = payload.size();
   while (len > 1 && payload[len - 1] == 0) --len;  // MAVLink 2 truncation; keep one byte
-  std::vector<std::uint8_t> f(kHeader + len + kChecksum);
+  const std::uint8_t sequence = header.sequence, system_id = header.system_id, component_id = header.component_id;
   f[0] = kStx;
   f[1] = static_cast<std::uint8_t>(len);
   f[2] = 0;  // incompatibility flags
@@ -123,10 +130,10 @@ std::vector<std::uint8_t> EncodeFrame(std::uint32_t id, std::uint8_t crc_extra, 
   std::uint16_t crc = Crc(std::span(f).subspan(1, kHeader - 1 + len));
   crc = Crc(std::span(&crc_extra, 1), crc);
   Write(f.data() + kHeader + len, crc);
-  return f;
+  return kHeader + len + kChecksum;
 }
 
-std::vector<std::uint8_t> EncodeAdsbVehicle(const AdsbVehicle& v) {
+std::size_t Encode(const AdsbVehicle& v, FrameBytes& out) {
   if (v.callsign.size() > 8) throw std::invalid_argument("mavlink::EncodeAdsbVehicle: callsign longer than 8 characters");
   std::uint8_t m[kAdsbVehicleLength] = {};
   Write(m + 0, v.icao_address);
@@ -142,7 +149,13 @@ std::vector<std::uint8_t> EncodeAdsbVehicle(const AdsbVehicle& v) {
   std::memcpy(m + 27, v.callsign.data(), v.callsign.size());
   m[36] = v.emitter_type;
   m[37] = v.tslc;
-  return EncodeFrame(kAdsbVehicleId, kAdsbVehicleCrcExtra, m, v.sequence, v.system_id, v.component_id);
+  return EncodeFrameInto(kAdsbVehicleId, kAdsbVehicleCrcExtra, m, {v.sequence, v.system_id, v.component_id}, out);
+}
+
+std::vector<std::uint8_t> EncodeAdsbVehicle(const AdsbVehicle& v) {
+  FrameBytes f;
+  const std::size_t n = Encode(v, f);
+  return {f.begin(), f.begin() + static_cast<std::ptrdiff_t>(n)};
 }
 
 void AppendTlog(std::vector<std::uint8_t>& log, std::uint64_t time_us, std::span<const std::uint8_t> frame) {

@@ -4,6 +4,7 @@
 #include <heliguard/traffic/record.h>
 #include <heliguard/traffic/skip.h>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -43,7 +44,8 @@ std::uint16_t Crc(std::span<const std::uint8_t> bytes, std::uint16_t crc = 0xFFF
 /// The CRC extra of message `id` for the messages whose frames this decoder can verify
 /// (ADSB_VEHICLE and the common ones an autopilot interleaves: HEARTBEAT, SYS_STATUS,
 /// SYSTEM_TIME, GPS_RAW_INT, ATTITUDE, ATTITUDE_QUATERNION, LOCAL_POSITION_NED,
-/// GLOBAL_POSITION_INT); empty for any other id.
+/// GLOBAL_POSITION_INT; and what a detect-and-avoid companion sends: SET_POSITION_TARGET_LOCAL_NED,
+/// COLLISION); empty for any other id.
 std::optional<std::uint8_t> CrcExtra(std::uint32_t id);
 
 /// ADSB_VEHICLE with its wire units, plus the frame header it came in.
@@ -127,6 +129,20 @@ class Decoder {
 /// valid, an altitude type other than 0 or 1, an ICAO address beyond 24 bits.
 std::optional<AdsbVehicle> DecodeAdsbVehicle(std::span<const std::uint8_t> payload, SkipReason& reason);
 
+/// The longest MAVLink 2 frame: header, 255 payload bytes, checksum, signature.
+inline constexpr std::size_t kMaxFrameLength = 10 + 255 + 2 + 13;
+using FrameBytes = std::array<std::uint8_t, kMaxFrameLength>;
+
+/// A frame's sender and sequence number.
+struct FrameHeader {
+  std::uint8_t sequence = 0;
+  std::uint8_t system_id = 1;
+  std::uint8_t component_id = 1;
+};
+
+/// EncodeFrame into `out` (no allocation); returns the frame's length in bytes. The same errors.
+std::size_t EncodeFrameInto(std::uint32_t id, std::uint8_t crc_extra, std::span<const std::uint8_t> payload,
+                            const FrameHeader& header, FrameBytes& out);
 /// Encodes a MAVLink 2 frame of message `id` (payload truncated of trailing zeros, as MAVLink 2
 /// senders do; at least one byte is kept). Throws std::invalid_argument for a payload longer
 /// than 255 bytes or an id beyond 24 bits.
@@ -136,6 +152,8 @@ std::vector<std::uint8_t> EncodeFrame(std::uint32_t id, std::uint8_t crc_extra, 
 /// The ADSB_VEHICLE frame of `v` (header fields from `v`). Throws std::invalid_argument for a
 /// callsign longer than 8 characters.
 std::vector<std::uint8_t> EncodeAdsbVehicle(const AdsbVehicle& v);
+/// EncodeAdsbVehicle into `out` (no allocation); returns the frame's length.
+std::size_t Encode(const AdsbVehicle& v, FrameBytes& out);
 /// Appends `frame` to a telemetry log: its UNIX time in microseconds, big-endian, then the frame.
 void AppendTlog(std::vector<std::uint8_t>& log, std::uint64_t time_us, std::span<const std::uint8_t> frame);
 
