@@ -25,6 +25,7 @@ heliguard_test(dynamics_traffic_test LIBS heliguard::dynamics)
 heliguard_test(traffic_gdl90_test LIBS heliguard::traffic)
 heliguard_test(traffic_mavlink_test LIBS heliguard::traffic)
 heliguard_test(traffic_mavlink_autopilot_test LIBS heliguard::traffic)
+heliguard_test(live_udp_test LIBS heliguard::live)
 heliguard_test(traffic_opensky_test LIBS heliguard::traffic)
 heliguard_test(traffic_log_test LIBS heliguard::traffic)
 
