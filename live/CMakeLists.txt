@@ -1,5 +1,10 @@
 # heliguard::live: what the detect-and-avoid service needs to run beside an autopilot and not in
-# a simulation: UDP sockets (non-blocking, no allocation per datagram). POSIX only.
+# a simulation: UDP sockets (non-blocking, no allocation per datagram; POSIX), the ownship from
+# the autopilot's messages. Depends on heliguard::traffic (the wire formats, WGS-84 to NED).
 heliguard_library(live
   SOURCES
-    src/udp.cc)
+    src/ownship.cc
+    src/udp.cc
+  DEPENDS
+    heliguard::traffic
+    Eigen3::Eigen)

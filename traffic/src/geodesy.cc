@@ -19,16 +19,21 @@ void Check(bool ok, const char* what, const char* field, double value, const cha
   throw std::invalid_argument(text.str());
 }
 
+bool LatitudeInRange(double v) { return std::isfinite(v) && std::abs(v) <= 90.0; }
+bool LongitudeInRange(double v) { return std::isfinite(v) && std::abs(v) <= 180.0; }
+// Beyond this the tangent frame means nothing for air traffic.
+bool HeightInRange(double v) { return std::isfinite(v) && std::abs(v) <= 1e5; }
+
 }  // namespace
 
 void ValidateGeodetic(const Geodetic& p, const char* what) {
-  Check(std::isfinite(p.latitude_deg) && std::abs(p.latitude_deg) <= 90.0, what, "latitude_deg", p.latitude_deg,
-        "finite, in [-90, 90] deg");
-  Check(std::isfinite(p.longitude_deg) && std::abs(p.longitude_deg) <= 180.0, what, "longitude_deg", p.longitude_deg,
-        "finite, in [-180, 180] deg");
-  // Beyond this the tangent frame means nothing for air traffic.
-  Check(std::isfinite(p.height_m) && std::abs(p.height_m) <= 1e5, what, "height_m", p.height_m,
-        "finite, in [-100000, 100000] m");
+  Check(LatitudeInRange(p.latitude_deg), what, "latitude_deg", p.latitude_deg, "finite, in [-90, 90] deg");
+  Check(LongitudeInRange(p.longitude_deg), what, "longitude_deg", p.longitude_deg, "finite, in [-180, 180] deg");
+  Check(HeightInRange(p.height_m), what, "height_m", p.height_m, "finite, in [-100000, 100000] m");
+}
+
+bool GeodeticInRange(const Geodetic& p) {
+  return LatitudeInRange(p.latitude_deg) && LongitudeInRange(p.longitude_deg) && HeightInRange(p.height_m);
 }
 
 LocalNed::LocalNed(const Geodetic& reference) : reference_(reference) {

@@ -40,5 +40,8 @@ class LocalNed {
 
 /// Throws std::invalid_argument naming `what` if `p` is not finite or out of range.
 void ValidateGeodetic(const Geodetic& p, const char* what);
+/// Whether ValidateGeodetic would accept `p` (latitude within 90 deg, longitude within 180 deg,
+/// height within 100 km of the ellipsoid, all finite), without throwing.
+bool GeodeticInRange(const Geodetic& p);
 
 }  // namespace heliguard::traffic

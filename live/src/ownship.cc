@@ -1,0 +1,88 @@
+// The ownship from the autopilot's messages, or from a receiver's Ownship Report.
+#include <heliguard/live/ownship.h>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace heliguard::live {
+namespace {
+
+void CheckPositive(const char* name, double value) {
+  if (!(std::isfinite(value) && value > 0.0)) {
+    throw std::invalid_argument(std::string("OwnshipParams.") + name + " = " + std::to_string(value) +
+                                " s is out of range: must be finite and > 0");
+  }
+}
+
+}  // namespace
+
+void OwnshipParams::Validate() const {
+  CheckPositive("stale_after", stale_after);
+  CheckPositive("velocity_fresh_for", velocity_fresh_for);
+  if (reference) traffic::ValidateGeodetic(*reference, "OwnshipParams.reference");
+}
+
+OwnshipTracker::OwnshipTracker(const OwnshipParams& params) : params_(params) {
+  params_.Validate();
+  if (params_.reference) frame_.emplace(*params_.reference);
+}
+
+bool OwnshipTracker::Fix(const traffic::Geodetic& p, double now) {
+  if (!traffic::GeodeticInRange(p)) return false;
+  if (!frame_) frame_.emplace(p);
+  if (!last_) last_.emplace();
+  last_->fix_time = now;
+  last_->position_ned = frame_->ToNed(p);
+  ++fixes_;
+  return true;
+}
+
+bool OwnshipTracker::OnGlobalPosition(const traffic::mavlink::GlobalPositionInt& m, double now) {
+  if (last_boot_ms_ && m.time_boot_ms == *last_boot_ms_) return false;
+  if (!Fix({m.lat_e7 * 1e-7, m.lon_e7 * 1e-7, m.alt_mm * 1e-3}, now)) return false;
+  last_boot_ms_ = m.time_boot_ms;
+  if (now - local_velocity_time_ > params_.velocity_fresh_for) {
+    last_->velocity_ned = Eigen::Vector3d(m.vx_cms, m.vy_cms, m.vz_cms) * 1e-2;
+  } else {
+    last_->velocity_ned = local_velocity_;
+  }
+  return true;
+}
+
+void OwnshipTracker::OnLocalPosition(const traffic::mavlink::LocalPositionNed& m, double now) {
+  local_velocity_ = Eigen::Vector3d(m.vx, m.vy, m.vz);
+  local_velocity_time_ = now;
+  if (last_) last_->velocity_ned = local_velocity_;
+}
+
+void OwnshipTracker::OnAttitude(const traffic::mavlink::Attitude& m, double now) {
+  attitude_ = Eigen::Vector3d(m.roll, m.pitch, m.yaw);
+  attitude_time_ = now;
+}
+
+bool OwnshipTracker::OnOwnshipReport(const traffic::TrafficRecord& r, double now) {
+  if (!r.altitude_m || !Fix({r.latitude_deg, r.longitude_deg, *r.altitude_m}, now)) return false;
+  if (now - local_velocity_time_ <= params_.velocity_fresh_for) {
+    last_->velocity_ned = local_velocity_;
+    return true;
+  }
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  if (r.ground_speed_mps && r.track_deg) {
+    const double course = *r.track_deg * std::numbers::pi / 180.0;
+    v.head<2>() = *r.ground_speed_mps * Eigen::Vector2d(std::cos(course), std::sin(course));
+  }
+  if (r.vertical_rate_mps) v.z() = -*r.vertical_rate_mps;
+  last_->velocity_ned = v;
+  return true;
+}
+
+std::optional<OwnshipState> OwnshipTracker::At(double now) const {
+  if (!last_ || !(now >= last_->fix_time && now - last_->fix_time <= params_.stale_after)) return std::nullopt;
+  OwnshipState s = *last_;
+  if (now - attitude_time_ <= params_.stale_after && now >= attitude_time_) s.attitude = attitude_;
+  return s;
+}
+
+}  // namespace heliguard::live
