@@ -1,6 +1,6 @@
 // GDL90 under libFuzzer: arbitrary bytes never crash the stream decoder; fed in two pieces
 // they decode as fed whole; the same bytes framed with a valid CRC reach the message
-// decoders; a decoded report re-encodes to itself.
+// decoders; a decoded report re-encodes to itself; read as one datagram, the same frames.
 #include <heliguard/traffic/gdl90.h>
 
 #include <cstddef>
@@ -48,5 +48,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       Require(again.has_value() && gdl90::EncodeTraffic(*again) == once);
     }
   }
+
+  // The input as one UDP datagram: every frame is one outcome in both readers, a message the
+  // datagram reader returns being one the stream decoder decodes or counts (an unknown ID, a field
+  // that does not decode); the checksum failures are the same.
+  gdl90::DatagramReader reader(bytes);
+  heliguard::traffic::SkipCounts skipped;
+  std::size_t messages = 0;
+  while (const auto m = reader.Next(skipped)) {
+    Require(!m->empty() && m->size() + 2 <= gdl90::kMaxFrameLength);
+    ++messages;
+  }
+  gdl90::Decoder stream;
+  stream.Feed(bytes);
+  stream.Finish();
+  using heliguard::traffic::SkipReason;
+  Require(stream.skipped()[SkipReason::kBadCrc] == skipped[SkipReason::kBadCrc]);
+  Require(messages + static_cast<std::size_t>(skipped.total()) ==
+          whole.traffic + whole.heartbeats + static_cast<std::size_t>(whole.skipped));
   return 0;
 }

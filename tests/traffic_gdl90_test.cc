@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <random>
+#include <span>
+#include <vector>
 
 namespace heliguard::traffic::gdl90 {
 namespace {
@@ -283,6 +285,102 @@ TEST(Gdl90Test, EncoderRejectsFieldsThatDoNotFit) {
   r.address = 1;
   r.callsign = "NINECHARS";
   EXPECT_THROW(EncodeTraffic(r), std::invalid_argument);
+}
+
+// What a datagram's messages decode to, by the DatagramReader and the message decoders, in the
+// stream Decoder's terms: reports, heartbeats and skip counts (an unknown ID and a message whose
+// fields do not decode are counted as the stream Decoder counts them).
+struct Decoded {
+  long traffic = 0, heartbeats = 0;
+  SkipCounts skipped;
+};
+
+Decoded ViaDatagram(std::span<const std::uint8_t> datagram) {
+  Decoded out;
+  DatagramReader reader(datagram);
+  while (const std::optional<std::span<const std::uint8_t>> m = reader.Next(out.skipped)) {
+    SkipReason reason = SkipReason::kUnknownId;
+    if ((*m)[0] == kTrafficReport || (*m)[0] == kOwnshipReport) {
+      if (DecodeTraffic(*m, reason)) {
+        ++out.traffic;
+        continue;
+      }
+    } else if ((*m)[0] == kHeartbeat) {
+      if (DecodeHeartbeat(*m, reason)) {
+        ++out.heartbeats;
+        continue;
+      }
+    }
+    out.skipped.Add(reason);
+  }
+  return out;
+}
+
+void ExpectAsTheStreamDecoder(std::span<const std::uint8_t> bytes) {
+  Decoder d;
+  d.Feed(bytes);
+  d.Finish();
+  const Decoded got = ViaDatagram(bytes);
+  EXPECT_EQ(got.traffic, static_cast<long>(d.TakeTraffic().size()));
+  EXPECT_EQ(got.heartbeats, static_cast<long>(d.TakeHeartbeats().size()));
+  for (std::size_t r = 0; r < static_cast<std::size_t>(SkipReason::kCount); ++r) {
+    EXPECT_EQ(got.skipped[static_cast<SkipReason>(r)], d.skipped()[static_cast<SkipReason>(r)])
+        << SkipReasonName(static_cast<SkipReason>(r));
+  }
+}
+
+TEST(Gdl90DatagramTest, ADatagramDecodesAsTheStreamDecoderDecodesIt) {
+  // The malformed frames of the stream test, a Heartbeat and an Ownship Report, in one datagram.
+  std::vector<std::uint8_t> d = {0x01, 0x02, 0x7D, 0x7E};
+  std::vector<std::uint8_t> bad_crc = Frame(kSpecExample);
+  bad_crc[bad_crc.size() - 2] ^= 0x01;
+  d.insert(d.end(), bad_crc.begin(), bad_crc.end());
+  d.insert(d.end(), {0x7E, 0x14, 0x00, 0x7E});
+  const auto f_unknown = Frame(std::vector<std::uint8_t>{0x65, 0x01, 0x02});
+  d.insert(d.end(), f_unknown.begin(), f_unknown.end());
+  const auto f_short = Frame(std::vector<std::uint8_t>(kSpecExample.begin(), kSpecExample.begin() + 20));
+  d.insert(d.end(), f_short.begin(), f_short.end());
+  Heartbeat h;
+  h.status2 = 0x01;
+  h.timestamp_s = 43200;
+  const auto f_heartbeat = Frame(EncodeHeartbeat(h));
+  d.insert(d.end(), f_heartbeat.begin(), f_heartbeat.end());
+  std::vector<std::uint8_t> ownship = kSpecExample;
+  ownship[0] = kOwnshipReport;
+  const auto f_ownship = Frame(ownship);
+  d.insert(d.end(), f_ownship.begin(), f_ownship.end());
+  const auto good = Frame(kSpecExample);
+  d.insert(d.end(), good.begin(), good.end());
+  const Decoded got = ViaDatagram(d);
+  EXPECT_EQ(got.traffic, 2);
+  EXPECT_EQ(got.heartbeats, 1);
+  EXPECT_EQ(got.skipped[SkipReason::kBadCrc], 1);
+  EXPECT_EQ(got.skipped[SkipReason::kTruncated], 1);
+  EXPECT_EQ(got.skipped[SkipReason::kUnknownId], 1);
+  EXPECT_EQ(got.skipped[SkipReason::kBadLength], 1);
+  ExpectAsTheStreamDecoder(d);
+  // Cut anywhere, the first part as a datagram of its own counts what the stream would.
+  for (std::size_t cut = 0; cut <= d.size(); cut += 7) ExpectAsTheStreamDecoder(std::span(d).first(cut));
+}
+
+TEST(Gdl90DatagramTest, NoiseAndOverlongFramesAreCountedAsTheStreamCountsThem) {
+  // The stream test's 200 kB of noise (bad_crc, bad_length past 1024 bytes, truncated) as one
+  // datagram, then 3,000 short random datagrams, each a valid frame in a third of them.
+  std::mt19937_64 rng(3);
+  std::vector<std::uint8_t> noise(200000);
+  for (auto& b : noise) b = static_cast<std::uint8_t>(rng());
+  ExpectAsTheStreamDecoder(noise);
+  const Decoded big = ViaDatagram(noise);
+  EXPECT_EQ(big.skipped[SkipReason::kBadLength], 14);
+  EXPECT_EQ(big.skipped[SkipReason::kBadCrc], 740);
+  const auto good = Frame(kSpecExample);
+  for (int i = 0; i < 3000; ++i) {
+    std::vector<std::uint8_t> d(rng() % 200);
+    for (auto& b : d) b = static_cast<std::uint8_t>(rng() % 4 == 0 ? 0x7E + rng() % 2 : rng());
+    if (i % 3 == 0) d.insert(d.begin() + static_cast<std::ptrdiff_t>(rng() % (d.size() + 1)), good.begin(), good.end());
+    ExpectAsTheStreamDecoder(d);
+    if (HasFailure()) break;
+  }
 }
 
 }  // namespace

@@ -12,7 +12,7 @@ namespace {
 
 constexpr std::uint8_t kFlag = 0x7E;
 constexpr std::uint8_t kEscape = 0x7D;
-constexpr std::size_t kMaxFrame = 1024;  // longer than any GDL90 message with its CRC
+constexpr std::size_t kMaxFrame = kMaxFrameLength;
 constexpr double kSemicircle = 180.0 / 8388608.0;  // degrees per unit of a 24-bit semicircle
 
 constexpr std::array<std::uint16_t, 256> MakeTable() {
@@ -229,6 +229,74 @@ void Decoder::Feed(std::span<const std::uint8_t> bytes) {
   }
 }
 
+std::optional<Heartbeat> DecodeHeartbeat(std::span<const std::uint8_t> message, SkipReason& reason) {
+  if (message.size() != 7) {
+    reason = SkipReason::kBadLength;
+    return std::nullopt;
+  }
+  Heartbeat h;
+  h.status1 = message[1];
+  h.status2 = message[2];
+  h.timestamp_s = (std::uint32_t{message[4]} << 8 | message[3]) | (static_cast<std::uint32_t>(message[2] >> 7) << 16);
+  h.message_counts = static_cast<std::uint16_t>(message[5] << 8 | message[6]);
+  if (h.timestamp_s >= 86400) {
+    reason = SkipReason::kOutOfRange;
+    return std::nullopt;
+  }
+  return h;
+}
+
+std::optional<std::span<const std::uint8_t>> DatagramReader::Next(SkipCounts& skipped) {
+  const std::uint8_t* const b = bytes_.data();
+  const std::size_t n = bytes_.size();
+  while (at_ < n) {
+    if (!in_frame_) {
+      // Garbage before the first flag, or after a frame too long to be one, up to a flag.
+      while (at_ < n && b[at_] != kFlag) ++at_;
+      if (at_ == n) break;
+      in_frame_ = true;
+      ++at_;
+      continue;
+    }
+    // A frame: from here to the next flag, unstuffed.
+    std::size_t len = 0;
+    bool escape = false;
+    while (at_ < n && b[at_] != kFlag) {
+      const std::uint8_t c = b[at_++];
+      if (!escape && c == kEscape) {
+        escape = true;
+        continue;
+      }
+      if (len == kMaxFrame) {  // no GDL90 message is this long: resynchronise
+        skipped.Add(SkipReason::kBadLength);
+        in_frame_ = false;
+        break;
+      }
+      frame_[len++] = escape ? static_cast<std::uint8_t>(c ^ 0x20) : c;
+      escape = false;
+    }
+    if (!in_frame_) continue;
+    if (at_ == n) {  // the datagram ends inside the frame
+      if (len > 0) skipped.Add(SkipReason::kTruncated);
+      break;
+    }
+    ++at_;  // the flag ends this frame and starts the next
+    if (len == 0) continue;
+    if (len < 3 || escape) {
+      skipped.Add(SkipReason::kTruncated);
+      continue;
+    }
+    const std::span<const std::uint8_t> message(frame_.data(), len - 2);
+    if (Crc(message) != static_cast<std::uint16_t>(frame_[len - 2] | (frame_[len - 1] << 8))) {
+      skipped.Add(SkipReason::kBadCrc);
+      continue;
+    }
+    return message;
+  }
+  in_frame_ = false;
+  return std::nullopt;
+}
+
 void Decoder::EndFrame() {
   if (frame_.size() < 3 || escape_) {
     skipped_.Add(SkipReason::kTruncated);
@@ -252,22 +320,12 @@ void Decoder::EndFrame() {
       }
       break;
     case kHeartbeat:
-      if (message.size() == 7) {
-        Heartbeat h;
-        h.status1 = message[1];
-        h.status2 = message[2];
-        h.timestamp_s = (std::uint32_t{message[4]} << 8 | message[3]) | (static_cast<std::uint32_t>(message[2] >> 7) << 16);
-        h.message_counts = static_cast<std::uint16_t>(message[5] << 8 | message[6]);
-        if (h.timestamp_s >= 86400) {
-          reason = SkipReason::kOutOfRange;
-          break;
-        }
-        Tick(h);
-        heartbeats_.push_back(h);
+      if (const std::optional<Heartbeat> h = DecodeHeartbeat(message, reason)) {
+        Tick(*h);
+        heartbeats_.push_back(*h);
         ++decoded_;
         return;
       }
-      reason = SkipReason::kBadLength;
       break;
     default:
       break;

@@ -99,6 +99,33 @@ class Decoder {
 
 /// Decodes one unstuffed message (ID + data, without CRC); nullopt with `reason` if it cannot.
 std::optional<TrafficReport> DecodeTraffic(std::span<const std::uint8_t> message, SkipReason& reason);
+/// Decodes a Heartbeat message (ID + 6 data bytes, without CRC); nullopt with `reason`: a wrong
+/// length (kBadLength), a timestamp of 86400 s or more (kOutOfRange).
+std::optional<Heartbeat> DecodeHeartbeat(std::span<const std::uint8_t> message, SkipReason& reason);
+
+/// The longest frame either reader unstuffs (message and CRC): longer than any GDL90 message.
+inline constexpr std::size_t kMaxFrameLength = 1024;
+
+/// The messages of one UDP datagram (a receiver sends whole frames, one or more a datagram),
+/// unstuffed into the reader's own buffer: no allocation. Framing, checks and counts are the
+/// stream Decoder's, the datagram taken as a whole stream (fed, then finished): bytes before the
+/// first flag are not counted; a frame shorter than an ID and its CRC, or ending in an escape, is
+/// kTruncated, as is one the datagram leaves open; a CRC mismatch is kBadCrc; a frame longer than
+/// kMaxFrameLength is kBadLength and the bytes up to the next flag are dropped. Which messages are
+/// known and whether their fields are valid is the caller's: DecodeTraffic, DecodeHeartbeat.
+class DatagramReader {
+ public:
+  explicit DatagramReader(std::span<const std::uint8_t> datagram) : bytes_(datagram) {}
+  /// The next message whose CRC verifies (ID and data, the CRC removed), valid until the next
+  /// call; empty at the end of the datagram.
+  std::optional<std::span<const std::uint8_t>> Next(SkipCounts& skipped);
+
+ private:
+  std::span<const std::uint8_t> bytes_;
+  std::size_t at_ = 0;
+  bool in_frame_ = false;
+  std::array<std::uint8_t, kMaxFrameLength> frame_{};
+};
 
 /// Encodes a report's message (ID + 27 data bytes). Throws std::invalid_argument for a field
 /// that does not fit its bits (named).
