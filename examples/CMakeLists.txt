@@ -20,6 +20,7 @@ heliguard_program(safety_response safety_response.cc LIBS heliguard::sim heligua
 heliguard_program(wcert_table wcert_table.cc LIBS heliguard::wcert heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(adsb_dump adsb_dump.cc LIBS heliguard::traffic CLI11::CLI11)
 heliguard_program(traffic_synth traffic_synth.cc LIBS heliguard::traffic CLI11::CLI11)
+heliguard_program(traffic_replay traffic_replay.cc LIBS heliguard::live heliguard::traffic CLI11::CLI11)
 
 # The campaign runner: threads always, MPI ranks when OpenMPI is installed (make deps does).
 # Ipopt's sequential MUMPS defines stand-in MPI functions (every rank would be rank 0): MPI is

@@ -1,9 +1,11 @@
 # heliguard::live: what the detect-and-avoid service needs to run beside an autopilot and not in
 # a simulation: UDP sockets (non-blocking, no allocation per datagram; POSIX), the ownship from
-# the autopilot's messages. Depends on heliguard::traffic (the wire formats, WGS-84 to NED).
+# the autopilot's messages, recorded traffic replayed over UDP. Depends on heliguard::traffic
+# (the wire formats, WGS-84 to NED).
 heliguard_library(live
   SOURCES
     src/ownship.cc
+    src/replay.cc
     src/udp.cc
   DEPENDS
     heliguard::traffic

@@ -27,6 +27,7 @@ heliguard_test(traffic_mavlink_test LIBS heliguard::traffic)
 heliguard_test(traffic_mavlink_autopilot_test LIBS heliguard::traffic)
 heliguard_test(live_udp_test LIBS heliguard::live)
 heliguard_test(live_ownship_test LIBS heliguard::live)
+heliguard_test(live_replay_test LIBS heliguard::live)
 heliguard_test(traffic_opensky_test LIBS heliguard::traffic)
 heliguard_test(traffic_log_test LIBS heliguard::traffic)
 
@@ -95,6 +96,15 @@ if(HELIGUARD_BUILD_EXAMPLES)
   heliguard_program_test(adsb_dump_unknown_format adsb_dump 2 "give --format" ${traffic_dir}/../scenarios/fig6.toml)
   heliguard_program_test(adsb_dump_bad_format adsb_dump 2 "'asterix' is not known" ${traffic_dir}/heli_turn.csv
     --format asterix)
+  # Replayed over loopback UDP (to the discard port: nothing needs to listen), fast.
+  heliguard_program_test(traffic_replay_gdl90 traffic_replay 0
+    "120 reports, 120 datagrams over 59.0 s to 127.0.0.1:9 as gdl90 at x1000\nsent 120 datagrams, 0 refused"
+    ${traffic_dir}/heli_turn.gdl90 --speed 1000 --to 127.0.0.1:9)
+  heliguard_program_test(traffic_replay_mavlink traffic_replay 0 "120 datagrams over 59.0 s .* as mavlink.*\nsent 120 datagrams"
+    ${traffic_dir}/heli_turn.csv --as mavlink --speed 1000 --to 127.0.0.1:9)
+  heliguard_program_test(traffic_replay_bad_endpoint traffic_replay 2 "endpoint '127.0.0.1:99999': port '99999'"
+    ${traffic_dir}/heli_turn.csv --to 127.0.0.1:99999)
+  heliguard_program_test(traffic_replay_bad_speed traffic_replay 2 "--speed" ${traffic_dir}/heli_turn.csv --speed 0)
   # The demo: Fig. 6's mission and wind with heliguard's configuration keeps the separation, the
   # cruise is capped and its cost printed, and the paper's configuration is flown beside it.
   heliguard_program_test(encounter_demo encounter 0

@@ -25,38 +25,7 @@ class MavlinkEncoder final : public StreamEncoder {
     if (!(*r.time_s >= 946684800.0 && *r.time_s < 4102444800.0)) {
       throw std::invalid_argument("time_s is not a UNIX time in 2000..2099, as a telemetry log needs");
     }
-    mavlink::AdsbVehicle v;
-    v.icao_address = r.address;
-    v.lat_e7 = Scaled(r.latitude_deg, 1e7, "latitude_deg");
-    v.lon_e7 = Scaled(r.longitude_deg, 1e7, "longitude_deg");
-    v.flags = mavlink::kValidCoords;
-    if (r.altitude_m) {
-      v.altitude_mm = Scaled(*r.altitude_m, 1e3, "altitude_m");
-      v.flags |= mavlink::kValidAltitude;
-    }
-    if (r.track_deg) {
-      if (!(*r.track_deg >= 0.0 && *r.track_deg <= 360.0)) throw std::invalid_argument("track_deg is not in [0, 360]");
-      v.heading_cdeg = static_cast<std::uint16_t>(static_cast<int>(std::round(*r.track_deg * 100.0)) % 36000);
-      v.flags |= mavlink::kValidHeading;
-    }
-    if (r.ground_speed_mps) {
-      const double cms = std::round(*r.ground_speed_mps * 100.0);
-      if (!(cms >= 0.0 && cms <= 65535.0)) throw std::invalid_argument("ground_speed_mps does not fit");
-      v.hor_velocity_cms = static_cast<std::uint16_t>(cms);
-      v.flags |= mavlink::kValidVelocity;
-    }
-    if (r.vertical_rate_mps) {
-      const double cms = std::round(*r.vertical_rate_mps * 100.0);
-      if (!(cms >= -32768.0 && cms <= 32767.0)) throw std::invalid_argument("vertical_rate_mps does not fit");
-      v.ver_velocity_cms = static_cast<std::int16_t>(cms);
-      v.flags |= mavlink::kVerticalVelocityValid;
-    }
-    if (!r.callsign.empty()) {
-      v.callsign = r.callsign;
-      v.flags |= mavlink::kValidCallsign;
-    }
-    v.altitude_type = r.pressure_altitude ? 0 : 1;  // pressure (QNH) or geometric
-    v.emitter_type = r.emitter_category;
+    mavlink::AdsbVehicle v = mavlink::FromRecord(r);
     v.sequence = sequence_++;
     v.system_id = 1;
     v.component_id = 156;  // MAV_COMP_ID_ADSB
@@ -111,6 +80,46 @@ bool LooksLikeMavlink(std::span<const std::uint8_t> head) {
 }
 
 }  // namespace
+
+namespace mavlink {
+
+AdsbVehicle FromRecord(const TrafficRecord& r) {
+  AdsbVehicle v;
+  v.icao_address = r.address;
+  v.lat_e7 = Scaled(r.latitude_deg, 1e7, "latitude_deg");
+  v.lon_e7 = Scaled(r.longitude_deg, 1e7, "longitude_deg");
+  v.flags = kValidCoords;
+  if (r.altitude_m) {
+    v.altitude_mm = Scaled(*r.altitude_m, 1e3, "altitude_m");
+    v.flags |= kValidAltitude;
+  }
+  if (r.track_deg) {
+    if (!(*r.track_deg >= 0.0 && *r.track_deg <= 360.0)) throw std::invalid_argument("track_deg is not in [0, 360]");
+    v.heading_cdeg = static_cast<std::uint16_t>(static_cast<int>(std::round(*r.track_deg * 100.0)) % 36000);
+    v.flags |= kValidHeading;
+  }
+  if (r.ground_speed_mps) {
+    const double cms = std::round(*r.ground_speed_mps * 100.0);
+    if (!(cms >= 0.0 && cms <= 65535.0)) throw std::invalid_argument("ground_speed_mps does not fit");
+    v.hor_velocity_cms = static_cast<std::uint16_t>(cms);
+    v.flags |= kValidVelocity;
+  }
+  if (r.vertical_rate_mps) {
+    const double cms = std::round(*r.vertical_rate_mps * 100.0);
+    if (!(cms >= -32768.0 && cms <= 32767.0)) throw std::invalid_argument("vertical_rate_mps does not fit");
+    v.ver_velocity_cms = static_cast<std::int16_t>(cms);
+    v.flags |= kVerticalVelocityValid;
+  }
+  if (!r.callsign.empty()) {
+    v.callsign = r.callsign;
+    v.flags |= kValidCallsign;
+  }
+  v.altitude_type = r.pressure_altitude ? 0 : 1;  // pressure (QNH) or geometric
+  v.emitter_type = r.emitter_category;
+  return v;
+}
+
+}  // namespace mavlink
 
 WireFormat MavlinkFormat() {
   return {"mavlink", {".tlog", ".mavlink"},

@@ -75,6 +75,11 @@ struct AdsbVehicle {
 /// kValidCoords (HasPosition).
 TrafficRecord ToRecord(const AdsbVehicle& v);
 bool HasPosition(const AdsbVehicle& v);
+/// The ADSB_VEHICLE of a record, to the wire's resolution (the frame header left at its
+/// defaults); the inverse of ToRecord. Throws std::invalid_argument naming the field that does
+/// not fit (a position or altitude beyond 32 bits of its unit, a track outside [0, 360] deg, a
+/// speed or vertical rate beyond 16 bits of cm/s).
+AdsbVehicle FromRecord(const TrafficRecord& r);
 
 /// Stream decoder: feed it arbitrary bytes (a raw link or a .tlog). MAVLink 2 frames, and
 /// MAVLink 1 frames (0xFE, no truncation, no signature), are decoded. A candidate frame is
