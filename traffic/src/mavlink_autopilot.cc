@@ -54,6 +54,16 @@ bool Floats(const std::uint8_t* p, std::initializer_list<float*> out, SkipReason
   return true;
 }
 
+// ATTITUDE and LOCAL_POSITION_NED share a layout: time_boot_ms, then six floats.
+static_assert(kAttitudeLength == 28 && kLocalPositionNedLength == 28);
+std::size_t TimeAndSixFloats(std::uint32_t id, std::uint32_t time_boot_ms, const std::array<float, 6>& fields,
+                             const FrameHeader& header, FrameBytes& out) {
+  std::array<std::uint8_t, 28> m{};
+  WriteLittleEndian(m.data(), time_boot_ms);
+  for (std::size_t i = 0; i < 6; ++i) PutFloat(m.data() + 4 + 4 * i, fields[i]);
+  return Frame(id, m, header, out);
+}
+
 }  // namespace
 
 std::size_t Encode(const Heartbeat& h, const FrameHeader& header, FrameBytes& out) {
@@ -68,19 +78,12 @@ std::size_t Encode(const Heartbeat& h, const FrameHeader& header, FrameBytes& ou
 }
 
 std::size_t Encode(const Attitude& a, const FrameHeader& header, FrameBytes& out) {
-  std::array<std::uint8_t, kAttitudeLength> m{};
-  WriteLittleEndian(m.data(), a.time_boot_ms);
-  const float fields[] = {a.roll, a.pitch, a.yaw, a.rollspeed, a.pitchspeed, a.yawspeed};
-  for (std::size_t i = 0; i < 6; ++i) PutFloat(m.data() + 4 + 4 * i, fields[i]);
-  return Frame(kAttitudeId, m, header, out);
+  return TimeAndSixFloats(kAttitudeId, a.time_boot_ms, {a.roll, a.pitch, a.yaw, a.rollspeed, a.pitchspeed, a.yawspeed},
+                          header, out);
 }
 
 std::size_t Encode(const LocalPositionNed& l, const FrameHeader& header, FrameBytes& out) {
-  std::array<std::uint8_t, kLocalPositionNedLength> m{};
-  WriteLittleEndian(m.data(), l.time_boot_ms);
-  const float fields[] = {l.x, l.y, l.z, l.vx, l.vy, l.vz};
-  for (std::size_t i = 0; i < 6; ++i) PutFloat(m.data() + 4 + 4 * i, fields[i]);
-  return Frame(kLocalPositionNedId, m, header, out);
+  return TimeAndSixFloats(kLocalPositionNedId, l.time_boot_ms, {l.x, l.y, l.z, l.vx, l.vy, l.vz}, header, out);
 }
 
 std::size_t Encode(const GlobalPositionInt& g, const FrameHeader& header, FrameBytes& out) {
