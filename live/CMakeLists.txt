@@ -1,9 +1,10 @@
 # heliguard::live: what the detect-and-avoid service needs to run beside an autopilot and not in
-# a simulation: UDP sockets (non-blocking, no allocation per datagram; POSIX), the ownship from
-# the autopilot's messages, recorded traffic replayed over UDP. Depends on heliguard::traffic
-# (the wire formats, WGS-84 to NED).
+# a simulation: UDP sockets (non-blocking, no allocation per datagram; POSIX), the ownship and
+# the autopilot's presence from its messages, recorded traffic replayed over UDP. Depends on
+# heliguard::traffic (the wire formats, WGS-84 to NED).
 heliguard_library(live
   SOURCES
+    src/autopilot_link.cc
     src/ownship.cc
     src/replay.cc
     src/udp.cc
