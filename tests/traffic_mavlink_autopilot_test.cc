@@ -178,7 +178,8 @@ TEST(MavlinkAutopilotTest, EveryMessageRoundTripsThroughItsFrame) {
   Collision quiet = GoldenCollision();
   quiet.action = CollisionAction::kNone;
   quiet.threat_level = ThreatLevel::kNone;
-  const FrameView q = OnlyFrame(Framed(quiet, {}));
+  const std::vector<std::uint8_t> quiet_frame = Framed(quiet, {});
+  const FrameView q = OnlyFrame(quiet_frame);  // a view into quiet_frame
   EXPECT_EQ(q.payload.size(), 16u);
   const std::optional<Collision> back = DecodeCollision(q.payload, reason);
   ASSERT_TRUE(back);
