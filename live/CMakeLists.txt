@@ -5,9 +5,11 @@
 heliguard_library(live
   SOURCES
     src/autopilot_link.cc
+    src/inputs.cc
     src/ownship.cc
     src/replay.cc
     src/udp.cc
   DEPENDS
+    heliguard::dynamics
     heliguard::traffic
     Eigen3::Eigen)
