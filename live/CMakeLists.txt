@@ -6,6 +6,7 @@ heliguard_library(live
   SOURCES
     src/autopilot_link.cc
     src/inputs.cc
+    src/outputs.cc
     src/ownship.cc
     src/replay.cc
     src/udp.cc

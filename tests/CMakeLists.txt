@@ -30,6 +30,7 @@ heliguard_test(live_ownship_test LIBS heliguard::live)
 heliguard_test(live_replay_test LIBS heliguard::live)
 heliguard_test(live_autopilot_link_test LIBS heliguard::live)
 heliguard_test(live_inputs_test LIBS heliguard::live)
+heliguard_test(live_outputs_test LIBS heliguard::live)
 heliguard_test(traffic_opensky_test LIBS heliguard::traffic)
 heliguard_test(traffic_log_test LIBS heliguard::traffic)
 
