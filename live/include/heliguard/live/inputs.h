@@ -34,10 +34,11 @@ struct InputCounts {
   long own_address = 0;              ///< reports of the ownship's own address (its transponder heard back)
 };
 
-/// Decodes each datagram in place and dispatches what it holds; nothing allocates. Times are the
-/// service's monotonic clock at receipt, s. A traffic report becomes an AdsbReport received and
-/// applicable at that time (the link's latency is not known here: SafetyParams::max_latency
-/// bounds it), in the ownship tracker's frame, with the velocity from its ground speed, track and
+/// Decodes each datagram in place and dispatches what it holds; nothing allocates once the
+/// ownship's first fix has made its frame (OwnshipTracker). Times are the service's monotonic
+/// clock at receipt, s. A traffic report becomes an AdsbReport received and applicable at that
+/// time (the link's latency is not known here: SafetyParams::max_latency bounds it), in the
+/// ownship tracker's frame, with the velocity from its ground speed, track and
 /// vertical rate; one without an altitude is put at the ownship's height (the vertical screening
 /// can then not set it aside).
 class InputDispatcher {
