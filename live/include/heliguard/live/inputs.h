@@ -37,7 +37,9 @@ struct InputCounts {
 /// Decodes each datagram in place and dispatches what it holds; nothing allocates once the
 /// ownship's first fix has made its frame (OwnshipTracker). Times are the service's monotonic
 /// clock at receipt, s. A traffic report becomes an AdsbReport received and applicable at that
-/// time (the link's latency is not known here: SafetyParams::max_latency bounds it), in the
+/// time (the link's latency is not known here: SafetyParams::max_latency bounds it, so the
+/// service must run with LatencyMode::kAddToReactionTime; kPropagateByAge would take a report's
+/// age as zero, and GDL90 carries no time of applicability to do better), in the
 /// ownship tracker's frame, with the velocity from its ground speed, track and
 /// vertical rate; one without an altitude is put at the ownship's height (the vertical screening
 /// can then not set it aside).
