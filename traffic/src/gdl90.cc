@@ -41,6 +41,23 @@ void Require(bool ok, const char* field) {
   if (!ok) throw std::invalid_argument(std::string("gdl90::EncodeTraffic: ") + field + " does not fit its bits");
 }
 
+// The message of an unstuffed frame (ID and data, its CRC checked and removed); empty, counted in
+// `skipped`, for a frame shorter than an ID and its CRC or ending in an escape (kTruncated), or
+// whose CRC does not match (kBadCrc).
+std::optional<std::span<const std::uint8_t>> CheckedMessage(std::span<const std::uint8_t> frame, bool escape,
+                                                            SkipCounts& skipped) {
+  if (frame.size() < 3 || escape) {
+    skipped.Add(SkipReason::kTruncated);
+    return std::nullopt;
+  }
+  const std::span<const std::uint8_t> message = frame.first(frame.size() - 2);
+  if (Crc(message) != static_cast<std::uint16_t>(frame[frame.size() - 2] | (frame[frame.size() - 1] << 8))) {
+    skipped.Add(SkipReason::kBadCrc);
+    return std::nullopt;
+  }
+  return message;
+}
+
 }  // namespace
 
 std::uint16_t Crc(std::span<const std::uint8_t> bytes) {
@@ -282,32 +299,19 @@ std::optional<std::span<const std::uint8_t>> DatagramReader::Next(SkipCounts& sk
     }
     ++at_;  // the flag ends this frame and starts the next
     if (len == 0) continue;
-    if (len < 3 || escape) {
-      skipped.Add(SkipReason::kTruncated);
-      continue;
+    if (const std::optional<std::span<const std::uint8_t>> message =
+            CheckedMessage(std::span(frame_).first(len), escape, skipped)) {
+      return message;
     }
-    const std::span<const std::uint8_t> message(frame_.data(), len - 2);
-    if (Crc(message) != static_cast<std::uint16_t>(frame_[len - 2] | (frame_[len - 1] << 8))) {
-      skipped.Add(SkipReason::kBadCrc);
-      continue;
-    }
-    return message;
   }
   in_frame_ = false;
   return std::nullopt;
 }
 
 void Decoder::EndFrame() {
-  if (frame_.size() < 3 || escape_) {
-    skipped_.Add(SkipReason::kTruncated);
-    return;
-  }
-  const std::span<const std::uint8_t> message(frame_.data(), frame_.size() - 2);
-  const std::uint16_t crc = static_cast<std::uint16_t>(frame_[frame_.size() - 2] | (frame_[frame_.size() - 1] << 8));
-  if (Crc(message) != crc) {
-    skipped_.Add(SkipReason::kBadCrc);
-    return;
-  }
+  const std::optional<std::span<const std::uint8_t>> checked = CheckedMessage(frame_, escape_, skipped_);
+  if (!checked) return;
+  const std::span<const std::uint8_t> message = *checked;
   SkipReason reason = SkipReason::kUnknownId;
   switch (message[0]) {
     case kTrafficReport:

@@ -8,26 +8,17 @@
 
 #include "callsign.h"
 #include "little_endian.h"
+#include "mavlink_frame.h"
 
 namespace heliguard::traffic::mavlink {
 namespace {
 
-constexpr std::size_t kHeader = 10;     // STX, len, incompat, compat, seq, sysid, compid, id x3
-constexpr std::size_t kHeader1 = 6;     // MAVLink 1: STX, len, seq, sysid, compid, id
-constexpr std::size_t kChecksum = 2;
-constexpr std::size_t kSignature = 13;
+using frame::kChecksum;
+using frame::kHeader;
+using frame::kHeader1;
+using frame::kSignature;
 constexpr std::size_t kTlogTime = 8;
 // A .tlog time is accepted when it reads as 2000-01-01 .. 2099-12-31 (UNIX microseconds).
-
-template <typename T>
-T Read(const std::uint8_t* p) {
-  return ReadLittleEndian<T>(p);
-}
-
-template <typename T>
-void Write(std::uint8_t* p, T value) {
-  WriteLittleEndian(p, value);
-}
 
 }  // namespace
 
@@ -79,15 +70,15 @@ std::optional<AdsbVehicle> DecodeAdsbVehicle(std::span<const std::uint8_t> paylo
   std::uint8_t m[kAdsbVehicleLength] = {};
   if (!payload.empty()) std::memcpy(m, payload.data(), std::min(payload.size(), kAdsbVehicleLength));
   AdsbVehicle v;
-  v.icao_address = Read<std::uint32_t>(m + 0);
-  v.lat_e7 = Read<std::int32_t>(m + 4);
-  v.lon_e7 = Read<std::int32_t>(m + 8);
-  v.altitude_mm = Read<std::int32_t>(m + 12);
-  v.heading_cdeg = Read<std::uint16_t>(m + 16);
-  v.hor_velocity_cms = Read<std::uint16_t>(m + 18);
-  v.ver_velocity_cms = Read<std::int16_t>(m + 20);
-  v.flags = Read<std::uint16_t>(m + 22);
-  v.squawk = Read<std::uint16_t>(m + 24);
+  v.icao_address = ReadLittleEndian<std::uint32_t>(m + 0);
+  v.lat_e7 = ReadLittleEndian<std::int32_t>(m + 4);
+  v.lon_e7 = ReadLittleEndian<std::int32_t>(m + 8);
+  v.altitude_mm = ReadLittleEndian<std::int32_t>(m + 12);
+  v.heading_cdeg = ReadLittleEndian<std::uint16_t>(m + 16);
+  v.hor_velocity_cms = ReadLittleEndian<std::uint16_t>(m + 18);
+  v.ver_velocity_cms = ReadLittleEndian<std::int16_t>(m + 20);
+  v.flags = ReadLittleEndian<std::uint16_t>(m + 22);
+  v.squawk = ReadLittleEndian<std::uint16_t>(m + 24);
   v.altitude_type = m[26];
   // char[9] is "8+null": the ninth byte is the terminator, whatever a sender put there.
   v.callsign = internal::CleanCallsign(std::string_view(reinterpret_cast<const char*>(m + 27), 8));
@@ -129,22 +120,22 @@ std::size_t EncodeFrameInto(std::uint32_t id, std::uint8_t crc_extra, std::span<
   std::copy_n(payload.begin(), len, f.begin() + kHeader);
   std::uint16_t crc = Crc(std::span(f).subspan(1, kHeader - 1 + len));
   crc = Crc(std::span(&crc_extra, 1), crc);
-  Write(f.data() + kHeader + len, crc);
+  WriteLittleEndian(f.data() + kHeader + len, crc);
   return kHeader + len + kChecksum;
 }
 
 std::size_t Encode(const AdsbVehicle& v, FrameBytes& out) {
   if (v.callsign.size() > 8) throw std::invalid_argument("mavlink::EncodeAdsbVehicle: callsign longer than 8 characters");
   std::uint8_t m[kAdsbVehicleLength] = {};
-  Write(m + 0, v.icao_address);
-  Write(m + 4, v.lat_e7);
-  Write(m + 8, v.lon_e7);
-  Write(m + 12, v.altitude_mm);
-  Write(m + 16, v.heading_cdeg);
-  Write(m + 18, v.hor_velocity_cms);
-  Write(m + 20, v.ver_velocity_cms);
-  Write(m + 22, v.flags);
-  Write(m + 24, v.squawk);
+  WriteLittleEndian(m + 0, v.icao_address);
+  WriteLittleEndian(m + 4, v.lat_e7);
+  WriteLittleEndian(m + 8, v.lon_e7);
+  WriteLittleEndian(m + 12, v.altitude_mm);
+  WriteLittleEndian(m + 16, v.heading_cdeg);
+  WriteLittleEndian(m + 18, v.hor_velocity_cms);
+  WriteLittleEndian(m + 20, v.ver_velocity_cms);
+  WriteLittleEndian(m + 22, v.flags);
+  WriteLittleEndian(m + 24, v.squawk);
   m[26] = v.altitude_type;
   std::memcpy(m + 27, v.callsign.data(), v.callsign.size());
   m[36] = v.emitter_type;
@@ -234,17 +225,12 @@ void Decoder::Parse() {
     while (p < n && b[p] != kStx && b[p] != kStx1) ++p;
     next_ = p;
     if (p == n) break;
-    const bool v1 = b[p] == kStx1;
-    const std::size_t header = v1 ? kHeader1 : kHeader;
-    if (n - p < header) break;  // wait for the header
-    const std::size_t len = b[p + 1];
-    const std::uint8_t incompat = v1 ? 0 : b[p + 2];
-    const std::size_t total = header + len + kChecksum + ((incompat & kIncompatSigned) ? kSignature : 0);
+    if (n - p < frame::HeaderLength(b[p])) break;  // wait for the header
+    const frame::Layout f = frame::LayoutAt(b + p);
+    const std::size_t total = f.total;
     if (n - p < total) break;  // wait for the rest
-    const std::uint32_t id =
-        v1 ? b[p + 5] : (std::uint32_t{b[p + 7]} | std::uint32_t{b[p + 8]} << 8 | std::uint32_t{b[p + 9]} << 16);
     const std::optional<double> time_s = log ? TimeBefore(p) : std::nullopt;
-    const std::optional<std::uint8_t> extra = CrcExtra(id);
+    const std::optional<std::uint8_t> extra = CrcExtra(f.id);
     if (!extra) {
       // Not verifiable here. In a log, a record whose time is valid and is followed by another
       // record's valid time is a real message of another type: skipped whole.
@@ -260,9 +246,7 @@ void Decoder::Parse() {
       next_ = p + 1;
       continue;
     }
-    std::uint16_t crc = Crc(std::span(b + p + 1, header - 1 + len));
-    crc = Crc(std::span(&*extra, 1), crc);
-    if (crc != Read<std::uint16_t>(b + p + header + len)) {
+    if (!frame::ChecksumVerifies(b + p, f, *extra)) {
       skipped_.Add(SkipReason::kBadCrc);
       next_ = p + 1;
       continue;
@@ -271,15 +255,16 @@ void Decoder::Parse() {
     // would otherwise be searched for start markers.
     next_ = p + total + (log ? kTlogTime : 0);
     SkipReason reason = SkipReason::kUnknownId;
-    if (incompat & ~kIncompatSigned) {
+    if (f.incompat & ~kIncompatSigned) {
       reason = SkipReason::kUnsupported;
-    } else if (id == kAdsbVehicleId) {
-      if (v1 && len != kAdsbVehicleLength) {
+    } else if (f.id == kAdsbVehicleId) {
+      if (f.v1 && f.length != kAdsbVehicleLength) {
         reason = SkipReason::kBadLength;  // MAVLink 1 does not truncate payloads
-      } else if (std::optional<AdsbVehicle> v = DecodeAdsbVehicle(std::span(b + p + header, len), reason)) {
-        v->sequence = b[p + (v1 ? 2 : 4)];
-        v->system_id = b[p + (v1 ? 3 : 5)];
-        v->component_id = b[p + (v1 ? 4 : 6)];
+      } else if (std::optional<AdsbVehicle> v = DecodeAdsbVehicle(std::span(b + p + f.header, f.length), reason)) {
+        const FrameHeader sender = frame::SenderAt(b + p, f);
+        v->sequence = sender.sequence;
+        v->system_id = sender.system_id;
+        v->component_id = sender.component_id;
         v->time_s = time_s;
         vehicles_.push_back(std::move(*v));
         ++decoded_;

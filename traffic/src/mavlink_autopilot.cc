@@ -9,14 +9,10 @@
 #include <initializer_list>
 
 #include "little_endian.h"
+#include "mavlink_frame.h"
 
 namespace heliguard::traffic::mavlink {
 namespace {
-
-constexpr std::size_t kHeader2 = 10;
-constexpr std::size_t kHeader1 = 6;
-constexpr std::size_t kChecksum = 2;
-constexpr std::size_t kSignature = 13;
 
 constexpr std::size_t kHeartbeatLength = 9;
 constexpr std::size_t kAttitudeLength = 28;
@@ -229,48 +225,36 @@ std::optional<FrameView> DatagramReader::Next(SkipCounts& skipped) {
       ++at_;
       continue;
     }
-    const bool v1 = b[p] == kStx1;
-    const std::size_t header = v1 ? kHeader1 : kHeader2;
-    if (n - p < header) {
+    const bool header_there = n - p >= frame::HeaderLength(b[p]);
+    const frame::Layout f = header_there ? frame::LayoutAt(b + p) : frame::Layout{};
+    if (!header_there || n - p < f.total) {
       skipped.Add(SkipReason::kTruncated);
       at_ = n;
       break;
     }
-    const std::size_t len = b[p + 1];
-    const std::uint8_t incompat = v1 ? 0 : b[p + 2];
-    const std::size_t total = header + len + kChecksum + ((incompat & kIncompatSigned) ? kSignature : 0);
-    if (n - p < total) {
-      skipped.Add(SkipReason::kTruncated);
-      at_ = n;
-      break;
-    }
-    const std::uint32_t id =
-        v1 ? b[p + 5] : (std::uint32_t{b[p + 7]} | std::uint32_t{b[p + 8]} << 8 | std::uint32_t{b[p + 9]} << 16);
-    const std::optional<std::uint8_t> extra = CrcExtra(id);
+    const std::optional<std::uint8_t> extra = CrcExtra(f.id);
     if (!extra) {
       skipped.Add(SkipReason::kUnknownId);
-      const bool framed = p + total == n || b[p + total] == kStx || b[p + total] == kStx1;
-      at_ = framed ? p + total : p + 1;
+      const bool framed = p + f.total == n || b[p + f.total] == kStx || b[p + f.total] == kStx1;
+      at_ = framed ? p + f.total : p + 1;
       continue;
     }
-    std::uint16_t crc = Crc(bytes_.subspan(p + 1, header - 1 + len));
-    crc = Crc(std::span(&*extra, 1), crc);
-    if (crc != ReadLittleEndian<std::uint16_t>(b + p + header + len)) {
+    if (!frame::ChecksumVerifies(b + p, f, *extra)) {
       skipped.Add(SkipReason::kBadCrc);
       at_ = p + 1;
       continue;
     }
-    at_ = p + total;
-    if (incompat & ~kIncompatSigned) {
+    at_ = p + f.total;
+    if (f.incompat & ~kIncompatSigned) {
       skipped.Add(SkipReason::kUnsupported);
       continue;
     }
-    FrameView f;
-    f.id = id;
-    f.mavlink1 = v1;
-    f.header = {b[p + (v1 ? 2 : 4)], b[p + (v1 ? 3 : 5)], b[p + (v1 ? 4 : 6)]};
-    f.payload = bytes_.subspan(p + header, len);
-    return f;
+    FrameView view;
+    view.id = f.id;
+    view.mavlink1 = f.v1;
+    view.header = frame::SenderAt(b + p, f);
+    view.payload = bytes_.subspan(p + f.header, f.length);
+    return view;
   }
   return std::nullopt;
 }
