@@ -5,8 +5,8 @@
 #include <heliguard/traffic/mavlink_autopilot.h>
 
 #include <algorithm>
-#include <cmath>
-#include <numbers>
+
+#include "record_velocity.h"
 
 namespace heliguard::live {
 
@@ -23,7 +23,8 @@ void InputDispatcher::Traffic(const traffic::TrafficRecord& r, double now) {
     ++counts_.before_ownship;
     return;
   }
-  if (!r.ground_speed_mps || !r.track_deg) {
+  const std::optional<Eigen::Vector3d> velocity = GroundVelocity(r);
+  if (!velocity) {
     ++counts_.without_velocity;
     return;
   }
@@ -41,9 +42,7 @@ void InputDispatcher::Traffic(const traffic::TrafficRecord& r, double now) {
   a.time_of_applicability = a.time_of_receipt = now;
   a.position_ned = ownship_.frame()->ToNed(p);
   if (!r.altitude_m) a.position_ned.z() = own ? own->position_ned.z() : 0.0;  // at the ownship's height
-  const double course = *r.track_deg * std::numbers::pi / 180.0;
-  a.velocity_ned = {*r.ground_speed_mps * std::cos(course), *r.ground_speed_mps * std::sin(course),
-                    -r.vertical_rate_mps.value_or(0.0)};
+  a.velocity_ned = *velocity;
   a.pressure_altitude = r.altitude_m && r.pressure_altitude;
   a.emitter_category = r.emitter_category;
   ++counts_.reports;

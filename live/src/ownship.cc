@@ -2,9 +2,10 @@
 #include <heliguard/live/ownship.h>
 
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "record_velocity.h"
 
 namespace heliguard::live {
 namespace {
@@ -68,13 +69,8 @@ bool OwnshipTracker::OnOwnshipReport(const traffic::TrafficRecord& r, double now
     last_->velocity_ned = local_velocity_;
     return true;
   }
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  if (r.ground_speed_mps && r.track_deg) {
-    const double course = *r.track_deg * std::numbers::pi / 180.0;
-    v.head<2>() = *r.ground_speed_mps * Eigen::Vector2d(std::cos(course), std::sin(course));
-  }
-  if (r.vertical_rate_mps) v.z() = -*r.vertical_rate_mps;
-  last_->velocity_ned = v;
+  // Without a speed and a track the horizontal velocity is not known: taken as 0.
+  last_->velocity_ned = GroundVelocity(r).value_or(Eigen::Vector3d(0.0, 0.0, -r.vertical_rate_mps.value_or(0.0)));
   return true;
 }
 
