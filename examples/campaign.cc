@@ -3,7 +3,7 @@
 //
 //   campaign --encounters N [--model assumption|rotorcraft] [--out DIR] [--seed S] [--threads T]
 //            [--wcert-table FILE.json | --kinematic] [--paper-maneuver] [--paper-exit] [--disk-inflation]
-//            [--model-file FILE] [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2]
+//            [--eq6-heading] [--model-file FILE] [--vertical] [--ranges "name=lo,hi;..."] [--maneuvering-tables DIR2]
 //            [--unmitigated] [--r-min R]
 //   campaign --replay I [--out DIR] [--export-daa FILE [--reference LAT,LON,H]] ...   (the same
 //            flags: reruns encounter I with full outputs; with --export-daa also writes it, without
@@ -65,6 +65,7 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
   p.compensate_drag = !cli.Switch("paper-maneuver");
   p.checked_exit = !cli.Switch("paper-exit");
   p.widen_separation = !cli.Switch("disk-inflation");
+  p.drag_limited_heading = !cli.Switch("eq6-heading");
   p.vertical = cli.Switch("vertical");
   p.fly_unmitigated = cli.Switch("unmitigated");
   p.min_separation = cli.Number("r-min", 0.0, 1000.0, true);
@@ -277,6 +278,7 @@ int main(int argc, char** argv) {
   cli.AddSwitch("unmitigated", "also fly every encounter unavoided, for the NMAC and well-clear risk ratios");
   cli.AddSwitch("paper-exit", "end maneuvers by the paper's exit rule (the return unchecked)");
   cli.AddSwitch("disk-inflation", "inflate the guarded sets by a disk offset (the paper's), not by widening r_min");
+  cli.AddSwitch("eq6-heading", "fly eq. 6's heading always, unchecked under drag");
   cli.AddValue("ranges", "",
                "overrides of the drawn ranges, \"name=lo,hi;...\": helicopter_speed (10,70 m/s), relative_course "
                "(-180,180 deg), miss_distance (-100,100 m), cpa_time (15,25 s), quad_speed (5,28.3 m/s), latency "

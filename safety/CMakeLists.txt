@@ -5,6 +5,7 @@
 heliguard_library(safety
   SOURCES
     src/intruder_track.cc
+    src/maneuver_prediction.cc
     src/safety_controller.cc
     src/wcert_table.cc
   DEPENDS

@@ -283,7 +283,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   CampaignParams base = Params();
   base.kinematic = true;
   const std::string id = CampaignIdentity(base, "", "");
-  std::vector<CampaignParams> changed(19, base);
+  std::vector<CampaignParams> changed(20, base);
   changed[0].seed = 2;
   changed[1].quad_speed.hi = 20.0;
   changed[2].altitude = 120.0;
@@ -304,6 +304,7 @@ TEST(CampaignTest, TheIdentityCoversEveryParameter) {
   changed[16].checked_exit = false;
   changed[17].risk_budget = 1e-4;
   changed[18].widen_separation = false;
+  changed[19].drag_limited_heading = false;
   EXPECT_NE(CampaignIdentity(changed[13], "", ""), CampaignIdentity(changed[12], "", ""));
   for (std::size_t i = 0; i < changed.size(); ++i) EXPECT_NE(CampaignIdentity(changed[i], "", ""), id) << i;
   EXPECT_NE(id.find(RowHeader()), std::string::npos);  // a new column is a new campaign
@@ -501,6 +502,34 @@ TEST(CampaignTest, TheWidenedSetsKeepTheFormerSideFlips) {
   EXPECT_FALSE(overtake.violation) << overtake.min_separation << " m";
 }
 
+// Encounter 373555 of the seed-1 million, the logic's one loss in its first 418,876 (v6): a
+// 53 m/s helicopter closes at 41.5 m/s from 51 deg off the quadrotor's course. Eq. 6's heading
+// runs the quadrotor ahead of it, nearly along its track; the closed form's vehicle could
+// outrun it, the drag-limited one cannot (its top air speed at full thrust is 51 m/s), and the
+// helicopter passed at 10.3 m, 28 s after the nominal closest approach, beyond the WCERT
+// search's horizon. The drag-limited prediction sees it (eq. 6's heading passes at 9.6 m in
+// the point mass) and flies a heading away from the helicopter's path instead.
+TEST(CampaignTest, TheDragLimitedHeadingKeepsTheFormerChase) {
+  CampaignParams p;
+  p.wcert_table = Table();
+  p.widened_wcert_tables = WidenedTables();
+  p.Validate();
+  FlightDetails details;
+  const EncounterRow kept = Fly(MakeEncounter(p, 373555), details);
+  EXPECT_FALSE(kept.violation) << kept.min_separation << " m";
+  EXPECT_GT(kept.min_separation, 10.0 * p.min_separation);
+  EXPECT_TRUE(kept.heading_replaced);
+  ASSERT_FALSE(details.activations.empty());
+  EXPECT_GT(std::abs(std::remainder(details.activations.front().heading - details.activations.front().closed_form_heading,
+                                    2.0 * std::numbers::pi)),
+            0.5);  // rad: a different maneuver, not a nudge
+  p.drag_limited_heading = false;
+  const EncounterRow lost = Fly(MakeEncounter(p, 373555));
+  EXPECT_TRUE(lost.violation) << lost.min_separation << " m";
+  EXPECT_FALSE(lost.NoiseViolation());  // the logic's
+  EXPECT_FALSE(lost.heading_replaced);
+}
+
 // On the shipped tables, a widened set's reaction time is never below what any table of its
 // r_min or a smaller one says at that node: the searched values mostly rise with r_min, but two
 // nodes fall (at the top air speed, by 2-3 search steps), and the lookup takes the largest.
@@ -540,16 +569,23 @@ TEST(CampaignTest, AWidenedSetsReactionTimeCoversEveryTableBelowIt) {
 
 // The paper's maneuver with the paper's table (at rest) on the same encounters: the violations
 // are crossing and overtaking encounters in which the uncompensated cruise drag (9 m/s^2 at
-// 28 m/s) eats a maneuver with a forward component, beyond what an at-rest WCERT covers.
+// 28 m/s) eats a maneuver with a forward component, beyond what an at-rest WCERT covers. The
+// drag-limited heading check (SafetyParams::drag_limited_heading) sees that drag, and with it
+// the same maneuver and table lose fewer of them (2 and 0 of these 100).
 TEST(CampaignTest, ThePapersManeuverAndTableDoNotCoverCruise) {
   CampaignParams paper = Params();
   paper.compensate_drag = false;
   paper.wcert_table = PaperTable();
   paper.widened_wcert_tables.clear();  // those are for the drag-compensating maneuver
+  paper.drag_limited_heading = false;
   paper.Validate();
+  CampaignParams checked = paper;
+  checked.drag_limited_heading = true;
   const CampaignParams ours = Params();
   const long with_paper = Violations(paper, 100), with_ours = Violations(ours, 100);
+  const long with_check = Violations(checked, 100);
   EXPECT_GT(with_paper, 0);
+  EXPECT_LT(with_check, with_paper);
   EXPECT_EQ(with_ours, 0);
 }
 

@@ -218,6 +218,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
   sc.hybrid.safety.compensate_drag = params.compensate_drag;
   sc.hybrid.safety.checked_exit = params.checked_exit;
   sc.hybrid.safety.widen_separation = params.widen_separation;
+  sc.hybrid.safety.drag_limited_heading = params.drag_limited_heading;
   sc.hybrid.safety.vertical.enabled = params.vertical;
   sc.hybrid.safety.maneuvering = params.maneuvering;
   sc.hybrid.gps_sigma = d.position_sigma;
@@ -349,6 +350,7 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
   const std::shared_ptr<const reach::AvoidSetModel> avoid = safety::AvoidSetOf(e.scenario.hybrid.safety);
   for (const sim::ActivationRecord& a : details.activations) {
     row.reaction_time = std::max(row.reaction_time, a.reaction_time);
+    row.heading_replaced = row.heading_replaced || a.heading_replaced;
     for (const sim::IntruderTruth& m : intruders) {
       if (m.address != a.intruder || !m.motion->Covers(a.time)) continue;
       // The estimated relative state (fix and true velocity less the track) less the true one,
@@ -364,7 +366,7 @@ EncounterRow Fly(const Encounter& e, FlightDetails& details) {
       const double error = (dp + to_go * dv).norm();
       row.activation_error = std::max(row.activation_error, error);
       const double truth = avoid->OptimalHeading(reach::RelativeState{p, v});
-      const double turn = std::remainder(a.heading - truth, 2.0 * std::numbers::pi);
+      const double turn = std::remainder(a.closed_form_heading - truth, 2.0 * std::numbers::pi);
       row.side_flipped = row.side_flipped || std::abs(turn) > 0.5 * std::numbers::pi;
       row.activation_error_ratio = std::max(row.activation_error_ratio, error / std::max(a.inflation, 1e-9));
     }

@@ -60,6 +60,7 @@ const std::vector<RowField> kFields = {
     HELIGUARD_FIELD("activation_error_m", Kind::kReal, activation_error),
     HELIGUARD_FIELD("activation_error_ratio", Kind::kReal, activation_error_ratio),
     HELIGUARD_FIELD("side_flipped", Kind::kFlag, side_flipped),
+    HELIGUARD_FIELD("heading_replaced", Kind::kFlag, heading_replaced),
 };
 #undef HELIGUARD_FIELD
 
@@ -195,7 +196,7 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
   std::ostringstream id;
   id.precision(17);
   // The behaviour version, raised by every change that moves a row (results.h).
-  id << "heliguard campaign v6; model " << ModelName(p.model);
+  id << "heliguard campaign v7; model " << ModelName(p.model);
   if (p.model == ModelKind::kRotorcraft) id << " (file content " << ContentHash(model_file) << ")";
   id << "; seed " << p.seed << "; ranges";
   const std::pair<const char*, const Range*> ranges[] = {
@@ -221,6 +222,7 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
     id << "; the paper's exit rule";
   }
   id << (p.widen_separation ? "; inflation by widening r" : "; inflation by a disk offset");
+  id << (p.drag_limited_heading ? "; eq. 6's heading checked under drag" : "; eq. 6's heading");
   for (const std::shared_ptr<const safety::WcertTable>& t : p.widened_wcert_tables) {
     // The values themselves: a table is known by its content, wherever it was read from.
     const std::string values(reinterpret_cast<const char*>(t->wcert.data()), t->wcert.size() * sizeof(double));

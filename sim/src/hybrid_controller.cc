@@ -2,6 +2,7 @@
 #include <heliguard/sim/hybrid_controller.h>
 
 #include <heliguard/common/validate.h>
+#include <heliguard/safety/maneuver_prediction.h>
 
 #include <cmath>
 #include <cstdarg>
@@ -343,18 +344,42 @@ void HybridController::System::CheckExit(double t, ha::ModeId mode, const ha::Ve
 void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha::Vector& pre,
                                              ha::DiscreteState& d) const {
   const safety::SafetyDecision decision = run.safety.Decide(t, OwnFix(pre, d), Velocity2(pre));
-  d[kHeading] = decision.heading;
+  safety::HeadingChoice choice;
+  choice.heading = decision.heading;
+  const safety::SafetyParams& sp = params.safety;
+  if (decision.intruder && sp.drag_limited_heading) {
+    // Eq. 6's heading, unless the drag-limited point mass says it would not pass clear.
+    const safety::IntruderTrack& track = run.safety.track(*decision.intruder);
+    const reach::GuardedSet* set = run.safety.guarded_set(*decision.intruder);
+    const double target = sp.min_separation + (set->widened_model() != nullptr ? set->inflation() : 0.0);
+    const safety::ManeuverModel model{sp.max_acceleration, max_force, params.quad.translational_drag / params.quad.mass,
+                                      sp.compensate_drag, d.values().segment<2>(kWindDrag)};
+    choice = safety::ChooseHeading(model, decision.heading, target, OwnFix(pre, d) - track.PositionAt(t),
+                                   Velocity2(pre), track.velocity());
+  }
+  d[kHeading] = choice.heading;
   d[kRange] = decision.range;
   run.avoided.reset();
   if (decision.intruder) run.avoided = run.safety.track(*decision.intruder).address();
   d[kAltitude] = pre[hd::kPositionIndex + 2];
   d[kReturnMargin] = -1.0;  // not checked yet
-  Logf(run, t, "safety on: intruder %06X, heading %.1f deg, range %.1f m", static_cast<unsigned>(run.avoided.value_or(0)),
-       decision.heading * 180.0 / 3.141592653589793, decision.range);
+  constexpr double kDeg = 180.0 / 3.141592653589793;
+  if (choice.replaced) {
+    Logf(run, t,
+         "safety on: intruder %06X, heading %.1f deg (eq. 6's %.1f deg would pass at %.1f m under drag, this one at "
+         "%.1f m), range %.1f m",
+         static_cast<unsigned>(run.avoided.value_or(0)), choice.heading * kDeg, decision.heading * kDeg,
+         choice.closed_form_miss, choice.miss, decision.range);
+  } else {
+    Logf(run, t, "safety on: intruder %06X, heading %.1f deg, range %.1f m",
+         static_cast<unsigned>(run.avoided.value_or(0)), decision.heading * kDeg, decision.range);
+  }
   ActivationRecord record;
   record.time = t;
   record.intruder = run.avoided.value_or(0);
-  record.heading = decision.heading;
+  record.heading = choice.heading;
+  record.closed_form_heading = decision.heading;
+  record.heading_replaced = choice.replaced;
   record.range = decision.range;
   if (decision.intruder) {
     const std::size_t i = *decision.intruder;

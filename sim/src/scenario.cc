@@ -177,6 +177,7 @@ Scenario HeliguardScenario(const std::string& wcert_table, const std::vector<std
   s.hybrid.safety.vertical.enabled = true;
   s.hybrid.safety.checked_exit = true;
   s.hybrid.safety.widen_separation = true;
+  s.hybrid.safety.drag_limited_heading = true;
   return s;
 }
 
@@ -191,6 +192,7 @@ Scenario WithPapersConfiguration(Scenario s) {
   s.hybrid.safety.vertical.enabled = false;
   s.hybrid.safety.checked_exit = false;
   s.hybrid.safety.widen_separation = false;
+  s.hybrid.safety.drag_limited_heading = false;
   return s;
 }
 

@@ -108,6 +108,9 @@ struct CampaignParams {
   /// safety::SafetyParams::widen_separation: on by default (each set inflated by widening r,
   /// and the maneuver's heading for the widened r); off: the disk offset.
   bool widen_separation = true;
+  /// safety::SafetyParams::drag_limited_heading: on by default (eq. 6's heading replaced where
+  /// the drag-limited point mass says it would not pass clear); off: eq. 6 always.
+  bool drag_limited_heading = true;
   std::shared_ptr<const EncounterModel> rotorcraft;  ///< required for kRotorcraft
   /// The helicopters (rotorcraft in both models) also guarded by this maneuvering set
   /// (safety::SafetyParams::maneuvering); empty: the closed form alone. Its tables are for one
@@ -205,6 +208,9 @@ struct EncounterRow {
   /// the helicopter's path and the maneuver dodged the wrong way, an error the inflation, which
   /// covers the set's boundary, does not cover.
   bool side_flipped = false;
+  /// At an activation the drag-limited prediction replaced eq. 6's heading
+  /// (safety::SafetyParams::drag_limited_heading).
+  bool heading_replaced = false;
   /// The violation's cause: noise beyond the inflation, noise within it that flipped the
   /// maneuver's side, or neither (the logic's).
   bool NoiseViolation() const { return violation && activation_error_ratio > 1.0; }

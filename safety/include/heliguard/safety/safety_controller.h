@@ -175,6 +175,16 @@ struct SafetyParams {
   /// in a slow overtake, matching a helicopter's speed the drag does not let the quadrotor reach
   /// (AvoidSet's vehicle has no top speed; see docs/safety-claims.md).
   bool widen_separation = false;
+  /// On: a maneuver flies eq. 6's heading only if the drag-limited point mass (ChooseHeading,
+  /// maneuver_prediction.h) predicts it keeps r_min, plus the set's inflation when the set is
+  /// widened, from the estimated state at activation; otherwise the heading that model predicts
+  /// the widest pass for. Eq. 6's vehicle has no top speed: against a helicopter overtaking
+  /// faster than the quadrotor can fly, its heading can run the quadrotor ahead of it into a
+  /// chase the drag loses, long after the WCERT search's horizon (WcertSearch::Duration).
+  /// A replaced heading has no WCERT of its own: the reaction time is the set's, computed for
+  /// eq. 6's. Off: eq. 6 always, the default. On in heliguard's configuration
+  /// (sim::HeliguardScenario) and the campaigns.
+  bool drag_limited_heading = false;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;

@@ -57,7 +57,11 @@ struct TelemetrySample {
 struct ActivationRecord {
   double time = 0.0;          ///< s
   std::uint32_t intruder = 0;  ///< ICAO address
-  double heading = 0.0;       ///< theta*, rad from north
+  double heading = 0.0;       ///< theta*, rad from north: the heading flown
+  /// Eq. 6's heading at the estimated state; the same as `heading` unless the drag-limited
+  /// prediction replaced it (SafetyParams::drag_limited_heading).
+  double closed_form_heading = 0.0;
+  bool heading_replaced = false;
   double range = 0.0;         ///< m
   std::vector<Eigen::Vector2d> guarded_set;  ///< outer ring, m
   /// The relative speed (m/s) the set of the intruder avoided was built for, rounded up to
