@@ -1,8 +1,10 @@
 // Safety-controller speed: the decision for 1 and 50 intruders (closed form, and rotorcraft
-// guarded by the maneuvering set too), and the whole Fig. 6 run. The maneuvering set's tables
+// guarded by the maneuvering set too), the heading check at an activation, and the whole
+// Fig. 6 run. The maneuvering set's tables
 // are read from the directory $HELIGUARD_MANEUVERING_TABLES (as examples/campaign
 // --maneuvering-tables writes them), else computed first (minutes).
 #include <heliguard/dynamics/intruder.h>
+#include <heliguard/safety/maneuver_prediction.h>
 #include <heliguard/safety/safety_controller.h>
 #include <heliguard/sim/encounter_runner.h>
 #include <heliguard/sim/scenario.h>
@@ -109,6 +111,18 @@ void Margin(benchmark::State& state) {
   }
 }
 BENCHMARK(Margin)->Arg(1)->Arg(50);
+
+// The heading check at an activation (ChooseHeading): Arg 0, eq. 6's heading kept (one
+// prediction: a crossing it passes clear); Arg 1, replaced (a chase: eq. 6's and 72 more).
+void ChooseHeading(benchmark::State& state) {
+  const hs::ManeuverModel m{13.3, hs::MaxManeuverForce({}), 0.5 / 1.5, true, Eigen::Vector2d::Zero()};
+  const bool chase = state.range(0) == 1;
+  const Eigen::Vector2d p = chase ? Eigen::Vector2d(400.0, 5.0) : Eigen::Vector2d(0.0, -500.0);
+  const Eigen::Vector2d own = chase ? Eigen::Vector2d(25.0, 0.0) : Eigen::Vector2d(0.0, 0.0);
+  const Eigen::Vector2d heli = chase ? Eigen::Vector2d(60.0, 0.0) : Eigen::Vector2d(0.0, -40.0);
+  for (auto _ : state) benchmark::DoNotOptimize(hs::ChooseHeading(m, 0.0, 30.0, 5.0, p, own, heli).heading);
+}
+BENCHMARK(ChooseHeading)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void Fig6Run(benchmark::State& state) {
   hsim::Scenario s = hsim::Fig6Scenario();

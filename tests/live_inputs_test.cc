@@ -10,31 +10,12 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <atomic>
 #include <chrono>
-#include <cstdlib>
-#include <new>
 #include <random>
 #include <string>
 #include <vector>
 
-// Every allocation of the test binary counted, so that a stretch of code can be shown to make none.
-// The replacements pair malloc with free, which GCC's mismatched-new-delete check cannot see
-// through once it inlines them.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "support/allocation_counter.h"
 
 namespace heliguard::live {
 namespace {
@@ -180,7 +161,7 @@ TEST(InputDispatcherTest, AFloodOfGoodBadAndCutDatagramsIsSortedWithoutAllocatin
   }
   std::array<std::uint8_t, 2048> buffer{};
   long received = 0;
-  const long before = allocations.load();
+  const std::size_t before = heliguard::testing::AllocationCount();
   for (std::size_t burst = 0; burst < datagrams.size(); burst += 100) {
     for (std::size_t i = burst; i < burst + 100; ++i) ASSERT_TRUE(out.SendTo(datagrams[i], rx.local()));
     for (int got = 0; got < 100;) {
@@ -194,8 +175,7 @@ TEST(InputDispatcherTest, AFloodOfGoodBadAndCutDatagramsIsSortedWithoutAllocatin
       }
     }
   }
-  const long allocated = allocations.load() - before;
-  EXPECT_EQ(allocated, 0);
+  EXPECT_EQ(heliguard::testing::AllocationCount() - before, 0u);
   EXPECT_EQ(received, 30000);
   EXPECT_EQ(sink.count, valid);
   EXPECT_EQ(in.counts().reports, valid);

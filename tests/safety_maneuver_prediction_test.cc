@@ -9,6 +9,9 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+
+#include "support/allocation_counter.h"
 
 namespace heliguard::safety {
 namespace {
@@ -77,19 +80,42 @@ TEST(ManeuverPredictionTest, EqSixsHeadingIsReplacedOnlyWhenItWouldNotPassClear)
   const ManeuverModel m = PapersQuadrotor(13.3);
   const double target = 30.0;
   // A crossing: dodging north keeps the intruder, 500 m east and coming west, far.
-  const HeadingChoice crossing = ChooseHeading(m, 0.0, target, {0.0, -500.0}, {0.0, 0.0}, {0.0, -40.0});
+  const double margin = 5.0;
+  const HeadingChoice crossing = ChooseHeading(m, 0.0, target, margin, {0.0, -500.0}, {0.0, 0.0}, {0.0, -40.0});
   EXPECT_FALSE(crossing.replaced);
   EXPECT_EQ(crossing.heading, 0.0);
   EXPECT_GE(crossing.miss, target);
   EXPECT_EQ(crossing.miss, crossing.closed_form_miss);
   // A 60 m/s helicopter 400 m behind, 5 m off the track: running ahead along the track loses.
   const Eigen::Vector2d p(400.0, 5.0), v_own(25.0, 0.0), v_heli(60.0, 0.0);
-  const HeadingChoice chase = ChooseHeading(m, 0.0, target, p, v_own, v_heli);
+  const HeadingChoice chase = ChooseHeading(m, 0.0, target, margin, p, v_own, v_heli);
   EXPECT_LT(chase.closed_form_miss, target);
   ASSERT_TRUE(chase.replaced);
   EXPECT_GT(chase.miss, 5.0 * target);
   EXPECT_EQ(chase.miss, PredictPass(m, chase.heading, p, v_own, v_heli).miss);
   EXPECT_GT(std::abs(std::remainder(chase.heading, 2.0 * std::numbers::pi)), std::numbers::pi / 6.0);  // off the track
+  // Too late for any heading: a helicopter 40 m north coming south at 40 m/s, eq. 6 dodging
+  // east, a little off the samples. The sample at east passes a few centimetres wider, which
+  // the margin does not let replace eq. 6's heading; without the margin it would.
+  const Eigen::Vector2d late(-40.0, 0.0), heli_south(-40.0, 0.0);
+  const double east = 0.5 * std::numbers::pi + 0.02;
+  const HeadingChoice kept = ChooseHeading(m, east, target, margin, late, {0.0, 0.0}, heli_south);
+  EXPECT_LT(kept.closed_form_miss, target);
+  EXPECT_FALSE(kept.replaced);
+  EXPECT_EQ(kept.heading, east);
+  const HeadingChoice nudged = ChooseHeading(m, east, target, 0.0, late, {0.0, 0.0}, heli_south);
+  ASSERT_TRUE(nudged.replaced);
+  EXPECT_LT(nudged.miss, nudged.closed_form_miss + margin);
+}
+
+// It runs at every activation, in the safety decision's path: no allocation, even when it
+// sweeps every heading.
+TEST(ManeuverPredictionTest, ChoosingAHeadingAllocatesNothing) {
+  const ManeuverModel m = PapersQuadrotor(13.3);
+  const std::size_t before = heliguard::testing::AllocationCount();
+  const HeadingChoice chase = ChooseHeading(m, 0.0, 30.0, 5.0, {400.0, 5.0}, {25.0, 0.0}, {60.0, 0.0});
+  EXPECT_EQ(heliguard::testing::AllocationCount(), before);
+  EXPECT_TRUE(chase.replaced);  // the sweep ran
 }
 
 TEST(ManeuverPredictionTest, AnInvalidModelNamesItsField) {

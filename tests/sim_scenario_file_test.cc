@@ -139,7 +139,7 @@ void ExpectSame(const std::string& what, const safety::VerticalParams& actual, c
 void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected,
                 double tolerance) {
   [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17,
-                                f18, f19, f20, f21, f22, f23] = actual;
+                                f18, f19, f20, f21, f22, f23, f24] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(max_acceleration);
   HELIGUARD_EXPECT_SAME_FIELD(min_separation);
   HELIGUARD_EXPECT_SAME_FIELD(reaction_time);
@@ -163,6 +163,7 @@ void ExpectSame(const std::string& what, const safety::SafetyParams& actual, con
   HELIGUARD_EXPECT_SAME_FIELD(checked_exit);
   HELIGUARD_EXPECT_SAME_FIELD(widen_separation);
   HELIGUARD_EXPECT_SAME_FIELD(drag_limited_heading);
+  HELIGUARD_EXPECT_SAME_FIELD(heading_margin);
   HELIGUARD_EXPECT_SAME_FIELD(return_margin);
   HELIGUARD_EXPECT_SAME_FIELD(risk_budget);
   HELIGUARD_EXPECT_SAME_FIELD(own_position_sigma);

@@ -222,7 +222,11 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
     id << "; the paper's exit rule";
   }
   id << (p.widen_separation ? "; inflation by widening r" : "; inflation by a disk offset");
-  id << (p.drag_limited_heading ? "; eq. 6's heading checked under drag" : "; eq. 6's heading");
+  if (p.drag_limited_heading) {
+    id << "; eq. 6's heading checked under drag, margin " << safety::SafetyParams{}.heading_margin << " m";
+  } else {
+    id << "; eq. 6's heading";
+  }
   for (const std::shared_ptr<const safety::WcertTable>& t : p.widened_wcert_tables) {
     // The values themselves: a table is known by its content, wherever it was read from.
     const std::string values(reinterpret_cast<const char*>(t->wcert.data()), t->wcert.size() * sizeof(double));

@@ -80,7 +80,7 @@ PredictedPass PredictPass(const ManeuverModel& m, double heading, const Eigen::V
   return pass;
 }
 
-HeadingChoice ChooseHeading(const ManeuverModel& m, double closed_form, double target,
+HeadingChoice ChooseHeading(const ManeuverModel& m, double closed_form, double target, double margin,
                             const Eigen::Vector2d& relative_position, const Eigen::Vector2d& own_velocity,
                             const Eigen::Vector2d& intruder_velocity) {
   HeadingChoice choice;
@@ -88,14 +88,16 @@ HeadingChoice ChooseHeading(const ManeuverModel& m, double closed_form, double t
   choice.closed_form_miss = PredictPass(m, closed_form, relative_position, own_velocity, intruder_velocity).miss;
   choice.miss = choice.closed_form_miss;
   if (choice.closed_form_miss >= target) return choice;
+  double best = -1.0, best_heading = closed_form;
   for (int i = 0; i < kHeadingSamples; ++i) {
     const double heading = std::remainder(2.0 * std::numbers::pi * i / kHeadingSamples, 2.0 * std::numbers::pi);
     const double miss = PredictPass(m, heading, relative_position, own_velocity, intruder_velocity).miss;
-    if (miss > choice.miss) {
-      choice.heading = heading;
-      choice.miss = miss;
-      choice.replaced = true;
-    }
+    if (miss > best) best = miss, best_heading = heading;
+  }
+  if (best >= choice.closed_form_miss + margin) {
+    choice.heading = best_heading;
+    choice.miss = best;
+    choice.replaced = true;
   }
   return choice;
 }

@@ -42,6 +42,7 @@ void SafetyParams::Validate() const {
   Require(std::isfinite(own_position_sigma) && own_position_sigma >= 0.0, "own_position_sigma", own_position_sigma,
           "finite and >= 0 m");
   Require(std::isfinite(speed_quantum) && speed_quantum > 0.0, "speed_quantum", speed_quantum, "finite and > 0 m/s");
+  Require(std::isfinite(heading_margin) && heading_margin >= 0.0, "heading_margin", heading_margin, "finite and >= 0 m");
   Require(std::isfinite(wind_bound) && wind_bound >= 0.0, "wind_bound", wind_bound, "finite and >= 0 m/s");
   Require(std::isfinite(envelope_margin) && envelope_margin >= 0.0, "envelope_margin", envelope_margin,
           "finite and >= 0 m/s");

@@ -354,8 +354,8 @@ void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha:
     const double target = sp.min_separation + (set->widened_model() != nullptr ? set->inflation() : 0.0);
     const safety::ManeuverModel model{sp.max_acceleration, max_force, params.quad.translational_drag / params.quad.mass,
                                       sp.compensate_drag, d.values().segment<2>(kWindDrag)};
-    choice = safety::ChooseHeading(model, decision.heading, target, OwnFix(pre, d) - track.PositionAt(t),
-                                   Velocity2(pre), track.velocity());
+    choice = safety::ChooseHeading(model, decision.heading, target, sp.heading_margin,
+                                   OwnFix(pre, d) - track.PositionAt(t), Velocity2(pre), track.velocity());
   }
   d[kHeading] = choice.heading;
   d[kRange] = decision.range;

@@ -176,6 +176,7 @@ Scenario ParseScenario(std::string_view text, const std::string& source, const S
   r.Bool("safety", "checked_exit", s.hybrid.safety.checked_exit);
   r.Bool("safety", "widen_separation", s.hybrid.safety.widen_separation);
   r.Bool("safety", "drag_limited_heading", s.hybrid.safety.drag_limited_heading);
+  r.Number("safety", "heading_margin_m", s.hybrid.safety.heading_margin, 0.0, 1e3);
   r.Number("safety", "return_margin_m", s.hybrid.safety.return_margin, 0.0, 1e3);
   r.Number("safety", "risk_budget", s.hybrid.safety.risk_budget, 0.0, 1.0);
   if (!(s.hybrid.safety.risk_budget < 1.0)) r.Fail("safety.risk_budget", "= 1 is out of range: must be in [0, 1)");

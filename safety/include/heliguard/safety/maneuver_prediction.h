@@ -53,12 +53,15 @@ struct HeadingChoice {
 };
 
 /// Eq. 6's heading `closed_form` (rad) when its predicted pass keeps `target` (m); otherwise the
-/// heading, of it and kHeadingSamples evenly spaced from north, whose predicted miss is the
-/// largest (eq. 6's again if none beats it). Eq. 6 is optimal for the closed form's vehicle,
-/// which has no top speed: where it runs the ownship ahead of a faster intruder, which the
-/// drag-limited one cannot outrun (a helicopter overtaking at 50-60 m/s), a heading across the
-/// intruder's path passes it instead. `model` must be valid. No allocation.
-HeadingChoice ChooseHeading(const ManeuverModel& model, double closed_form, double target,
+/// heading, of kHeadingSamples evenly spaced from north, whose predicted miss is the largest, if
+/// that beats eq. 6's by `margin` (m, >= 0), else eq. 6's still. Eq. 6 is optimal for the
+/// closed form's vehicle, which has no top speed: where it runs the ownship ahead of a faster
+/// intruder, which the drag-limited one cannot outrun (a helicopter overtaking at 50-60 m/s), a
+/// heading away from the intruder's path passes it instead. Where eq. 6's heading is near the
+/// model's best too (a late activation, which no heading saves), the margin keeps it rather
+/// than a sample a few degrees off that the prediction, whose error against the 6-DOF flight is
+/// larger, cannot tell from it. `model` must be valid. No allocation.
+HeadingChoice ChooseHeading(const ManeuverModel& model, double closed_form, double target, double margin,
                             const Eigen::Vector2d& relative_position, const Eigen::Vector2d& own_velocity,
                             const Eigen::Vector2d& intruder_velocity);
 inline constexpr int kHeadingSamples = 72;  ///< every 5 deg

@@ -178,13 +178,17 @@ struct SafetyParams {
   /// On: a maneuver flies eq. 6's heading only if the drag-limited point mass (ChooseHeading,
   /// maneuver_prediction.h) predicts it keeps r_min, plus the set's inflation when the set is
   /// widened, from the estimated state at activation; otherwise the heading that model predicts
-  /// the widest pass for. Eq. 6's vehicle has no top speed: against a helicopter overtaking
+  /// the widest pass for, if it is heading_margin wider. Eq. 6's vehicle has no top speed: against a helicopter overtaking
   /// faster than the quadrotor can fly, its heading can run the quadrotor ahead of it into a
   /// chase the drag loses, long after the WCERT search's horizon (WcertSearch::Duration).
   /// A replaced heading has no WCERT of its own: the reaction time is the set's, computed for
   /// eq. 6's. Off: eq. 6 always, the default. On in heliguard's configuration
   /// (sim::HeliguardScenario) and the campaigns.
   bool drag_limited_heading = false;
+  /// m, >= 0: how much wider the replacing heading's predicted pass must be than eq. 6's
+  /// (ChooseHeading): more than the prediction's error against the 6-DOF flight where eq. 6's
+  /// heading is near the model's best as well (0.7 m on encounter 373555's 10 m pass).
+  double heading_margin = 5.0;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;

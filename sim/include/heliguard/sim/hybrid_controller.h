@@ -175,7 +175,9 @@ using ControllerSetup = std::function<void(HybridController&)>;
 ///             through the exact tilt inverse; the waypoint controller resumes with that estimate.
 /// Transitions: "conflict" (position -> safety) when the smallest guarded-set margin over all
 /// intruders reaches zero (SafetyController::Margin, with the ownship's GPS fix and its true
-/// velocity); the most urgent intruder gives theta*, and its range at activation is kept.
+/// velocity); the most urgent intruder gives theta* (eq. 6's, or with
+/// SafetyParams::drag_limited_heading the heading safety::ChooseHeading puts in its place), and
+/// its range at activation is kept.
 /// "clear" (safety -> position) when the ownship is past the closest approach to that intruder
 /// (relative position . relative velocity > 0) and its range exceeds the range at activation
 /// (the paper's rule, with the first condition added: with 5 m GPS noise a fix can jump the

@@ -35,8 +35,9 @@ class ScenarioError : public std::invalid_argument {
 ///              checked_exit = false   return_margin_m = 5.0   (the maneuver ends once the predicted
 ///              return keeps this far clear of every guarded set: safety::SafetyParams)
 ///              widen_separation = false   (inflate by widening r_min, not by a disk offset)
-///              drag_limited_heading = false   (replace eq. 6's heading where the drag-limited
-///              point mass says it would not pass clear)
+///              drag_limited_heading = false   heading_margin_m = 5.0   (replace eq. 6's heading
+///              where the drag-limited point mass says it would not pass clear, by a heading it
+///              says passes this much wider)
 ///              widened_wcert_tables = ["r44.json"]   (tables for the widened sets' r_min + rho;
 ///              relative to this file; a file that sets wcert_s or wcert_table drops the base's)
 ///              risk_budget = 0   own_position_sigma_m = 5.0   (an inflation from the fix's and the
