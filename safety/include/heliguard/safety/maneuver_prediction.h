@@ -12,10 +12,13 @@ namespace heliguard::safety {
 ///   dv/dt = f(v) - k v - w,  f(v) = ManeuverForceFor(heading, a_max, compensate_drag, k, v, w, max_force),
 /// with k = drag_per_mass (ct/m) and w = wind_drag, the wind's drag as the waypoint controller
 /// learned it (it adds w to cancel the wind: the plant's drag is -k (v - wind) = -k v - w for
-/// the learned w). The thrust's limit cuts f to max_force, and the drag then caps the speed:
-/// the top air speed is max_force / k (51 m/s for the paper's quadrotor), and the acceleration
-/// falls as the speed nears it. What the model leaves out is the attitude's response (the
-/// force acts at once), which is what the WCERT's early reaction covers.
+/// the learned w). With compensate_drag, f is a_max along the heading plus k v + w, cut to
+/// max_force (the thrust's limit), and the drag then caps the speed: the top air speed is
+/// max_force / k (51 m/s for the paper's quadrotor), and the acceleration falls as the speed
+/// nears it. Without it (the paper's maneuver), f is a_max along the heading, as
+/// ManeuverForceFor flies it, and the top air speed a_max / k. What the model leaves out is the
+/// attitude's response (the force acts at once), which is what the WCERT's early reaction
+/// covers.
 struct ManeuverModel {
   double acceleration = 0.0;   ///< a_max, m/s^2, > 0
   double max_force = 0.0;      ///< the largest horizontal specific force (MaxManeuverForce), m/s^2, > 0
