@@ -59,6 +59,7 @@ heliguard_test(reach_maneuvering_set_test LIBS heliguard::reach heliguard_test_s
 heliguard_test(sim_hybrid_test LIBS heliguard::sim)
 heliguard_test(safety_controller_test LIBS heliguard::sim)
 heliguard_test(safety_maneuver_prediction_test LIBS heliguard::safety heliguard_test_support)
+heliguard_test(safety_mode_logic_test LIBS heliguard::safety)
 heliguard_test(safety_maneuvering_test LIBS heliguard::safety heliguard_test_support)
 heliguard_test(safety_track_test LIBS heliguard::safety)
 heliguard_test(safety_avoid_set_model_test LIBS heliguard::sim)

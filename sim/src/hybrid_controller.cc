@@ -2,7 +2,7 @@
 #include <heliguard/sim/hybrid_controller.h>
 
 #include <heliguard/common/validate.h>
-#include <heliguard/safety/maneuver_prediction.h>
+#include <heliguard/safety/mode_logic.h>
 
 #include <cmath>
 #include <cstdarg>
@@ -302,29 +302,9 @@ void HybridController::System::AddBuiltIns() {
 }
 
 double HybridController::System::ClearRule(double t, const ha::Vector& x, const ha::DiscreteState& d) {
+  // Without a track of the avoided intruder it holds (1); the clear reset logs why.
   const HybridRun& run = Run(d);
-  const std::optional<std::size_t> i = run.avoided ? run.safety.FindTrack(*run.avoided) : std::nullopt;
-  if (!i) return 1.0;  // no track (or it is gone): nothing left to avoid (the clear reset logs it)
-  const safety::IntruderTrack& track = run.safety.track(*i);
-  const Eigen::Vector2d rel = OwnFix(x, d) - track.PositionAt(t);
-  const Eigen::Vector2d rel_v = Velocity2(x) - track.velocity();
-  // Past the closest approach (the along-track coordinate x . v / |v| is positive) and the
-  // range above its value at activation: both, so that a GPS fix jumping the range up right
-  // after activation does not end the maneuver.
-  const double along = rel.dot(rel_v) / std::max(rel_v.norm(), 1e-6);
-  // And not while inside any set: another intruder's re-targets the maneuver instead, and
-  // "position" entered inside the avoided one's would fire the (level) conflict guard at once.
-  const double sets = run.safety.Margin(t, OwnFix(x, d), Velocity2(x));
-  const double paper = std::min({rel.norm() - d[kRange], along, sets});
-  // Against an intruder the maneuvering set guards, also once its set, as it will be rebuilt
-  // at the ownship's speed now, is maneuvering_clear clear (SafetyParams), and every other
-  // intruder's set clear: from there on the conflict guard holds again.
-  if (run.safety.maneuvering_guarded(*i)) {
-    const double own = run.safety.ManeuveringMarginNow(*i, t, OwnFix(x, d), Velocity2(x));
-    const double others = run.safety.MarginExcept(*run.avoided, t, OwnFix(x, d), Velocity2(x));
-    return std::max(paper, std::min(own - run.safety.params().maneuvering_clear, others));
-  }
-  return paper;
+  return safety::ClearRule(run.safety, run.avoided, d[kRange], t, OwnFix(x, d), Velocity2(x));
 }
 
 void HybridController::System::CheckExit(double t, ha::ModeId mode, const ha::Vector& x, ha::DiscreteState& d) const {
@@ -335,28 +315,18 @@ void HybridController::System::CheckExit(double t, ha::ModeId mode, const ha::Ve
   // the waypoint controller will resume with.
   const Eigen::Vector2d drag =
       params.safety.compensate_drag ? Eigen::Vector2d(d.values().segment<2>(kWindDrag)) : Eigen::Vector2d::Zero();
-  hctl::PredictReturn(params.quad, params.control.position, OwnFix(x, d), Velocity2(x),
-                      hctl::HorizontalSpecificForce(hd::QuadrotorState(x), params.quad.gravity),
-                      run.controller.waypoint().head<2>(), drag, {}, run.prediction);
-  d[kReturnMargin] = run.safety.ReturnMargin(t, run.prediction) - params.safety.return_margin;
+  d[kReturnMargin] = safety::ExitMargin(run.safety, t, OwnFix(x, d), Velocity2(x),
+                                        hctl::HorizontalSpecificForce(hd::QuadrotorState(x), params.quad.gravity),
+                                        run.controller.waypoint().head<2>(), drag, params.quad,
+                                        params.control.position, run.prediction);
 }
 
 void HybridController::System::BeginManeuver(HybridRun& run, double t, const ha::Vector& pre,
                                              ha::DiscreteState& d) const {
-  const safety::SafetyDecision decision = run.safety.Decide(t, OwnFix(pre, d), Velocity2(pre));
-  safety::HeadingChoice choice;
-  choice.heading = decision.heading;
-  const safety::SafetyParams& sp = params.safety;
-  if (decision.intruder && sp.drag_limited_heading) {
-    // Eq. 6's heading, unless the drag-limited point mass says it would not pass clear.
-    const safety::IntruderTrack& track = run.safety.track(*decision.intruder);
-    const reach::GuardedSet* set = run.safety.guarded_set(*decision.intruder);
-    const double target = sp.min_separation + (set->widened_model() != nullptr ? set->inflation() : 0.0);
-    const safety::ManeuverModel model{sp.max_acceleration, max_force, params.quad.translational_drag / params.quad.mass,
-                                      sp.compensate_drag, d.values().segment<2>(kWindDrag)};
-    choice = safety::ChooseHeading(model, decision.heading, target, sp.heading_margin,
-                                   OwnFix(pre, d) - track.PositionAt(t), Velocity2(pre), track.velocity());
-  }
+  const safety::ManeuverStart start =
+      safety::StartManeuver(run.safety, t, OwnFix(pre, d), Velocity2(pre), params.quad, d.values().segment<2>(kWindDrag));
+  const safety::SafetyDecision& decision = start.decision;
+  const safety::HeadingChoice& choice = start.heading;
   d[kHeading] = choice.heading;
   d[kRange] = decision.range;
   run.avoided.reset();
