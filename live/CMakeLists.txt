@@ -5,12 +5,16 @@
 heliguard_library(live
   SOURCES
     src/autopilot_link.cc
+    src/daa.cc
     src/inputs.cc
     src/outputs.cc
     src/ownship.cc
     src/replay.cc
+    src/service.cc
     src/udp.cc
   DEPENDS
+    heliguard::control
     heliguard::dynamics
+    heliguard::safety
     heliguard::traffic
     Eigen3::Eigen)

@@ -31,6 +31,7 @@ heliguard_test(live_replay_test LIBS heliguard::live)
 heliguard_test(live_autopilot_link_test LIBS heliguard::live)
 heliguard_test(live_inputs_test LIBS heliguard::live heliguard_test_support)
 heliguard_test(live_outputs_test LIBS heliguard::live)
+heliguard_test(live_daa_test LIBS heliguard::live)
 heliguard_test(traffic_opensky_test LIBS heliguard::traffic)
 heliguard_test(traffic_log_test LIBS heliguard::traffic)
 

@@ -1,0 +1,140 @@
+// The detect-and-avoid service: one loop on a monotonic clock that hears traffic and the
+// autopilot over UDP, runs DetectAndAvoid, commands the autopilot, and writes a JSON-lines log of
+// every mode change, fail-safe and, each status period, what it has counted.
+#pragma once
+
+#include <heliguard/live/autopilot_link.h>
+#include <heliguard/live/daa.h>
+#include <heliguard/live/inputs.h>
+#include <heliguard/live/outputs.h>
+#include <heliguard/live/ownship.h>
+#include <heliguard/live/udp.h>
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <vector>
+
+namespace heliguard::live {
+
+struct ServiceParams {
+  DaaParams daa;
+  OwnshipParams ownship;
+  AutopilotLinkParams link;
+  OutputParams output;
+  /// Where GDL90 arrives (a Stratux or a ping broadcasts to port 4000), shared with other
+  /// listeners; empty: no receiver.
+  std::optional<Endpoint> gdl90_listen = Endpoint{0, 4000};
+  /// Where the autopilot's MAVLink arrives (its HEARTBEAT, position, attitude, ADSB_VEHICLE).
+  Endpoint mavlink_listen{0, 14550};
+  /// Where the service's MAVLink goes (the autopilot's, or a router's, UDP port).
+  Endpoint autopilot{0x7F000001u, 14555};
+  /// The ownship's ICAO address: its own transponder's reports are not traffic.
+  std::optional<std::uint32_t> own_address;
+  /// s between decisions when no traffic arrives (each traffic datagram is decided at once). > 0.
+  double tick_period = 0.02;
+  /// s between status lines in the log. > 0.
+  double status_period = 1.0;
+  /// Datagrams taken from one socket before the loop decides again: a flood cannot stall it. > 0.
+  int max_datagrams_per_wake = 64;
+  /// Throws std::invalid_argument naming the field out of range.
+  void Validate() const;
+};
+
+/// Latency samples, s, in a ring of fixed capacity (the newest kept).
+class LatencyRing {
+ public:
+  static constexpr std::size_t kCapacity = 1 << 14;
+  void Add(double s) {
+    samples_[next_ % kCapacity] = s;
+    ++next_;
+  }
+  std::size_t size() const { return next_ < kCapacity ? next_ : kCapacity; }
+  /// The q-quantile (0..1) of the samples held, by nearest rank; 0 without samples. Sorts a copy
+  /// into `scratch` (which allocates once).
+  double Quantile(double q, std::vector<double>& scratch) const;
+
+ private:
+  std::array<double, kCapacity> samples_{};
+  std::size_t next_ = 0;
+};
+
+struct ServiceCounts {
+  long wakes = 0;
+  long decisions = 0;
+  long truncated_datagrams = 0;  ///< longer than the receive buffer: dropped
+  long autopilot_losses = 0;     ///< times its heartbeat was lost
+};
+
+/// Writes DaaEvents and the service's own lines as JSON, one object per line, flushed at once
+/// (events are rare; a crash or a power cut loses nothing already decided).
+class JsonLinesLog final : public DaaLog {
+ public:
+  /// `out` (not owned) may be null: nothing is written.
+  explicit JsonLinesLog(std::FILE* out) : out_(out) {}
+  void OnEvent(const DaaEvent& event) override;
+  /// {"t":..,"event":"<event>"<fields>}: `fields` is JSON text that starts with a comma, or empty.
+  void Line(double t, const char* event, const char* fields);
+  void Flush();
+
+ private:
+  std::FILE* out_;
+};
+
+/// The service. Binds its sockets at construction (std::system_error naming the endpoint);
+/// Run() is its loop. Nothing allocates per datagram (the receive buffer is its own, the
+/// decoders decode in place) or per decision, once the tracks and sets are built.
+class Service {
+ public:
+  static constexpr std::size_t kDatagramCapacity = 2048;
+
+  /// `log` (not owned, may be null) receives the JSON lines. Throws std::invalid_argument for
+  /// invalid `params`, std::system_error when a socket cannot be bound.
+  Service(const ServiceParams& params, std::FILE* log);
+
+  /// Runs until `stop` is set (a SIGINT or SIGTERM handler sets it; the wait ends early on a
+  /// signal) or, when given, `duration` s of the monotonic clock have passed; then writes the
+  /// final status and a "stopped" line and flushes the log.
+  void Run(const std::atomic<bool>& stop, std::optional<double> duration = std::nullopt);
+
+  /// The service's clock, s since construction.
+  double Now() const;
+  Endpoint gdl90_local() const { return gdl90_ ? gdl90_->local() : Endpoint{}; }
+  Endpoint mavlink_local() const { return mavlink_.local(); }
+
+  const DetectAndAvoid& daa() const { return daa_; }
+  const InputCounts& inputs() const { return dispatcher_.counts(); }
+  const OutputCounts& outputs() const { return output_.counts(); }
+  const AutopilotLink& autopilot_link() const { return link_; }
+  const ServiceCounts& counts() const { return counts_; }
+  /// From a traffic datagram's receipt to the end of the decision it led to, s.
+  const LatencyRing& decision_latency() const { return decision_latency_; }
+  /// From the decision to the setpoint it led to on the wire, s (while avoiding).
+  const LatencyRing& setpoint_latency() const { return setpoint_latency_; }
+
+ private:
+  void Drain(UdpSocket& socket, bool gdl90, bool& traffic);
+  void Decide(double received);
+  void Status(double now);
+
+  ServiceParams params_;
+  std::chrono::steady_clock::time_point start_;
+  JsonLinesLog log_;
+  OwnshipTracker ownship_;
+  AutopilotLink link_;
+  DetectAndAvoid daa_;
+  InputDispatcher dispatcher_;
+  std::optional<UdpSocket> gdl90_;
+  UdpSocket mavlink_;
+  AutopilotOutput output_;
+  std::array<std::uint8_t, kDatagramCapacity> buffer_{};
+  ServiceCounts counts_;
+  LatencyRing decision_latency_, setpoint_latency_;
+  double next_tick_ = 0.0, next_status_ = 0.0;
+  bool autopilot_alive_ = false;
+};
+
+}  // namespace heliguard::live

@@ -1,0 +1,257 @@
+#include <heliguard/live/daa.h>
+
+#include <heliguard/dynamics/quadrotor_state.h>
+#include <heliguard/safety/mode_logic.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace heliguard::live {
+namespace {
+
+void Require(bool ok, const char* field, double value, const char* range) {
+  if (!ok) {
+    throw std::invalid_argument(std::string("DaaParams.") + field + " = " + std::to_string(value) + " is out of range: " +
+                                range);
+  }
+}
+
+}  // namespace
+
+void DaaParams::Validate() const {
+  safety.Validate();
+  quad.Validate();
+  position.Validate();
+  if (safety.track.latency_mode != safety::LatencyMode::kAddToReactionTime) {
+    throw std::invalid_argument(
+        "DaaParams.safety.track.latency_mode must be kAddToReactionTime: a live report's time of applicability is "
+        "not known, so its age must be bounded by max_latency in the reaction time");
+  }
+  if (safety.checked_exit && !waypoint) {
+    throw std::invalid_argument(
+        "DaaParams.waypoint is required with safety.checked_exit: the exit check predicts the return to it");
+  }
+  if (waypoint) traffic::ValidateGeodetic(*waypoint, "DaaParams.waypoint");
+  Require(std::isfinite(track_check_period) && track_check_period > 0.0, "track_check_period", track_check_period,
+          "finite and > 0 s");
+  Require(std::isfinite(gps_sigma) && gps_sigma >= 0.0, "gps_sigma", gps_sigma, "finite and >= 0 m");
+}
+
+const char* ToString(DaaMode mode) { return mode == DaaMode::kSafety ? "safety" : "position"; }
+
+DetectAndAvoid::DetectAndAvoid(const DaaParams& params, const OwnshipTracker& ownship, DaaLog* log)
+    : params_((params.Validate(), params)),
+      ownship_(ownship),
+      log_(log),
+      safety_(params.safety),
+      max_force_(safety::MaxManeuverForce(params.quad)) {
+  dropped_.reserve(kMaxTracks);
+  outside_.reserve(kMaxTracks);
+}
+
+safety::PutOff DetectAndAvoid::PutOffAt(const Eigen::Vector2d& fix) const {
+  // Two fixes differ by 6 sigma sqrt(2) at most, all but surely (as the simulation's PutOffAt).
+  return {fix, params_.track_check_period, 6.0 * std::sqrt(2.0) * params_.gps_sigma};
+}
+
+void DetectAndAvoid::OnReport(const dynamics::AdsbReport& report) {
+  ++reports_;
+  const std::optional<OwnshipState> own = ownship_.At(report.time_of_receipt);
+  if (own) last_own_ = own;
+  const Eigen::Vector2d vel = last_own_ ? Eigen::Vector2d(last_own_->velocity_ned.head<2>()) : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d fix = last_own_ ? Eigen::Vector2d(last_own_->position_ned.head<2>()) : Eigen::Vector2d::Zero();
+  const safety::ReportResult result = safety_.OnReport(report, vel, PutOffAt(fix));
+  if (result.outside_envelope) {
+    DaaEvent e;
+    e.kind = DaaEvent::Kind::kOutsideEnvelope;
+    e.time = report.time_of_receipt;
+    e.address = report.address;
+    e.mode = mode_;
+    Emit(e);
+  }
+}
+
+void DetectAndAvoid::TrackCheck(double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel) {
+  dropped_.clear();
+  outside_.clear();
+  safety_.DropStale(t, dropped_);
+  safety_.Maintain(t, vel, PutOffAt(fix), &outside_);
+  DaaEvent e;
+  e.time = t;
+  e.mode = mode_;
+  for (std::uint32_t a : dropped_) {
+    e.kind = DaaEvent::Kind::kTrackDropped;
+    e.address = a;
+    Emit(e);
+  }
+  for (std::uint32_t a : outside_) {
+    e.kind = DaaEvent::Kind::kOutsideEnvelope;
+    e.address = a;
+    Emit(e);
+  }
+}
+
+void DetectAndAvoid::Begin(DaaEvent::Kind kind, double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel) {
+  const safety::ManeuverStart start = safety::StartManeuver(safety_, t, fix, vel, params_.quad, wind_drag_);
+  mode_ = DaaMode::kSafety;
+  heading_ = start.heading.heading;
+  start_range_ = start.decision.range;
+  exit_margin_ = -1.0;
+  avoided_.reset();
+  if (start.decision.intruder) avoided_ = safety_.track(*start.decision.intruder).address();
+  if (avoided_) {
+    safety_.Freeze(*avoided_);
+  } else {
+    safety_.Unfreeze();
+  }
+  retarget_margin_ = safety_.MarginExcept(avoided_.value_or(0), t, fix, vel);
+  ++maneuvers_;
+  DaaEvent e;
+  e.kind = kind;
+  e.time = t;
+  e.address = avoided_.value_or(0);
+  e.mode = mode_;
+  e.heading = heading_;
+  e.closed_form_heading = start.decision.heading;
+  e.heading_replaced = start.heading.replaced;
+  e.range = start.decision.range;
+  e.urgency = start.decision.urgency;
+  e.own_fix = fix;
+  e.own_velocity = vel;
+  Emit(e);
+}
+
+void DetectAndAvoid::End(DaaEvent::Kind kind, double t, std::uint32_t address, double exit_margin) {
+  mode_ = DaaMode::kPosition;
+  safety_.Unfreeze();
+  avoided_.reset();
+  DaaEvent e;
+  e.kind = kind;
+  e.time = t;
+  e.address = address;
+  e.mode = mode_;
+  e.exit_margin = exit_margin;
+  Emit(e);
+}
+
+void DetectAndAvoid::FillThreats(double t, const OwnshipState& own) {
+  std::size_t n = 0;
+  const Eigen::Vector2d v = own.velocity_ned.head<2>();
+  const Eigen::Vector2d p = own.position_ned.head<2>() + (t - own.fix_time) * v;
+  for (std::size_t i = 0; i < safety_.track_count() && n < threats_.size(); ++i) {
+    const safety::IntruderTrack& track = safety_.track(i);
+    if (!track.initialized() || safety_.guarded_set(i) == nullptr || !safety_.threat(i)) continue;
+    // The closest approach of the straight lines, from now (0 when they are parting).
+    const Eigen::Vector2d r = track.PositionAt(t) - p, w = track.velocity() - v;
+    const double dz = track.AltitudeAt(t) - own.position_ned.z();
+    const double dvz = track.vertical_rate() - own.velocity_ned.z();
+    const double tca = w.squaredNorm() > 1e-12 ? std::max(-r.dot(w) / w.squaredNorm(), 0.0) : 0.0;
+    Threat& threat = threats_[n++];
+    threat.address = track.address();
+    threat.time_to_closest_approach = tca;
+    threat.horizontal_miss = (r + tca * w).norm();
+    threat.vertical_miss = std::abs(dz + tca * dvz);
+    const bool avoiding = mode_ == DaaMode::kSafety && avoided_ == track.address();
+    threat.level = avoiding ? traffic::mavlink::ThreatLevel::kHigh : traffic::mavlink::ThreatLevel::kLow;
+    threat.action = avoiding ? traffic::mavlink::CollisionAction::kMoveHorizontally
+                             : traffic::mavlink::CollisionAction::kReport;
+  }
+  command_.threats = std::span<const Threat>(threats_.data(), n);
+}
+
+const DaaCommand& DetectAndAvoid::Update(double now) {
+  command_.acceleration_ned.reset();
+  const std::optional<OwnshipState> own = ownship_.At(now);
+  if (!own) {
+    command_.alert = true;
+    command_.threats = {};
+    if (!ownship_lost_) {
+      ownship_lost_ = true;
+      DaaEvent e;
+      e.kind = DaaEvent::Kind::kOwnshipLost;
+      e.time = now;
+      e.mode = mode_;
+      Emit(e);
+    }
+    return command_;
+  }
+  command_.alert = false;
+  if (ownship_lost_) {
+    ownship_lost_ = false;
+    DaaEvent e;
+    e.kind = DaaEvent::Kind::kOwnshipRegained;
+    e.time = now;
+    e.mode = mode_;
+    Emit(e);
+  }
+  last_own_ = own;
+  // The fix carried forward to now at its velocity, as the simulation's fix moves with the
+  // vehicle (its error held between fixes).
+  const Eigen::Vector2d vel = own->velocity_ned.head<2>();
+  const Eigen::Vector2d fix = own->position_ned.head<2>() + (now - own->fix_time) * vel;
+  // The waypoint in the ownship's frame (it exists once there is a fix).
+  std::optional<Eigen::Vector3d> waypoint;
+  if (params_.waypoint && ownship_.frame()) waypoint = ownship_.frame()->ToNed(*params_.waypoint);
+  const double z = own->position_ned.z();
+  const double wz = waypoint ? waypoint->z() : z;
+  safety_.SetOwnVertical({std::min(z, wz), std::max(z, wz), 0.0, std::nullopt});
+
+  if (!next_track_check_ || now >= *next_track_check_) {
+    TrackCheck(now, fix, vel);
+    next_track_check_ = now + params_.track_check_period;
+  }
+  const bool new_fix = !last_fix_time_ || own->fix_time != *last_fix_time_;
+  last_fix_time_ = own->fix_time;
+
+  if (mode_ == DaaMode::kPosition) {
+    if (safety_.Margin(now, fix, vel) <= 0.0) Begin(DaaEvent::Kind::kConflict, now, fix, vel);
+  } else {
+    const double retarget = safety_.MarginExcept(avoided_.value_or(0), now, fix, vel);
+    const bool crossed = retarget_margin_ > 0.0 && retarget <= 0.0;
+    retarget_margin_ = retarget;
+    if (crossed) Begin(DaaEvent::Kind::kRetarget, now, fix, vel);
+  }
+  if (mode_ == DaaMode::kSafety) {
+    const std::uint32_t address = avoided_.value_or(0);
+    const bool track_left = !avoided_ || !safety_.FindTrack(*avoided_);
+    const double rule = safety::ClearRule(safety_, avoided_, start_range_, now, fix, vel);
+    if (params_.safety.checked_exit && new_fix) {
+      exit_margin_ = -1.0;
+      if (rule > 0.0) {
+        // The return from this fix, with the force the attitude gives (or, without ATTITUDE,
+        // the maneuver's own force, which the thrust is flying).
+        Eigen::Vector2d force;
+        if (own->attitude) {
+          dynamics::QuadrotorState x = dynamics::QuadrotorState::Zero();
+          dynamics::Attitude(x) = *own->attitude;
+          force = control::HorizontalSpecificForce(x, params_.quad.gravity);
+        } else {
+          const safety::ManeuverForce f =
+              safety::ManeuverForceFor(heading_, params_.safety.max_acceleration, params_.safety.compensate_drag,
+                                       params_.quad.translational_drag / params_.quad.mass, vel, wind_drag_, max_force_);
+          force = f.acceleration * Eigen::Vector2d(std::cos(f.heading), std::sin(f.heading));
+        }
+        exit_margin_ = safety::ExitMargin(safety_, now, fix, vel, force, waypoint->head<2>(), wind_drag_,
+                                          params_.quad, params_.position, prediction_);
+      }
+    }
+    const double guard = params_.safety.checked_exit ? std::min(rule, exit_margin_) : rule;
+    if (guard > 0.0) {
+      End(track_left ? DaaEvent::Kind::kTrackLost : DaaEvent::Kind::kClear, now, address,
+          params_.safety.checked_exit ? exit_margin_ : -1.0);
+    }
+  }
+  if (mode_ == DaaMode::kSafety) {
+    const safety::ManeuverForce f =
+        safety::ManeuverForceFor(heading_, params_.safety.max_acceleration, params_.safety.compensate_drag,
+                                 params_.quad.translational_drag / params_.quad.mass, vel, wind_drag_, max_force_);
+    command_.acceleration_ned = Eigen::Vector3d(f.acceleration * std::cos(f.heading),
+                                                f.acceleration * std::sin(f.heading), 0.0);
+  }
+  FillThreats(now, *own);
+  return command_;
+}
+
+}  // namespace heliguard::live
