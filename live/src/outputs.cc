@@ -34,13 +34,14 @@ void OutputParams::Validate() const {
   CheckPeriod("collision_period", collision_period);
 }
 
+AutopilotOutput::AutopilotOutput(const OutputParams& params, DatagramSink& sink)
+    : params_((params.Validate(), params)), sink_(sink) {}
+
 AutopilotOutput::AutopilotOutput(const OutputParams& params, UdpSocket& socket, const Endpoint& autopilot)
-    : params_(params), socket_(socket), autopilot_(autopilot) {
-  params_.Validate();
-}
+    : params_((params.Validate(), params)), udp_(std::in_place, socket, autopilot), sink_(*udp_) {}
 
 void AutopilotOutput::Send(std::size_t length) {
-  if (!socket_.SendTo(std::span(frame_).first(length), autopilot_)) ++counts_.send_failures;
+  if (!sink_.Send(std::span(frame_).first(length))) ++counts_.send_failures;
 }
 
 void AutopilotOutput::Update(double now, std::span<const Threat> threats,

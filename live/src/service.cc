@@ -40,6 +40,10 @@ void ServiceParams::Validate() const {
   output.Validate();
   RequirePositive("tick_period", tick_period);
   RequirePositive("status_period", status_period);
+  if (!(std::isfinite(time_scale) && time_scale > 0.0)) {
+    throw std::invalid_argument("ServiceParams.time_scale = " + std::to_string(time_scale) +
+                                " is out of range: finite and > 0");
+  }
   if (max_datagrams_per_wake <= 0) {
     throw std::invalid_argument("ServiceParams.max_datagrams_per_wake = " + std::to_string(max_datagrams_per_wake) +
                                 " is out of range: > 0");
@@ -92,63 +96,41 @@ void JsonLinesLog::OnEvent(const DaaEvent& e) {
   Line(e.time, EventName(e.kind), fields);
 }
 
-Service::Service(const ServiceParams& params, std::FILE* log)
+ServiceCore::ServiceCore(const ServiceParams& params, DatagramSink& autopilot, std::FILE* log,
+                         std::function<double()> clock)
     : params_((params.Validate(), params)),
-      start_(std::chrono::steady_clock::now()),
+      clock_(std::move(clock)),
       log_(log),
       ownship_(params.ownship),
       link_(params.link),
       daa_(params.daa, ownship_, &log_),
       dispatcher_(ownship_, link_, daa_, params.own_address),
-      gdl90_(params.gdl90_listen ? std::optional<UdpSocket>(UdpSocket::Bind(*params.gdl90_listen, true))
-                                 : std::nullopt),
-      mavlink_(UdpSocket::Bind(params.mavlink_listen)),
-      output_(params.output, mavlink_, params.autopilot) {
-  char fields[256];
-  std::snprintf(fields, sizeof fields, ",\"gdl90\":\"%s\",\"mavlink\":\"%s\",\"autopilot\":\"%s\"",
-                gdl90_ ? gdl90_->local().ToString().c_str() : "", mavlink_.local().ToString().c_str(),
-                params_.autopilot.ToString().c_str());
-  log_.Line(0.0, "started", fields);
-}
+      output_(params.output, autopilot) {}
 
-double Service::Now() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-}
-
-void Service::Drain(UdpSocket& socket, bool gdl90, bool& traffic) {
-  for (int i = 0; i < params_.max_datagrams_per_wake; ++i) {
-    const std::optional<UdpSocket::Received> r = socket.Receive(buffer_);
-    if (!r) return;
-    if (r->truncated) {
-      ++counts_.truncated_datagrams;
-      continue;
-    }
-    const long before = dispatcher_.counts().reports;
-    const std::span<const std::uint8_t> datagram(buffer_.data(), r->size);
-    const double now = Now();
-    if (gdl90) {
-      dispatcher_.OnGdl90(datagram, now);
-    } else {
-      dispatcher_.OnMavlink(datagram, now);
-    }
-    // Traffic is decided on before the next datagram, so its latency is its own.
-    if (dispatcher_.counts().reports != before) {
-      traffic = true;
-      Decide(now);
-    }
+void ServiceCore::OnDatagram(std::span<const std::uint8_t> datagram, bool gdl90, double now) {
+  const long before = dispatcher_.counts().reports;
+  if (gdl90) {
+    dispatcher_.OnGdl90(datagram, now);
+  } else {
+    dispatcher_.OnMavlink(datagram, now);
   }
+  if (dispatcher_.counts().reports != before) Decide(now, true);
 }
 
-void Service::Decide(double received) {
-  const double now = Now();
+void ServiceCore::Tick(double now) {
+  if (now >= next_tick_) Decide(now, false);
+  if (now >= next_status_) Status(now);
+}
+
+void ServiceCore::Decide(double now, bool traffic) {
   const DaaCommand& command = daa_.Update(now);
   ++counts_.decisions;
-  const double decided = Now();
-  if (received >= 0.0) decision_latency_.Add(decided - received);
+  const double decided = Clock(now);
+  if (traffic) decision_latency_.Add(decided - now);
   const long setpoints = output_.counts().setpoints;
   const auto ms = static_cast<std::uint32_t>(std::llround(now * 1e3));
-  output_.Update(decided, command.threats, command.acceleration_ned, command.alert, link_, ms);
-  if (output_.counts().setpoints != setpoints) setpoint_latency_.Add(Now() - decided);
+  output_.Update(now, command.threats, command.acceleration_ned, command.alert, link_, ms);
+  if (output_.counts().setpoints != setpoints) setpoint_latency_.Add(Clock(now) - decided);
   const bool alive = link_.alive(now);
   if (alive != autopilot_alive_) {
     autopilot_alive_ = alive;
@@ -162,7 +144,7 @@ void Service::Decide(double received) {
   next_tick_ = now + params_.tick_period;
 }
 
-void Service::Status(double now) {
+void ServiceCore::Status(double now) {
   const InputCounts& in = dispatcher_.counts();
   const OutputCounts& out = output_.counts();
   char fields[640];
@@ -181,31 +163,62 @@ void Service::Status(double now) {
   next_status_ = now + params_.status_period;
 }
 
+void ServiceCore::Stop(double now) {
+  Status(now);
+  log_.Line(now, "stopped", "");
+  log_.Flush();
+}
+
+Service::Service(const ServiceParams& params, std::FILE* log)
+    : params_((params.Validate(), params)),
+      start_(std::chrono::steady_clock::now()),
+      gdl90_(params.gdl90_listen ? std::optional<UdpSocket>(UdpSocket::Bind(*params.gdl90_listen, true))
+                                 : std::nullopt),
+      mavlink_(UdpSocket::Bind(params.mavlink_listen)),
+      sink_(mavlink_, params.autopilot),
+      core_(params, sink_, log, [this] { return Now(); }) {
+  char fields[256];
+  std::snprintf(fields, sizeof fields, ",\"gdl90\":\"%s\",\"mavlink\":\"%s\",\"autopilot\":\"%s\",\"time_scale\":%g",
+                gdl90_ ? gdl90_->local().ToString().c_str() : "", mavlink_.local().ToString().c_str(),
+                params_.autopilot.ToString().c_str(), params_.time_scale);
+  core_.LogLine(0.0, "started", fields);
+}
+
+double Service::Now() const {
+  return params_.time_scale * std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void Service::Drain(UdpSocket& socket, bool gdl90) {
+  for (int i = 0; i < params_.max_datagrams_per_wake; ++i) {
+    const std::optional<UdpSocket::Received> r = socket.Receive(buffer_);
+    if (!r) return;
+    if (r->truncated) {
+      core_.OnTruncated();
+      continue;
+    }
+    core_.OnDatagram(std::span<const std::uint8_t>(buffer_.data(), r->size), gdl90, Now());
+  }
+}
+
 void Service::Run(const std::atomic<bool>& stop, std::optional<double> duration) {
   std::array<UdpSocket*, 2> sockets{&mavlink_, gdl90_ ? &*gdl90_ : nullptr};
   const std::size_t count = gdl90_ ? 2 : 1;
   std::array<bool, 2> ready{};
   const double end = duration ? Now() + *duration : 0.0;
-  next_status_ = Now() + params_.status_period;
   while (!stop.load(std::memory_order_relaxed)) {
     double now = Now();
     if (duration && now >= end) break;
-    double wait = std::max(0.0, next_tick_ - now);
+    double wait = std::max(0.0, core_.next_due() - now);
     if (duration) wait = std::min(wait, std::max(0.0, end - now));
-    ++counts_.wakes;
+    // The wait in the monotonic clock's milliseconds, rounded up (so a due tick is not spun on).
     WaitReadable(std::span<UdpSocket* const>(sockets.data(), count),
-                 std::chrono::milliseconds(static_cast<long>(std::ceil(wait * 1e3))),
+                 std::chrono::milliseconds(static_cast<long>(std::ceil(wait / params_.time_scale * 1e3))),
                  std::span<bool>(ready.data(), count));
-    bool traffic = false;
-    if (ready[0]) Drain(mavlink_, false, traffic);
-    if (count == 2 && ready[1]) Drain(*gdl90_, true, traffic);
-    now = Now();
-    if (now >= next_tick_) Decide(-1.0);
-    if (now >= next_status_) Status(now);
+    if (ready[0]) Drain(mavlink_, false);
+    if (count == 2 && ready[1]) Drain(*gdl90_, true);
+    core_.Tick(Now());
   }
-  Status(Now());
-  log_.Line(Now(), "stopped", "");
-  log_.Flush();
+  core_.Stop(Now());
 }
 
 }  // namespace heliguard::live

@@ -48,12 +48,24 @@ void ClosedLoopQuadrotor::HoldAttitude(const control::AttitudeReference& attitud
   command_ = Command::kAttitude;
 }
 
+void ClosedLoopQuadrotor::HoldAttitudeAtAltitude(const control::AttitudeReference& attitude, double z_hold) {
+  attitude_ref_ = attitude;
+  z_hold_ = z_hold;
+  command_ = Command::kAttitudeHoldingAltitude;
+}
+
+void ClosedLoopQuadrotor::ResumeWaypoint(const Eigen::Vector2d& disturbance) {
+  controller_.Reset(x_, disturbance);
+  command_ = Command::kWaypoint;
+}
+
 void ClosedLoopQuadrotor::Step() {
   const double t = time();
   if (ticks_countdown_ == 0) {
     const control::FlightControlOutput& out =
-        command_ == Command::kWaypoint ? controller_.Update(x_)
-                                       : controller_.TrackAttitude(x_, attitude_ref_, altitude_ref_);
+        command_ == Command::kWaypoint   ? controller_.Update(x_)
+        : command_ == Command::kAttitude ? controller_.TrackAttitude(x_, attitude_ref_, altitude_ref_)
+                                         : controller_.TrackAttitudeHoldingAltitude(x_, attitude_ref_, z_hold_);
     input_.u = plant_.InputFromMotors(out.motors.motor_speeds, input_.wind_ned).u;
     input_.rotor_speed_sum = dynamics::MotorMixer::RotorSpeedSum(out.motors.motor_speeds);
     ticks_countdown_ = steps_per_tick_;

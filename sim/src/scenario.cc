@@ -31,8 +31,8 @@ dynamics::QuadrotorState StartState(const Scenario& s) {
   return x;
 }
 
-long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& truth, HybridController& controller) {
-  long delivered = 0;
+std::vector<dynamics::AdsbReport> HeardReports(const Scenario& scenario, const std::vector<IntruderTruth>& truth) {
+  std::vector<dynamics::AdsbReport> heard;
   std::vector<dynamics::AdsbReport> reports;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     dynamics::AdsbLinkParams link = scenario.link;
@@ -60,10 +60,15 @@ long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& 
       }
       same->position_ned = o.position_ned;
     }
-    for (const dynamics::AdsbReport& r : reports) controller.Deliver(r);
-    delivered += static_cast<long>(reports.size());
+    heard.insert(heard.end(), reports.begin(), reports.end());
   }
-  return delivered;
+  return heard;
+}
+
+long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& truth, HybridController& controller) {
+  const std::vector<dynamics::AdsbReport> reports = HeardReports(scenario, truth);
+  for (const dynamics::AdsbReport& r : reports) controller.Deliver(r);
+  return static_cast<long>(reports.size());
 }
 
 bool Arrived(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, const Eigen::Vector3d& waypoint,

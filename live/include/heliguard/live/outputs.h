@@ -44,12 +44,36 @@ struct OutputCounts {
   long threats_over_capacity = 0;  ///< threats beyond kMaxThreats in one update, not reported
 };
 
+/// Where the service's datagrams to the autopilot go: a UDP socket (UdpSink) or, in a
+/// simulation on one clock, the simulated autopilot itself.
+class DatagramSink {
+ public:
+  virtual ~DatagramSink() = default;
+  /// One datagram; false when it could not be sent (counted by the caller).
+  virtual bool Send(std::span<const std::uint8_t> datagram) = 0;
+};
+
+/// Sends from a socket to one endpoint.
+class UdpSink final : public DatagramSink {
+ public:
+  UdpSink(UdpSocket& socket, const Endpoint& to) : socket_(socket), to_(to) {}
+  bool Send(std::span<const std::uint8_t> datagram) override { return socket_.SendTo(datagram, to_); }
+
+ private:
+  UdpSocket& socket_;
+  Endpoint to_;
+};
+
 class AutopilotOutput {
  public:
   static constexpr std::size_t kMaxThreats = 16;
 
-  /// Sends from `socket` to `autopilot`. Throws std::invalid_argument for invalid `params`.
+  /// Sends to `sink` (not owned). Throws std::invalid_argument for invalid `params`.
+  AutopilotOutput(const OutputParams& params, DatagramSink& sink);
+  /// Sends from `socket` to `autopilot`.
   AutopilotOutput(const OutputParams& params, UdpSocket& socket, const Endpoint& autopilot);
+  AutopilotOutput(const AutopilotOutput&) = delete;
+  AutopilotOutput& operator=(const AutopilotOutput&) = delete;
 
   /// Sends what is due at monotonic time `now` (s; a period counts as passed to within a
   /// microsecond):
@@ -76,8 +100,8 @@ class AutopilotOutput {
     bool used = false;
   };
   OutputParams params_;
-  UdpSocket& socket_;
-  Endpoint autopilot_;
+  std::optional<UdpSink> udp_;
+  DatagramSink& sink_;
   traffic::mavlink::FrameBytes frame_{};
   std::uint8_t sequence_ = 0;
   std::optional<double> last_heartbeat_, last_setpoint_;

@@ -10,11 +10,13 @@
 #include <heliguard/live/ownship.h>
 #include <heliguard/live/udp.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -40,6 +42,10 @@ struct ServiceParams {
   double status_period = 1.0;
   /// Datagrams taken from one socket before the loop decides again: a flood cannot stall it. > 0.
   int max_datagrams_per_wake = 64;
+  /// The service's clock runs this many times faster than the monotonic clock, > 0: 1 on a
+  /// drone; more for a closed loop or a replay run faster than real time (every party on the
+  /// loop at the same factor).
+  double time_scale = 1.0;
   /// Throws std::invalid_argument naming the field out of range.
   void Validate() const;
 };
@@ -63,7 +69,6 @@ class LatencyRing {
 };
 
 struct ServiceCounts {
-  long wakes = 0;
   long decisions = 0;
   long truncated_datagrams = 0;  ///< longer than the receive buffer: dropped
   long autopilot_losses = 0;     ///< times its heartbeat was lost
@@ -84,28 +89,34 @@ class JsonLinesLog final : public DaaLog {
   std::FILE* out_;
 };
 
-/// The service. Binds its sockets at construction (std::system_error naming the endpoint);
-/// Run() is its loop. Nothing allocates per datagram (the receive buffer is its own, the
-/// decoders decode in place) or per decision, once the tracks and sets are built.
-class Service {
+/// The service's work without its sockets: datagrams in, decisions, the autopilot's messages
+/// out to a sink, the log; on a clock the caller passes in (the monotonic clock in Service, a
+/// simulation's in a closed loop on one clock). Nothing allocates per datagram (the decoders
+/// decode in place) or per decision, once the tracks and sets are built.
+class ServiceCore {
  public:
-  static constexpr std::size_t kDatagramCapacity = 2048;
+  /// `autopilot` and `log` (not owned; `log` may be null) must outlive this. `clock` (may be
+  /// empty) reads the time at which a decision ends, for the latencies; empty: the time passed
+  /// in. Throws std::invalid_argument for invalid `params`.
+  ServiceCore(const ServiceParams& params, DatagramSink& autopilot, std::FILE* log,
+              std::function<double()> clock = {});
 
-  /// `log` (not owned, may be null) receives the JSON lines. Throws std::invalid_argument for
-  /// invalid `params`, std::system_error when a socket cannot be bound.
-  Service(const ServiceParams& params, std::FILE* log);
-
-  /// Runs until `stop` is set (a SIGINT or SIGTERM handler sets it; the wait ends early on a
-  /// signal) or, when given, `duration` s of the monotonic clock have passed; then writes the
-  /// final status and a "stopped" line and flushes the log.
-  void Run(const std::atomic<bool>& stop, std::optional<double> duration = std::nullopt);
-
-  /// The service's clock, s since construction.
-  double Now() const;
-  Endpoint gdl90_local() const { return gdl90_ ? gdl90_->local() : Endpoint{}; }
-  Endpoint mavlink_local() const { return mavlink_.local(); }
+  /// A datagram received at `now` (s) on the GDL90 port or the MAVLink one; one that held
+  /// traffic is decided on at once, so that its latency is its own.
+  void OnDatagram(std::span<const std::uint8_t> datagram, bool gdl90, double now);
+  /// A datagram longer than the receive buffer (dropped).
+  void OnTruncated() { ++counts_.truncated_datagrams; }
+  /// Decides when the tick is due, and writes the status line when it is due.
+  void Tick(double now);
+  /// When Tick() next has something to do, s.
+  double next_due() const { return std::min(next_tick_, next_status_); }
+  /// The final status and a "stopped" line, the log flushed.
+  void Stop(double now);
+  /// A line of the service's own in the log (JsonLinesLog::Line).
+  void LogLine(double t, const char* event, const char* fields) { log_.Line(t, event, fields); }
 
   const DetectAndAvoid& daa() const { return daa_; }
+  const OwnshipTracker& ownship() const { return ownship_; }
   const InputCounts& inputs() const { return dispatcher_.counts(); }
   const OutputCounts& outputs() const { return output_.counts(); }
   const AutopilotLink& autopilot_link() const { return link_; }
@@ -116,25 +127,61 @@ class Service {
   const LatencyRing& setpoint_latency() const { return setpoint_latency_; }
 
  private:
-  void Drain(UdpSocket& socket, bool gdl90, bool& traffic);
-  void Decide(double received);
+  void Decide(double now, bool traffic);
   void Status(double now);
+  double Clock(double now) const { return clock_ ? clock_() : now; }
 
   ServiceParams params_;
-  std::chrono::steady_clock::time_point start_;
+  std::function<double()> clock_;
   JsonLinesLog log_;
   OwnshipTracker ownship_;
   AutopilotLink link_;
   DetectAndAvoid daa_;
   InputDispatcher dispatcher_;
-  std::optional<UdpSocket> gdl90_;
-  UdpSocket mavlink_;
   AutopilotOutput output_;
-  std::array<std::uint8_t, kDatagramCapacity> buffer_{};
   ServiceCounts counts_;
   LatencyRing decision_latency_, setpoint_latency_;
   double next_tick_ = 0.0, next_status_ = 0.0;
   bool autopilot_alive_ = false;
+};
+
+/// The service on its sockets and the monotonic clock. Binds its sockets at construction
+/// (std::system_error naming the endpoint); Run() is its loop.
+class Service {
+ public:
+  static constexpr std::size_t kDatagramCapacity = 2048;
+
+  /// `log` (not owned, may be null) receives the JSON lines. Throws std::invalid_argument for
+  /// invalid `params`, std::system_error when a socket cannot be bound.
+  Service(const ServiceParams& params, std::FILE* log);
+
+  /// Runs until `stop` is set (a SIGINT or SIGTERM handler sets it; the wait ends early on a
+  /// signal) or, when given, `duration` s of the service's clock have passed; then writes the
+  /// final status and a "stopped" line and flushes the log.
+  void Run(const std::atomic<bool>& stop, std::optional<double> duration = std::nullopt);
+
+  /// The service's clock: s since construction, times ServiceParams::time_scale.
+  double Now() const;
+  Endpoint gdl90_local() const { return gdl90_ ? gdl90_->local() : Endpoint{}; }
+  Endpoint mavlink_local() const { return mavlink_.local(); }
+  const ServiceCore& core() const { return core_; }
+
+  const DetectAndAvoid& daa() const { return core_.daa(); }
+  const InputCounts& inputs() const { return core_.inputs(); }
+  const OutputCounts& outputs() const { return core_.outputs(); }
+  const AutopilotLink& autopilot_link() const { return core_.autopilot_link(); }
+  const ServiceCounts& counts() const { return core_.counts(); }
+
+ private:
+  void Drain(UdpSocket& socket, bool gdl90);
+
+  ServiceParams params_;
+  std::chrono::steady_clock::time_point start_;
+  std::optional<UdpSocket> gdl90_;
+  UdpSocket mavlink_;
+  UdpSink sink_;
+  ServiceCore core_;
+  std::array<std::uint8_t, kDatagramCapacity> buffer_{};
 };
 
 }  // namespace heliguard::live

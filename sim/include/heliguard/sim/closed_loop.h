@@ -18,7 +18,7 @@ namespace heliguard::sim {
 class ClosedLoopQuadrotor {
  public:
   /// What the controller is asked to do at each tick.
-  enum class Command { kWaypoint, kAttitude };
+  enum class Command { kWaypoint, kAttitude, kAttitudeHoldingAltitude };
 
   /// Throws std::invalid_argument for invalid parameters, a non-positive step, or a controller
   /// period that is not a whole number of steps.
@@ -34,6 +34,12 @@ class ClosedLoopQuadrotor {
   void HoldAttitude(const control::AttitudeReference& attitude,
                     const control::AltitudeReference& altitude);
 
+  /// Track `attitude` while the waypoint controller's vertical channel holds `z_hold` (NED z,
+  /// m): the safety maneuver's law (FlightController::TrackAttitudeHoldingAltitude).
+  void HoldAttitudeAtAltitude(const control::AttitudeReference& attitude, double z_hold);
+  /// Back to the waypoint, the waypoint controller restarted bumplessly from the state now with
+  /// `disturbance` as its wind-drag estimate (m/s^2 NE), as the hybrid controller's "clear" does.
+  void ResumeWaypoint(const Eigen::Vector2d& disturbance);
   /// One integration step.
   void Step();
   /// Steps until time() >= t_end (to within a tenth of a step).
@@ -63,6 +69,7 @@ class ClosedLoopQuadrotor {
   Command command_ = Command::kWaypoint;
   control::AttitudeReference attitude_ref_;
   control::AltitudeReference altitude_ref_;
+  double z_hold_ = 0.0;
   dynamics::QuadrotorState x_ = dynamics::QuadrotorState::Zero();
   dynamics::PlantInput input_;
 };

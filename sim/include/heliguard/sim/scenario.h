@@ -175,10 +175,12 @@ struct EncounterResult {
 dynamics::QuadrotorState StartState(const Scenario& scenario);
 
 /// Hears every intruder of `truth` through the scenario's ADS-B link (independent noise per
-/// aircraft) for the whole run and delivers the reports to `controller` (after Start()). Each
-/// recorded outlier within the run is heard at its time: the link's report of that time gets
-/// its recorded position, or, when the link gives none then, one more report is heard (the
-/// aircraft's velocity then, the link's latency). Returns how many were delivered.
+/// aircraft) for the whole run: the reports, aircraft after aircraft, each's in the order the
+/// link gives them. Each recorded outlier within the run is heard at its time: the link's
+/// report of that time gets its recorded position, or, when the link gives none then, one more
+/// report is heard (the aircraft's velocity then, the link's latency).
+std::vector<dynamics::AdsbReport> HeardReports(const Scenario& scenario, const std::vector<IntruderTruth>& truth);
+/// Delivers HeardReports() to `controller` (after Start()), in that order; returns how many.
 long DeliverReports(const Scenario& scenario, const std::vector<IntruderTruth>& truth, HybridController& controller);
 
 /// Whether the quadrotor is arrived: within `radius` m of `waypoint` and slower than `speed` m/s.
