@@ -21,6 +21,10 @@ heliguard_program(wcert_table wcert_table.cc LIBS heliguard::wcert heliguard::co
 heliguard_program(adsb_dump adsb_dump.cc LIBS heliguard::traffic CLI11::CLI11)
 heliguard_program(traffic_synth traffic_synth.cc LIBS heliguard::traffic CLI11::CLI11)
 heliguard_program(traffic_replay traffic_replay.cc LIBS heliguard::live heliguard::traffic CLI11::CLI11)
+heliguard_program(wire_loop wire_loop.cc LIBS heliguard::sim heliguard::traffic heliguard::common CLI11::CLI11)
+target_compile_definitions(wire_loop PRIVATE
+  HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
+  HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened")
 
 # The campaign runner: threads always, MPI ranks when OpenMPI is installed (make deps does).
 # Ipopt's sequential MUMPS defines stand-in MPI functions (every rank would be rank 0): MPI is

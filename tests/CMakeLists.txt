@@ -73,6 +73,11 @@ target_compile_definitions(sim_runner_test PRIVATE
   HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
   HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened"
   HELIGUARD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
+heliguard_test(sim_wire_loop_test LIBS heliguard::sim heliguard::traffic)
+target_compile_definitions(sim_wire_loop_test PRIVATE
+  HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
+  HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened"
+  HELIGUARD_TRAFFIC_DIR="${PROJECT_SOURCE_DIR}/examples/traffic")
 heliguard_test(sim_scenario_file_test LIBS heliguard::sim)
 target_compile_definitions(sim_scenario_file_test PRIVATE
   HELIGUARD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")

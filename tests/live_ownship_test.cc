@@ -120,6 +120,29 @@ TEST(OwnshipTrackerTest, RepeatsAndPositionsOutOfRangeAreNotTaken) {
   EXPECT_EQ(v.z(), -1.0);
 }
 
+TEST(OwnshipTrackerTest, TheAutopilotsWindAndAFasterVelocityComeWithTheirTimes) {
+  OwnshipTracker t{OwnshipParams{}};
+  ASSERT_TRUE(t.OnGlobalPosition(Fix(1000, 483537000, 117861000, 550000), 10.0));
+  EXPECT_EQ(t.At(10.0)->velocity_time, 10.0);
+  EXPECT_FALSE(t.At(10.0)->wind_ne);
+  mav::WindCov w;
+  w.wind_x = -10.0F;
+  w.wind_y = -5.0F;
+  t.OnWind(w, 10.1);
+  ASSERT_TRUE(t.At(10.2)->wind_ne);
+  EXPECT_EQ(*t.At(10.2)->wind_ne, Eigen::Vector2d(-10.0, -5.0));
+  // A LOCAL_POSITION_NED between fixes brings its velocity, at its own time.
+  mav::LocalPositionNed l;
+  l.vx = 21.0F;
+  t.OnLocalPosition(l, 10.3);
+  EXPECT_EQ(t.At(10.3)->velocity_ned.x(), 21.0);
+  EXPECT_EQ(t.At(10.3)->velocity_time, 10.3);
+  EXPECT_EQ(t.At(10.3)->fix_time, 10.0);
+  // The wind is forgotten after wind_fresh_for (5 s), while fixes go on.
+  ASSERT_TRUE(t.OnGlobalPosition(Fix(7000, 483537000, 117861000, 550000), 15.2));
+  EXPECT_FALSE(t.At(15.2)->wind_ne);
+}
+
 TEST(OwnshipTrackerTest, BadParametersAreNamed) {
   OwnshipParams p;
   p.stale_after = 0.0;

@@ -186,6 +186,29 @@ TEST(MavlinkAutopilotTest, EveryMessageRoundTripsThroughItsFrame) {
   EXPECT_EQ(back->threat_level, ThreatLevel::kNone);
   EXPECT_EQ(back->altitude_minimum_delta, 30.0F);
 
+  // WIND_COV (id 231, CRC extra 105: the x25 hash of "WIND_COV uint64_t time_usec float wind_x
+  // ...", computed by hand): time_usec first, then the eight floats as common.xml declares them.
+  WindCov w;
+  w.time_usec = 0x0102030405060708ULL;
+  w.wind_x = -10.0F;
+  w.wind_y = 2.5F;
+  w.wind_alt = 550.0F;
+  const std::vector<std::uint8_t> wind_frame = Framed(w, {});
+  const FrameView wf = OnlyFrame(wind_frame);
+  EXPECT_EQ(wf.id, kWindCovId);
+  EXPECT_EQ(*CrcExtra(kWindCovId), 105);
+  ASSERT_EQ(wf.payload.size(), 32u);  // the trailing zeros (both accuracies) truncated
+  EXPECT_EQ(wf.payload[0], 0x08);
+  EXPECT_EQ(wf.payload[7], 0x01);
+  EXPECT_EQ(wf.payload[11], 0xC1);  // -10.0F is 0xC1200000, little-endian
+  const std::optional<WindCov> wb = DecodeWindCov(wf.payload, reason);
+  ASSERT_TRUE(wb);
+  EXPECT_EQ(wb->time_usec, w.time_usec);
+  EXPECT_EQ(wb->wind_x, -10.0F);
+  EXPECT_EQ(wb->wind_y, 2.5F);
+  EXPECT_EQ(wb->wind_alt, 550.0F);
+  EXPECT_EQ(wb->vert_accuracy, 0.0F);
+
   // ADSB_VEHICLE into a caller's buffer is the frame EncodeAdsbVehicle allocates.
   AdsbVehicle v;
   v.icao_address = 0xABCDEF;
@@ -229,6 +252,12 @@ TEST(MavlinkAutopilotTest, FieldsNoSenderMaySendAreRejectedWithTheirReason) {
   s.coordinate_frame = 22;
   EXPECT_FALSE(DecodeSetPositionTargetLocalNed(OnlyFrame(Framed(s, {})).payload, reason));
   EXPECT_EQ(reason, SkipReason::kOutOfRange);
+
+  WindCov w;
+  w.wind_y = nan;
+  reason = {};
+  EXPECT_FALSE(DecodeWindCov(OnlyFrame(Framed(w, {})).payload, reason));
+  EXPECT_EQ(reason, SkipReason::kNonFinite);
 
   Collision c = GoldenCollision();
   c.action = static_cast<CollisionAction>(7);

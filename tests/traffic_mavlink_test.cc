@@ -432,10 +432,10 @@ TEST(MavlinkTest, HeadingAndAltitudeTypeOutOfRangeAreSkipped) {
 // 300 kB of seeded noise, then a valid frame: nothing crashes, the frame is found past the
 // decoder's internal compaction (every 64 KiB), and the noise decodes nothing. Each start
 // marker (0xFD or 0xFE, 2 in 256 bytes: 2354 here) is a candidate, counted once: a MAVLink 2
-// candidate carries a known id with probability 11 / 2^24 and a MAVLink 1 one with 11 / 256 (55
+// candidate carries a known id with probability 12 / 2^24 and a MAVLink 1 one with 12 / 256 (58
 // here); only those have a checksum to verify, which a random frame passes with probability
-// 2^-16, so the chance that any candidate passes is about 55 / 65536 = 0.08%. With the seed
-// fixed the outcome is fixed: the 55 fail their checksum, the rest are unknown_id, and the last
+// 2^-16, so the chance that any candidate passes is about 58 / 65536 = 0.09%. With the seed
+// fixed the outcome is fixed: the 58 fail their checksum, the rest are unknown_id, and the last
 // candidate runs past the end of the stream (truncated).
 TEST(MavlinkTest, RandomBytesAreSafe) {
   std::mt19937_64 rng(11);
@@ -446,8 +446,8 @@ TEST(MavlinkTest, RandomBytesAreSafe) {
   Decoder alone;
   EXPECT_TRUE(DecodeAll(noise, alone).empty());
   EXPECT_EQ(alone.decoded(), 0);
-  EXPECT_EQ(alone.skipped()[SkipReason::kBadCrc], 55);
-  EXPECT_EQ(alone.skipped()[SkipReason::kUnknownId], 2298);
+  EXPECT_EQ(alone.skipped()[SkipReason::kBadCrc], 58);
+  EXPECT_EQ(alone.skipped()[SkipReason::kUnknownId], 2295);
   EXPECT_EQ(alone.skipped()[SkipReason::kTruncated], 1);
   EXPECT_EQ(alone.skipped().total(), markers);
 
@@ -459,8 +459,8 @@ TEST(MavlinkTest, RandomBytesAreSafe) {
   ExpectSame(got[0], Sample());
   EXPECT_EQ(d.decoded(), 1);
   // The same candidates, counted the same: the last one still claims more bytes than follow.
-  EXPECT_EQ(d.skipped()[SkipReason::kBadCrc], 55);
-  EXPECT_EQ(d.skipped()[SkipReason::kUnknownId], 2298);
+  EXPECT_EQ(d.skipped()[SkipReason::kBadCrc], 58);
+  EXPECT_EQ(d.skipped()[SkipReason::kUnknownId], 2295);
   EXPECT_EQ(d.skipped()[SkipReason::kTruncated], 1);
   EXPECT_EQ(d.skipped().total(), markers);
 }

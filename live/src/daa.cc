@@ -37,6 +37,8 @@ void DaaParams::Validate() const {
   Require(std::isfinite(track_check_period) && track_check_period > 0.0, "track_check_period", track_check_period,
           "finite and > 0 s");
   Require(std::isfinite(gps_sigma) && gps_sigma >= 0.0, "gps_sigma", gps_sigma, "finite and >= 0 m");
+  Require(std::isfinite(command_hold) && command_hold >= 0.0 && command_hold <= 1.0, "command_hold", command_hold,
+          "in [0, 1] s");
 }
 
 const char* ToString(DaaMode mode) { return mode == DaaMode::kSafety ? "safety" : "position"; }
@@ -93,9 +95,18 @@ void DetectAndAvoid::TrackCheck(double t, const Eigen::Vector2d& fix, const Eige
   }
 }
 
-void DetectAndAvoid::Begin(DaaEvent::Kind kind, double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel) {
+void DetectAndAvoid::Begin(DaaEvent::Kind kind, double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel,
+                           const OwnshipState& own) {
+  // At "conflict", the wind drag the autopilot's waypoint control was making up for: its wind
+  // estimate's drag, -(ct / m) w (the hybrid controller takes its waypoint controller's learned
+  // estimate); kept through a "retarget", as the simulation keeps it.
+  if (kind == DaaEvent::Kind::kConflict) {
+    wind_drag_ = own.wind_ne ? Eigen::Vector2d(-params_.quad.translational_drag / params_.quad.mass * *own.wind_ne)
+                             : Eigen::Vector2d::Zero();
+  }
   const safety::ManeuverStart start = safety::StartManeuver(safety_, t, fix, vel, params_.quad, wind_drag_);
   mode_ = DaaMode::kSafety;
+  maneuver_start_ = t;
   heading_ = start.heading.heading;
   start_range_ = start.decision.range;
   exit_margin_ = -1.0;
@@ -187,10 +198,27 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
     Emit(e);
   }
   last_own_ = own;
-  // The fix carried forward to now at its velocity, as the simulation's fix moves with the
-  // vehicle (its error held between fixes).
-  const Eigen::Vector2d vel = own->velocity_ned.head<2>();
-  const Eigen::Vector2d fix = own->position_ned.head<2>() + (now - own->fix_time) * vel;
+  // The fix carried forward to now, as the simulation's fix moves with the vehicle (its error
+  // held between fixes): at its velocity, and while maneuvering also with the maneuver's net
+  // acceleration since the later of the fix and the maneuver's start (the force commanded less
+  // the drag: with the compensation, a* along the heading), which the drag compensation's
+  // force needs at 20 Hz from fixes at 5 Hz.
+  Eigen::Vector2d vel = own->velocity_ned.head<2>();
+  Eigen::Vector2d fix = own->position_ned.head<2>() + (now - own->fix_time) * vel;
+  if (mode_ == DaaMode::kSafety) {
+    const double drag_per_mass = params_.quad.translational_drag / params_.quad.mass;
+    const safety::ManeuverForce f =
+        safety::ManeuverForceFor(heading_, params_.safety.max_acceleration, params_.safety.compensate_drag,
+                                 drag_per_mass, vel, wind_drag_, max_force_);
+    const Eigen::Vector2d net =
+        f.acceleration * Eigen::Vector2d(std::cos(f.heading), std::sin(f.heading)) - drag_per_mass * vel - wind_drag_;
+    // The velocity from its own time, the position from the fix's, the net acceleration from
+    // the maneuver's start on: v(tau) = v(now) - net (now - max(tau, start)), integrated from
+    // the fix's time T = now - t_fix ago, S = now - max(t_fix, start) of it accelerating.
+    vel += std::max(now - std::max(own->velocity_time, maneuver_start_), 0.0) * net;
+    const double T = now - own->fix_time, S = std::clamp(now - std::max(own->fix_time, maneuver_start_), 0.0, T);
+    fix = own->position_ned.head<2>() + T * vel - (0.5 * S * S + S * (T - S)) * net;
+  }
   // The waypoint in the ownship's frame (it exists once there is a fix).
   std::optional<Eigen::Vector3d> waypoint;
   if (params_.waypoint && ownship_.frame()) waypoint = ownship_.frame()->ToNed(*params_.waypoint);
@@ -200,18 +228,19 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
 
   if (!next_track_check_ || now >= *next_track_check_) {
     TrackCheck(now, fix, vel);
-    next_track_check_ = now + params_.track_check_period;
+    // On the period's grid of the clock, as the simulation's periodic track check.
+    next_track_check_ = params_.track_check_period * (std::floor(now / params_.track_check_period + 1e-9) + 1.0);
   }
   const bool new_fix = !last_fix_time_ || own->fix_time != *last_fix_time_;
   last_fix_time_ = own->fix_time;
 
   if (mode_ == DaaMode::kPosition) {
-    if (safety_.Margin(now, fix, vel) <= 0.0) Begin(DaaEvent::Kind::kConflict, now, fix, vel);
+    if (safety_.Margin(now, fix, vel) <= 0.0) Begin(DaaEvent::Kind::kConflict, now, fix, vel, *own);
   } else {
     const double retarget = safety_.MarginExcept(avoided_.value_or(0), now, fix, vel);
     const bool crossed = retarget_margin_ > 0.0 && retarget <= 0.0;
     retarget_margin_ = retarget;
-    if (crossed) Begin(DaaEvent::Kind::kRetarget, now, fix, vel);
+    if (crossed) Begin(DaaEvent::Kind::kRetarget, now, fix, vel, *own);
   }
   if (mode_ == DaaMode::kSafety) {
     const std::uint32_t address = avoided_.value_or(0);
@@ -233,7 +262,10 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
                                        params_.quad.translational_drag / params_.quad.mass, vel, wind_drag_, max_force_);
           force = f.acceleration * Eigen::Vector2d(std::cos(f.heading), std::sin(f.heading));
         }
-        exit_margin_ = safety::ExitMargin(safety_, now, fix, vel, force, waypoint->head<2>(), wind_drag_,
+        // The waypoint control resumes with the wind drag it had (the paper's maneuver: from
+        // zero, as the hybrid controller's does).
+        const Eigen::Vector2d resume = params_.safety.compensate_drag ? wind_drag_ : Eigen::Vector2d::Zero();
+        exit_margin_ = safety::ExitMargin(safety_, now, fix, vel, force, waypoint->head<2>(), resume,
                                           params_.quad, params_.position, prediction_);
       }
     }
@@ -244,9 +276,19 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
     }
   }
   if (mode_ == DaaMode::kSafety) {
+    // For the middle of the command's hold: the velocity then, from the maneuver's net
+    // acceleration (the force for the velocity now less the drag).
+    const double drag_per_mass = params_.quad.translational_drag / params_.quad.mass;
+    const safety::ManeuverForce now_force =
+        safety::ManeuverForceFor(heading_, params_.safety.max_acceleration, params_.safety.compensate_drag,
+                                 drag_per_mass, vel, wind_drag_, max_force_);
+    const Eigen::Vector2d net = now_force.acceleration * Eigen::Vector2d(std::cos(now_force.heading),
+                                                                         std::sin(now_force.heading)) -
+                                drag_per_mass * vel - wind_drag_;
+    const Eigen::Vector2d mid = vel + 0.5 * params_.command_hold * net;
     const safety::ManeuverForce f =
         safety::ManeuverForceFor(heading_, params_.safety.max_acceleration, params_.safety.compensate_drag,
-                                 params_.quad.translational_drag / params_.quad.mass, vel, wind_drag_, max_force_);
+                                 drag_per_mass, mid, wind_drag_, max_force_);
     command_.acceleration_ned = Eigen::Vector3d(f.acceleration * std::cos(f.heading),
                                                 f.acceleration * std::sin(f.heading), 0.0);
   }

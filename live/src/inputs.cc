@@ -117,6 +117,12 @@ void InputDispatcher::OnMavlink(std::span<const std::uint8_t> datagram, double n
           used = true;
         }
         break;
+      case mav::kWindCovId:
+        if (const auto w = mav::DecodeWindCov(f->payload, reason)) {
+          ownship_.OnWind(*w, now);
+          used = true;
+        }
+        break;
       case mav::kAdsbVehicleId:
         if (f->mavlink1 && f->payload.size() != mav::kAdsbVehicleLength) {
           reason = traffic::SkipReason::kBadLength;  // MAVLink 1 does not truncate payloads

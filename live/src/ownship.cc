@@ -22,6 +22,7 @@ void CheckPositive(const char* name, double value) {
 void OwnshipParams::Validate() const {
   CheckPositive("stale_after", stale_after);
   CheckPositive("velocity_fresh_for", velocity_fresh_for);
+  CheckPositive("wind_fresh_for", wind_fresh_for);
   if (reference) traffic::ValidateGeodetic(*reference, "OwnshipParams.reference");
 }
 
@@ -46,8 +47,10 @@ bool OwnshipTracker::OnGlobalPosition(const traffic::mavlink::GlobalPositionInt&
   last_boot_ms_ = m.time_boot_ms;
   if (now - local_velocity_time_ > params_.velocity_fresh_for) {
     last_->velocity_ned = Eigen::Vector3d(m.vx_cms, m.vy_cms, m.vz_cms) * 1e-2;
+    last_->velocity_time = now;
   } else {
     last_->velocity_ned = local_velocity_;
+    last_->velocity_time = local_velocity_time_;
   }
   return true;
 }
@@ -55,7 +58,10 @@ bool OwnshipTracker::OnGlobalPosition(const traffic::mavlink::GlobalPositionInt&
 void OwnshipTracker::OnLocalPosition(const traffic::mavlink::LocalPositionNed& m, double now) {
   local_velocity_ = Eigen::Vector3d(m.vx, m.vy, m.vz);
   local_velocity_time_ = now;
-  if (last_) last_->velocity_ned = local_velocity_;
+  if (last_) {
+    last_->velocity_ned = local_velocity_;
+    last_->velocity_time = now;
+  }
 }
 
 void OwnshipTracker::OnAttitude(const traffic::mavlink::Attitude& m, double now) {
@@ -63,14 +69,21 @@ void OwnshipTracker::OnAttitude(const traffic::mavlink::Attitude& m, double now)
   attitude_time_ = now;
 }
 
+void OwnshipTracker::OnWind(const traffic::mavlink::WindCov& m, double now) {
+  wind_ = Eigen::Vector2d(m.wind_x, m.wind_y);
+  wind_time_ = now;
+}
+
 bool OwnshipTracker::OnOwnshipReport(const traffic::TrafficRecord& r, double now) {
   if (!r.altitude_m || !Fix({r.latitude_deg, r.longitude_deg, *r.altitude_m}, now)) return false;
   if (now - local_velocity_time_ <= params_.velocity_fresh_for) {
     last_->velocity_ned = local_velocity_;
+    last_->velocity_time = local_velocity_time_;
     return true;
   }
   // Without a speed and a track the horizontal velocity is not known: taken as 0.
   last_->velocity_ned = GroundVelocity(r).value_or(Eigen::Vector3d(0.0, 0.0, -r.vertical_rate_mps.value_or(0.0)));
+  last_->velocity_time = now;
   return true;
 }
 
@@ -78,6 +91,7 @@ std::optional<OwnshipState> OwnshipTracker::At(double now) const {
   if (!last_ || !(now >= last_->fix_time && now - last_->fix_time <= params_.stale_after)) return std::nullopt;
   OwnshipState s = *last_;
   if (now - attitude_time_ <= params_.stale_after && now >= attitude_time_) s.attitude = attitude_;
+  if (now - wind_time_ <= params_.wind_fresh_for && now >= wind_time_) s.wind_ne = wind_;
   return s;
 }
 

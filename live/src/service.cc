@@ -24,6 +24,12 @@ const char* EventName(DaaEvent::Kind kind) {
   return "unknown";
 }
 
+// The logic's parameters with the hold of its commands: the setpoint period.
+DaaParams WithCommandHold(DaaParams p, double setpoint_period) {
+  p.command_hold = setpoint_period;
+  return p;
+}
+
 void RequirePositive(const char* field, double value) {
   if (!(std::isfinite(value) && value > 0.0)) {
     throw std::invalid_argument(std::string("ServiceParams.") + field + " = " + std::to_string(value) +
@@ -66,6 +72,14 @@ double LatencyRing::Quantile(double q, std::vector<double>& scratch) const {
   return scratch[k];
 }
 
+std::vector<double> LatencyRing::Values() const {
+  std::vector<double> v;
+  v.reserve(size());
+  const std::size_t first = next_ < kCapacity ? 0 : next_ % kCapacity;
+  for (std::size_t i = 0; i < size(); ++i) v.push_back(samples_[(first + i) % kCapacity]);
+  return v;
+}
+
 void JsonLinesLog::Line(double t, const char* event, const char* fields) {
   if (!out_) return;
   std::fprintf(out_, "{\"t\":%.6f,\"event\":\"%s\"%s}\n", t, event, fields);
@@ -103,7 +117,7 @@ ServiceCore::ServiceCore(const ServiceParams& params, DatagramSink& autopilot, s
       log_(log),
       ownship_(params.ownship),
       link_(params.link),
-      daa_(params.daa, ownship_, &log_),
+      daa_(WithCommandHold(params.daa, params.output.setpoint_period), ownship_, &events_),
       dispatcher_(ownship_, link_, daa_, params.own_address),
       output_(params.output, autopilot) {}
 
@@ -141,7 +155,8 @@ void ServiceCore::Decide(double now, bool traffic) {
     // Lost: the service keeps deciding and reporting, and commands nothing (no one to command).
     log_.Line(now, alive ? "autopilot_heard" : "autopilot_lost", fields);
   }
-  next_tick_ = now + params_.tick_period;
+  // On the tick's grid of the clock, so that decisions meet the track checks (a multiple).
+  next_tick_ = params_.tick_period * (std::floor(now / params_.tick_period + 1e-9) + 1.0);
 }
 
 void ServiceCore::Status(double now) {

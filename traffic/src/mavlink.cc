@@ -42,6 +42,7 @@ std::optional<std::uint8_t> CrcExtra(std::uint32_t id) {
     case 32: return 185;   // LOCAL_POSITION_NED
     case 33: return 104;   // GLOBAL_POSITION_INT
     case 84: return 143;   // SET_POSITION_TARGET_LOCAL_NED
+    case 231: return 105;  // WIND_COV
     case 247: return 81;   // COLLISION
     case kAdsbVehicleId: return kAdsbVehicleCrcExtra;
     default: return std::nullopt;

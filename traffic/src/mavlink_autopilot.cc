@@ -20,6 +20,7 @@ constexpr std::size_t kLocalPositionNedLength = 28;
 constexpr std::size_t kGlobalPositionIntLength = 28;
 constexpr std::size_t kSetPositionTargetLength = 53;
 constexpr std::size_t kCollisionLength = 19;
+constexpr std::size_t kWindCovLength = 40;
 
 void PutFloat(std::uint8_t* p, float v) { WriteLittleEndian(p, std::bit_cast<std::uint32_t>(v)); }
 float GetFloat(const std::uint8_t* p) { return std::bit_cast<float>(ReadLittleEndian<std::uint32_t>(p)); }
@@ -214,6 +215,27 @@ std::optional<Collision> DecodeCollision(std::span<const std::uint8_t> payload, 
   c.action = static_cast<CollisionAction>(m[17]);
   c.threat_level = static_cast<ThreatLevel>(m[18]);
   return c;
+}
+
+std::size_t Encode(const WindCov& w, const FrameHeader& header, FrameBytes& out) {
+  std::array<std::uint8_t, kWindCovLength> m{};
+  WriteLittleEndian(m.data(), w.time_usec);
+  const std::array<float, 8> fields{w.wind_x, w.wind_y, w.wind_z, w.var_horiz,
+                                    w.var_vert, w.wind_alt, w.horiz_accuracy, w.vert_accuracy};
+  for (std::size_t i = 0; i < fields.size(); ++i) PutFloat(m.data() + 8 + 4 * i, fields[i]);
+  return Frame(kWindCovId, m, header, out);
+}
+
+std::optional<WindCov> DecodeWindCov(std::span<const std::uint8_t> payload, SkipReason& reason) {
+  const auto m = Extended<kWindCovLength>(payload);
+  WindCov w;
+  w.time_usec = ReadLittleEndian<std::uint64_t>(m.data());
+  if (!Floats(m.data() + 8, {&w.wind_x, &w.wind_y, &w.wind_z, &w.var_horiz, &w.var_vert, &w.wind_alt,
+                             &w.horiz_accuracy, &w.vert_accuracy},
+              reason)) {
+    return std::nullopt;
+  }
+  return w;
 }
 
 std::optional<FrameView> DatagramReader::Next(SkipCounts& skipped) {

@@ -41,6 +41,12 @@ struct DaaParams {
   /// m per axis, >= 0: the ownship fix's noise; a fix can jump 6 sqrt(2) times this between two
   /// track checks (safety::PutOff::fix_jump).
   double gps_sigma = 5.0;
+  /// s, >= 0: how long the autopilot holds each acceleration command (the setpoint period; the
+  /// service sets it). The drag compensation's force is computed for the middle of the hold,
+  /// from the velocity the maneuver's net acceleration brings by then, not for its start (a
+  /// lag of half the hold otherwise: 0.33 m/s^2 of drag change per 1 m/s, 14 m/s^2 of
+  /// acceleration, 25 ms: 0.12 m/s^2 of force off, metres over a maneuver).
+  double command_hold = 0.0;
   /// Throws std::invalid_argument naming the field out of range.
   void Validate() const;
 };
@@ -89,7 +95,9 @@ struct DaaCommand {
   bool alert = false;
   /// While avoiding (and the ownship known): the maneuver's horizontal specific force
   /// (safety::ManeuverForceFor: a* along the heading, plus the drag of the air velocity when
-  /// compensating), m/s^2 NED, its down component 0 (the autopilot holds the altitude).
+  /// compensating: of the ground velocity, and of the wind the autopilot estimated (WIND_COV)
+  /// when the maneuver began, none without an estimate), m/s^2 NED, its down component 0 (the
+  /// autopilot holds the altitude).
   std::optional<Eigen::Vector3d> acceleration_ned;
   /// Every track with a guarded set that the vertical screening keeps: the avoided one
   /// kHigh / kMoveHorizontally, the others kLow / kReport. Up to AutopilotOutput::kMaxThreats.
@@ -100,7 +108,9 @@ struct DaaCommand {
 /// come through OnReport (the InputDispatcher's TrafficSink); Update() then runs the mode
 /// machine as the hybrid controller's guards do, sampled at each call:
 /// The ownship's fix is carried forward from its time to the call's at its velocity (the
-/// simulation's fix moves with the vehicle, its error held between fixes).
+/// simulation's fix moves with the vehicle, its error held between fixes) and, while avoiding,
+/// the maneuver's net acceleration (the force commanded less the drag of the ground velocity
+/// and the wind drag assumed).
 /// - the track check each track_check_period (DropStale, Maintain);
 /// - in position, "conflict" once SafetyController::Margin <= 0 (a level, as in the simulation:
 ///   inside a set at any call starts the maneuver): safety::StartManeuver gives the intruder,
@@ -137,7 +147,8 @@ class DetectAndAvoid final : public TrafficSink {
   long reports() const { return reports_; }
 
  private:
-  void Begin(DaaEvent::Kind kind, double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel);
+  void Begin(DaaEvent::Kind kind, double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel,
+             const OwnshipState& own);
   void End(DaaEvent::Kind kind, double t, std::uint32_t address, double exit_margin);
   void Emit(const DaaEvent& e) {
     if (log_) log_->OnEvent(e);
@@ -156,6 +167,7 @@ class DetectAndAvoid final : public TrafficSink {
   std::optional<std::uint32_t> avoided_;
   double heading_ = 0.0;
   double start_range_ = 0.0;
+  double maneuver_start_ = 0.0;
   double exit_margin_ = -1.0;  // the exit check's last margin (-1: not checked)
   double retarget_margin_ = 0.0;
   Eigen::Vector2d wind_drag_ = Eigen::Vector2d::Zero();

@@ -24,6 +24,8 @@ struct OwnshipParams {
   /// position fix. Heights are the sources' own (GLOBAL_POSITION_INT's above mean sea level,
   /// GDL90's pressure altitude): as for recorded traffic, no geoid or QNH correction is applied.
   std::optional<traffic::Geodetic> reference;
+  /// s a WIND_COV estimate counts for (the autopilot streams it at about 1 Hz). > 0, finite.
+  double wind_fresh_for = 5.0;
   /// Throws std::invalid_argument naming the field out of range.
   void Validate() const;
 };
@@ -32,8 +34,14 @@ struct OwnshipState {
   double fix_time = 0.0;  ///< monotonic time of the position fix, s
   Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  ///< m, in frame()
   Eigen::Vector3d velocity_ned = Eigen::Vector3d::Zero();  ///< m/s over ground
+  /// Monotonic time of the velocity, s: a LOCAL_POSITION_NED's may be newer than the fix (an
+  /// autopilot streams it faster than its GNSS fixes).
+  double velocity_time = 0.0;
   /// Roll, pitch, yaw (rad, ZYX) from ATTITUDE, when one came within stale_after.
   std::optional<Eigen::Vector3d> attitude;
+  /// The autopilot's horizontal wind estimate (WIND_COV), m/s NE, the air's motion, when one
+  /// came within wind_fresh_for.
+  std::optional<Eigen::Vector2d> wind_ne;
 };
 
 /// Times are the service's monotonic clock at receipt, s (the autopilot's time_boot_ms is its own
@@ -50,6 +58,8 @@ class OwnshipTracker {
   /// Its velocity only: its position is relative to the autopilot's own origin, not the frame's.
   void OnLocalPosition(const traffic::mavlink::LocalPositionNed& m, double now);
   void OnAttitude(const traffic::mavlink::Attitude& m, double now);
+  /// The autopilot's wind estimate.
+  void OnWind(const traffic::mavlink::WindCov& m, double now);
   /// A GDL90 Ownship Report (TrafficRecord::ownship): position, and velocity from its ground
   /// speed, track and vertical rate where it has them; whether it was taken (not without an
   /// altitude, nor out of range).
@@ -72,6 +82,8 @@ class OwnshipTracker {
   Eigen::Vector3d local_velocity_ = Eigen::Vector3d::Zero();
   double attitude_time_ = -1e300;
   Eigen::Vector3d attitude_ = Eigen::Vector3d::Zero();
+  double wind_time_ = -1e300;
+  Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();
   long fixes_ = 0;
 };
 

@@ -62,6 +62,8 @@ class LatencyRing {
   /// The q-quantile (0..1) of the samples held, by nearest rank; 0 without samples. Sorts a copy
   /// into `scratch` (which allocates once).
   double Quantile(double q, std::vector<double>& scratch) const;
+  /// The samples held, oldest first (allocates).
+  std::vector<double> Values() const;
 
  private:
   std::array<double, kCapacity> samples_{};
@@ -112,6 +114,8 @@ class ServiceCore {
   double next_due() const { return std::min(next_tick_, next_status_); }
   /// The final status and a "stopped" line, the log flushed.
   void Stop(double now);
+  /// Also tells `observer` (not owned; null: none) of every DaaEvent, after the log.
+  void SetEventObserver(DaaLog* observer) { events_.observer = observer; }
   /// A line of the service's own in the log (JsonLinesLog::Line).
   void LogLine(double t, const char* event, const char* fields) { log_.Line(t, event, fields); }
 
@@ -131,9 +135,21 @@ class ServiceCore {
   void Status(double now);
   double Clock(double now) const { return clock_ ? clock_() : now; }
 
+  // The log, and an observer after it.
+  struct Events final : DaaLog {
+    explicit Events(JsonLinesLog& l) : log(l) {}
+    void OnEvent(const DaaEvent& e) override {
+      log.OnEvent(e);
+      if (observer) observer->OnEvent(e);
+    }
+    JsonLinesLog& log;
+    DaaLog* observer = nullptr;
+  };
+
   ServiceParams params_;
   std::function<double()> clock_;
   JsonLinesLog log_;
+  Events events_{log_};
   OwnshipTracker ownship_;
   AutopilotLink link_;
   DetectAndAvoid daa_;
@@ -165,6 +181,8 @@ class Service {
   Endpoint gdl90_local() const { return gdl90_ ? gdl90_->local() : Endpoint{}; }
   Endpoint mavlink_local() const { return mavlink_.local(); }
   const ServiceCore& core() const { return core_; }
+  /// ServiceCore::SetEventObserver: called on the thread that runs Run().
+  void SetEventObserver(live::DaaLog* observer) { core_.SetEventObserver(observer); }
 
   const DetectAndAvoid& daa() const { return core_.daa(); }
   const InputCounts& inputs() const { return core_.inputs(); }

@@ -21,6 +21,7 @@ inline constexpr std::uint32_t kAttitudeId = 30;
 inline constexpr std::uint32_t kLocalPositionNedId = 32;
 inline constexpr std::uint32_t kGlobalPositionIntId = 33;
 inline constexpr std::uint32_t kSetPositionTargetLocalNedId = 84;
+inline constexpr std::uint32_t kWindCovId = 231;
 inline constexpr std::uint32_t kCollisionId = 247;
 
 /// MAV_TYPE, MAV_AUTOPILOT, MAV_STATE and MAV_COMPONENT values this side uses.
@@ -104,6 +105,15 @@ enum class CollisionAction : std::uint8_t {
 };
 enum class ThreatLevel : std::uint8_t { kNone = 0, kLow = 1, kHigh = 2 };
 
+/// WIND_COV (id 231): the autopilot's wind estimate (PX4 streams it), m/s NED: the air's motion.
+struct WindCov {
+  std::uint64_t time_usec = 0;
+  float wind_x = 0.0F, wind_y = 0.0F, wind_z = 0.0F;
+  float var_horiz = 0.0F, var_vert = 0.0F;  ///< m/s, RMS of the 1 Hz low-passed estimate
+  float wind_alt = 0.0F;                    ///< m above mean sea level of the estimate
+  float horiz_accuracy = 0.0F, vert_accuracy = 0.0F;  ///< m/s, 1 sigma (0: unknown)
+};
+
 /// COLLISION (id 247): one threat, as the avoiding side sees it.
 struct Collision {
   std::uint32_t id = 0;                    ///< the intruder's ICAO address (src kAdsb)
@@ -122,6 +132,7 @@ std::size_t Encode(const LocalPositionNed& m, const FrameHeader& header, FrameBy
 std::size_t Encode(const GlobalPositionInt& m, const FrameHeader& header, FrameBytes& out);
 std::size_t Encode(const SetPositionTargetLocalNed& m, const FrameHeader& header, FrameBytes& out);
 std::size_t Encode(const Collision& m, const FrameHeader& header, FrameBytes& out);
+std::size_t Encode(const WindCov& m, const FrameHeader& header, FrameBytes& out);
 /// ADSB_VEHICLE: Encode(const AdsbVehicle&, FrameBytes&) in mavlink.h.
 
 /// Decoders of a payload as it came (MAVLink 2 truncates trailing zeros: a short payload is
@@ -136,6 +147,7 @@ std::optional<GlobalPositionInt> DecodeGlobalPositionInt(std::span<const std::ui
 std::optional<SetPositionTargetLocalNed> DecodeSetPositionTargetLocalNed(std::span<const std::uint8_t> payload,
                                                                          SkipReason& reason);
 std::optional<Collision> DecodeCollision(std::span<const std::uint8_t> payload, SkipReason& reason);
+std::optional<WindCov> DecodeWindCov(std::span<const std::uint8_t> payload, SkipReason& reason);
 
 /// One verified frame in a datagram: its id, sender and payload as sent (a view into the datagram).
 struct FrameView {

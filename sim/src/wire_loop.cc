@@ -1,0 +1,141 @@
+#include <heliguard/sim/wire_loop.h>
+
+#include <heliguard/live/udp.h>
+
+#include <chrono>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+namespace heliguard::sim {
+namespace {
+
+// The service's events, in order (from the service's thread in FlyOverUdp: read after it ends).
+struct Collect final : live::DaaLog {
+  void OnEvent(const live::DaaEvent& e) override { events.push_back(e); }
+  std::vector<live::DaaEvent> events;
+};
+
+// Datagrams stamped with the time they were sent, for the other side to take in order.
+struct Queue final : live::DatagramSink {
+  explicit Queue(std::function<double()> clock) : now(std::move(clock)) {}
+  bool Send(std::span<const std::uint8_t> d) override {
+    sent.push_back({now(), std::vector<std::uint8_t>(d.begin(), d.end())});
+    return true;
+  }
+  std::function<double()> now;
+  std::deque<std::pair<double, std::vector<std::uint8_t>>> sent;
+};
+
+void Finish(const SimulatedAutopilot& autopilot, const live::ServiceCore& core, WireLoopResult& r) {
+  r.maneuvers = autopilot.maneuvers();
+  r.min_separation = autopilot.min_separation();
+  r.min_separation_time = autopilot.min_separation_time();
+  r.arrival_time = autopilot.arrival_time();
+  r.setpoints = autopilot.setpoints();
+  r.reports_sent = autopilot.reports_sent();
+  r.inputs = core.inputs();
+  r.outputs = core.outputs();
+}
+
+}  // namespace
+
+live::ServiceParams ServiceParamsFor(const Scenario& scenario, const traffic::Geodetic& reference) {
+  if (scenario.hybrid.safety.track.latency_mode != safety::LatencyMode::kAddToReactionTime) {
+    throw std::invalid_argument(
+        "ServiceParamsFor: the scenario's latency mode must be \"add\" (kAddToReactionTime): the service knows a "
+        "report's time of receipt only");
+  }
+  live::ServiceParams p;
+  p.daa.safety = scenario.hybrid.safety;
+  p.daa.quad = scenario.hybrid.quad;
+  p.daa.position = scenario.hybrid.control.position;
+  if (p.daa.safety.envelope_protection) {
+    p.daa.position.cruise_speed = std::min(p.daa.position.cruise_speed, p.daa.safety.CruiseCap());
+  }
+  p.daa.waypoint = traffic::LocalNed(reference).ToGeodetic(scenario.waypoint_ned);
+  p.daa.track_check_period = scenario.hybrid.track_check_period;
+  p.daa.gps_sigma = scenario.hybrid.gps_sigma;
+  p.ownship.reference = reference;
+  p.gdl90_listen.reset();
+  p.mavlink_listen = live::Endpoint::Loopback(0);
+  p.autopilot = live::Endpoint::Loopback(9);  // replaced by the caller's autopilot endpoint
+  return p;
+}
+
+WireLoopResult FlyInMemory(const Scenario& scenario, const live::ServiceParams& service,
+                           const SimulatedAutopilotParams& autopilot_params, std::FILE* log) {
+  double now = 0.0;  // the service's
+  std::unique_ptr<SimulatedAutopilot> autopilot;
+  Queue to_service([&autopilot] { return autopilot->time(); });
+  Queue to_autopilot([&now] { return now; });
+  autopilot = std::make_unique<SimulatedAutopilot>(scenario, autopilot_params, to_service);
+  live::ServiceCore core(service, to_autopilot, log);
+  Collect events;
+  core.SetEventObserver(&events);
+  const double period = 1.0 / scenario.hybrid.control.rate_hz;
+  const long ticks = std::lround(scenario.duration / period);
+  std::vector<std::pair<double, Eigen::Vector3d>> path;
+  for (long k = 1; k <= ticks; ++k) {
+    // The autopilot flies to the tick, sending what fell due on the way (stamped when sent);
+    // the service takes it, decides at its ticks, and what it sends reaches the autopilot now.
+    autopilot->AdvanceTo(static_cast<double>(k) * period);
+    if (k % std::max(1L, std::lround(0.1 / period)) == 0) path.emplace_back(autopilot->time(), dynamics::Position(autopilot->state()));
+    for (; !to_service.sent.empty(); to_service.sent.pop_front()) {
+      now = to_service.sent.front().first;
+      core.OnDatagram(to_service.sent.front().second, false, now);
+    }
+    now = autopilot->time();
+    core.Tick(now);
+    for (; !to_autopilot.sent.empty(); to_autopilot.sent.pop_front()) {
+      autopilot->OnDatagram(to_autopilot.sent.front().second);
+    }
+  }
+  core.Stop(now);
+  WireLoopResult r;
+  r.events = std::move(events.events);
+  r.path = std::move(path);
+  Finish(*autopilot, core, r);
+  return r;
+}
+
+WireLoopResult FlyOverUdp(const Scenario& scenario, live::ServiceParams service,
+                          const SimulatedAutopilotParams& autopilot_params, double time_scale, std::FILE* log,
+                          const std::atomic<bool>* stop) {
+  live::UdpSocket socket = live::UdpSocket::Bind(live::Endpoint::Loopback(0));
+  service.autopilot = socket.local();
+  service.time_scale = time_scale;
+  live::Service daa(service, log);
+  Collect events;
+  daa.SetEventObserver(&events);  // the service thread's until it is joined
+  live::UdpSink to_service(socket, live::Endpoint::Loopback(daa.mavlink_local().port));
+  SimulatedAutopilot autopilot(scenario, autopilot_params, to_service);
+  std::atomic<bool> done{false};
+  std::thread thread([&] { daa.Run(done); });
+  const auto start = std::chrono::steady_clock::now();
+  std::array<std::uint8_t, live::Service::kDatagramCapacity> buffer{};
+  while (autopilot.time() < scenario.duration && !(stop && stop->load())) {
+    const double now =
+        std::min(scenario.duration,
+                 time_scale * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    autopilot.AdvanceTo(now);
+    while (const std::optional<live::UdpSocket::Received> d = socket.Receive(buffer)) {
+      if (!d->truncated) autopilot.OnDatagram(std::span<const std::uint8_t>(buffer.data(), d->size));
+    }
+    std::array<live::UdpSocket*, 1> sockets{&socket};
+    std::array<bool, 1> ready{};
+    live::WaitReadable(sockets, std::chrono::milliseconds(1), ready);
+  }
+  done.store(true);
+  thread.join();
+  WireLoopResult r;
+  r.events = std::move(events.events);
+  Finish(autopilot, daa.core(), r);
+  r.decision_latency = daa.core().decision_latency().Values();
+  r.setpoint_latency = daa.core().setpoint_latency().Values();
+  return r;
+}
+
+}  // namespace heliguard::sim
