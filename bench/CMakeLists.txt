@@ -15,6 +15,8 @@ heliguard_program(wcert_bench wcert_bench.cc
   LIBS heliguard::wcert benchmark::benchmark)
 heliguard_program(traffic_bench traffic_bench.cc
   LIBS heliguard::traffic benchmark::benchmark)
+heliguard_program(live_bench live_bench.cc
+  LIBS heliguard::live benchmark::benchmark)
 heliguard_program(campaign_bench campaign_bench.cc
   LIBS heliguard::campaign benchmark::benchmark)
 target_compile_definitions(campaign_bench PRIVATE

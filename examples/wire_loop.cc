@@ -123,11 +123,23 @@ int Run(const ex::CommandLine& cli) {
               cell(true, wire.min_separation_time).c_str());
   std::printf("  %-34s %s %s\n", "arrival, s", cell(in_process.flight_time >= 0.0, in_process.flight_time).c_str(),
               cell(wire.arrival_time >= 0.0, wire.arrival_time).c_str());
-  if (udp && !wire.decision_latency.empty()) {
-    std::vector<double> l = wire.decision_latency;
-    std::sort(l.begin(), l.end());
-    std::printf("  decision latency over %zu traffic datagrams: median %.1f us, max %.1f us (service clock)\n",
-                l.size(), 1e6 * l[l.size() / 2], 1e6 * l.back());
+  if (udp) {
+    // Nearest-rank quantiles of the monotonic clock's latencies, us.
+    const auto line = [](const char* what, std::vector<double> l) {
+      if (l.empty()) {
+        std::printf("  %-44s none measured\n", what);
+        return;
+      }
+      std::sort(l.begin(), l.end());
+      const auto q = [&l](double p) {
+        return 1e6 * l[std::min(l.size() - 1, static_cast<std::size_t>(std::ceil(p * l.size())) - 1)];
+      };
+      std::printf("  %-44s n %5zu  median %8.1f us  p99 %8.1f us  max %8.1f us\n", what, l.size(), q(0.5), q(0.99),
+                  1e6 * l.back());
+    };
+    line("traffic datagram off the socket -> decided", wire.decision_latency);
+    line("ADSB_VEHICLE sent -> decided", wire.send_to_decision);
+    line("decided -> setpoint sent", wire.setpoint_latency);
   }
   if (!cli.String("out").empty()) {
     ex::OutputDir out(cli.String("out"));

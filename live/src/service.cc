@@ -140,7 +140,10 @@ void ServiceCore::Decide(double now, bool traffic) {
   const DaaCommand& command = daa_.Update(now);
   ++counts_.decisions;
   const double decided = Clock(now);
-  if (traffic) decision_latency_.Add(decided - now);
+  if (traffic) {
+    decision_latency_.Add(decided - now);
+    traffic_decided_at_.Add(decided);
+  }
   const long setpoints = output_.counts().setpoints;
   const auto ms = static_cast<std::uint32_t>(std::llround(now * 1e3));
   output_.Update(now, command.threats, command.acceleration_ned, command.alert, link_, ms);

@@ -29,6 +29,18 @@ struct Queue final : live::DatagramSink {
   std::deque<std::pair<double, std::vector<std::uint8_t>>> sent;
 };
 
+// Sends, noting when each ADSB_VEHICLE (message id 246) went, on the service's clock.
+struct TimedSink final : live::DatagramSink {
+  TimedSink(live::DatagramSink& to, const live::Service& clock) : out(to), service(clock) {}
+  bool Send(std::span<const std::uint8_t> d) override {
+    if (d.size() > 9 && d[0] == 0xFD && d[7] == 246 && d[8] == 0 && d[9] == 0) sent.push_back(service.Now());
+    return out.Send(d);
+  }
+  live::DatagramSink& out;
+  const live::Service& service;
+  std::vector<double> sent;
+};
+
 void Finish(const SimulatedAutopilot& autopilot, const live::ServiceCore& core, WireLoopResult& r) {
   r.maneuvers = autopilot.maneuvers();
   r.min_separation = autopilot.min_separation();
@@ -110,7 +122,9 @@ WireLoopResult FlyOverUdp(const Scenario& scenario, live::ServiceParams service,
   live::Service daa(service, log);
   Collect events;
   daa.SetEventObserver(&events);  // the service thread's until it is joined
-  live::UdpSink to_service(socket, live::Endpoint::Loopback(daa.mavlink_local().port));
+  live::UdpSink udp(socket, live::Endpoint::Loopback(daa.mavlink_local().port));
+  TimedSink to_service(udp, daa);
+  to_service.sent.reserve(8192);
   SimulatedAutopilot autopilot(scenario, autopilot_params, to_service);
   std::atomic<bool> done{false};
   std::thread thread([&] { daa.Run(done); });
@@ -133,8 +147,21 @@ WireLoopResult FlyOverUdp(const Scenario& scenario, live::ServiceParams service,
   WireLoopResult r;
   r.events = std::move(events.events);
   Finish(autopilot, daa.core(), r);
-  r.decision_latency = daa.core().decision_latency().Values();
-  r.setpoint_latency = daa.core().setpoint_latency().Values();
+  // On the monotonic clock: the service's divided by the scale.
+  const auto wall = [time_scale](std::vector<double> v) {
+    for (double& x : v) x /= time_scale;
+    return v;
+  };
+  r.decision_latency = wall(daa.core().decision_latency().Values());
+  r.setpoint_latency = wall(daa.core().setpoint_latency().Values());
+  // The k-th ADSB_VEHICLE sent is the k-th traffic datagram decided (loopback keeps their order
+  // and loses none; a count that differs says otherwise, and then no pairs are made).
+  const std::vector<double> decided = daa.core().traffic_decided_at().Values();
+  if (decided.size() == to_service.sent.size()) {
+    for (std::size_t k = 0; k < decided.size(); ++k) {
+      r.send_to_decision.push_back((decided[k] - to_service.sent[k]) / time_scale);
+    }
+  }
   return r;
 }
 

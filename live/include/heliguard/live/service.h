@@ -129,6 +129,9 @@ class ServiceCore {
   const LatencyRing& decision_latency() const { return decision_latency_; }
   /// From the decision to the setpoint it led to on the wire, s (while avoiding).
   const LatencyRing& setpoint_latency() const { return setpoint_latency_; }
+  /// When each decision on a traffic datagram ended, s of the clock (for a sender on the same
+  /// clock to measure from its send).
+  const LatencyRing& traffic_decided_at() const { return traffic_decided_at_; }
 
  private:
   void Decide(double now, bool traffic);
@@ -156,7 +159,7 @@ class ServiceCore {
   InputDispatcher dispatcher_;
   AutopilotOutput output_;
   ServiceCounts counts_;
-  LatencyRing decision_latency_, setpoint_latency_;
+  LatencyRing decision_latency_, setpoint_latency_, traffic_decided_at_;
   double next_tick_ = 0.0, next_status_ = 0.0;
   bool autopilot_alive_ = false;
 };

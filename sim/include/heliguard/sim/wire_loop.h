@@ -31,8 +31,14 @@ struct WireLoopResult {
   live::OutputCounts outputs;
   /// The autopilot's position at each 0.1 s of scenario time, m NED, with its time, s.
   std::vector<std::pair<double, Eigen::Vector3d>> path;
-  std::vector<double> decision_latency;  ///< s, each traffic datagram's, in order (UDP only)
-  std::vector<double> setpoint_latency;  ///< s (UDP only)
+  /// UDP only, s of the monotonic clock (the service's divided by the time scale):
+  /// - from the service taking each traffic datagram off its socket to the decision's end;
+  std::vector<double> decision_latency;
+  /// - from the autopilot's send of each ADSB_VEHICLE to the end of the decision on it (the
+  ///   kernel's loopback and the service's wake-up included);
+  std::vector<double> send_to_decision;
+  /// - from a decision to the send of the setpoint it led to.
+  std::vector<double> setpoint_latency;
 };
 
 /// On one clock, in controller ticks of the scenario's quadrotor: the autopilot flies a tick,
