@@ -29,7 +29,7 @@ std::vector<std::uint8_t> Frame(const mav::FrameBytes& f, std::size_t n) { retur
 
 // A service with the autopilot heard and the ownship hovering 100 m up at the origin, and the
 // ADSB_VEHICLE datagrams of `aircraft` helicopters at 2 Hz for `seconds`, in time order: each
-// crossing at 50 m/s, 300 to 1,800 m abeam, at the ownship's height.
+// crossing at 50 m/s, 300 to 1,800 m abeam, at the ownship's height, 6 km in 120 s.
 struct Setup {
   Setup(int aircraft, double seconds, double track_stale_after = 5.0) {
     hl::ServiceParams p;
@@ -55,11 +55,13 @@ struct Setup {
     core->OnDatagram(Frame(f, mav::Encode(g, {0, 1, 1}, f)), false, 0.0);
     for (double t = 0.0; t < seconds; t += 0.5) {
       for (int k = 0; k < aircraft; ++k) {
+        // A pass every 120 s, each by a new aircraft (the last one's track goes stale).
+        const int pass = static_cast<int>(t / 120.0);
         const double abeam = 300.0 + 100.0 * k;
-        const Eigen::Vector3d p_ned(-3000.0 + 50.0 * t, abeam * (k % 2 == 0 ? 1.0 : -1.0), -100.0);
+        const Eigen::Vector3d p_ned(-3000.0 + 50.0 * (t - 120.0 * pass), abeam * (k % 2 == 0 ? 1.0 : -1.0), -100.0);
         const ht::Geodetic at = frame.ToGeodetic(p_ned);
         ht::TrafficRecord r;
-        r.address = 0xA00000u + static_cast<std::uint32_t>(k);
+        r.address = 0xA00000u + static_cast<std::uint32_t>(k + 16 * pass);
         r.callsign = "HELI";
         r.latitude_deg = at.latitude_deg;
         r.longitude_deg = at.longitude_deg;
@@ -81,12 +83,14 @@ struct Setup {
 
 void BM_TrafficDatagramToDecision(benchmark::State& state) {
   const int aircraft = static_cast<int>(state.range(0));
-  auto setup = std::make_unique<Setup>(aircraft, 120.0);
+  // 3,840 datagrams a set-up, whatever the number of aircraft (few pauses to rebuild it).
+  const double seconds = 120.0 * 16 / aircraft;
+  auto setup = std::make_unique<Setup>(aircraft, seconds);
   std::size_t i = 0;
   for (auto _ : state) {
     if (i == setup->datagrams.size()) {
       state.PauseTiming();
-      setup = std::make_unique<Setup>(aircraft, 120.0);
+      setup = std::make_unique<Setup>(aircraft, seconds);
       i = 0;
       state.ResumeTiming();
     }

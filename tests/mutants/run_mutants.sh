@@ -15,10 +15,11 @@ list=tests/mutants/mutants.txt
 
 # The safety tests, fastest first so that most mutants die early.
 tests=(automaton_simulator_test reach_avoid_set_test reach_guarded_set_test safety_controller_test
-       safety_maneuver_prediction_test safety_track_test
+       safety_maneuver_prediction_test safety_track_test live_daa_test
        safety_maneuvering_test reach_maneuvering_set_test wcert_search_test
        wcert_end_to_end_test wcert_table_test sim_closed_loop_test sim_hybrid_test sim_runner_test
-       sim_user_mode_test sim_scenario_file_test reach_ipopt_validation_test campaign_runner_test)
+       sim_user_mode_test sim_scenario_file_test sim_wire_loop_test reach_ipopt_validation_test
+       campaign_runner_test)
 
 die() { echo "make mutants: $*" >&2; exit 2; }
 
