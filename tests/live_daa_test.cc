@@ -99,6 +99,14 @@ class HeadOn {
   double now_ = 0.0;
 };
 
+// When the maneuver starts against the head-on helicopter with `params` (a run of its own).
+double FirstSafety(const DaaParams& params) {
+  HeadOn probe(params);
+  probe.RunTo(40.0);
+  EXPECT_TRUE(probe.first_safety) << "no maneuver against a head-on helicopter";
+  return probe.first_safety.value_or(0.0);
+}
+
 TEST(DetectAndAvoidTest, AHeadOnHelicopterStartsTheManeuverAndItsForceIsCommanded) {
   const DaaParams params = PapersLogic();
   HeadOn run(params);
@@ -122,11 +130,8 @@ TEST(DetectAndAvoidTest, AHeadOnHelicopterStartsTheManeuverAndItsForceIsCommande
 }
 
 TEST(DetectAndAvoidTest, WhileAvoidingTheThreatIsHighAndTheClosestApproachIsAhead) {
-  HeadOn run(PapersLogic());
-  run.RunTo(40.0);
-  ASSERT_TRUE(run.first_safety);
   HeadOn again(PapersLogic());
-  again.RunTo(*run.first_safety + 0.01);
+  again.RunTo(FirstSafety(PapersLogic()) + 0.01);
   ASSERT_EQ(again.daa().mode(), DaaMode::kSafety);
   ASSERT_EQ(again.last.threats.size(), 1u);
   const Threat& t = again.last.threats[0];
@@ -144,11 +149,8 @@ TEST(DetectAndAvoidTest, WhileAvoidingTheThreatIsHighAndTheClosestApproachIsAhea
 
 TEST(DetectAndAvoidTest, WithoutTheOwnshipItAlertsAndCommandsNothingThenResumes) {
   const DaaParams params = PapersLogic();
-  HeadOn probe(params);
-  probe.RunTo(40.0);
-  ASSERT_TRUE(probe.first_safety);
   HeadOn run(params);
-  run.RunTo(*probe.first_safety + 0.1);
+  run.RunTo(FirstSafety(params) + 0.1);
   ASSERT_EQ(run.daa().mode(), DaaMode::kSafety);
   ASSERT_TRUE(run.last.acceleration_ned);
   EXPECT_FALSE(run.last.alert);
@@ -179,11 +181,8 @@ TEST(DetectAndAvoidTest, WhenTheTrafficFallsSilentTheTrackGoesStaleAndTheManeuve
   DaaParams params = PapersLogic();
   // Stale after 1 s, so that the track is dropped before the (unflown) crossing clears it.
   params.safety.track.stale_after = 1.0;
-  HeadOn probe(params);
-  probe.RunTo(40.0);
-  ASSERT_TRUE(probe.first_safety);
   HeadOn run(params);
-  run.RunTo(*probe.first_safety + 0.1);
+  run.RunTo(FirstSafety(params) + 0.1);
   ASSERT_EQ(run.daa().mode(), DaaMode::kSafety);
   run.reports = false;
   const double silent_from = run.now();

@@ -53,6 +53,15 @@ DetectAndAvoid::DetectAndAvoid(const DaaParams& params, const OwnshipTracker& ow
   outside_.reserve(kMaxTracks);
 }
 
+DaaEvent DetectAndAvoid::Event(DaaEvent::Kind kind, double t, std::uint32_t address) const {
+  DaaEvent e;
+  e.kind = kind;
+  e.time = t;
+  e.address = address;
+  e.mode = mode_;
+  return e;
+}
+
 safety::PutOff DetectAndAvoid::PutOffAt(const Eigen::Vector2d& fix) const {
   // Two fixes differ by 6 sigma sqrt(2) at most, all but surely (as the simulation's PutOffAt).
   return {fix, params_.track_check_period, 6.0 * std::sqrt(2.0) * params_.gps_sigma};
@@ -65,14 +74,7 @@ void DetectAndAvoid::OnReport(const dynamics::AdsbReport& report) {
   const Eigen::Vector2d vel = last_own_ ? Eigen::Vector2d(last_own_->velocity_ned.head<2>()) : Eigen::Vector2d::Zero();
   const Eigen::Vector2d fix = last_own_ ? Eigen::Vector2d(last_own_->position_ned.head<2>()) : Eigen::Vector2d::Zero();
   const safety::ReportResult result = safety_.OnReport(report, vel, PutOffAt(fix));
-  if (result.outside_envelope) {
-    DaaEvent e;
-    e.kind = DaaEvent::Kind::kOutsideEnvelope;
-    e.time = report.time_of_receipt;
-    e.address = report.address;
-    e.mode = mode_;
-    Emit(e);
-  }
+  if (result.outside_envelope) Emit(Event(DaaEvent::Kind::kOutsideEnvelope, report.time_of_receipt, report.address));
 }
 
 void DetectAndAvoid::TrackCheck(double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel) {
@@ -80,19 +82,8 @@ void DetectAndAvoid::TrackCheck(double t, const Eigen::Vector2d& fix, const Eige
   outside_.clear();
   safety_.DropStale(t, dropped_);
   safety_.Maintain(t, vel, PutOffAt(fix), &outside_);
-  DaaEvent e;
-  e.time = t;
-  e.mode = mode_;
-  for (std::uint32_t a : dropped_) {
-    e.kind = DaaEvent::Kind::kTrackDropped;
-    e.address = a;
-    Emit(e);
-  }
-  for (std::uint32_t a : outside_) {
-    e.kind = DaaEvent::Kind::kOutsideEnvelope;
-    e.address = a;
-    Emit(e);
-  }
+  for (std::uint32_t a : dropped_) Emit(Event(DaaEvent::Kind::kTrackDropped, t, a));
+  for (std::uint32_t a : outside_) Emit(Event(DaaEvent::Kind::kOutsideEnvelope, t, a));
 }
 
 void DetectAndAvoid::Begin(DaaEvent::Kind kind, double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel,
@@ -119,11 +110,7 @@ void DetectAndAvoid::Begin(DaaEvent::Kind kind, double t, const Eigen::Vector2d&
   }
   retarget_margin_ = safety_.MarginExcept(avoided_.value_or(0), t, fix, vel);
   ++maneuvers_;
-  DaaEvent e;
-  e.kind = kind;
-  e.time = t;
-  e.address = avoided_.value_or(0);
-  e.mode = mode_;
+  DaaEvent e = Event(kind, t, avoided_.value_or(0));
   e.heading = heading_;
   e.closed_form_heading = start.decision.heading;
   e.heading_replaced = start.heading.replaced;
@@ -138,11 +125,7 @@ void DetectAndAvoid::End(DaaEvent::Kind kind, double t, std::uint32_t address, d
   mode_ = DaaMode::kPosition;
   safety_.Unfreeze();
   avoided_.reset();
-  DaaEvent e;
-  e.kind = kind;
-  e.time = t;
-  e.address = address;
-  e.mode = mode_;
+  DaaEvent e = Event(kind, t, address);
   e.exit_margin = exit_margin;
   Emit(e);
 }
@@ -180,22 +163,14 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
     command_.threats = {};
     if (!ownship_lost_) {
       ownship_lost_ = true;
-      DaaEvent e;
-      e.kind = DaaEvent::Kind::kOwnshipLost;
-      e.time = now;
-      e.mode = mode_;
-      Emit(e);
+      Emit(Event(DaaEvent::Kind::kOwnshipLost, now));
     }
     return command_;
   }
   command_.alert = false;
   if (ownship_lost_) {
     ownship_lost_ = false;
-    DaaEvent e;
-    e.kind = DaaEvent::Kind::kOwnshipRegained;
-    e.time = now;
-    e.mode = mode_;
-    Emit(e);
+    Emit(Event(DaaEvent::Kind::kOwnshipRegained, now));
   }
   last_own_ = own;
   // The fix carried forward to now, as the simulation's fix moves with the vehicle (its error

@@ -150,6 +150,7 @@ class DetectAndAvoid final : public TrafficSink {
   void Begin(DaaEvent::Kind kind, double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel,
              const OwnshipState& own);
   void End(DaaEvent::Kind kind, double t, std::uint32_t address, double exit_margin);
+  DaaEvent Event(DaaEvent::Kind kind, double t, std::uint32_t address = 0) const;
   void Emit(const DaaEvent& e) {
     if (log_) log_->OnEvent(e);
   }
