@@ -53,6 +53,19 @@ DetectAndAvoid::DetectAndAvoid(const DaaParams& params, const OwnshipTracker& ow
   outside_.reserve(kMaxTracks);
 }
 
+Eigen::Vector2d DetectAndAvoid::Force(const Eigen::Vector2d& ground_velocity) const {
+  const safety::ManeuverForce f =
+      safety::ManeuverForceFor(heading_, params_.safety.max_acceleration, params_.safety.compensate_drag,
+                               params_.quad.translational_drag / params_.quad.mass, ground_velocity, wind_drag_,
+                               max_force_);
+  return f.acceleration * Eigen::Vector2d(std::cos(f.heading), std::sin(f.heading));
+}
+
+Eigen::Vector2d DetectAndAvoid::NetAcceleration(const Eigen::Vector2d& ground_velocity) const {
+  // The drag of the air velocity is -(ct / m) v - wind_drag (wind_drag being -(ct / m) w).
+  return Force(ground_velocity) - params_.quad.translational_drag / params_.quad.mass * ground_velocity - wind_drag_;
+}
+
 DaaEvent DetectAndAvoid::Event(DaaEvent::Kind kind, double t, std::uint32_t address) const {
   DaaEvent e;
   e.kind = kind;
@@ -181,12 +194,7 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
   Eigen::Vector2d vel = own->velocity_ned.head<2>();
   Eigen::Vector2d fix = own->position_ned.head<2>() + (now - own->fix_time) * vel;
   if (mode_ == DaaMode::kSafety) {
-    const double drag_per_mass = params_.quad.translational_drag / params_.quad.mass;
-    const safety::ManeuverForce f =
-        safety::ManeuverForceFor(heading_, params_.safety.max_acceleration, params_.safety.compensate_drag,
-                                 drag_per_mass, vel, wind_drag_, max_force_);
-    const Eigen::Vector2d net =
-        f.acceleration * Eigen::Vector2d(std::cos(f.heading), std::sin(f.heading)) - drag_per_mass * vel - wind_drag_;
+    const Eigen::Vector2d net = NetAcceleration(vel);
     // The velocity from its own time, the position from the fix's, the net acceleration from
     // the maneuver's start on: v(tau) = v(now) - net (now - max(tau, start)), integrated from
     // the fix's time T = now - t_fix ago, S = now - max(t_fix, start) of it accelerating.
@@ -194,11 +202,10 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
     const double T = now - own->fix_time, S = std::clamp(now - std::max(own->fix_time, maneuver_start_), 0.0, T);
     fix = own->position_ned.head<2>() + T * vel - (0.5 * S * S + S * (T - S)) * net;
   }
-  // The waypoint in the ownship's frame (it exists once there is a fix).
-  std::optional<Eigen::Vector3d> waypoint;
-  if (params_.waypoint && ownship_.frame()) waypoint = ownship_.frame()->ToNed(*params_.waypoint);
+  // The waypoint in the ownship's frame (it exists once there is a fix; the frame is fixed then).
+  if (params_.waypoint && !waypoint_ned_ && ownship_.frame()) waypoint_ned_ = ownship_.frame()->ToNed(*params_.waypoint);
   const double z = own->position_ned.z();
-  const double wz = waypoint ? waypoint->z() : z;
+  const double wz = waypoint_ned_ ? waypoint_ned_->z() : z;
   safety_.SetOwnVertical({std::min(z, wz), std::max(z, wz), 0.0, std::nullopt});
 
   if (!next_track_check_ || now >= *next_track_check_) {
@@ -232,15 +239,12 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
           dynamics::Attitude(x) = *own->attitude;
           force = control::HorizontalSpecificForce(x, params_.quad.gravity);
         } else {
-          const safety::ManeuverForce f =
-              safety::ManeuverForceFor(heading_, params_.safety.max_acceleration, params_.safety.compensate_drag,
-                                       params_.quad.translational_drag / params_.quad.mass, vel, wind_drag_, max_force_);
-          force = f.acceleration * Eigen::Vector2d(std::cos(f.heading), std::sin(f.heading));
+          force = Force(vel);
         }
         // The waypoint control resumes with the wind drag it had (the paper's maneuver: from
         // zero, as the hybrid controller's does).
         const Eigen::Vector2d resume = params_.safety.compensate_drag ? wind_drag_ : Eigen::Vector2d::Zero();
-        exit_margin_ = safety::ExitMargin(safety_, now, fix, vel, force, waypoint->head<2>(), resume,
+        exit_margin_ = safety::ExitMargin(safety_, now, fix, vel, force, waypoint_ned_->head<2>(), resume,
                                           params_.quad, params_.position, prediction_);
       }
     }
@@ -252,20 +256,9 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
   }
   if (mode_ == DaaMode::kSafety) {
     // For the middle of the command's hold: the velocity then, from the maneuver's net
-    // acceleration (the force for the velocity now less the drag).
-    const double drag_per_mass = params_.quad.translational_drag / params_.quad.mass;
-    const safety::ManeuverForce now_force =
-        safety::ManeuverForceFor(heading_, params_.safety.max_acceleration, params_.safety.compensate_drag,
-                                 drag_per_mass, vel, wind_drag_, max_force_);
-    const Eigen::Vector2d net = now_force.acceleration * Eigen::Vector2d(std::cos(now_force.heading),
-                                                                         std::sin(now_force.heading)) -
-                                drag_per_mass * vel - wind_drag_;
-    const Eigen::Vector2d mid = vel + 0.5 * params_.command_hold * net;
-    const safety::ManeuverForce f =
-        safety::ManeuverForceFor(heading_, params_.safety.max_acceleration, params_.safety.compensate_drag,
-                                 drag_per_mass, mid, wind_drag_, max_force_);
-    command_.acceleration_ned = Eigen::Vector3d(f.acceleration * std::cos(f.heading),
-                                                f.acceleration * std::sin(f.heading), 0.0);
+    // acceleration.
+    const Eigen::Vector2d f = Force(vel + 0.5 * params_.command_hold * NetAcceleration(vel));
+    command_.acceleration_ned = Eigen::Vector3d(f.x(), f.y(), 0.0);
   }
   FillThreats(now, *own);
   return command_;

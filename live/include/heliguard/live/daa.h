@@ -150,6 +150,10 @@ class DetectAndAvoid final : public TrafficSink {
   void Begin(DaaEvent::Kind kind, double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel,
              const OwnshipState& own);
   void End(DaaEvent::Kind kind, double t, std::uint32_t address, double exit_margin);
+  // The maneuver's horizontal specific force (ManeuverForceFor) at `ground_velocity`, m/s^2 NE,
+  // and the acceleration it gives, less the drag.
+  Eigen::Vector2d Force(const Eigen::Vector2d& ground_velocity) const;
+  Eigen::Vector2d NetAcceleration(const Eigen::Vector2d& ground_velocity) const;
   DaaEvent Event(DaaEvent::Kind kind, double t, std::uint32_t address = 0) const;
   void Emit(const DaaEvent& e) {
     if (log_) log_->OnEvent(e);
@@ -173,6 +177,7 @@ class DetectAndAvoid final : public TrafficSink {
   double retarget_margin_ = 0.0;
   Eigen::Vector2d wind_drag_ = Eigen::Vector2d::Zero();
   // The clock and the ownship.
+  std::optional<Eigen::Vector3d> waypoint_ned_;
   std::optional<double> next_track_check_;
   std::optional<double> last_fix_time_;
   std::optional<OwnshipState> last_own_;
