@@ -156,6 +156,17 @@ if(HELIGUARD_BUILD_EXAMPLES)
   heliguard_program_test(hj_maneuvering_set_bad_list hj_maneuvering_set 2 "--turn-rates = '4,x' must be numbers"
     --turn-rates 4,x --out maneuvering)
   heliguard_program_test(hj_air3d_bad_scheme hj_air3d 2 "--scheme = 'eno3' must be eno2" --scheme eno3 --out air3d)
+  # The service: SIGTERM stops it with its log's last line written, exit status 0; a
+  # configuration error names its key, status 2.
+  find_program(HELIGUARD_TIMEOUT timeout REQUIRED)
+  add_test(NAME heliguard_daa_sigterm COMMAND ${CMAKE_COMMAND}
+    -DPROGRAM=${HELIGUARD_TIMEOUT}
+    "-DARGS=--preserve-status;-s;TERM;1.5;$<TARGET_FILE:heliguard_daa>;${CMAKE_CURRENT_SOURCE_DIR}/data/daa_loopback.toml"
+    -DEXPECT_CODE=0 "-DEXPECT_OUTPUT=\"event\":\"started\".*\"event\":\"status\".*\"event\":\"stopped\"}\n$"
+    -DWORK_DIR=${PROJECT_BINARY_DIR}/program-tests/heliguard_daa
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_program.cmake)
+  heliguard_program_test(heliguard_daa_bad_key heliguard_daa 2 "key 'safety.wcert' is not a known service configuration key"
+    ${CMAKE_CURRENT_SOURCE_DIR}/data/daa_bad_key.toml)
   # The shipped example files are what traffic_synth writes.
   foreach(file heli_turn.gdl90 heli_turn.tlog heli_turn.csv)
     add_test(NAME traffic_synth_${file} COMMAND ${CMAKE_COMMAND}

@@ -45,7 +45,7 @@ std::optional<traffic::Geodetic> GeodeticKeys(Reader& r, const std::string& tabl
   return traffic::Geodetic{lat, lon, h};
 }
 
-void SafetyKeys(Reader& r, const toml::table& root, const std::string& source, safety::SafetyParams& s) {
+void SafetyKeys(Reader& r, safety::SafetyParams& s) {
   r.Number("safety", "max_acceleration_mps2", s.max_acceleration, 0.0, 100.0, true);
   r.Number("safety", "min_separation_m", s.min_separation, 0.0, 1e4, true);
   r.Number("safety", "wcert_s", s.reaction_time, 0.0, 60.0);
@@ -65,6 +65,11 @@ void SafetyKeys(Reader& r, const toml::table& root, const std::string& source, s
   r.Number("safety", "vertical_rate_margin_mps", s.vertical.rate_margin, 0.0, 100.0);
   r.Number("safety", "vertical_horizon_margin_s", s.vertical.horizon_margin, 0.0, 600.0);
   r.Number("safety", "pressure_uncertainty_m", s.vertical.pressure_uncertainty, 0.0, 1e4);
+}
+
+// The reaction time's source, once every key is known to be a known one (a misspelt key is the
+// likelier cause of a missing one).
+void WcertTables(Reader& r, const toml::table& root, const std::string& source, safety::SafetyParams& s) {
   std::string table;
   std::vector<std::string> widened;
   r.String("safety", "wcert_table", table);
@@ -149,8 +154,11 @@ live::ServiceParams ParseConfig(std::string_view text, const std::string& source
   p.daa.waypoint = GeodeticKeys(r, "mission", "waypoint_");
   r.Number("mission", "cruise_speed_mps", p.daa.position.cruise_speed, 0.0, 200.0, true);
 
-  SafetyKeys(r, root, source, p.daa.safety);
+  SafetyKeys(r, p.daa.safety);
+  r.Find("safety", "wcert_table");
+  r.Find("safety", "widened_wcert_tables");
   r.CheckUnknown();
+  WcertTables(r, root, source, p.daa.safety);
   try {
     p.Validate();
   } catch (const std::invalid_argument& e) {
