@@ -4,6 +4,7 @@
 // controller (the encounter program's run) beside it, for comparison.
 //
 //   wire_loop [--scenario FILE.toml] [--udp [--time-scale X]] [--out DIR]
+//   wire_loop [--scenario FILE.toml] --autopilot-for A.B.C.D:PORT [--listen A.B.C.D:PORT]
 //
 // The scenario starts from heliguard's configuration (hsim::HeliguardScenario(), the Fig. 6
 // mission), its keys over it; recorded traffic ([traffic] file) replaces its intruders. Both
@@ -13,7 +14,9 @@
 // 1 mm, 1 cm/s). In memory (the default) the autopilot and the service share one simulated
 // clock and pass their datagrams in memory: deterministic. With --udp they talk over loopback
 // UDP, the service on a thread of its own at --time-scale times real time (default 1; the
-// Fig. 6 encounter then takes 90 s). Prints each side's maneuvers and separations; with --out,
+// Fig. 6 encounter then takes 90 s). With --autopilot-for it plays the autopilot alone, in real
+// time, for a heliguard_daa running elsewhere and configured for the same scenario (SIGINT stops
+// it). Prints each side's maneuvers and separations; with --out,
 // writes comparison.csv and the service's log, service.jsonl, there.
 #include <heliguard/safety/wcert_table.h>
 #include <heliguard/sim/encounter_runner.h>
@@ -21,6 +24,8 @@
 #include <heliguard/sim/wire_loop.h>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,6 +38,10 @@
 #include "support/traffic_replay.h"
 
 namespace {
+
+std::atomic<bool> stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "a signal handler may only touch a lock-free atomic");
+extern "C" void OnSignal(int /*signal*/) { stop_requested.store(true); }
 
 namespace ex = heliguard::examples;
 namespace hl = heliguard::live;
@@ -68,7 +77,8 @@ int Run(const ex::CommandLine& cli) {
 
   std::unique_ptr<hsim::HybridController> hc;
   const hsim::EncounterResult in_process = hsim::RunEncounter(sc, {.baseline = hsim::Baseline::kNone}, nullptr, &hc);
-  const bool udp = cli.Switch("udp");
+  const bool alone = !cli.String("autopilot-for").empty();
+  const bool udp = cli.Switch("udp") || alone;
   const double scale = cli.Number("time-scale", 0.0, 100.0, true);
   // The service's log goes to DIR/service.jsonl (written in place: a log, not a result).
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(nullptr, &std::fclose);
@@ -78,16 +88,39 @@ int Run(const ex::CommandLine& cli) {
     log.reset(std::fopen(path.c_str(), "w"));
     if (!log) throw std::runtime_error("cannot write " + path);
   }
-  const hsim::WireLoopResult wire = udp ? hsim::FlyOverUdp(sc, service, autopilot, scale, log.get())
-                                        : hsim::FlyInMemory(sc, service, autopilot, log.get());
+  hsim::WireLoopResult wire;
+  if (alone) {
+    // The autopilot for a service elsewhere: it must be configured for this scenario (its
+    // waypoint, its tables) and send to --listen.
+    hl::UdpSocket socket = hl::UdpSocket::Bind(hl::Endpoint::Parse(cli.String("listen")));
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    const ht::Geodetic w = ht::LocalNed(autopilot.reference).ToGeodetic(sc.waypoint_ned);
+    std::printf("wire loop: the autopilot alone on %s for the service at %s; the service's waypoint must be "
+                "%.7f, %.7f, %.2f m, its cruise_speed_mps %.3f, its wind_bound_mps %.3f\n",
+                socket.local().ToString().c_str(), cli.String("autopilot-for").c_str(), w.latitude_deg,
+                w.longitude_deg, w.height_m, service.daa.position.cruise_speed, service.daa.safety.wind_bound);
+    std::fflush(stdout);
+    wire = hsim::FlyAutopilotOverUdp(sc, autopilot, socket, hl::Endpoint::Parse(cli.String("autopilot-for")), scale,
+                                     &stop_requested);
+  } else {
+    wire = udp ? hsim::FlyOverUdp(sc, service, autopilot, scale, log.get())
+               : hsim::FlyInMemory(sc, service, autopilot, log.get());
+  }
 
   std::printf("wire loop: %s, %.0f s, %s\n", sc.name.c_str(), sc.duration,
-              udp ? "over loopback UDP" : "in memory on one clock");
+              alone ? "the autopilot over UDP, the service elsewhere"
+              : udp ? "over loopback UDP"
+                    : "in memory on one clock");
   std::printf("%s", traffic.c_str());
   if (udp) std::printf("  time scale x%g\n", scale);
-  std::printf("  the service: %ld MAVLink datagrams, %ld reports, %ld fixes, %ld setpoints and %ld COLLISION sent\n",
-              wire.inputs.mavlink_datagrams, wire.inputs.reports, wire.inputs.ownship_fixes, wire.outputs.setpoints,
-              wire.outputs.collisions);
+  if (alone) {
+    std::printf("  the autopilot: %ld reports forwarded, %ld setpoints taken\n", wire.reports_sent, wire.setpoints);
+  } else {
+    std::printf("  the service: %ld MAVLink datagrams, %ld reports, %ld fixes, %ld setpoints and %ld COLLISION sent\n",
+                wire.inputs.mavlink_datagrams, wire.inputs.reports, wire.inputs.ownship_fixes, wire.outputs.setpoints,
+                wire.outputs.collisions);
+  }
   std::printf("  %-34s %12s %12s\n", "", "in-process", "over wire");
   const std::size_t n = std::max(in_process.activations.size(), wire.maneuvers.size());
   std::vector<const hl::DaaEvent*> starts;
@@ -123,7 +156,7 @@ int Run(const ex::CommandLine& cli) {
               cell(true, wire.min_separation_time).c_str());
   std::printf("  %-34s %s %s\n", "arrival, s", cell(in_process.flight_time >= 0.0, in_process.flight_time).c_str(),
               cell(wire.arrival_time >= 0.0, wire.arrival_time).c_str());
-  if (udp) {
+  if (udp && !alone) {
     // Nearest-rank quantiles of the monotonic clock's latencies, us.
     const auto line = [](const char* what, std::vector<double> l) {
       if (l.empty()) {
@@ -169,5 +202,8 @@ int main(int argc, char** argv) {
   cli.AddSwitch("udp", "over loopback UDP with the service on its own thread, in real time (x --time-scale)");
   cli.AddValue("time-scale", "1", "with --udp: how many times faster than real time (> 0)");
   cli.AddValue("out", "", "a directory for comparison.csv and service.jsonl");
+  cli.AddValue("autopilot-for", "", "play the autopilot alone, in real time (x --time-scale), for the service at "
+               "A.B.C.D:PORT (heliguard_daa configured for the scenario: service/daa_wire_loop.toml is Fig. 6's)");
+  cli.AddValue("listen", "127.0.0.1:14555", "with --autopilot-for: where the autopilot hears the service");
   return ex::RunProgram("wire_loop", cli, argc, argv, [](const ex::CommandLine& c) { return Run(c); });
 }

@@ -33,13 +33,26 @@ TEST(ServiceConfigTest, TheShippedFileIsHeliguardsConfigurationOnTheVehiclesTabl
   EXPECT_TRUE(s.drag_limited_heading);
   EXPECT_TRUE(s.vertical.enabled);
   ASSERT_TRUE(s.wcert_table);
-  EXPECT_EQ(s.widened_wcert_tables.size(), 1u);
+  EXPECT_EQ(s.widened_wcert_tables.size(), 5u);  // r_min + rho of 28 to 44 m
   ASSERT_TRUE(p.daa.waypoint);
   EXPECT_DOUBLE_EQ(p.daa.waypoint->latitude_deg, 48.3545);
   ASSERT_TRUE(p.gdl90_listen);
   EXPECT_EQ(p.gdl90_listen->port, 4000);
   EXPECT_EQ(p.mavlink_listen.port, 14550);
   EXPECT_EQ(p.autopilot, live::Endpoint::Loopback(14555));
+}
+
+TEST(ServiceConfigTest, TheWireLoopsFileIsFig6sMission) {
+  const live::ServiceParams p = LoadConfig(HELIGUARD_SERVICE_DIR "/daa_wire_loop.toml");
+  EXPECT_FALSE(p.gdl90_listen);
+  EXPECT_EQ(p.mavlink_listen, live::Endpoint::Loopback(14550));
+  ASSERT_TRUE(p.ownship.reference);
+  EXPECT_EQ(p.daa.gps_sigma, 0.0);
+  // Fig. 6's waypoint, (500, 500, -100) m from the reference.
+  const Eigen::Vector3d w = traffic::LocalNed(*p.ownship.reference).ToNed(*p.daa.waypoint);
+  EXPECT_NEAR(w.x(), 500.0, 0.02);
+  EXPECT_NEAR(w.y(), 500.0, 0.02);
+  EXPECT_NEAR(w.z(), -100.0, 0.02);
 }
 
 TEST(ServiceConfigTest, KeysLeftOutKeepTheDefaults) {

@@ -41,18 +41,52 @@ struct TimedSink final : live::DatagramSink {
   std::vector<double> sent;
 };
 
-void Finish(const SimulatedAutopilot& autopilot, const live::ServiceCore& core, WireLoopResult& r) {
+void AutopilotSide(const SimulatedAutopilot& autopilot, WireLoopResult& r) {
   r.maneuvers = autopilot.maneuvers();
   r.min_separation = autopilot.min_separation();
   r.min_separation_time = autopilot.min_separation_time();
   r.arrival_time = autopilot.arrival_time();
   r.setpoints = autopilot.setpoints();
   r.reports_sent = autopilot.reports_sent();
+}
+
+void Finish(const SimulatedAutopilot& autopilot, const live::ServiceCore& core, WireLoopResult& r) {
+  AutopilotSide(autopilot, r);
   r.inputs = core.inputs();
   r.outputs = core.outputs();
 }
 
+// Flies `autopilot` paced by the monotonic clock at `time_scale` until `duration` s of scenario
+// time (or `stop`), taking the service's datagrams from `socket` as they come.
+void Pace(SimulatedAutopilot& autopilot, live::UdpSocket& socket, double duration, double time_scale,
+          const std::atomic<bool>* stop) {
+  const auto start = std::chrono::steady_clock::now();
+  std::array<std::uint8_t, live::Service::kDatagramCapacity> buffer{};
+  while (autopilot.time() < duration && !(stop && stop->load())) {
+    const double now = std::min(
+        duration, time_scale * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    autopilot.AdvanceTo(now);
+    while (const std::optional<live::UdpSocket::Received> d = socket.Receive(buffer)) {
+      if (!d->truncated) autopilot.OnDatagram(std::span<const std::uint8_t>(buffer.data(), d->size));
+    }
+    std::array<live::UdpSocket*, 1> sockets{&socket};
+    std::array<bool, 1> ready{};
+    live::WaitReadable(sockets, std::chrono::milliseconds(1), ready);
+  }
+}
+
 }  // namespace
+
+WireLoopResult FlyAutopilotOverUdp(const Scenario& scenario, const SimulatedAutopilotParams& autopilot_params,
+                                   live::UdpSocket& socket, const live::Endpoint& service, double time_scale,
+                                   const std::atomic<bool>* stop) {
+  live::UdpSink to_service(socket, service);
+  SimulatedAutopilot autopilot(scenario, autopilot_params, to_service);
+  Pace(autopilot, socket, scenario.duration, time_scale, stop);
+  WireLoopResult r;
+  AutopilotSide(autopilot, r);
+  return r;
+}
 
 live::ServiceParams ServiceParamsFor(const Scenario& scenario, const traffic::Geodetic& reference) {
   if (scenario.hybrid.safety.track.latency_mode != safety::LatencyMode::kAddToReactionTime) {
@@ -128,20 +162,7 @@ WireLoopResult FlyOverUdp(const Scenario& scenario, live::ServiceParams service,
   SimulatedAutopilot autopilot(scenario, autopilot_params, to_service);
   std::atomic<bool> done{false};
   std::thread thread([&] { daa.Run(done); });
-  const auto start = std::chrono::steady_clock::now();
-  std::array<std::uint8_t, live::Service::kDatagramCapacity> buffer{};
-  while (autopilot.time() < scenario.duration && !(stop && stop->load())) {
-    const double now =
-        std::min(scenario.duration,
-                 time_scale * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    autopilot.AdvanceTo(now);
-    while (const std::optional<live::UdpSocket::Received> d = socket.Receive(buffer)) {
-      if (!d->truncated) autopilot.OnDatagram(std::span<const std::uint8_t>(buffer.data(), d->size));
-    }
-    std::array<live::UdpSocket*, 1> sockets{&socket};
-    std::array<bool, 1> ready{};
-    live::WaitReadable(sockets, std::chrono::milliseconds(1), ready);
-  }
+  Pace(autopilot, socket, scenario.duration, time_scale, stop);
   done.store(true);
   thread.join();
   WireLoopResult r;

@@ -54,4 +54,12 @@ WireLoopResult FlyInMemory(const Scenario& scenario, const live::ServiceParams& 
 WireLoopResult FlyOverUdp(const Scenario& scenario, live::ServiceParams service, const SimulatedAutopilotParams& autopilot,
                           double time_scale, std::FILE* log = nullptr, const std::atomic<bool>* stop = nullptr);
 
+/// The autopilot alone, for a service running elsewhere (heliguard_daa): flies the scenario
+/// paced by the monotonic clock at `time_scale`, sending from `socket` to `service` and taking
+/// the setpoints that reach `socket`, for scenario.duration s (or until `stop` is set). The
+/// result holds the autopilot's side only (no events, counts or latencies of the service).
+WireLoopResult FlyAutopilotOverUdp(const Scenario& scenario, const SimulatedAutopilotParams& autopilot,
+                                   live::UdpSocket& socket, const live::Endpoint& service, double time_scale,
+                                   const std::atomic<bool>* stop = nullptr);
+
 }  // namespace heliguard::sim
