@@ -88,10 +88,14 @@ void WcertTables(Reader& r, const toml::table& root, const std::string& source, 
   };
   try {
     if (!table.empty()) s.wcert_table = std::make_shared<const safety::WcertTable>(safety::WcertTable::Read(relative(table)));
+  } catch (const std::exception& e) {
+    r.Fail("safety.wcert_table", std::string("cannot be used: ") + e.what());
+  }
+  try {
     for (std::string& file : widened) file = relative(file);
     s.widened_wcert_tables = safety::ReadWcertTables(widened);
   } catch (const std::exception& e) {
-    r.Fail("safety.wcert_table", std::string("cannot be used: ") + e.what());
+    r.Fail("safety.widened_wcert_tables", std::string("cannot be used: ") + e.what());
   }
 }
 
