@@ -122,7 +122,8 @@ Summary WriteReport(const std::filesystem::path& dir, const ReportHeader& header
      << " model)'\nset xlabel 'minimum separation (m)'\nset ylabel 'encounters'\nbinwidth = 5\n"
      << "bin(x) = binwidth * floor(x / binwidth) + binwidth / 2.0\nset boxwidth binwidth\nset style fill solid 0.5\n"
      << "set arrow 1 from " << header.r_min << ", graph 0 to " << header.r_min << ", graph 1 nohead lw 2 lc rgb 'red'\n"
-     << "set label 1 'r_min' at " << header.r_min + 2 << ", graph 0.95 tc rgb 'red' noenhanced\n"
+     // Left of the line, in front of the bars: the histogram's tallest bins are just right of it.
+     << "set label 1 'r_min' at " << header.r_min - 2 << ", graph 0.95 right front tc rgb 'red' noenhanced\n"
      << "plot '" << data << "' skip 1 u (bin($" << col("min_separation_m")
      << ")):(1.0) smooth freq w boxes lc rgb '#1f77b4' notitle\n"
      << "unset arrow 1\nunset label 1\n"
