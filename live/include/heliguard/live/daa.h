@@ -96,8 +96,9 @@ struct DaaCommand {
   /// While avoiding (and the ownship known): the maneuver's horizontal specific force
   /// (safety::ManeuverForceFor: a* along the heading, plus the drag of the air velocity when
   /// compensating: of the ground velocity, and of the wind the autopilot estimated (WIND_COV)
-  /// when the maneuver began, none without an estimate), m/s^2 NED, its down component 0 (the
-  /// autopilot holds the altitude).
+  /// when the maneuver began, none without an estimate), for the middle of the command's hold
+  /// (DaaParams::command_hold), m/s^2 NED, its down component 0 (the autopilot holds the
+  /// altitude).
   std::optional<Eigen::Vector3d> acceleration_ned;
   /// Every track with a guarded set that the vertical screening keeps: the avoided one
   /// kHigh / kMoveHorizontally, the others kLow / kReport. Up to AutopilotOutput::kMaxThreats.
@@ -107,11 +108,8 @@ struct DaaCommand {
 /// The service's logic. Times are the service's monotonic clock, s, non-decreasing. Reports
 /// come through OnReport (the InputDispatcher's TrafficSink); Update() then runs the mode
 /// machine as the hybrid controller's guards do, sampled at each call:
-/// The ownship's fix is carried forward from its time to the call's at its velocity (the
-/// simulation's fix moves with the vehicle, its error held between fixes) and, while avoiding,
-/// the maneuver's net acceleration (the force commanded less the drag of the ground velocity
-/// and the wind drag assumed).
-/// - the track check each track_check_period (DropStale, Maintain);
+/// - the track check each track_check_period, on that period's grid of the clock (DropStale,
+///   Maintain);
 /// - in position, "conflict" once SafetyController::Margin <= 0 (a level, as in the simulation:
 ///   inside a set at any call starts the maneuver): safety::StartManeuver gives the intruder,
 ///   eq. 6's heading (or ChooseHeading's in its place) and the range, and the intruder's set is
@@ -120,7 +118,10 @@ struct DaaCommand {
 ///   safety::ClearRule > 0 and, with checked_exit, the exit check run at the last new ownship
 ///   fix (safety::ExitMargin) > 0; the avoided track dropped lets the clear rule hold (the exit
 ///   check still applies).
-/// Without a fresh ownship nothing is decided: the mode is kept, the command alerts and holds
+/// The ownship's fix is carried forward from its time to the call's at its velocity (the
+/// simulation's fix moves with the vehicle, its error held between fixes) and, while avoiding,
+/// with the maneuver's net acceleration (the force commanded less the drag of the ground
+/// velocity and the wind drag assumed). Without a fresh ownship nothing is decided: the mode is kept, the command alerts and holds
 /// no acceleration. Nothing allocates per call once the tracks (up to `kMaxTracks` reserved)
 /// and their sets are built, except where the safety logic builds a set.
 class DetectAndAvoid final : public TrafficSink {
