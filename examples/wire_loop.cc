@@ -72,7 +72,9 @@ int Run(const ex::CommandLine& cli) {
   sc.Validate();
 
   hsim::SimulatedAutopilotParams autopilot;
-  if (sc.traffic.reference) autopilot.reference = {sc.traffic.reference->x(), sc.traffic.reference->y(), sc.traffic.reference->z()};
+  if (sc.traffic.reference) {
+    autopilot.reference = {sc.traffic.reference->x(), sc.traffic.reference->y(), sc.traffic.reference->z()};
+  }
   const hl::ServiceParams service = hsim::ServiceParamsFor(sc, autopilot.reference);
 
   std::unique_ptr<hsim::HybridController> hc;

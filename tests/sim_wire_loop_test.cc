@@ -40,7 +40,8 @@ Scenario RecordedHelicopter() {
   s.intruders.clear();
   const traffic::Geodetic reference{48.3537, 11.7861, 450.0};
   s.traffic.reference = Eigen::Vector3d(reference.latitude_deg, reference.longitude_deg, reference.height_m);
-  const traffic::TrafficLog log = traffic::ReadTrafficFile(HELIGUARD_TRAFFIC_DIR "/heli_turn.tlog", traffic::Format::kMavlink);
+  const traffic::TrafficLog log =
+      traffic::ReadTrafficFile(HELIGUARD_TRAFFIC_DIR "/heli_turn.tlog", traffic::Format::kMavlink);
   const traffic::TrackSet set = traffic::BuildTracks(log.records, traffic::LocalNed(reference));
   for (const traffic::AircraftTrack& a : set.aircraft) {
     s.recorded_intruders.push_back({a.callsign.substr(0, 8), a.address,

@@ -13,8 +13,8 @@ namespace {
 
 void Require(bool ok, const char* field, double value, const char* range) {
   if (!ok) {
-    throw std::invalid_argument(std::string("DaaParams.") + field + " = " + std::to_string(value) + " is out of range: " +
-                                range);
+    throw std::invalid_argument(std::string("DaaParams.") + field + " = " + std::to_string(value) +
+                                " is out of range: " + range);
   }
 }
 
@@ -203,7 +203,9 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
     fix = own->position_ned.head<2>() + T * vel - (0.5 * S * S + S * (T - S)) * net;
   }
   // The waypoint in the ownship's frame (it exists once there is a fix; the frame is fixed then).
-  if (params_.waypoint && !waypoint_ned_ && ownship_.frame()) waypoint_ned_ = ownship_.frame()->ToNed(*params_.waypoint);
+  if (params_.waypoint && !waypoint_ned_ && ownship_.frame()) {
+    waypoint_ned_ = ownship_.frame()->ToNed(*params_.waypoint);
+  }
   const double z = own->position_ned.z();
   const double wz = waypoint_ned_ ? waypoint_ned_->z() : z;
   safety_.SetOwnVertical({std::min(z, wz), std::max(z, wz), 0.0, std::nullopt});

@@ -87,7 +87,9 @@ void WcertTables(Reader& r, const toml::table& root, const std::string& source, 
     return p.is_relative() ? (std::filesystem::path(source).parent_path() / p).string() : file;
   };
   try {
-    if (!table.empty()) s.wcert_table = std::make_shared<const safety::WcertTable>(safety::WcertTable::Read(relative(table)));
+    if (!table.empty()) {
+      s.wcert_table = std::make_shared<const safety::WcertTable>(safety::WcertTable::Read(relative(table)));
+    }
   } catch (const std::exception& e) {
     r.Fail("safety.wcert_table", std::string("cannot be used: ") + e.what());
   }

@@ -40,7 +40,10 @@ int main(int argc, char** argv) {
   CLI::App app("heliguard_daa: the detect-and-avoid service beside an autopilot (ADS-B In over UDP, MAVLink 2)");
   std::string config, log_path;
   double duration = 0.0;
-  app.add_option("CONFIG", config, "the service's TOML configuration (service/daa.toml shows every key)")->required();
+  app.add_option("CONFIG", config,
+                 "the service's TOML configuration (service/daa.toml is an example; "
+                 "service/include/heliguard/service/config.h lists every key)")
+      ->required();
   app.add_option("--log", log_path, "JSON-lines log file, appended to; default: stdout");
   app.add_option("--duration", duration, "stop after this many seconds (> 0); default: run until SIGINT or SIGTERM")
       ->check(CLI::PositiveNumber);

@@ -32,7 +32,9 @@ Scenario Capped(Scenario s) {
 }
 
 std::int32_t E7(double deg) { return static_cast<std::int32_t>(std::lround(deg * 1e7)); }
-std::int16_t Cms(double mps) { return static_cast<std::int16_t>(std::clamp(std::lround(mps * 100.0), -32767L, 32767L)); }
+std::int16_t Cms(double mps) {
+  return static_cast<std::int16_t>(std::clamp(std::lround(mps * 100.0), -32767L, 32767L));
+}
 
 }  // namespace
 

@@ -128,7 +128,9 @@ WireLoopResult FlyInMemory(const Scenario& scenario, const live::ServiceParams& 
     // The autopilot flies to the tick, sending what fell due on the way (stamped when sent);
     // the service takes it, decides at its ticks, and what it sends reaches the autopilot now.
     autopilot->AdvanceTo(static_cast<double>(k) * period);
-    if (k % std::max(1L, std::lround(0.1 / period)) == 0) path.emplace_back(autopilot->time(), dynamics::Position(autopilot->state()));
+    if (k % std::max(1L, std::lround(0.1 / period)) == 0) {
+      path.emplace_back(autopilot->time(), dynamics::Position(autopilot->state()));
+    }
     for (; !to_service.sent.empty(); to_service.sent.pop_front()) {
       now = to_service.sent.front().first;
       core.OnDatagram(to_service.sent.front().second, false, now);

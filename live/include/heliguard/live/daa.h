@@ -121,9 +121,10 @@ struct DaaCommand {
 /// The ownship's fix is carried forward from its time to the call's at its velocity (the
 /// simulation's fix moves with the vehicle, its error held between fixes) and, while avoiding,
 /// with the maneuver's net acceleration (the force commanded less the drag of the ground
-/// velocity and the wind drag assumed). Without a fresh ownship nothing is decided: the mode is kept, the command alerts and holds
-/// no acceleration. Nothing allocates per call once the tracks (up to `kMaxTracks` reserved)
-/// and their sets are built, except where the safety logic builds a set.
+/// velocity and the wind drag assumed). Without a fresh ownship nothing is decided: the mode is
+/// kept, the command alerts and holds no acceleration. Nothing allocates per call once the
+/// tracks (up to `kMaxTracks` reserved) and their sets are built, except where the safety logic
+/// builds a set.
 class DetectAndAvoid final : public TrafficSink {
  public:
   static constexpr std::size_t kMaxTracks = 64;  ///< capacity reserved for dropped-track lists

@@ -20,7 +20,7 @@ namespace heliguard::sim {
 struct SimulatedAutopilotParams {
   /// Where the scenario's NED origin is on the Earth (the fixes and the traffic are sent geodetic).
   traffic::Geodetic reference{48.3537, 11.7861, 450.0};
-  double attitude_rate = 50.0;   ///< Hz of ATTITUDE, > 0
+  double attitude_rate = 50.0;   ///< Hz of ATTITUDE and LOCAL_POSITION_NED, > 0
   double heartbeat_period = 1.0;  ///< s, > 0
   /// s without a setpoint after which the autopilot leaves the avoidance and resumes its
   /// mission (the hybrid controller's "clear" restarts the waypoint controller at once; here
@@ -37,8 +37,8 @@ struct FlownManeuver {
   double start = 0.0, end = -1.0;  ///< s (end -1: still flying it)
   double heading = 0.0;            ///< of the first setpoint's force, rad from north
   /// The waypoint controller's wind-drag estimate when the maneuver began, m/s^2 NE: it resumes
-  /// with it (the hybrid controller also adds it to the maneuver's force; the service, which
-  /// does not know it, does not).
+  /// with it (the hybrid controller also adds it to the maneuver's force, and the service the
+  /// one the last WIND_COV stood for).
   Eigen::Vector2d learned_drag = Eigen::Vector2d::Zero();
 };
 
@@ -46,11 +46,12 @@ struct FlownManeuver {
 /// waypoint at the cruise (capped by the envelope protection as the hybrid controller caps it);
 /// positions go out at the scenario's gps_rate, without its GPS error (the wire's own
 /// quantization is the error here), and with them WIND_COV, the wind its waypoint controller's
-/// learned drag stands for (the estimate the hybrid controller's maneuver starts with); the traffic is HeardReports(scenario), each report sent at
-/// its time of receipt. A setpoint is flown as the hybrid controller's safety mode flies its
-/// force: through the tilt inverse (SafetyController::AttitudeFor, exact when the scenario
-/// compensates drag), the altitude at the first setpoint held; the waypoint controller resumes
-/// with the wind drag it had learned before the maneuver.
+/// learned drag stands for (the estimate the hybrid controller's maneuver starts with); the
+/// traffic is HeardReports(scenario), each report sent at its time of receipt; ATTITUDE and
+/// LOCAL_POSITION_NED go at attitude_rate. A setpoint is flown as the hybrid controller's safety
+/// mode flies its force: through the tilt inverse (SafetyController::AttitudeFor, exact when the
+/// scenario compensates drag), the altitude at the first setpoint held; the waypoint controller
+/// resumes with the wind drag it had learned before the maneuver.
 class SimulatedAutopilot {
  public:
   /// `out` (not owned) receives the autopilot's datagrams. The scenario's WCERT tables must be

@@ -51,8 +51,9 @@ WireLoopResult FlyInMemory(const Scenario& scenario, const live::ServiceParams& 
 /// Over loopback UDP, the service (ServiceParams::time_scale set to `time_scale`) on a thread of
 /// its own, the autopilot paced by the monotonic clock at the same factor, for
 /// scenario.duration s of scenario time (or until `stop` is set).
-WireLoopResult FlyOverUdp(const Scenario& scenario, live::ServiceParams service, const SimulatedAutopilotParams& autopilot,
-                          double time_scale, std::FILE* log = nullptr, const std::atomic<bool>* stop = nullptr);
+WireLoopResult FlyOverUdp(const Scenario& scenario, live::ServiceParams service,
+                          const SimulatedAutopilotParams& autopilot, double time_scale, std::FILE* log = nullptr,
+                          const std::atomic<bool>* stop = nullptr);
 
 /// The autopilot alone, for a service running elsewhere (heliguard_daa): flies the scenario
 /// paced by the monotonic clock at `time_scale`, sending from `socket` to `service` and taking
