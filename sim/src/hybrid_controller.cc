@@ -80,12 +80,17 @@ void LogOutsideEnvelope(const HybridRun& run, double t, std::uint32_t address, c
 HybridParams Protected(const HybridParams& p) {
   p.Validate();
   HybridParams capped = p;
-  double& cruise = capped.control.position.cruise_speed;
-  cruise = std::min(cruise, p.safety.CruiseCap());
+  capped.control.position.cruise_speed = FlownCruise(p);
   return capped;
 }
 
 }  // namespace
+
+double FlownCruise(const HybridParams& p) {
+  double cruise = p.control.position.cruise_speed;
+  cruise = std::min(cruise, p.safety.CruiseCap());
+  return cruise;
+}
 
 void HybridParams::Validate() const {
   quad.Validate();

@@ -22,12 +22,9 @@ void RequirePositive(const char* field, double value) {
   }
 }
 
-// The scenario with its cruise capped as the hybrid controller caps it (envelope protection).
+// The scenario with the cruise the hybrid controller flies (the envelope protection's cap).
 Scenario Capped(Scenario s) {
-  if (s.hybrid.safety.envelope_protection) {
-    double& cruise = s.hybrid.control.position.cruise_speed;
-    cruise = std::min(cruise, s.hybrid.safety.CruiseCap());
-  }
+  s.hybrid.control.position.cruise_speed = FlownCruise(s.hybrid);
   return s;
 }
 

@@ -98,9 +98,7 @@ live::ServiceParams ServiceParamsFor(const Scenario& scenario, const traffic::Ge
   p.daa.safety = scenario.hybrid.safety;
   p.daa.quad = scenario.hybrid.quad;
   p.daa.position = scenario.hybrid.control.position;
-  if (p.daa.safety.envelope_protection) {
-    p.daa.position.cruise_speed = std::min(p.daa.position.cruise_speed, p.daa.safety.CruiseCap());
-  }
+  p.daa.position.cruise_speed = FlownCruise(scenario.hybrid);
   p.daa.waypoint = traffic::LocalNed(reference).ToGeodetic(scenario.waypoint_ned);
   p.daa.track_check_period = scenario.hybrid.track_check_period;
   p.daa.gps_sigma = scenario.hybrid.gps_sigma;

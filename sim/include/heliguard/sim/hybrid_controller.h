@@ -45,6 +45,12 @@ struct HybridParams {
   void Validate() const;
 };
 
+/// The cruise speed the hybrid controller flies with `params`, m/s: the waypoint controller's,
+/// capped by the envelope protection (safety::SafetyParams::CruiseCap, infinite without it).
+/// Whatever else flies the same vehicle (a simulated autopilot, the live service's exit check)
+/// takes it from here.
+double FlownCruise(const HybridParams& params);
+
 /// One sample of the commanded attitude and thrust (for the Fig. 6b plots).
 struct TelemetrySample {
   double time = 0.0;  ///< s
