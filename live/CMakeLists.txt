@@ -13,6 +13,7 @@ heliguard_library(live
     src/service.cc
     src/udp.cc
   DEPENDS
+    heliguard::common
     heliguard::control
     heliguard::dynamics
     heliguard::safety

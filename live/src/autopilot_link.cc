@@ -1,6 +1,8 @@
 // The autopilot's presence from its HEARTBEATs.
 #include <heliguard/live/autopilot_link.h>
 
+#include <heliguard/common/validate.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -12,10 +14,7 @@ constexpr std::uint8_t kSafetyArmed = 0x80;  // MAV_MODE_FLAG_SAFETY_ARMED
 }  // namespace
 
 void AutopilotLinkParams::Validate() const {
-  if (!(std::isfinite(lost_after) && lost_after > 0.0)) {
-    throw std::invalid_argument("AutopilotLinkParams.lost_after = " + std::to_string(lost_after) +
-                                " s is out of range: must be finite and > 0");
-  }
+  common::RequirePositive("AutopilotLinkParams", "lost_after", lost_after, "s");
 }
 
 AutopilotLink::AutopilotLink(const AutopilotLinkParams& params) : params_(params) { params_.Validate(); }

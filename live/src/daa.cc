@@ -1,5 +1,6 @@
 #include <heliguard/live/daa.h>
 
+#include <heliguard/common/validate.h>
 #include <heliguard/dynamics/quadrotor_state.h>
 #include <heliguard/safety/mode_logic.h>
 
@@ -9,16 +10,6 @@
 #include <string>
 
 namespace heliguard::live {
-namespace {
-
-void Require(bool ok, const char* field, double value, const char* range) {
-  if (!ok) {
-    throw std::invalid_argument(std::string("DaaParams.") + field + " = " + std::to_string(value) +
-                                " is out of range: " + range);
-  }
-}
-
-}  // namespace
 
 void DaaParams::Validate() const {
   safety.Validate();
@@ -34,11 +25,9 @@ void DaaParams::Validate() const {
         "DaaParams.waypoint is required with safety.checked_exit: the exit check predicts the return to it");
   }
   if (waypoint) traffic::ValidateGeodetic(*waypoint, "DaaParams.waypoint");
-  Require(std::isfinite(track_check_period) && track_check_period > 0.0, "track_check_period", track_check_period,
-          "finite and > 0 s");
-  Require(std::isfinite(gps_sigma) && gps_sigma >= 0.0, "gps_sigma", gps_sigma, "finite and >= 0 m");
-  Require(std::isfinite(command_hold) && command_hold >= 0.0 && command_hold <= 1.0, "command_hold", command_hold,
-          "in [0, 1] s");
+  common::RequirePositive("DaaParams", "track_check_period", track_check_period, "s");
+  common::RequireNonNegative("DaaParams", "gps_sigma", gps_sigma, "m");
+  common::RequireInRange("DaaParams", "command_hold", command_hold, "s", 0.0, 1.0);
 }
 
 const char* ToString(DaaMode mode) { return mode == DaaMode::kSafety ? "safety" : "position"; }

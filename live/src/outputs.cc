@@ -1,6 +1,8 @@
 // The service's messages to the autopilot, each at its rate.
 #include <heliguard/live/outputs.h>
 
+#include <heliguard/common/validate.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -12,13 +14,6 @@ namespace mav = traffic::mavlink;
 
 namespace {
 
-void CheckPeriod(const char* name, double value) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    throw std::invalid_argument(std::string("OutputParams.") + name + " = " + std::to_string(value) +
-                                " s is out of range: must be finite and > 0");
-  }
-}
-
 // A period has passed since `last`, to within a microsecond (a caller ticking at the period's
 // multiples must not lose a tick to the rounding of their differences).
 constexpr double kSlack = 1e-6;
@@ -29,9 +24,9 @@ bool Due(const std::optional<double>& last, double now, double period) {
 }  // namespace
 
 void OutputParams::Validate() const {
-  CheckPeriod("heartbeat_period", heartbeat_period);
-  CheckPeriod("setpoint_period", setpoint_period);
-  CheckPeriod("collision_period", collision_period);
+  common::RequirePositive("OutputParams", "heartbeat_period", heartbeat_period, "s");
+  common::RequirePositive("OutputParams", "setpoint_period", setpoint_period, "s");
+  common::RequirePositive("OutputParams", "collision_period", collision_period, "s");
 }
 
 AutopilotOutput::AutopilotOutput(const OutputParams& params, DatagramSink& sink)

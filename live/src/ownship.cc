@@ -1,6 +1,8 @@
 // The ownship from the autopilot's messages, or from a receiver's Ownship Report.
 #include <heliguard/live/ownship.h>
 
+#include <heliguard/common/validate.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -8,21 +10,11 @@
 #include "record_velocity.h"
 
 namespace heliguard::live {
-namespace {
-
-void CheckPositive(const char* name, double value) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    throw std::invalid_argument(std::string("OwnshipParams.") + name + " = " + std::to_string(value) +
-                                " s is out of range: must be finite and > 0");
-  }
-}
-
-}  // namespace
 
 void OwnshipParams::Validate() const {
-  CheckPositive("stale_after", stale_after);
-  CheckPositive("velocity_fresh_for", velocity_fresh_for);
-  CheckPositive("wind_fresh_for", wind_fresh_for);
+  common::RequirePositive("OwnshipParams", "stale_after", stale_after, "s");
+  common::RequirePositive("OwnshipParams", "velocity_fresh_for", velocity_fresh_for, "s");
+  common::RequirePositive("OwnshipParams", "wind_fresh_for", wind_fresh_for, "s");
   if (reference) traffic::ValidateGeodetic(*reference, "OwnshipParams.reference");
 }
 

@@ -1,5 +1,7 @@
 #include <heliguard/live/service.h>
 
+#include <heliguard/common/validate.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -30,13 +32,6 @@ DaaParams WithCommandHold(DaaParams p, double setpoint_period) {
   return p;
 }
 
-void RequirePositive(const char* field, double value) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    throw std::invalid_argument(std::string("ServiceParams.") + field + " = " + std::to_string(value) +
-                                " is out of range: finite and > 0 s");
-  }
-}
-
 }  // namespace
 
 void ServiceParams::Validate() const {
@@ -44,12 +39,9 @@ void ServiceParams::Validate() const {
   ownship.Validate();
   link.Validate();
   output.Validate();
-  RequirePositive("tick_period", tick_period);
-  RequirePositive("status_period", status_period);
-  if (!(std::isfinite(time_scale) && time_scale > 0.0)) {
-    throw std::invalid_argument("ServiceParams.time_scale = " + std::to_string(time_scale) +
-                                " is out of range: finite and > 0");
-  }
+  common::RequirePositive("ServiceParams", "tick_period", tick_period, "s");
+  common::RequirePositive("ServiceParams", "status_period", status_period, "s");
+  common::RequirePositive("ServiceParams", "time_scale", time_scale, "");
   if (max_datagrams_per_wake <= 0) {
     throw std::invalid_argument("ServiceParams.max_datagrams_per_wake = " + std::to_string(max_datagrams_per_wake) +
                                 " is out of range: > 0");

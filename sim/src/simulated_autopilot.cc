@@ -1,5 +1,6 @@
 #include <heliguard/sim/simulated_autopilot.h>
 
+#include <heliguard/common/validate.h>
 #include <heliguard/control/position_controller.h>
 #include <heliguard/traffic/mavlink.h>
 #include <heliguard/traffic/mavlink_autopilot.h>
@@ -14,13 +15,6 @@ namespace {
 
 namespace mav = traffic::mavlink;
 constexpr double kPi = 3.141592653589793;
-
-void RequirePositive(const char* field, double value) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    throw std::invalid_argument(std::string("SimulatedAutopilotParams.") + field + " = " + std::to_string(value) +
-                                " is out of range: finite and > 0");
-  }
-}
 
 // The scenario with the cruise the hybrid controller flies (the envelope protection's cap).
 Scenario Capped(Scenario s) {
@@ -37,9 +31,9 @@ std::int16_t Cms(double mps) {
 
 void SimulatedAutopilotParams::Validate() const {
   traffic::ValidateGeodetic(reference, "SimulatedAutopilotParams.reference");
-  RequirePositive("attitude_rate", attitude_rate);
-  RequirePositive("heartbeat_period", heartbeat_period);
-  RequirePositive("setpoint_timeout", setpoint_timeout);
+  common::RequirePositive("SimulatedAutopilotParams", "attitude_rate", attitude_rate, "Hz");
+  common::RequirePositive("SimulatedAutopilotParams", "heartbeat_period", heartbeat_period, "s");
+  common::RequirePositive("SimulatedAutopilotParams", "setpoint_timeout", setpoint_timeout, "s");
 }
 
 SimulatedAutopilot::SimulatedAutopilot(const Scenario& scenario, const SimulatedAutopilotParams& params,
