@@ -160,17 +160,14 @@ int Run(const ex::CommandLine& cli) {
               cell(wire.arrival_time >= 0.0, wire.arrival_time).c_str());
   if (udp && !alone) {
     // Nearest-rank quantiles of the monotonic clock's latencies, us.
-    const auto line = [](const char* what, std::vector<double> l) {
+    const auto line = [](const char* what, const std::vector<double>& l) {
       if (l.empty()) {
         std::printf("  %-44s none measured\n", what);
         return;
       }
-      std::sort(l.begin(), l.end());
-      const auto q = [&l](double p) {
-        return 1e6 * l[std::min(l.size() - 1, static_cast<std::size_t>(std::ceil(p * l.size())) - 1)];
-      };
-      std::printf("  %-44s n %5zu  median %8.1f us  p99 %8.1f us  max %8.1f us\n", what, l.size(), q(0.5), q(0.99),
-                  1e6 * l.back());
+      std::printf("  %-44s n %5zu  median %8.1f us  p99 %8.1f us  max %8.1f us\n", what, l.size(),
+                  1e6 * hl::NearestRankQuantile(l, 0.5), 1e6 * hl::NearestRankQuantile(l, 0.99),
+                  1e6 * hl::NearestRankQuantile(l, 1.0));
     };
     line("traffic datagram off the socket -> decided", wire.decision_latency);
     line("ADSB_VEHICLE sent -> decided", wire.send_to_decision);

@@ -204,19 +204,18 @@ TEST(ServiceParamsTest, OutOfRangeFieldsAreNamed) {
   EXPECT_THROW(p.Validate(), std::invalid_argument);
 }
 
-TEST(LatencyRingTest, QuantilesAreNearestRank) {
+TEST(LatencyRingTest, QuantilesOfItsSamplesAreNearestRank) {
   LatencyRing ring;
-  std::vector<double> scratch;
-  EXPECT_EQ(ring.Quantile(0.5, scratch), 0.0);
+  EXPECT_EQ(NearestRankQuantile(ring.Values(), 0.5), 0.0);
   for (int i = 100; i >= 1; --i) ring.Add(i * 1e-3);
-  EXPECT_DOUBLE_EQ(ring.Quantile(0.5, scratch), 0.050);
-  EXPECT_DOUBLE_EQ(ring.Quantile(0.99, scratch), 0.099);
-  EXPECT_DOUBLE_EQ(ring.Quantile(1.0, scratch), 0.100);
-  EXPECT_DOUBLE_EQ(ring.Quantile(0.0, scratch), 0.001);
+  EXPECT_DOUBLE_EQ(NearestRankQuantile(ring.Values(), 0.5), 0.050);
+  EXPECT_DOUBLE_EQ(NearestRankQuantile(ring.Values(), 0.99), 0.099);
+  EXPECT_DOUBLE_EQ(NearestRankQuantile(ring.Values(), 1.0), 0.100);
+  EXPECT_DOUBLE_EQ(NearestRankQuantile(ring.Values(), 0.0), 0.001);
   // The ring keeps the newest kCapacity samples.
   for (std::size_t i = 0; i < LatencyRing::kCapacity; ++i) ring.Add(1.0);
   EXPECT_EQ(ring.size(), LatencyRing::kCapacity);
-  EXPECT_DOUBLE_EQ(ring.Quantile(0.0, scratch), 1.0);
+  EXPECT_DOUBLE_EQ(NearestRankQuantile(ring.Values(), 0.0), 1.0);
 }
 
 }  // namespace

@@ -53,15 +53,13 @@ void ServiceParams::Validate() const {
   if (autopilot.port == 0) throw std::invalid_argument("ServiceParams.autopilot: port 0 is not a destination");
 }
 
-double LatencyRing::Quantile(double q, std::vector<double>& scratch) const {
-  const std::size_t n = size();
+double NearestRankQuantile(std::vector<double> values, double q) {
+  const std::size_t n = values.size();
   if (n == 0) return 0.0;
-  scratch.assign(samples_.begin(), samples_.begin() + static_cast<std::ptrdiff_t>(n));
-  // Nearest rank: the smallest sample with at least a fraction q of the samples at or below it.
   const double rank = std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(n));
   const std::size_t k = rank < 1.0 ? 0 : std::min(n - 1, static_cast<std::size_t>(rank) - 1);
-  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k), scratch.end());
-  return scratch[k];
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+  return values[k];
 }
 
 std::vector<double> LatencyRing::Values() const {

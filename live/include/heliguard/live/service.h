@@ -59,9 +59,6 @@ class LatencyRing {
     ++next_;
   }
   std::size_t size() const { return next_ < kCapacity ? next_ : kCapacity; }
-  /// The q-quantile (0..1) of the samples held, by nearest rank; 0 without samples. Sorts a copy
-  /// into `scratch` (which allocates once).
-  double Quantile(double q, std::vector<double>& scratch) const;
   /// The samples held, oldest first (allocates).
   std::vector<double> Values() const;
 
@@ -69,6 +66,10 @@ class LatencyRing {
   std::array<double, kCapacity> samples_{};
   std::size_t next_ = 0;
 };
+
+/// The q-quantile (q in [0, 1], clamped) of `values` by nearest rank: the smallest value with at
+/// least a fraction q of them at or below it; 0 without values.
+double NearestRankQuantile(std::vector<double> values, double q);
 
 struct ServiceCounts {
   long decisions = 0;
