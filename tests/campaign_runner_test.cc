@@ -355,6 +355,50 @@ TEST(CampaignTest, FlyAgreesWithTheFullRun) {
   }
 }
 
+// The lone legs (RunOptions::lone_legs: the baseline, and a run's tail once nothing can happen
+// but it goes on to its arrival) flown by the runner itself are the simulator's flights bit for
+// bit: every time and separation the same double, on encounters that used the safety mode (both
+// lone legs flown) and on clear passes. Only the sets built from the tail's reports are not built,
+// so outside_envelope can only be smaller.
+TEST(CampaignTest, TheLoneLegsAreTheSimulatorsBitForBit) {
+  for (ModelKind model : {ModelKind::kAssumption, ModelKind::kRotorcraft}) {
+    const CampaignParams p = Params(model);
+    int activated = 0, tails = 0;
+    for (long i = 0; i < 40 && activated < 6; ++i) {
+      const Encounter e = MakeEncounter(p, i);
+      // The campaign's options (campaign::Fly).
+      sim::RunOptions options{.baseline = sim::Baseline::kIfActivated, .sample_period = 0.01, .stop_early = true};
+      std::unique_ptr<sim::HybridController> lone_hc, full_hc;
+      options.lone_legs = true;
+      const sim::EncounterResult lone = sim::RunEncounter(e.scenario, options, nullptr, &lone_hc);
+      options.lone_legs = false;
+      const sim::EncounterResult full = sim::RunEncounter(e.scenario, options, nullptr, &full_hc);
+      SCOPED_TRACE(std::string(ModelName(model)) + " encounter " + std::to_string(i));
+      activated += !full.activations.empty();
+      // The simulator stopped where the tail began, before the arrival.
+      tails += lone_hc->simulator().state().time < full_hc->simulator().state().time;
+      EXPECT_EQ(lone.flight_time, full.flight_time);
+      EXPECT_EQ(lone.baseline_flight_time, full.baseline_flight_time);
+      EXPECT_EQ(lone.min_separation, full.min_separation);
+      EXPECT_EQ(lone.min_separation_time, full.min_separation_time);
+      EXPECT_EQ(lone.min_separation_3d, full.min_separation_3d);
+      EXPECT_EQ(lone.near_mid_air_collision, full.near_mid_air_collision);
+      EXPECT_EQ(lone.well_clear_lost, full.well_clear_lost);
+      ASSERT_EQ(lone.activations.size(), full.activations.size());
+      for (std::size_t a = 0; a < full.activations.size(); ++a) {
+        EXPECT_EQ(lone.activations[a].on, full.activations[a].on);
+        EXPECT_EQ(lone.activations[a].off, full.activations[a].off);
+      }
+      EXPECT_EQ(lone_hc->activations().size(), full_hc->activations().size());
+      EXPECT_LE(lone.outside_envelope, full.outside_envelope);
+      // The same time in each mode, but for the rounding of a sum split in two.
+      for (const auto& [mode, seconds] : full.time_in_mode) EXPECT_NEAR(lone.time_in_mode.at(mode), seconds, 1e-9);
+    }
+    EXPECT_GE(activated, 3) << ModelName(model);
+    EXPECT_GE(tails, 3) << ModelName(model);
+  }
+}
+
 // The in-assumption campaign as the program runs it by default (seed 1, every default range,
 // the drag-compensating maneuver with the shipped flight-condition table): no encounter of the
 // first 1,000 comes closer than r_min. The same campaign with the purely kinematic boundary

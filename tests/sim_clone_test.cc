@@ -172,5 +172,50 @@ TEST(CloneTest, TheEnginesRunCopiesWithItsBookkeeping) {
   EXPECT_GE(copy.events().size(), 3u);
 }
 
+// A lone leg (LoneLeg) flies on from a run in "position" where nothing can happen, as the run
+// would, bit for bit: from the start with no report to hear, in wind (the baseline's), and
+// after Fig. 6's maneuver with the helicopter's reports still arriving (a campaign run's tail:
+// their times split the simulator's steps, and the leg's). Asked at the campaign's samples and
+// at times off the controller's grid (each a short step of its own).
+TEST(CloneTest, ALoneLegIsTheRunBitForBit) {
+  struct Case {
+    const char* what;
+    bool traffic;
+  };
+  for (const Case& c : {Case{"the lone flight", false}, Case{"after the maneuver", true}}) {
+    SCOPED_TRACE(c.what);
+    Scenario s = Fig6Scenario();
+    s.hybrid.safety.reaction_time = 0.7;
+    s.wind_ned = {3.0, -2.0, 0.0};
+    s.link.first_report_time = 0.1237;  // reports off the controller's 2 ms grid, as a latency puts them
+    HybridController run(s.hybrid, s.waypoint_ned, std::make_shared<hd::ConstantWind>(s.wind_ned));
+    run.Start(StartState(s));
+    double from = 0.0;
+    if (c.traffic) {
+      DeliverReports(s, s.Intruders(), run);
+      // Past the maneuver: 2 s after the run is back in "position".
+      while (run.activations().empty() || run.simulator().state().mode != 0) {
+        ASSERT_LT(from, 40.0) << "the maneuver never ended";
+        from += 0.01;
+        run.AdvanceTo(from);
+      }
+      from += 2.0;
+      run.AdvanceTo(from);
+      ASSERT_FALSE(run.simulator().scheduled_times().empty());  // reports still to come
+    }
+    LoneLeg lone(run);
+    const std::size_t activations = run.activations().size();
+    for (int k = 1; k <= 1500; ++k) {
+      const double t = from + 0.01 * k + (k % 7 == 0 ? 0.0031 : 0.0);
+      run.AdvanceTo(t);
+      lone.AdvanceTo(t);
+      ASSERT_EQ(lone.time(), run.simulator().state().time) << t;
+      ASSERT_TRUE(lone.x() == hd::QuadrotorState(run.simulator().state().x)) << "at " << t << " s";
+    }
+    EXPECT_EQ(run.activations().size(), activations);  // nothing happened
+    EXPECT_NEAR(lone.flown(), 15.0, 0.01);
+  }
+}
+
 }  // namespace
 }  // namespace heliguard::sim

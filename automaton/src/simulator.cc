@@ -237,6 +237,18 @@ double Simulator::NextInputTime() const {
   return next;
 }
 
+std::vector<Simulator::InputClock> Simulator::periodic_clocks() const {
+  std::vector<InputClock> clocks;
+  for (const Input& p : periodic_) clocks.push_back({p.name, p.first, p.period, p.count});
+  return clocks;
+}
+
+std::vector<double> Simulator::scheduled_times() const {
+  std::vector<double> times;
+  for (const auto& [time, input] : scheduled_) times.push_back(time);
+  return times;
+}
+
 void Simulator::AdvanceTo(double t_final) {
   CheckInitialized();
   if (!(t_final >= state_.time) || !std::isfinite(t_final)) {

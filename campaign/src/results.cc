@@ -196,7 +196,7 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
   std::ostringstream id;
   id.precision(17);
   // The behaviour version, raised by every change that moves a row (results.h).
-  id << "heliguard campaign v7; model " << ModelName(p.model);
+  id << "heliguard campaign v8; model " << ModelName(p.model);
   if (p.model == ModelKind::kRotorcraft) id << " (file content " << ContentHash(model_file) << ")";
   id << "; seed " << p.seed << "; ranges";
   const std::pair<const char*, const Range*> ranges[] = {

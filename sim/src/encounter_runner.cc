@@ -203,7 +203,7 @@ bool EveryIntruderRecedes(const Scenario& sc, const std::vector<IntruderTruth>& 
 // EveryIntruderRecedes, and no intruder can come nearer than it has been (horizontally, and in
 // 3-D), nor within kNearMidAirCollision's horizontal distance unless it has been: nothing the
 // result records can change any more.
-bool Receded(const Scenario& sc, const std::vector<IntruderTruth>& truth, double t, const automaton::Vector& x,
+bool Receded(const Scenario& sc, const std::vector<IntruderTruth>& truth, double t, const dynamics::QuadrotorState& x,
              const EncounterResult& r) {
   const Eigen::Vector3d p = x.head<3>(), v = x.segment<3>(dynamics::kVelocityIndex);
   // The waypoint controller's velocity (at cruise towards the waypoint, or rest there), and how
@@ -220,8 +220,19 @@ bool Receded(const Scenario& sc, const std::vector<IntruderTruth>& truth, double
   return NothingCanComeNear(sc, truth, t, p, nearest + drift);
 }
 
-// One flight, recorded or sampled; the arrival and (with intruders) the separation.
-void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, HybridController& hc,
+// Whether a run's automaton is the built-in one: its two modes and three transitions.
+bool BuiltInsOnly(const HybridController& hc) {
+  const automaton::HybridAutomaton& hybrid = hc.simulator().automaton();
+  return hybrid.mode_count() == 2 &&
+         std::all_of(hybrid.transitions().begin(), hybrid.transitions().end(), [](const automaton::Transition& tr) {
+           return tr.name == "conflict" || tr.name == "retarget" || tr.name == "clear";
+         });
+}
+
+// One flight, recorded or sampled; the arrival and (with intruders) the separation. With
+// `lone_legs`, a sampled run's lone legs are LoneLeg's: the baseline's whole flight, and a run's
+// tail once nothing can happen any more but it goes on to its arrival.
+void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, bool lone_legs, HybridController& hc,
              EncounterResult& r) {
   hc.Start(StartState(sc));
   const std::vector<IntruderTruth> truth = sc.Intruders();
@@ -230,14 +241,10 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
   r.per_intruder.clear();
   for (const IntruderTruth& h : truth) r.per_intruder.push_back({h.address, h.callsign});
   const automaton::ModeId safety_mode = hc.simulator().automaton().FindMode("safety");
+  const automaton::ModeId position_mode = hc.simulator().automaton().FindMode("position");
   // The receding test knows the closed form's sets and the built-in modes and transitions only.
-  const automaton::HybridAutomaton& hybrid = hc.simulator().automaton();
-  const bool built_ins_only =
-      hybrid.mode_count() == 2 &&
-      std::all_of(hybrid.transitions().begin(), hybrid.transitions().end(), [](const automaton::Transition& tr) {
-        return tr.name == "conflict" || tr.name == "retarget" || tr.name == "clear";
-      });
-  const bool receding_applies = !sc.hybrid.safety.avoid_set && !sc.hybrid.safety.maneuvering && built_ins_only;
+  const bool receding_applies = !sc.hybrid.safety.avoid_set && !sc.hybrid.safety.maneuvering && BuiltInsOnly(hc);
+  double lone_flown = 0.0;
   if (options.sample_period == 0.0) {
     hc.ReserveUntil(sc.duration);
     hc.AdvanceTo(sc.duration);
@@ -248,25 +255,37 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
     const double far = FarRange(sc);
     const long samples = static_cast<long>(std::ceil(sc.duration / options.sample_period));
     const long per_second = std::max(1L, std::lround(1.0 / options.sample_period));
+    lone_legs = lone_legs && BuiltInsOnly(hc);
+    std::optional<LoneLeg> lone;
+    if (lone_legs && baseline && hc.simulator().scheduled_times().empty()) lone.emplace(hc);
     for (long k = 0; k <= samples; ++k) {
       const double t = std::min(sc.duration, static_cast<double>(k) * options.sample_period);
-      hc.AdvanceTo(t);
-      const automaton::HybridState& st = hc.simulator().state();
-      const Eigen::Vector3d p = st.x.head<3>();
+      if (lone) {
+        lone->AdvanceTo(t);
+      } else {
+        hc.AdvanceTo(t);
+      }
+      const dynamics::QuadrotorState x = lone ? lone->x() : dynamics::QuadrotorState(hc.simulator().state().x);
+      const automaton::ModeId mode = lone ? position_mode : hc.simulator().state().mode;
+      const Eigen::Vector3d p = x.head<3>();
       Measure(r, t, p, truth);
-      if (r.flight_time < 0.0 && Arrived(p, st.x.segment<3>(dynamics::kVelocityIndex), sc.waypoint_ned)) {
+      if (r.flight_time < 0.0 && Arrived(p, x.segment<3>(dynamics::kVelocityIndex), sc.waypoint_ned)) {
         r.flight_time = t;
         if (baseline && options.stop_early) break;
       }
-      if (!options.stop_early || k % per_second != 0 || st.mode == safety_mode || truth.empty()) continue;
-      if (!(receding_applies && Receded(sc, truth, t, st.x, r)) && !NothingCanComeNear(sc, truth, t, p, far)) continue;
+      if (!options.stop_early || k % per_second != 0 || mode == safety_mode || truth.empty()) continue;
+      if (!(receding_applies && Receded(sc, truth, t, x, r)) && !NothingCanComeNear(sc, truth, t, p, far)) continue;
       if (!r.well_clear_lost && !NothingCanComeNear(sc, truth, t, p, kWellClear.horizontal)) continue;
       // A run that used the safety mode goes on to its arrival (the navigation delay needs it).
       bool activated = false;
       const automaton::EventLog& so_far = hc.simulator().events();
       for (std::size_t i = 0; i < so_far.size() && !activated; ++i) activated = so_far.to(i) == safety_mode;
       if (!activated || r.flight_time >= 0.0) break;
+      // Nothing can happen any more, but the run goes on: the rest is a lone leg.
+      if (lone_legs && !lone) lone.emplace(hc);
     }
+    // What the lone leg flew is the mode's it began in, "position".
+    if (lone) lone_flown = lone->flown();
   }
   const automaton::EventLog& ev = hc.simulator().events();
   for (std::size_t e = 0; e < ev.size(); ++e) {
@@ -286,7 +305,8 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, Hybri
     r.time_in_mode[std::string(a.mode(ev.from(e)).name())] += ev.time(e) - since;
     since = ev.time(e);
   }
-  r.time_in_mode[std::string(a.mode(hc.simulator().state().mode).name())] += hc.simulator().state().time - since;
+  r.time_in_mode[std::string(a.mode(hc.simulator().state().mode).name())] +=
+      hc.simulator().state().time - since + lone_flown;
 }
 
 double FlyAlone(const Scenario& sc, const RunOptions& options) {
@@ -295,11 +315,73 @@ double FlyAlone(const Scenario& sc, const RunOptions& options) {
   alone.recorded_intruders.clear();
   const std::unique_ptr<HybridController> hc = Build(alone, options);
   EncounterResult r;
-  FlyOnce(alone, options, true, *hc, r);
+  FlyOnce(alone, options, true, options.lone_legs, *hc, r);
   return r.flight_time;
 }
 
 }  // namespace
+
+LoneLeg::LoneLeg(const HybridController& hc)
+    : plant_(hc.plant()),
+      wind_(hc.wind()),
+      controller_(hc.run().controller),
+      clocks_(hc.simulator().periodic_clocks()),
+      scheduled_(hc.simulator().scheduled_times()),
+      step_(hc.simulator().options().rk4_step),
+      time_(hc.simulator().state().time),
+      start_(time_),
+      x_(hc.simulator().state().x),
+      motors_(hc.simulator().state().discrete.values().segment<4>(HybridController::kMotors)) {
+  const automaton::Simulator& sim = hc.simulator();
+  if (sim.options().integrator != automaton::SimulatorOptions::Integrator::kRk4 ||
+      sim.state().mode != sim.automaton().FindMode("position")) {
+    throw std::logic_error("LoneLeg: the run must be in \"position\", integrated by RK4");
+  }
+  tick_ = clocks_.size();
+  for (std::size_t i = 0; i < clocks_.size(); ++i) {
+    if (clocks_[i].name == "controller") tick_ = i;
+  }
+  if (tick_ == clocks_.size()) throw std::logic_error("LoneLeg: the run has no controller tick");
+}
+
+void LoneLeg::AdvanceTo(double t_final) {
+  if (!(t_final >= time_) || !std::isfinite(t_final)) {
+    throw std::invalid_argument("LoneLeg::AdvanceTo: t_final = " + std::to_string(t_final) +
+                                " s must be finite and not before the current time " + std::to_string(time_) + " s");
+  }
+  // Simulator::AdvanceTo's loop: the inputs due now, then a step to the next input or t_final.
+  for (;;) {
+    double t_input = next_ < scheduled_.size() ? scheduled_[next_] : std::numeric_limits<double>::infinity();
+    for (const automaton::Simulator::InputClock& c : clocks_) t_input = std::min(t_input, Due(c));
+    if (t_input <= time_) {
+      for (std::size_t i = 0; i < clocks_.size(); ++i) {
+        for (; Due(clocks_[i]) <= time_; ++clocks_[i].next_count) {
+          if (i == tick_) motors_ = controller_.Update(x_).motors.motor_speeds;  // the waypoint law
+        }
+      }
+      while (next_ < scheduled_.size() && scheduled_[next_] <= time_) ++next_;
+      continue;
+    }
+    if (time_ >= t_final) return;
+    // Simulator::StepOnce's RK4 step and its snapping to t_stop.
+    const double t_stop = std::min(t_final, t_input);
+    const bool last = time_ + step_ >= t_stop - 8.0 * std::numeric_limits<double>::epsilon() * std::abs(t_stop);
+    const double h = last ? t_stop - time_ : step_;
+    rk4_.Step(
+        [this](double t, const dynamics::QuadrotorState& s, dynamics::QuadrotorState& xdot) {
+          // PlantMode::Flow.
+          const Eigen::Vector3d w =
+              wind_ ? wind_->VelocityAt(t, s.segment<3>(dynamics::kPositionIndex)) : Eigen::Vector3d::Zero();
+          plant_.Derivative(s, plant_.InputFromMotors(motors_, w), xdot);
+        },
+        time_, h, x_);
+    time_ = last ? t_stop : time_ + h;
+  }
+}
+
+double LoneLeg::Due(const automaton::Simulator::InputClock& c) {
+  return c.first + static_cast<double>(c.next_count) * c.period;
+}
 
 void RunOptions::Validate() const {
   if (!(std::isfinite(sample_period) && sample_period >= 0.0)) {
@@ -364,7 +446,7 @@ EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options
   if (options.baseline == Baseline::kAlways) result.baseline_flight_time = FlyAlone(sc, options);
   std::unique_ptr<HybridController> hc = Build(sc, options);
   if (observer) hc->AddObserver(*observer);
-  FlyOnce(sc, options, false, *hc, result);
+  FlyOnce(sc, options, false, options.lone_legs && observer == nullptr, *hc, result);
   if (options.baseline == Baseline::kIfActivated && !result.activations.empty()) {
     result.baseline_flight_time = FlyAlone(sc, options);
   }

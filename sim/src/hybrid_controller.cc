@@ -29,13 +29,14 @@ class PlantMode final : public ha::Mode {
   std::string_view name() const override { return name_; }
   Eigen::Index state_size() const override { return 12; }
   void Flow(double t, const ha::Vector& x, const ha::Vector& d, ha::Vector& xdot) const override {
-    const hd::QuadrotorState s = x;
-    const Eigen::Vector3d wind = wind_ ? wind_->VelocityAt(t, hd::Position(s)) : Eigen::Vector3d::Zero();
+    const Eigen::Map<const hd::QuadrotorState> s(x.data());
+    const Eigen::Vector3d wind =
+        wind_ ? wind_->VelocityAt(t, s.segment<3>(hd::kPositionIndex)) : Eigen::Vector3d::Zero();
     const hd::PlantInput in =
         plant_.InputFromMotors(d.segment<4>(HybridController::kMotors), wind);
-    hd::QuadrotorState out;
-    plant_.Derivative(s, in, out);
-    xdot = out;
+    // Straight into the simulator's buffer (12 already, but for a first call).
+    xdot.resize(12);
+    plant_.Derivative(s, in, Eigen::Map<hd::QuadrotorState>(xdot.data()));
   }
 
  private:
@@ -423,6 +424,8 @@ std::size_t HybridController::AddUserData(const std::string& name, std::any init
 
 const Eigen::Vector3d& HybridController::mission_waypoint() const { return system_->waypoint; }
 const HybridParams& HybridController::params() const { return system_->params; }
+const dynamics::QuadrotorPlant& HybridController::plant() const { return system_->plant; }
+const dynamics::WindModel* HybridController::wind() const { return system_->wind.get(); }
 
 const automaton::Simulator& HybridController::simulator() const {
   if (!sim_) throw std::logic_error("HybridController: call Start() first");

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace heliguard::automaton {
@@ -215,6 +216,19 @@ class Simulator {
   const InputLog& inputs() const { return inputs_; }
   /// The name of the transition of jump `i` of events().
   const std::string& TransitionName(std::size_t i) const { return automaton_.transitions()[events_.transition(i)].name; }
+  /// When a periodic input fires next: at first + count * period (s), count = next_count, next_count + 1, ...
+  struct InputClock {
+    std::string_view name;
+    double first = 0.0;
+    double period = 0.0;
+    long next_count = 0;
+  };
+  /// The periodic inputs' clocks, in declaration order, and the times of the scheduled inputs to
+  /// come, in time order: for a caller that carries the flow of a run on by itself (where no
+  /// guard can fire and no input changes the flow's state) and must stop where AdvanceTo() would,
+  /// to step as it does.
+  std::vector<InputClock> periodic_clocks() const;
+  std::vector<double> scheduled_times() const;
   long accepted_steps() const { return accepted_steps_; }
   long rejected_steps() const { return rejected_steps_; }
   long guard_evaluations() const { return guard_evaluations_; }

@@ -3,11 +3,13 @@
 #pragma once
 
 #include <heliguard/safety/wcert_table.h>
+#include <heliguard/sim/hybrid_controller.h>
 #include <heliguard/sim/scenario.h>
 
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace heliguard::sim {
 
@@ -34,9 +36,56 @@ struct RunOptions {
   /// false: the intruders fly, but the ownship hears none of their reports, so it never
   /// avoids them (the unmitigated flight, the risk ratio's reference).
   bool hear_traffic = true;
+  /// With sample_period > 0, the built-in modes only and no observer: the lone legs (the
+  /// baseline's flight, and the rest of a run that goes on to its arrival once the early stop's
+  /// tests say nothing can happen any more) flown by the runner itself, without the simulator's
+  /// guards, records and dispatch, and without the safety logic's work on reports that nothing
+  /// can use any more: the same steps and the same states, bit for bit, for less. false: all
+  /// through the simulator (the reference a test compares with).
+  bool lone_legs = true;
 
   /// Throws std::invalid_argument naming a field out of range.
   void Validate() const;
+};
+
+/// The rest of a run in "position" where nothing can happen any more, flown without the
+/// simulator: a lone leg (RunOptions::lone_legs). Where no set can be entered (the baseline
+/// hears no report; a campaign run's tail begins once the early stop's tests say no intruder
+/// can reach a set any more) no guard fires: the conflict guard stays positive, and the others
+/// leave "safety". And no input changes what the flow reads but the controller's tick: the
+/// tracks check and the reports change the safety logic, the GPS fix and the exit check
+/// discrete slots the flow does not read. So the flight is the built-in waypoint law at each
+/// tick and the plant's flow between, stepped where Simulator::AdvanceTo steps it (from each
+/// input's time, or the time asked for, to the next, with the same RK4 and the same snapping):
+/// its states are the simulator's, bit for bit. What it leaves out: the guards, the records, the
+/// dispatch, and the safety logic's work on the reports to come. Only for a run of the built-in
+/// modes and transitions, where nothing can happen: it does not check that.
+class LoneLeg {
+ public:
+  /// From `hc`'s run as it is now (in "position", RK4; else std::logic_error). `hc` must outlive
+  /// the leg (its plant and wind are used, not copied); its run is left as it is.
+  explicit LoneLeg(const HybridController& hc);
+  /// Flies to `t_final` (s, not before time()), as HybridController::AdvanceTo would.
+  void AdvanceTo(double t_final);
+  const dynamics::QuadrotorState& x() const { return x_; }
+  double time() const { return time_; }
+  /// The time flown since the leg began, s.
+  double flown() const { return time_ - start_; }
+
+ private:
+  static double Due(const automaton::Simulator::InputClock& c);
+
+  const dynamics::QuadrotorPlant& plant_;
+  const dynamics::WindModel* wind_;
+  control::FlightController controller_;
+  std::vector<automaton::Simulator::InputClock> clocks_;
+  std::vector<double> scheduled_;
+  std::size_t next_ = 0;  // the first of scheduled_ still to come
+  std::size_t tick_ = 0;  // the controller's clock in clocks_
+  double step_, time_, start_;
+  dynamics::QuadrotorState x_;
+  Eigen::Vector4d motors_;
+  automaton::Rk4<dynamics::QuadrotorState> rk4_;
 };
 
 /// Flies `scenario` with the hybrid controller: each guarded set's reaction time from its WCERT

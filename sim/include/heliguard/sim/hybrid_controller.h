@@ -296,6 +296,9 @@ class HybridController {
   /// The parameters flown: those given, with the cruise capped when the envelope protection is
   /// on (safety::SafetyParams::CruiseCap).
   const HybridParams& params() const;
+  /// The plant every mode flows, and the wind it flies in (null: still air).
+  const dynamics::QuadrotorPlant& plant() const;
+  const dynamics::WindModel* wind() const;
   dynamics::QuadrotorState state() const { return simulator().state().x; }
   /// The ICAO address of the intruder the maneuver avoids; empty outside a maneuver (or when a
   /// user's transition into "safety" found no track).
