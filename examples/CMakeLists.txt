@@ -18,6 +18,8 @@ target_compile_definitions(encounter PRIVATE
   HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened")
 heliguard_program(safety_response safety_response.cc LIBS heliguard::sim heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(wcert_table wcert_table.cc LIBS heliguard::wcert heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
+heliguard_program(wcert_out_of_trim wcert_out_of_trim.cc LIBS heliguard::wcert heliguard::common CLI11::CLI11
+                  nlohmann_json::nlohmann_json)
 heliguard_program(adsb_dump adsb_dump.cc LIBS heliguard::traffic CLI11::CLI11)
 heliguard_program(traffic_synth traffic_synth.cc LIBS heliguard::traffic CLI11::CLI11)
 heliguard_program(traffic_replay traffic_replay.cc LIBS heliguard::live heliguard::traffic CLI11::CLI11)

@@ -156,6 +156,13 @@ if(HELIGUARD_BUILD_EXAMPLES)
   heliguard_program_test(hj_maneuvering_set_bad_list hj_maneuvering_set 2 "--turn-rates = '4,x' must be numbers"
     --turn-rates 4,x --out maneuvering)
   heliguard_program_test(hj_air3d_bad_scheme hj_air3d 2 "--scheme = 'eno3' must be eno2" --scheme eno3 --out air3d)
+  # Starts out of trim against the campaign's table, at its grid's corners.
+  heliguard_program_test(wcert_out_of_trim wcert_out_of_trim 0
+    "braking/turning at  4\\.0 m/s\\^2: largest excess [0-9.]+ s.*results in"
+    --table ${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json --a-stride 100 --v-stride 100
+    --airspeed-stride 100 --threads 2 --out out_of_trim)
+  heliguard_program_test(wcert_out_of_trim_bad_list wcert_out_of_trim 2
+    "--accelerations = '4,8' must be 3 finite numbers" --accelerations 4,8 --out out_of_trim)
   # The service: SIGTERM stops it with its log's last line written, exit status 0; a
   # configuration error names its key, status 2.
   find_program(HELIGUARD_TIMEOUT timeout REQUIRED)

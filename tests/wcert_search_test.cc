@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace heliguard::wcert {
 namespace {
@@ -89,6 +90,47 @@ TEST(WcertTest, ThePapersManeuverFromCruiseNeedsMore) {
   const double compensated = drag.FastSearch(a, v, th_c, 0.05, 10.0, {25.0, direction, true});
   const double plain = drag.FastSearch(a, v, th_c, 0.05, 10.0, {25.0, direction, false});
   EXPECT_GT(plain, compensated);
+}
+
+// Out of trim (WcertCondition::acceleration): a start while the vehicle brakes needs a longer
+// reaction time than the flight-condition table's start in trim. At a slow closing (5 m/s, a_max
+// 5 m/s^2, 16.5 m/s of air speed, the drag-compensating maneuver) braking at 8 m/s^2 against the
+// air velocity needs more than a second more (1.65 s against 0.25 s), over 8 headings and the apex and the boundary's
+// foot: the tilt must swing through the braking's before the maneuver's force builds, and the
+// velocity lost meanwhile is never made up (examples/wcert_out_of_trim maps it). With no
+// acceleration the start is the trim's, sample for sample; a start the thrust cannot fly is refused.
+TEST(WcertTest, AStartOutOfTrimNeedsMore) {
+  const WcertSearch search(safety::WcertConfiguration::kRotationalInertiaDrag);
+  const double a = 5.0, v = 5.0, airspeed = 16.5;
+  const double th_c = reach::AvoidSet(a, 20.0).CriticalAngle(v);
+  double trimmed = 0.0, braking = 0.0;
+  for (int d = 0; d < 8; ++d) {
+    const double direction = 2.0 * std::numbers::pi * d / 8;
+    const WcertCondition trim{airspeed, direction, true};
+    WcertCondition brake = trim;
+    brake.acceleration = -8.0 * Eigen::Vector2d(std::cos(direction), std::sin(direction));
+    for (double theta : {0.0, th_c}) {
+      trimmed = std::max(trimmed, search.FastSearch(a, v, theta, 0.05, 20.0, trim));
+      braking = std::max(braking, search.FastSearch(a, v, theta, 0.05, 20.0, brake));
+    }
+  }
+  EXPECT_GE(braking, trimmed + 1.0) << "in trim " << trimmed << " s, braking " << braking << " s";
+
+  // The tilt out of trim is the drag's and the acceleration's together: with a vanishing
+  // acceleration, the trim's response to within rounding (3 s of it).
+  WcertCondition still{airspeed, 0.3, true};
+  const ManeuverResponse in_trim = search.Respond(a, 1.0, 3.0, still);
+  still.acceleration = {1e-12, -1e-12};
+  const ManeuverResponse nearly = search.Respond(a, 1.0, 3.0, still);
+  ASSERT_EQ(in_trim.displacement.size(), nearly.displacement.size());
+  for (std::size_t k = 0; k < nearly.displacement.size(); ++k) {
+    ASSERT_LT((in_trim.displacement[k] - nearly.displacement[k]).norm(), 1e-9) << k;
+  }
+  EXPECT_GT(in_trim.displacement.back().norm(), 10.0);  // it did move: 3 s of 5 m/s^2
+
+  WcertCondition beyond{airspeed, 0.0, true};
+  beyond.acceleration = {30.0, 0.0};
+  EXPECT_THROW(search.Respond(a, 1.0, 3.0, beyond), std::invalid_argument);
 }
 
 }  // namespace

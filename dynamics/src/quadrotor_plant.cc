@@ -15,8 +15,8 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params)
   inv_inertia_ = inertia_.cwiseInverse();
 }
 
-void QuadrotorPlant::Derivative(const Eigen::Ref<const QuadrotorState>& x, const PlantInput& in,
-                                Eigen::Ref<QuadrotorState> xdot) const {
+void QuadrotorPlant::Derivative(const QuadrotorState& x, const PlantInput& in,
+                                QuadrotorState& xdot) const {
   const double phi = x[kAttitudeIndex];
   const double theta = x[kAttitudeIndex + 1];
   const double psi = x[kAttitudeIndex + 2];

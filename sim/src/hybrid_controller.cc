@@ -29,14 +29,13 @@ class PlantMode final : public ha::Mode {
   std::string_view name() const override { return name_; }
   Eigen::Index state_size() const override { return 12; }
   void Flow(double t, const ha::Vector& x, const ha::Vector& d, ha::Vector& xdot) const override {
-    const Eigen::Map<const hd::QuadrotorState> s(x.data());
-    const Eigen::Vector3d wind =
-        wind_ ? wind_->VelocityAt(t, s.segment<3>(hd::kPositionIndex)) : Eigen::Vector3d::Zero();
+    const hd::QuadrotorState s = x;
+    const Eigen::Vector3d wind = wind_ ? wind_->VelocityAt(t, hd::Position(s)) : Eigen::Vector3d::Zero();
     const hd::PlantInput in =
         plant_.InputFromMotors(d.segment<4>(HybridController::kMotors), wind);
-    // Straight into the simulator's buffer (12 already, but for a first call).
-    xdot.resize(12);
-    plant_.Derivative(s, in, Eigen::Map<hd::QuadrotorState>(xdot.data()));
+    hd::QuadrotorState out;
+    plant_.Derivative(s, in, out);
+    xdot = out;
   }
 
  private:

@@ -73,14 +73,24 @@ class WcertSearch::Responder {
         }()),
         sim_(search.quad_, search.control_, search.step_),
         step_(search.step_) {
-    if (!(std::isfinite(c.airspeed) && c.airspeed >= 0.0 && std::isfinite(c.direction))) {
+    if (!(std::isfinite(c.airspeed) && c.airspeed >= 0.0 && std::isfinite(c.direction) && c.acceleration.allFinite())) {
       throw std::invalid_argument("WcertCondition: airspeed = " + std::to_string(c.airspeed) +
-                                  " m/s must be finite and >= 0, the direction finite");
+                                  " m/s must be finite and >= 0, the direction and the acceleration finite");
     }
     if (kinematic_) return;
-    // Level flight in trim: the tilt whose horizontal specific force cancels the drag.
+    // Level flight in trim: the tilt whose horizontal specific force cancels the drag (and
+    // flies the acceleration, out of trim).
+    const Eigen::Vector2d force = drag_per_mass_ * velocity_ + c.acceleration;
+    if (force.norm() > max_force_) {
+      throw std::invalid_argument("WcertCondition: acceleration = (" + std::to_string(c.acceleration.x()) + ", " +
+                                  std::to_string(c.acceleration.y()) + ") m/s^2 needs " +
+                                  std::to_string(force.norm()) + " m/s^2 of horizontal force with the drag, beyond " +
+                                  "the " + std::to_string(max_force_) + " the thrust has");
+    }
+    const bool trimmed = c.acceleration.isZero(0.0);
     const control::AttitudeReference trim =
-        conversion_.AttitudeFor(c.direction, drag_per_mass_ * c.airspeed, 0.0, 0.0, /*exact=*/true);
+        trimmed ? conversion_.AttitudeFor(c.direction, drag_per_mass_ * c.airspeed, 0.0, 0.0, /*exact=*/true)
+                : conversion_.AttitudeFor(std::atan2(force.y(), force.x()), force.norm(), 0.0, 0.0, /*exact=*/true);
     dynamics::QuadrotorState x = dynamics::RestState({0.0, 0.0, kAltitude});
     dynamics::Velocity(x) << velocity_, 0.0;
     dynamics::Attitude(x) = trim.angles;

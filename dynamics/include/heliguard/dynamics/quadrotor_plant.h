@@ -32,8 +32,7 @@ class QuadrotorPlant {
   const QuadrotorParams& params() const { return params_; }
 
   /// Writes dx/dt into `xdot`. Allocation-free.
-  void Derivative(const Eigen::Ref<const QuadrotorState>& x, const PlantInput& in,
-                  Eigen::Ref<QuadrotorState> xdot) const;
+  void Derivative(const QuadrotorState& x, const PlantInput& in, QuadrotorState& xdot) const;
 
   /// PlantInput from motor speeds (rad/s) and wind (m/s), via eq. (1).
   PlantInput InputFromMotors(const Eigen::Vector4d& motor_speeds,

@@ -22,6 +22,12 @@ struct WcertCondition {
   double direction = 0.0;
   /// The maneuver cancels the drag of its air velocity (SafetyParams::compensate_drag).
   bool compensate_drag = false;
+  /// Accelerating at this (m/s^2, N and E; zero: in trim): a start out of trim, as a
+  /// second maneuver's while the waypoint controller brakes the vehicle back to cruise. It
+  /// starts in the tilt whose horizontal specific force is this plus the drag's, held steady
+  /// until the maneuver's first tick; the displacement is still measured from the constant
+  /// velocity path (the guarded set's assumption). Its force must be within the thrust's.
+  Eigen::Vector2d acceleration = Eigen::Vector2d::Zero();
 };
 
 /// The ownship's horizontal displacement (m, N and E) from its constant-velocity path (from
