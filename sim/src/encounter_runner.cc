@@ -255,7 +255,10 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, bool 
     const double far = FarRange(sc);
     const long samples = static_cast<long>(std::ceil(sc.duration / options.sample_period));
     const long per_second = std::max(1L, std::lround(1.0 / options.sample_period));
-    lone_legs = lone_legs && BuiltInsOnly(hc);
+    // Not past glitching reports: one can start a track anywhere, which the early stop's far
+    // test does not see.
+    lone_legs = lone_legs && BuiltInsOnly(hc) &&
+                std::none_of(truth.begin(), truth.end(), [](const IntruderTruth& h) { return !h.outliers.empty(); });
     std::optional<LoneLeg> lone;
     if (lone_legs && baseline && hc.simulator().scheduled_times().empty()) lone.emplace(hc);
     for (long k = 0; k <= samples; ++k) {

@@ -36,12 +36,13 @@ struct RunOptions {
   /// false: the intruders fly, but the ownship hears none of their reports, so it never
   /// avoids them (the unmitigated flight, the risk ratio's reference).
   bool hear_traffic = true;
-  /// With sample_period > 0, the built-in modes only and no observer: the lone legs (the
-  /// baseline's flight, and the rest of a run that goes on to its arrival once the early stop's
-  /// tests say nothing can happen any more) flown by the runner itself, without the simulator's
-  /// guards, records and dispatch, and without the safety logic's work on reports that nothing
-  /// can use any more: the same steps and the same states, bit for bit, for less. false: all
-  /// through the simulator (the reference a test compares with).
+  /// With sample_period > 0, the built-in modes only, no observer and no glitching report
+  /// (IntruderTruth::outliers): the lone legs (the baseline's flight, and the rest of a run that
+  /// goes on to its arrival once the early stop's tests say nothing can happen any more) flown
+  /// by LoneLeg, without the simulator's guards, records and dispatch, and without the safety
+  /// logic's work on reports that nothing can use any more: the same steps and the same states,
+  /// bit for bit, for less. false: all through the simulator (the reference a test compares
+  /// with).
   bool lone_legs = true;
 
   /// Throws std::invalid_argument naming a field out of range.
