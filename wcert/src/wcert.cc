@@ -81,13 +81,13 @@ class WcertSearch::Responder {
     // Level flight in trim: the tilt whose horizontal specific force cancels the drag (and
     // flies the acceleration, out of trim).
     const Eigen::Vector2d force = drag_per_mass_ * velocity_ + c.acceleration;
-    if (force.norm() > max_force_) {
+    const bool trimmed = c.acceleration.isZero(0.0);
+    if (!trimmed && force.norm() > max_force_) {
       throw std::invalid_argument("WcertCondition: acceleration = (" + std::to_string(c.acceleration.x()) + ", " +
                                   std::to_string(c.acceleration.y()) + ") m/s^2 needs " +
                                   std::to_string(force.norm()) + " m/s^2 of horizontal force with the drag, beyond " +
                                   "the " + std::to_string(max_force_) + " the thrust has");
     }
-    const bool trimmed = c.acceleration.isZero(0.0);
     const control::AttitudeReference trim =
         trimmed ? conversion_.AttitudeFor(c.direction, drag_per_mass_ * c.airspeed, 0.0, 0.0, /*exact=*/true)
                 : conversion_.AttitudeFor(std::atan2(force.y(), force.x()), force.norm(), 0.0, 0.0, /*exact=*/true);
