@@ -11,7 +11,8 @@
 // each magnitude given, against the air velocity (braking), across it either way and along it
 // (WcertCondition::acceleration); a start whose force with the drag is beyond the thrust's is
 // left out (the vehicle cannot be in it). Writes DIR/out_of_trim.csv (one row per node and
-// magnitude: the table's WCERT, the worst out of trim, the excess), DIR/summary.json (the largest
+// magnitude: the table's WCERT, the worst out of trim, the excess, the searches that reached the
+// table's max_wcert and are counted at it), DIR/summary.json (the largest
 // excess per magnitude, and where) and DIR/excess.png (excess against air speed) from the CSV.
 #include <heliguard/common/parallel.h>
 #include <heliguard/reach/avoid_set.h>
@@ -42,6 +43,7 @@ struct Node {
   double table;                  // the table's WCERT, s
   std::vector<double> worst;     // per magnitude: the largest WCERT out of trim, s (-1: no start feasible)
   std::vector<int> infeasible;   // per magnitude: starts left out
+  std::vector<int> at_bound;     // per magnitude: searches that found no WCERT up to the table's max_wcert
 };
 
 int Run(const ex::CommandLine& cli) {
@@ -64,7 +66,7 @@ int Run(const ex::CommandLine& cli) {
   for (int i : strided(g.a_count(), a_stride)) {
     for (int j : strided(g.v_count(), v_stride)) {
       for (int k : strided(g.s_count(), s_stride)) {
-        nodes.push_back({i, j, k, g.a(i), g.v(j), g.s(k), table.At(i, j, k), {}, {}});
+        nodes.push_back({i, j, k, g.a(i), g.v(j), g.s(k), table.At(i, j, k), {}, {}, {}});
       }
     }
   }
@@ -86,7 +88,7 @@ int Run(const ex::CommandLine& cli) {
         const int directions = node.s > 0.0 ? table.directions : 1;
         for (double m : magnitudes) {
           double worst = -1.0;
-          int infeasible = 0;
+          int infeasible = 0, at_bound = 0;
           for (int d = 0; d < directions; ++d) {
             const double heading = 2.0 * std::numbers::pi * d / directions;
             for (double offset : offsets) {
@@ -100,11 +102,13 @@ int Run(const ex::CommandLine& cli) {
               condition.acceleration = accel;
               for (int b = 0; b < table.boundary_points; ++b) {
                 const double theta = table.boundary_points == 1 ? th_c : th_c * b / (table.boundary_points - 1);
-                // Beyond the search's bound, the bound: the excess is then at least what is shown.
+                // Beyond the search's bound, the bound (counted): the excess is then at least what
+                // is shown.
                 double w = table.max_wcert;
                 try {
                   w = search.FastSearch(node.a, node.v, theta, table.dt, table.max_wcert, condition);
                 } catch (const std::runtime_error&) {
+                  ++at_bound;
                 }
                 worst = std::max(worst, w);
               }
@@ -112,6 +116,7 @@ int Run(const ex::CommandLine& cli) {
           }
           node.worst.push_back(worst);
           node.infeasible.push_back(infeasible);
+          node.at_bound.push_back(at_bound);
         }
         done.fetch_add(1);
       },
@@ -120,15 +125,17 @@ int Run(const ex::CommandLine& cli) {
   ex::OutputDir out(cli.String("out"));
   std::ofstream& csv = out.Open("out_of_trim.csv");
   csv << "a_max_mps2,v_mps,airspeed_mps,acceleration_mps2,table_wcert_s,out_of_trim_wcert_s,excess_s,"
-         "starts_infeasible\n";
+         "starts_infeasible,searches_at_bound\n";
   nlohmann::ordered_json worst = nlohmann::ordered_json::array();
+  long at_bound = 0;
   for (std::size_t q = 0; q < magnitudes.size(); ++q) {
     const Node* arg = nullptr;
     for (const Node& node : nodes) {
       char row[200];
       const double excess = node.worst[q] < 0.0 ? 0.0 : node.worst[q] - node.table;
-      std::snprintf(row, sizeof row, "%g,%g,%g,%g,%.3f,%.3f,%.3f,%d\n", node.a, node.v, node.s, magnitudes[q],
-                    node.table, node.worst[q], excess, node.infeasible[q]);
+      std::snprintf(row, sizeof row, "%g,%g,%g,%g,%.3f,%.3f,%.3f,%d,%d\n", node.a, node.v, node.s, magnitudes[q],
+                    node.table, node.worst[q], excess, node.infeasible[q], node.at_bound[q]);
+      at_bound += node.at_bound[q];
       csv << row;
       if (node.worst[q] >= 0.0 && (!arg || node.worst[q] - node.table > arg->worst[q] - arg->table)) arg = &node;
     }
@@ -145,6 +152,7 @@ int Run(const ex::CommandLine& cli) {
   summary["table"] = cli.String("table");
   summary["nodes"] = nodes.size();
   summary["largest_excess"] = worst;
+  summary["searches_at_bound"] = at_bound;
   out.Open("summary.json") << summary.dump(2) << '\n';
   out.Commit();
 
@@ -162,7 +170,8 @@ int Run(const ex::CommandLine& cli) {
   gp.flush();
   ex::RunGnuplot(out.Pending("excess.gp"));
   out.Commit();
-  std::printf("results in %s\n", cli.String("out").c_str());
+  std::printf("%ld searches found no WCERT up to %g s (counted at it); results in %s\n", at_bound, table.max_wcert,
+              cli.String("out").c_str());
   return 0;
 }
 
