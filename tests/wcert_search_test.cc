@@ -95,10 +95,11 @@ TEST(WcertTest, ThePapersManeuverFromCruiseNeedsMore) {
 // Out of trim (WcertCondition::acceleration): a start while the vehicle brakes needs a longer
 // reaction time than the flight-condition table's start in trim. At a slow closing (5 m/s, a_max
 // 5 m/s^2, 16.5 m/s of air speed, the drag-compensating maneuver) braking at 8 m/s^2 against the
-// air velocity needs more than a second more (1.65 s against 0.25 s), over 8 headings and the apex and the boundary's
-// foot: the tilt must swing through the braking's before the maneuver's force builds, and the
-// velocity lost meanwhile is never made up (examples/wcert_out_of_trim maps it). With no
-// acceleration the start is the trim's, sample for sample; a start the thrust cannot fly is refused.
+// air velocity needs more than a second more (1.65 s against 0.25 s), over 8 headings, at the
+// apex and at the boundary's foot: the tilt must swing back through the braking's before the
+// maneuver's force builds, and the velocity lost meanwhile is never made up
+// (examples/wcert_out_of_trim maps it). A vanishing acceleration gives the trim's response to
+// within rounding; a start the thrust cannot fly is refused.
 TEST(WcertTest, AStartOutOfTrimNeedsMore) {
   const WcertSearch search(safety::WcertConfiguration::kRotationalInertiaDrag);
   const double a = 5.0, v = 5.0, airspeed = 16.5;
