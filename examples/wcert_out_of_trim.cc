@@ -38,7 +38,6 @@ namespace ex = heliguard::examples;
 namespace hwcert = heliguard::wcert;
 
 struct Node {
-  int i, j, k;  // the table's indices
   double a, v, s;
   double table;                  // the table's WCERT, s
   std::vector<double> worst;     // per magnitude: the largest WCERT out of trim, s (-1: no start feasible)
@@ -66,7 +65,7 @@ int Run(const ex::CommandLine& cli) {
   for (int i : strided(g.a_count(), a_stride)) {
     for (int j : strided(g.v_count(), v_stride)) {
       for (int k : strided(g.s_count(), s_stride)) {
-        nodes.push_back({i, j, k, g.a(i), g.v(j), g.s(k), table.At(i, j, k), {}, {}, {}});
+        nodes.push_back({g.a(i), g.v(j), g.s(k), table.At(i, j, k), {}, {}, {}});
       }
     }
   }

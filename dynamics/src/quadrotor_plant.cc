@@ -57,6 +57,12 @@ void QuadrotorPlant::Derivative(const QuadrotorState& x, const PlantInput& in,
       inv_inertia_[2] * ((ix - iy) * p * q - cr * r * std::abs(r) + in.u[3]);
 }
 
+void QuadrotorPlant::HeldMotorsDerivative(double t, const QuadrotorState& x, const Eigen::Vector4d& motor_speeds,
+                                          const WindModel* wind, QuadrotorState& xdot) const {
+  const Eigen::Vector3d w = wind ? wind->VelocityAt(t, Position(x)) : Eigen::Vector3d::Zero();
+  Derivative(x, InputFromMotors(motor_speeds, w), xdot);
+}
+
 PlantInput QuadrotorPlant::InputFromMotors(const Eigen::Vector4d& motor_speeds,
                                            const Eigen::Vector3d& wind_ned) const {
   PlantInput in;

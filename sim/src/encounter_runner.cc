@@ -243,7 +243,8 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, bool 
   const automaton::ModeId safety_mode = hc.simulator().automaton().FindMode("safety");
   const automaton::ModeId position_mode = hc.simulator().automaton().FindMode("position");
   // The receding test knows the closed form's sets and the built-in modes and transitions only.
-  const bool receding_applies = !sc.hybrid.safety.avoid_set && !sc.hybrid.safety.maneuvering && BuiltInsOnly(hc);
+  const bool built_ins_only = BuiltInsOnly(hc);
+  const bool receding_applies = !sc.hybrid.safety.avoid_set && !sc.hybrid.safety.maneuvering && built_ins_only;
   double lone_flown = 0.0;
   if (options.sample_period == 0.0) {
     hc.ReserveUntil(sc.duration);
@@ -257,7 +258,7 @@ void FlyOnce(const Scenario& sc, const RunOptions& options, bool baseline, bool 
     const long per_second = std::max(1L, std::lround(1.0 / options.sample_period));
     // Not past glitching reports: one can start a track anywhere, which the early stop's far
     // test does not see.
-    lone_legs = lone_legs && BuiltInsOnly(hc) &&
+    lone_legs = lone_legs && built_ins_only &&
                 std::none_of(truth.begin(), truth.end(), [](const IntruderTruth& h) { return !h.outliers.empty(); });
     std::optional<LoneLeg> lone;
     if (lone_legs && baseline && hc.simulator().scheduled_times().empty()) lone.emplace(hc);
@@ -372,10 +373,7 @@ void LoneLeg::AdvanceTo(double t_final) {
     const double h = last ? t_stop - time_ : step_;
     rk4_.Step(
         [this](double t, const dynamics::QuadrotorState& s, dynamics::QuadrotorState& xdot) {
-          // PlantMode::Flow.
-          const Eigen::Vector3d w =
-              wind_ ? wind_->VelocityAt(t, s.segment<3>(dynamics::kPositionIndex)) : Eigen::Vector3d::Zero();
-          plant_.Derivative(s, plant_.InputFromMotors(motors_, w), xdot);
+          plant_.HeldMotorsDerivative(t, s, motors_, wind_, xdot);  // the modes' flow
         },
         time_, h, x_);
     time_ = last ? t_stop : time_ + h;

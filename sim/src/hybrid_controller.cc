@@ -29,12 +29,8 @@ class PlantMode final : public ha::Mode {
   std::string_view name() const override { return name_; }
   Eigen::Index state_size() const override { return 12; }
   void Flow(double t, const ha::Vector& x, const ha::Vector& d, ha::Vector& xdot) const override {
-    const hd::QuadrotorState s = x;
-    const Eigen::Vector3d wind = wind_ ? wind_->VelocityAt(t, hd::Position(s)) : Eigen::Vector3d::Zero();
-    const hd::PlantInput in =
-        plant_.InputFromMotors(d.segment<4>(HybridController::kMotors), wind);
     hd::QuadrotorState out;
-    plant_.Derivative(s, in, out);
+    plant_.HeldMotorsDerivative(t, x, d.segment<4>(HybridController::kMotors), wind_, out);
     xdot = out;
   }
 

@@ -88,6 +88,7 @@ class WcertSearch::Responder {
                                   std::to_string(force.norm()) + " m/s^2 of horizontal force with the drag, beyond " +
                                   "the " + std::to_string(max_force_) + " the thrust has");
     }
+    // In trim, the heading and the drag's magnitude as given (their atan2 and norm would round).
     const control::AttitudeReference trim =
         trimmed ? conversion_.AttitudeFor(c.direction, drag_per_mass_ * c.airspeed, 0.0, 0.0, /*exact=*/true)
                 : conversion_.AttitudeFor(std::atan2(force.y(), force.x()), force.norm(), 0.0, 0.0, /*exact=*/true);

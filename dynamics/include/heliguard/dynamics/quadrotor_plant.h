@@ -4,6 +4,7 @@
 #include <heliguard/dynamics/motor_mixer.h>
 #include <heliguard/dynamics/quadrotor_params.h>
 #include <heliguard/dynamics/quadrotor_state.h>
+#include <heliguard/dynamics/wind.h>
 
 #include <Eigen/Core>
 
@@ -33,6 +34,12 @@ class QuadrotorPlant {
 
   /// Writes dx/dt into `xdot`. Allocation-free.
   void Derivative(const QuadrotorState& x, const PlantInput& in, QuadrotorState& xdot) const;
+
+  /// The flow with the motors held at `motor_speeds` (rad/s), in `wind` (null: still air) at
+  /// time `t` (s) and the state's position: what the hybrid controller's modes integrate, and
+  /// sim::LoneLeg with them. Allocation-free.
+  void HeldMotorsDerivative(double t, const QuadrotorState& x, const Eigen::Vector4d& motor_speeds,
+                            const WindModel* wind, QuadrotorState& xdot) const;
 
   /// PlantInput from motor speeds (rad/s) and wind (m/s), via eq. (1).
   PlantInput InputFromMotors(const Eigen::Vector4d& motor_speeds,
