@@ -23,5 +23,6 @@ target_compile_definitions(campaign_bench PRIVATE
   HELIGUARD_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt"
   HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
   HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened"
+  HELIGUARD_OUT_OF_TRIM_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/out_of_trim"
   HELIGUARD_CAMPAIGN="$<TARGET_FILE:campaign>"
   HELIGUARD_MPIEXEC="${MPIEXEC_EXECUTABLE}")

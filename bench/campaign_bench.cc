@@ -31,16 +31,24 @@ const std::vector<std::shared_ptr<const heliguard::safety::WcertTable>>& Widened
   return tables;
 }
 
+// And its tables for maneuvers that start out of trim, in campaign/data/wcert/out_of_trim.
+const std::vector<std::shared_ptr<const heliguard::safety::WcertTable>>& OutOfTrimTables() {
+  static const auto tables =
+      heliguard::safety::ReadWcertTables(heliguard::safety::WcertTableFiles(HELIGUARD_OUT_OF_TRIM_WCERT_DIR));
+  return tables;
+}
+
 // Flies encounters 0 to 399 of a campaign, one per iteration, the same 400 in every run (the
 // mix of conflicts and clear passes of the campaign itself). Arguments: the model, and the
 // inflation (0: the disk offset, which the campaign used before; 1: the widened separation, its
-// default).
+// default); either with the out-of-trim tables, as the campaign flies.
 void BM_Encounter(benchmark::State& state) {
   hc::CampaignParams p;
   p.model = static_cast<hc::ModelKind>(state.range(0));
   p.wcert_table = Table();
   p.widen_separation = state.range(1) == 1;
   if (p.widen_separation) p.widened_wcert_tables = WidenedTables();
+  p.out_of_trim_tables = OutOfTrimTables();
   if (p.model == hc::ModelKind::kRotorcraft) {
     p.rotorcraft = std::make_shared<const hc::EncounterModel>(hc::EncounterModel::Load(HELIGUARD_MODEL_FILE));
   }

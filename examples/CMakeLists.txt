@@ -15,7 +15,8 @@ heliguard_program(validate_avoid_set validate_avoid_set.cc LIBS heliguard::reach
 heliguard_program(encounter encounter.cc LIBS heliguard::sim heliguard::traffic nlohmann_json::nlohmann_json heliguard::common CLI11::CLI11)
 target_compile_definitions(encounter PRIVATE
   HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
-  HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened")
+  HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened"
+  HELIGUARD_OUT_OF_TRIM_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/out_of_trim")
 heliguard_program(safety_response safety_response.cc LIBS heliguard::sim heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(wcert_table wcert_table.cc LIBS heliguard::wcert heliguard::common CLI11::CLI11 nlohmann_json::nlohmann_json)
 heliguard_program(wcert_out_of_trim wcert_out_of_trim.cc LIBS heliguard::wcert heliguard::common CLI11::CLI11
@@ -26,7 +27,8 @@ heliguard_program(traffic_replay traffic_replay.cc LIBS heliguard::live heliguar
 heliguard_program(wire_loop wire_loop.cc LIBS heliguard::sim heliguard::traffic heliguard::common CLI11::CLI11)
 target_compile_definitions(wire_loop PRIVATE
   HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
-  HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened")
+  HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened"
+  HELIGUARD_OUT_OF_TRIM_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/out_of_trim")
 
 # The campaign runner: threads always, MPI ranks when OpenMPI is installed (make deps does).
 # Ipopt's sequential MUMPS defines stand-in MPI functions (every rank would be rank 0): MPI is
@@ -42,6 +44,7 @@ target_compile_definitions(campaign PRIVATE
   HELIGUARD_DEFAULT_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt"
   HELIGUARD_DEFAULT_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
   HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened"
+  HELIGUARD_OUT_OF_TRIM_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/out_of_trim"
   HELIGUARD_NMAC_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/nmac/wcert_ri_drag.json")
 if(MPI_CXX_FOUND)
   target_compile_definitions(campaign PRIVATE HELIGUARD_HAVE_MPI)

@@ -92,6 +92,9 @@ Setup MakeSetup(const ex::CommandLine& cli, const fs::path& out, const World& wo
     s.wcert_source = table;
     if (table == HELIGUARD_DEFAULT_WCERT_TABLE) {
       p.widened_wcert_tables = hs::ReadWcertTables(hs::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR));
+      if (!cli.Switch("in-trim")) {
+        p.out_of_trim_tables = hs::ReadWcertTables(hs::WcertTableFiles(HELIGUARD_OUT_OF_TRIM_WCERT_DIR));
+      }
     }
   } else {
     // The paper's maneuver and its table (RI + drag, at rest, head-on) over the campaign's
@@ -276,6 +279,8 @@ int main(int argc, char** argv) {
   cli.AddValue("r-min", "20", "r_min, the separation kept and measured, m (the WCERT table must be for it: the "
                               "shipped ones are for 20 and 152.4, ASTM F3442's NMAC distance)");
   cli.AddSwitch("unmitigated", "also fly every encounter unavoided, for the NMAC and well-clear risk ratios");
+  cli.AddSwitch("in-trim", "take every maneuver's start as in trim: no out-of-trim reaction times "
+                          "(campaign/data/wcert/out_of_trim)");
   cli.AddSwitch("paper-exit", "end maneuvers by the paper's exit rule (the return unchecked)");
   cli.AddSwitch("disk-inflation", "inflate the guarded sets by a disk offset (the paper's), not by widening r_min");
   cli.AddSwitch("eq6-heading", "fly eq. 6's heading always, unchecked under drag");

@@ -62,7 +62,8 @@ int Run(const ex::CommandLine& cli) {
   const bool paper = cli.Switch("paper");
   const hsim::Scenario base =
       paper ? hsim::Fig6Scenario()
-            : hsim::HeliguardScenario(HELIGUARD_DEFAULT_WCERT_TABLE, hs::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR));
+            : hsim::HeliguardScenario(HELIGUARD_DEFAULT_WCERT_TABLE, hs::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR),
+                                      hs::WcertTableFiles(HELIGUARD_OUT_OF_TRIM_WCERT_DIR));
   hsim::Scenario sc = cli.String("scenario").empty() ? base : hsim::LoadScenario(cli.String("scenario"), base);
   const bool demo = cli.String("scenario").empty() && cli.String("traffic").empty() && !paper;
   if (!cli.String("traffic").empty()) {
@@ -100,11 +101,13 @@ int Run(const ex::CommandLine& cli) {
   if (!cli.String("wcert-table").empty()) {
     sc.wcert_table = cli.String("wcert-table");
     sc.widened_wcert_tables.clear();  // those were for the scenario's table
+    sc.out_of_trim_tables.clear();
   }
   if (!cli.String("wcert").empty()) {
     sc.hybrid.safety.reaction_time = cli.Number("wcert", 0.0, 100.0);
     sc.wcert_table.clear();  // a fixed reaction time instead of the scenario's table
     sc.widened_wcert_tables.clear();
+    sc.out_of_trim_tables.clear();
   }
   if (!cli.String("wind-bound").empty()) sc.wind_bound = cli.Number("wind-bound", 0.0, 1e3);
   std::string wcert_source = !cli.String("wcert").empty() ? "--wcert" : "scenario";

@@ -3,12 +3,14 @@
 //   wcert_table --config {kinematic,ri,ri_drag,ri_drag_delay,all} [--out DIR] [--delay S]
 //               [--a-min .. --a-max .. --a-step ..] [--v-min .. --v-max .. --v-step ..] [--threads N]
 //               [--airspeed-max S --airspeed-step S --directions N --boundary-points N --compensate-drag]
-//               [--r-min R]
+//               [--r-min R] [--start-acceleration A]
 //
 // The defaults are the paper's case (quadrotor at rest, head-on, boundary apex). With
 // --airspeed-max above 0 the tables also cover flight at air speeds 0..S (the worst of N
 // air-velocity headings and of the boundary points per node), for the paper's maneuver or the
-// drag-compensating one; the maps then show the worst over the air speeds.
+// drag-compensating one; the maps then show the worst over the air speeds. With
+// --start-acceleration above 0 each node is also the worst over starts out of trim,
+// accelerating at A m/s^2 against, across and along the air velocity (WcertTable::start_acceleration).
 //
 // Writes DIR/wcert_<config>.csv and .json (the table encounter --wcert-table loads),
 // DIR/summary.json (per configuration: min and max WCERT, WCMMD at the four grid corners, wall
@@ -70,7 +72,8 @@ int Run(const ex::CommandLine& cli) {
   grid.Validate();
   const hwcert::WcertCoverage coverage{grid.s_max > 0.0 ? cli.Integer("directions", 2, 360) : 1,
                                    cli.Integer("boundary-points", 1, 1000), cli.Switch("compensate-drag"),
-                                   cli.Number("max-wcert", 0.0, 60.0, true), cli.Number("r-min", 0.0, 1e4, true)};
+                                   cli.Number("max-wcert", 0.0, 60.0, true), cli.Number("r-min", 0.0, 1e4, true),
+                                   cli.Number("start-acceleration", 0.0, 30.0)};
   const double delay = cli.Number("delay", 0.0, 60.0);
   const int threads = cli.Integer("threads", 1, 256);
   std::vector<hs::WcertConfiguration> configs;
@@ -186,6 +189,8 @@ int main(int argc, char** argv) {
   cli.AddValue("boundary-points", "1", "boundary points per node, th from 0 to th_c (1: th_c alone, the paper's)");
   cli.AddValue("max-wcert", "5", "largest WCERT searched, s (a node that needs more fails the table)");
   cli.AddValue("r-min", "20", "r_min, the separation the maneuvers keep, m");
+  cli.AddValue("start-acceleration", "0",
+               "also start accelerating at this against, across and along the air velocity, m/s^2 (0: trim only)");
   cli.AddSwitch("compensate-drag", "the drag-compensating maneuver (SafetyParams::compensate_drag)");
   cli.AddValue("threads", std::to_string(std::max(1u, std::thread::hardware_concurrency())), "worker threads");
   return ex::RunProgram("wcert_table", cli, argc, argv, Run);

@@ -53,7 +53,8 @@ constexpr double kDeg = 180.0 / 3.141592653589793;
 
 int Run(const ex::CommandLine& cli) {
   const hsim::Scenario base =
-      hsim::HeliguardScenario(HELIGUARD_DEFAULT_WCERT_TABLE, hs::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR));
+      hsim::HeliguardScenario(HELIGUARD_DEFAULT_WCERT_TABLE, hs::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR),
+                              hs::WcertTableFiles(HELIGUARD_OUT_OF_TRIM_WCERT_DIR));
   hsim::Scenario sc = cli.String("scenario").empty() ? base : hsim::LoadScenario(cli.String("scenario"), base);
   std::string traffic;
   if (!sc.traffic.file.empty()) traffic = ex::LoadTraffic(sc);

@@ -72,11 +72,13 @@ heliguard_test(sim_runner_test LIBS heliguard::sim heliguard::traffic)
 target_compile_definitions(sim_runner_test PRIVATE
   HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
   HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened"
+  HELIGUARD_OUT_OF_TRIM_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/out_of_trim"
   HELIGUARD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 heliguard_test(sim_wire_loop_test LIBS heliguard::sim heliguard::traffic)
 target_compile_definitions(sim_wire_loop_test PRIVATE
   HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
   HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened"
+  HELIGUARD_OUT_OF_TRIM_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/out_of_trim"
   HELIGUARD_TRAFFIC_DIR="${PROJECT_SOURCE_DIR}/examples/traffic")
 heliguard_test(sim_scenario_file_test LIBS heliguard::sim)
 target_compile_definitions(sim_scenario_file_test PRIVATE
@@ -196,6 +198,7 @@ target_compile_definitions(campaign_runner_test PRIVATE
   HELIGUARD_MODEL_FILE="${PROJECT_SOURCE_DIR}/campaign/data/encounter-model/uncor_1200only_rotorcraft_v1p2.txt"
   HELIGUARD_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/wcert_ri_drag.json"
   HELIGUARD_WIDENED_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/widened"
+  HELIGUARD_OUT_OF_TRIM_WCERT_DIR="${PROJECT_SOURCE_DIR}/campaign/data/wcert/out_of_trim"
   HELIGUARD_NMAC_WCERT_TABLE="${PROJECT_SOURCE_DIR}/campaign/data/wcert/nmac/wcert_ri_drag.json")
 
 # The campaign program end to end: resume after a kill, MPI ranks, replay.

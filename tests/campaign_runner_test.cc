@@ -16,6 +16,7 @@
 #include <numbers>
 #include <sstream>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace heliguard::campaign {
@@ -40,6 +41,18 @@ std::shared_ptr<const safety::WcertTable> NmacTable() {
 // campaign program's default with it).
 const std::vector<std::shared_ptr<const safety::WcertTable>>& WidenedTables() {
   static const auto tables = safety::ReadWcertTables(safety::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR));
+  return tables;
+}
+
+// The tables for maneuvers that start out of trim, shipped in campaign/data/wcert/out_of_trim
+// (the campaign program's default with the flight-condition table), by start acceleration.
+const std::vector<std::shared_ptr<const safety::WcertTable>>& OutOfTrimTables() {
+  static const auto tables = [] {
+    auto t = safety::ReadWcertTables(safety::WcertTableFiles(HELIGUARD_OUT_OF_TRIM_WCERT_DIR));
+    std::sort(t.begin(), t.end(),
+              [](const auto& a, const auto& b) { return a->start_acceleration < b->start_acceleration; });
+    return t;
+  }();
   return tables;
 }
 
@@ -76,6 +89,7 @@ CampaignParams Params(ModelKind model = ModelKind::kAssumption) {
   p.seed = 42;
   p.wcert_table = Table();
   p.widened_wcert_tables = WidenedTables();
+  p.out_of_trim_tables = OutOfTrimTables();
   if (model == ModelKind::kRotorcraft) {
     p.rotorcraft = std::make_shared<const EncounterModel>(EncounterModel::Load(HELIGUARD_MODEL_FILE));
   }
@@ -621,6 +635,7 @@ TEST(CampaignTest, ThePapersManeuverAndTableDoNotCoverCruise) {
   paper.compensate_drag = false;
   paper.wcert_table = PaperTable();
   paper.widened_wcert_tables.clear();  // those are for the drag-compensating maneuver
+  paper.out_of_trim_tables.clear();
   paper.drag_limited_heading = false;
   paper.Validate();
   CampaignParams checked = paper;
@@ -666,6 +681,39 @@ TEST(CampaignTest, TheShippedTablesAreWhatTheCodeComputes) {
     }
   }
   EXPECT_EQ(NmacTable()->r_min, sim::kNearMidAirCollision.horizontal);
+}
+
+// The same for the out-of-trim tables: the smallest start acceleration's (the one most sets
+// out of trim take) and the 8 m/s^2 one's at the slowest closing speed (where a start out of
+// trim needs the most: docs/wcert.md), one (a_max, v) column each.
+TEST(CampaignTest, TheShippedOutOfTrimTablesAreWhatTheCodeComputes) {
+  const auto& tables = OutOfTrimTables();
+  ASSERT_GE(tables.size(), 2u);
+  EXPECT_EQ(tables.front()->start_acceleration, 0.5);
+  const auto braking =
+      std::find_if(tables.begin(), tables.end(), [](const auto& t) { return t->start_acceleration == 8.0; });
+  ASSERT_NE(braking, tables.end());
+  for (const auto& [table, i, j] :
+       {std::tuple{tables.front(), 0, 5}, std::tuple{*braking, (*braking)->grid.a_count() - 1, 0}}) {
+    const safety::WcertTable& shipped = *table;
+    SCOPED_TRACE("start acceleration " + std::to_string(shipped.start_acceleration));
+    ASSERT_TRUE(shipped.compensate_drag);
+    ASSERT_EQ(shipped.r_min, Table()->r_min);
+    ASSERT_GE(shipped.grid.s_max, 38.3);
+    safety::WcertGrid g = shipped.grid;
+    g.a_min = g.a_max = shipped.grid.a(i);
+    g.v_min = g.v_max = shipped.grid.v(j);
+    wcert::WcertCoverage coverage{shipped.directions, shipped.boundary_points, shipped.compensate_drag,
+                                  shipped.max_wcert, shipped.r_min, shipped.start_acceleration};
+    const safety::WcertTable t = wcert::ComputeWcertTable(shipped.configuration, g, shipped.dt, shipped.delay, 2, {},
+                                                          wcert::WcertMethod::kFast, coverage);
+    for (int k = 0; k < g.s_count(); ++k) {
+      EXPECT_GE(shipped.At(i, j, k), t.At(0, 0, k) - 1e-9)
+          << "a " << g.a_min << " v " << g.v_min << " air speed " << g.s(k);
+      EXPECT_LE(shipped.At(i, j, k), t.At(0, 0, k) + shipped.dt + 1e-9)
+          << "a " << g.a_min << " v " << g.v_min << " air speed " << g.s(k);
+    }
+  }
 }
 
 // r_min at ASTM F3442's NMAC distance, with its own table and misses up to 400 m: on these 60
@@ -873,6 +921,23 @@ TEST(CampaignTest, ParametersAreChecked) {
   p = Params();
   p.widened_wcert_tables[1] = nullptr;
   refused(p, "widened_wcert_tables[1] is empty");
+  // And out-of-trim tables.
+  p = Params();
+  p.out_of_trim_tables.push_back(Table());
+  refused(p, "out_of_trim_tables[" + std::to_string(OutOfTrimTables().size()) + "] starts in trim");
+  p = Params();
+  p.out_of_trim_tables[0] = nullptr;
+  refused(p, "out_of_trim_tables[0] is empty");
+  p = Params();
+  p.compensate_drag = false;
+  p.wcert_table = PaperTable();
+  p.widened_wcert_tables.clear();
+  refused(p, "out_of_trim_tables[0] is for r_min 20 m and the drag-compensating maneuver");
+  auto narrow = std::make_shared<safety::WcertTable>(*OutOfTrimTables()[0]);
+  narrow->grid.a_max = 10.0;
+  p = Params();
+  p.out_of_trim_tables[0] = narrow;
+  refused(p, "out_of_trim_tables[0] covers a_max [5, 10] m/s^2, not [5, 15]");
 }
 
 }  // namespace

@@ -245,6 +245,129 @@ TEST(SafetyControllerTest, AWidenedSetTakesTheTableThatCoversItsSeparation) {
   refused(bad, "widened_wcert_tables[2] is empty");
 }
 
+// The graded table for starts out of trim at `start` m/s^2, its values raised by `add` s.
+std::shared_ptr<const WcertTable> OutOfTrimTable(double start, double add) {
+  auto t = std::make_shared<WcertTable>(*GradedTableFor(20.0, add));
+  t->start_acceleration = start;
+  return t;
+}
+
+// out_of_trim_tables: a set built while the ownship accelerates takes the largest of the trim
+// table and every out-of-trim table up to the smallest start acceleration at or above the
+// ownship's; above them all the largest, counted as outside the envelope; a widened set adds
+// the same excess to its own; the return's sets take the acceleration on the way back.
+TEST(SafetyControllerTest, AStartOutOfTrimTakesTheTableOfItsAcceleration) {
+  SafetyParams p;
+  p.wcert_table = GradedTable();
+  // Out of order, and the 2 m/s^2 table below the 1 m/s^2 one at every node (a dip).
+  p.out_of_trim_tables = {OutOfTrimTable(4.0, 0.6), OutOfTrimTable(1.0, 0.2), OutOfTrimTable(2.0, 0.1)};
+  p.Validate();
+  const double trim = p.wcert_table->Lookup(14.0, 54.0, 4.0);
+  EXPECT_EQ(p.ReactionTimeFor(54.0, 4.0).wcert, trim);
+  EXPECT_EQ(p.ReactionTimeFor(54.0, 4.0, 0.0).wcert, trim);
+  EXPECT_NEAR(p.OutOfTrimExcess(54.0, 4.0, 0.3).wcert, 0.2, 1e-12);  // the 1 m/s^2 table
+  EXPECT_NEAR(p.OutOfTrimExcess(54.0, 4.0, 1.0).wcert, 0.2, 1e-12);
+  EXPECT_NEAR(p.OutOfTrimExcess(54.0, 4.0, 1.5).wcert, 0.2, 1e-12);  // 2 m/s^2's dips: 1 m/s^2's decides
+  EXPECT_NEAR(p.OutOfTrimExcess(54.0, 4.0, 2.5).wcert, 0.6, 1e-12);
+  EXPECT_FALSE(p.OutOfTrimExcess(54.0, 4.0, 4.0).outside);
+  EXPECT_NEAR(p.ReactionTimeFor(54.0, 4.0, 3.0).wcert, trim + 0.6, 1e-12);
+  // Beyond the largest start acceleration, or not finite: the largest table's, counted.
+  for (double beyond : {4.5, double(INFINITY), double(NAN)}) {
+    const WcertBound b = p.ReactionTimeFor(54.0, 4.0, beyond);
+    EXPECT_NEAR(b.wcert, trim + 0.6, 1e-12) << beyond;
+    EXPECT_TRUE(b.outside) << beyond;
+  }
+  // A table below the trim table's adds nothing.
+  SafetyParams low = p;
+  low.out_of_trim_tables = {OutOfTrimTable(1.0, -0.1)};
+  EXPECT_EQ(low.OutOfTrimExcess(54.0, 4.0, 0.5).wcert, 0.0);
+  // Without out-of-trim tables every start is in trim.
+  SafetyParams none = p;
+  none.out_of_trim_tables.clear();
+  EXPECT_EQ(none.ReactionTimeFor(54.0, 4.0, 10.0).wcert, trim);
+  EXPECT_FALSE(none.ReactionTimeFor(54.0, 4.0, 10.0).outside);
+
+  // A widened set adds the excess to its own table's.
+  SafetyParams widened = p;
+  widened.widen_separation = true;
+  widened.widened_wcert_tables = {GradedTableFor(26.0, 0.1)};
+  ASSERT_TRUE(widened.WidenedReactionTimeFor(54.0, 4.0, 5.0, 3.0).has_value());
+  EXPECT_NEAR(widened.WidenedReactionTimeFor(54.0, 4.0, 5.0, 3.0)->wcert,
+              widened.WidenedReactionTimeFor(54.0, 4.0, 5.0)->wcert + 0.6, 1e-12);
+
+  // The controller: sets built after SetOwnAcceleration take it, and Maintain rebuilds them when
+  // it changes; back in trim, the trim table's again.
+  SafetyController s(p);
+  const Eigen::Vector2d heli_v(-50.0, 0.0), own_v(4.0, 0.0);
+  s.OnReport(Report(0.0, {2000.0, 0.0}, heli_v), own_v);
+  EXPECT_EQ(s.guarded_set(0)->reaction_time(), trim);
+  const PutOff anywhere{Eigen::Vector2d::Constant(INFINITY), 0.5, 0.0};
+  s.SetOwnAcceleration(1.5);
+  s.Maintain(0.1, own_v, anywhere);
+  EXPECT_NEAR(s.guarded_set(0)->reaction_time(), trim + 0.2, 1e-12);
+  EXPECT_EQ(s.outside_envelope_builds(), 0);
+  s.SetOwnAcceleration(9.0);
+  std::vector<std::uint32_t> outside;
+  s.Maintain(0.2, own_v, anywhere, &outside);
+  EXPECT_NEAR(s.guarded_set(0)->reaction_time(), trim + 0.6, 1e-12);
+  EXPECT_EQ(outside, (std::vector<std::uint32_t>{0xA00001}));
+  s.SetOwnAcceleration(0.0);
+  s.Maintain(0.3, own_v, anywhere);
+  EXPECT_EQ(s.guarded_set(0)->reaction_time(), trim);
+
+  // The return's sets: a return that brakes at 3 m/s^2 for its first second is checked against
+  // sets of the 4 m/s^2 table's reaction time, so it keeps less margin than without the
+  // out-of-trim tables; one at a constant velocity the same (its settled sample is taken at
+  // kSettledAcceleration, 0.5 m/s^2, whose table adds nothing here).
+  SafetyParams r = p;
+  r.out_of_trim_tables = {OutOfTrimTable(0.5, 0.0), OutOfTrimTable(4.0, 0.6)};
+  SafetyController returning(r), in_trim(none);
+  returning.OnReport(Report(0.0, {2000.0, 0.0}, heli_v), own_v);
+  in_trim.OnReport(Report(0.0, {2000.0, 0.0}, heli_v), own_v);
+  control::PredictedReturn braking, steady;
+  for (int k = 0; k < 30; ++k) {
+    const double t = 0.1 * k, tb = std::min(t, 1.0);
+    const Eigen::Vector2d v(4.0 - 3.0 * tb, 0.0);
+    braking.samples[static_cast<std::size_t>(k)] = {t, {1200.0 + 4.0 * tb - 1.5 * tb * tb + 1.0 * (t - tb), 0.0}, v};
+    steady.samples[static_cast<std::size_t>(k)] = {t, {1200.0 + 4.0 * t, 0.0}, own_v};
+  }
+  braking.count = steady.count = 30;
+  braking.settled = steady.settled = 20;
+  EXPECT_LT(returning.ReturnMargin(0.3, braking), in_trim.ReturnMargin(0.3, braking) - 10.0);
+  EXPECT_EQ(returning.ReturnMargin(0.3, steady), in_trim.ReturnMargin(0.3, steady));
+
+  // Tables that do not fit are refused, naming themselves.
+  auto refused = [](SafetyParams q, const std::string& what) {
+    try {
+      q.Validate();
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  SafetyParams bad = p;
+  bad.out_of_trim_tables.push_back(GradedTableFor(20.0, 0.0));
+  refused(bad, "out_of_trim_tables[3] starts in trim");
+  bad = p;
+  bad.out_of_trim_tables[1] = GradedTableFor(26.0, 0.0);
+  refused(bad, "out_of_trim_tables[1] starts in trim");
+  auto other = std::make_shared<WcertTable>(*OutOfTrimTable(1.0, 0.0));
+  other->r_min = 26.0;
+  bad.out_of_trim_tables[1] = other;
+  refused(bad, "out_of_trim_tables[1] is for r_min 26 m");
+  bad = p;
+  bad.wcert_table.reset();
+  refused(bad, "out_of_trim_tables[0] needs wcert_table");
+  bad = p;
+  bad.out_of_trim_tables[2] = nullptr;
+  refused(bad, "out_of_trim_tables[2] is empty");
+  auto narrow = std::make_shared<WcertTable>(*OutOfTrimTable(1.0, 0.0));
+  narrow->grid.a_max = 10.0;
+  bad = p;
+  bad.out_of_trim_tables[0] = narrow;
+  refused(bad, "out_of_trim_tables[0] covers a_max 5 to 10 m/s^2");
+}
+
 // The vertical screening: an intruder far above or below, level, is no threat (no margin, no
 // decision); one near the ownship's heights, or whose vertical rate can bring it there within
 // the horizon, is. A barometric altitude widens the threshold unless the ownship's barometer

@@ -139,7 +139,7 @@ void ExpectSame(const std::string& what, const safety::VerticalParams& actual, c
 void ExpectSame(const std::string& what, const safety::SafetyParams& actual, const safety::SafetyParams& expected,
                 double tolerance) {
   [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17,
-                                f18, f19, f20, f21, f22, f23, f24] = actual;
+                                f18, f19, f20, f21, f22, f23, f24, f25] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(max_acceleration);
   HELIGUARD_EXPECT_SAME_FIELD(min_separation);
   HELIGUARD_EXPECT_SAME_FIELD(reaction_time);
@@ -147,6 +147,8 @@ void ExpectSame(const std::string& what, const safety::SafetyParams& actual, con
       << what << ".wcert_table (the runner sets it, from Scenario::wcert_table)";
   EXPECT_EQ(actual.widened_wcert_tables, expected.widened_wcert_tables)
       << what << ".widened_wcert_tables (the runner sets them, from Scenario::widened_wcert_tables)";
+  EXPECT_EQ(actual.out_of_trim_tables, expected.out_of_trim_tables)
+      << what << ".out_of_trim_tables (the runner sets them, from Scenario::out_of_trim_tables)";
   HELIGUARD_EXPECT_SAME_FIELD(wind_bound);
   HELIGUARD_EXPECT_SAME_FIELD(envelope_protection);
   HELIGUARD_EXPECT_SAME_FIELD(envelope_margin);
@@ -241,7 +243,7 @@ void ExpectSame(const std::string& what, const TrafficSource& actual, const Traf
 }
 
 void ExpectSame(const std::string& what, const Scenario& actual, const Scenario& expected, double tolerance) {
-  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13] = actual;
+  [[maybe_unused]] const auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14] = actual;
   HELIGUARD_EXPECT_SAME_FIELD(name);
   HELIGUARD_EXPECT_SAME_FIELD(start_ned);
   HELIGUARD_EXPECT_SAME_FIELD(start_velocity_ned);
@@ -255,6 +257,7 @@ void ExpectSame(const std::string& what, const Scenario& actual, const Scenario&
   HELIGUARD_EXPECT_SAME_FIELD(traffic);
   HELIGUARD_EXPECT_SAME_FIELD(wcert_table);
   HELIGUARD_EXPECT_SAME_FIELD(widened_wcert_tables);
+  HELIGUARD_EXPECT_SAME_FIELD(out_of_trim_tables);
   HELIGUARD_EXPECT_SAME_FIELD(wind_bound);
 }
 
@@ -476,6 +479,25 @@ TEST(ScenarioFileTest, WidenedTablesAreTheFilesOrTheBases) {
   }
   Scenario orphan = Fig6Scenario();
   orphan.widened_wcert_tables = {"r28.json"};
+  EXPECT_THROW(orphan.Validate(), std::invalid_argument);
+}
+
+// The out-of-trim tables: as the widened ones (relative to the file, dropped with the base's
+// table, an error without a table).
+TEST(ScenarioFileTest, OutOfTrimTablesAreTheFilesOrTheBases) {
+  const Scenario s = ParseScenario(
+      "[safety]\nwcert_table = \"t.json\"\nout_of_trim_wcert_tables = [\"o/a4.json\", \"/abs/a8.json\"]\n",
+      "cases/s.toml");
+  EXPECT_EQ(s.out_of_trim_tables, (std::vector<std::string>{"cases/o/a4.json", "/abs/a8.json"}));
+  const Scenario h = HeliguardScenario("tables/t.json", {}, {"tables/a4.json"});
+  EXPECT_EQ(ParseScenario("[mission]\ncruise_speed_mps = 20\n", "t.toml", h).out_of_trim_tables,
+            h.out_of_trim_tables);
+  EXPECT_TRUE(ParseScenario("[safety]\nwcert_s = 0.65\n", "t.toml", h).out_of_trim_tables.empty());
+  EXPECT_TRUE(ParseScenario("[safety]\nwcert_table = \"u.json\"\n", "t.toml", h).out_of_trim_tables.empty());
+  EXPECT_TRUE(WithPapersConfiguration(h).out_of_trim_tables.empty());
+  ExpectError("[safety]\nout_of_trim_wcert_tables = \"a4.json\"\n", "safety.out_of_trim_wcert_tables");
+  Scenario orphan = Fig6Scenario();
+  orphan.out_of_trim_tables = {"a4.json"};
   EXPECT_THROW(orphan.Validate(), std::invalid_argument);
 }
 

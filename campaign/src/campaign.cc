@@ -137,6 +137,24 @@ void CampaignParams::Validate() const {
         throw std::invalid_argument("CampaignParams: widened_wcert_tables[" + std::to_string(i) + "]" + why);
       }
     }
+    for (std::size_t i = 0; i < out_of_trim_tables.size(); ++i) {
+      const safety::WcertTable* t = out_of_trim_tables[i].get();
+      std::ostringstream why;
+      if (t == nullptr || !(t->start_acceleration > 0.0)) {
+        why << (t == nullptr ? " is empty" : " starts in trim (start_acceleration 0)");
+      } else if (t->r_min != min_separation || t->compensate_drag != compensate_drag) {
+        why << " is for r_min " << t->r_min << " m and the " << (t->compensate_drag ? "drag-compensating" : "paper's")
+            << " maneuver, not r_min " << min_separation << " m and the "
+            << (compensate_drag ? "drag-compensating" : "paper's") << " one";
+      } else if (t->grid.a_min > max_acceleration.lo + 1e-9 ||
+                 t->grid.a(t->grid.a_count() - 1) < max_acceleration.hi - 1e-9) {
+        why << " covers a_max [" << t->grid.a_min << ", " << t->grid.a(t->grid.a_count() - 1) << "] m/s^2, not ["
+            << max_acceleration.lo << ", " << max_acceleration.hi << "]";
+      }
+      if (!why.str().empty()) {
+        throw std::invalid_argument("CampaignParams: out_of_trim_tables[" + std::to_string(i) + "]" + why.str());
+      }
+    }
   }
 }
 
@@ -314,6 +332,7 @@ Encounter MakeEncounter(const CampaignParams& params, long index) {
     // the table's at the undisturbed closing speed and the leg's air-speed bound.
     sc.hybrid.safety.wcert_table = params.wcert_table;
     sc.hybrid.safety.widened_wcert_tables = params.widened_wcert_tables;
+    sc.hybrid.safety.out_of_trim_tables = params.out_of_trim_tables;
     sc.wind_bound = d.wind_speed;
   }
   d.wcert = sc.hybrid.safety.ReactionTimeFor(d.closing_speed, d.quad_speed + d.wind_speed).wcert;

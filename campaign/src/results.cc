@@ -192,11 +192,11 @@ std::string ContentHash(const std::filesystem::path& file) {
 
 std::string CampaignIdentity(const CampaignParams& p, const std::string& model_file, const std::string& wcert_file) {
   // A field added to CampaignParams changes its size: then add it here, and update the size.
-  static_assert(sizeof(CampaignParams) == 400, "CampaignParams changed: describe the new field in CampaignIdentity");
+  static_assert(sizeof(CampaignParams) == 424, "CampaignParams changed: describe the new field in CampaignIdentity");
   std::ostringstream id;
   id.precision(17);
   // The behaviour version, raised by every change that moves a row (results.h).
-  id << "heliguard campaign v8; model " << ModelName(p.model);
+  id << "heliguard campaign v9; model " << ModelName(p.model);
   if (p.model == ModelKind::kRotorcraft) id << " (file content " << ContentHash(model_file) << ")";
   id << "; seed " << p.seed << "; ranges";
   const std::pair<const char*, const Range*> ranges[] = {
@@ -231,6 +231,11 @@ std::string CampaignIdentity(const CampaignParams& p, const std::string& model_f
     // The values themselves: a table is known by its content, wherever it was read from.
     const std::string values(reinterpret_cast<const char*>(t->wcert.data()), t->wcert.size() * sizeof(double));
     id << "; widened table r_min " << t->r_min << " content " << std::hex << common::Fnv1a64(values) << std::dec;
+  }
+  for (const std::shared_ptr<const safety::WcertTable>& t : p.out_of_trim_tables) {
+    const std::string values(reinterpret_cast<const char*>(t->wcert.data()), t->wcert.size() * sizeof(double));
+    id << "; out-of-trim table " << t->start_acceleration << " m/s^2 content " << std::hex << common::Fnv1a64(values)
+       << std::dec;
   }
   if (p.maneuvering) {
     const reach::ManeuveringSetParams& m = p.maneuvering->params();

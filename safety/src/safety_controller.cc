@@ -71,6 +71,29 @@ void SafetyParams::Validate() const {
       throw std::invalid_argument("SafetyParams.widened_wcert_tables[" + std::to_string(i) + "]" + why);
     }
   }
+  for (std::size_t i = 0; i < out_of_trim_tables.size(); ++i) {
+    const WcertTable* t = out_of_trim_tables[i].get();
+    std::ostringstream why;
+    if (t == nullptr) {
+      why << " is empty";
+    } else if (!wcert_table) {
+      why << " needs wcert_table, the table in trim";
+    } else if (!(t->start_acceleration > 0.0)) {
+      why << " starts in trim (start_acceleration 0): it belongs in wcert_table";
+    } else if (t->r_min != min_separation) {
+      why << " is for r_min " << t->r_min << " m, min_separation is " << min_separation << " m";
+    } else if (t->compensate_drag != compensate_drag) {
+      why << " was computed for the " << (t->compensate_drag ? "drag-compensating" : "paper's")
+          << " maneuver; compensate_drag says the other";
+    } else if (!(max_acceleration >= t->grid.a_min - 1e-9 &&
+                 max_acceleration <= t->grid.a(t->grid.a_count() - 1) + 1e-9)) {
+      why << " covers a_max " << t->grid.a_min << " to " << t->grid.a(t->grid.a_count() - 1)
+          << " m/s^2, max_acceleration is " << max_acceleration << " m/s^2";
+    }
+    if (!why.str().empty()) {
+      throw std::invalid_argument("SafetyParams.out_of_trim_tables[" + std::to_string(i) + "]" + why.str());
+    }
+  }
   if (widen_separation && avoid_set && !avoid_set->Widened(0.0)) {
     throw std::invalid_argument("SafetyParams.widen_separation: the avoid_set model cannot widen");
   }
@@ -115,15 +138,44 @@ std::string WidenedTableMismatch(const WcertTable* table, double r_min, bool com
   return msg.str();
 }
 
-WcertBound SafetyParams::ReactionTimeFor(double v, double airspeed) const {
+namespace {
+
+// A table's bound at (a, v, air speed); tables at rest alone (the paper's) are read at rest
+// whatever the air speed, as the paper uses them.
+WcertBound BoundOf(const WcertTable& t, double a, double v, double airspeed) {
+  return t.Bound(a, v, t.grid.s_max > 0.0 ? airspeed : 0.0);
+}
+
+}  // namespace
+
+WcertBound SafetyParams::OutOfTrimExcess(double v, double airspeed, double acceleration) const {
+  if (!wcert_table || out_of_trim_tables.empty() || acceleration == 0.0) return {0.0, false};
+  // The smallest start acceleration at or above the ownship's (none: beyond them all).
+  double level = INFINITY;
+  for (const std::shared_ptr<const WcertTable>& t : out_of_trim_tables) {
+    if (t->start_acceleration >= acceleration) level = std::min(level, t->start_acceleration);
+  }
+  const bool beyond = !std::isfinite(level);
+  const WcertBound trim = BoundOf(*wcert_table, max_acceleration, v, airspeed);
+  WcertBound worst{trim.wcert, beyond};
+  for (const std::shared_ptr<const WcertTable>& t : out_of_trim_tables) {
+    if (!beyond && t->start_acceleration > level) continue;
+    const WcertBound b = BoundOf(*t, max_acceleration, v, airspeed);
+    worst = {std::max(worst.wcert, b.wcert), worst.outside || b.outside};
+  }
+  return {worst.wcert - trim.wcert, worst.outside || trim.outside};
+}
+
+WcertBound SafetyParams::ReactionTimeFor(double v, double airspeed, double acceleration) const {
   if (!wcert_table) return {EffectiveReactionTime(), false};
-  // Tables at rest alone (the paper's) are read at rest whatever the air speed, as the paper uses them.
-  WcertBound b = wcert_table->Bound(max_acceleration, v, wcert_table->grid.s_max > 0.0 ? airspeed : 0.0);
-  b.wcert += AddedLatency();
+  WcertBound b = BoundOf(*wcert_table, max_acceleration, v, airspeed);
+  const WcertBound excess = OutOfTrimExcess(v, airspeed, acceleration);
+  b = {b.wcert + excess.wcert + AddedLatency(), b.outside || excess.outside};
   return b;
 }
 
-std::optional<WcertBound> SafetyParams::WidenedReactionTimeFor(double v, double airspeed, double inflation) const {
+std::optional<WcertBound> SafetyParams::WidenedReactionTimeFor(double v, double airspeed, double inflation,
+                                                               double acceleration) const {
   // Widened above the braking speed of K_h for r + rho only (see widen_separation).
   if (!widen_separation || !(v * v > 2.0 * max_acceleration * (min_separation + inflation))) return std::nullopt;
   if (!wcert_table) return WcertBound{EffectiveReactionTime(), false};
@@ -135,14 +187,14 @@ std::optional<WcertBound> SafetyParams::WidenedReactionTimeFor(double v, double 
   // The largest of that table's and every smaller r_min's, the base table's included: the
   // searched reaction times rise with r_min, but not at every node (a few fall by a search step
   // or three where the maneuver saturates), and a larger separation never needs less.
-  auto bound = [&](const WcertTable& t) { return t.Bound(max_acceleration, v, t.grid.s_max > 0.0 ? airspeed : 0.0); };
-  WcertBound b = bound(*wcert_table);
+  WcertBound b = BoundOf(*wcert_table, max_acceleration, v, airspeed);
   for (const std::shared_ptr<const WcertTable>& t : widened_wcert_tables) {
     if (t->r_min > best->r_min) continue;
-    const WcertBound w = bound(*t);
+    const WcertBound w = BoundOf(*t, max_acceleration, v, airspeed);
     b = {std::max(b.wcert, w.wcert), b.outside || w.outside};
   }
-  b.wcert += AddedLatency();
+  const WcertBound excess = OutOfTrimExcess(v, airspeed, acceleration);
+  b = {b.wcert + excess.wcert + AddedLatency(), b.outside || excess.outside};
   return b;
 }
 
@@ -243,14 +295,16 @@ SafetyController::SetTerms SafetyController::TermsFor(double speed, const Eigen:
                                                       double track_sigma) const {
   const double q = params_.speed_quantum;
   return TermsAt(std::ceil(speed / q) * q, own_velocity.norm() + params_.wind_bound,
-                 params_.InflationFor(own_velocity.norm(), track_sigma));
+                 params_.InflationFor(own_velocity.norm(), track_sigma), own_acceleration_);
 }
 
-SafetyController::SetTerms SafetyController::TermsAt(double rounded_speed, double airspeed, double inflation) const {
-  if (const std::optional<WcertBound> w = params_.WidenedReactionTimeFor(rounded_speed, airspeed, inflation)) {
+SafetyController::SetTerms SafetyController::TermsAt(double rounded_speed, double airspeed, double inflation,
+                                                     double acceleration) const {
+  if (const std::optional<WcertBound> w =
+          params_.WidenedReactionTimeFor(rounded_speed, airspeed, inflation, acceleration)) {
     return {rounded_speed, *w, inflation, true};
   }
-  return {rounded_speed, params_.ReactionTimeFor(rounded_speed, airspeed), inflation, false};
+  return {rounded_speed, params_.ReactionTimeFor(rounded_speed, airspeed, acceleration), inflation, false};
 }
 
 bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_velocity, double range,
@@ -412,14 +466,18 @@ double SafetyController::ReturnMargin(double t, const control::PredictedReturn& 
     // track coasts, and a report brings it back).
     const double sigma = e.track.PositionSigmaAt(t);
     if (end > 0) {
-      double relative = 0.0, own = 0.0;
+      // And the largest acceleration on them (from one sample to the next, and the ownship's
+      // now): a conflict on the way back starts a maneuver out of trim.
+      double relative = 0.0, own = 0.0, acceleration = own_acceleration_;
       for (int k = 0; k < end; ++k) {
         const control::ReturnSample& s = path.samples[static_cast<std::size_t>(k)];
         relative = std::max(relative, (s.velocity - heli_v).norm());
         own = std::max(own, s.velocity.norm());
+        const control::ReturnSample& next = path.samples[static_cast<std::size_t>(k + 1)];
+        acceleration = std::max(acceleration, (next.velocity - s.velocity).norm() / (next.time - s.time));
       }
       const SetTerms terms = TermsAt(std::ceil(relative / kReturnSpeedStep) * kReturnSpeedStep,
-                                     own + params_.wind_bound, params_.InflationFor(own, sigma));
+                                     own + params_.wind_bound, params_.InflationFor(own, sigma), acceleration);
       const std::shared_ptr<const reach::GuardedSet> set =
           SetFor(terms.rounded, terms.reaction.wcert, terms.inflation, terms.widened);
       for (int k = 0; k < end; ++k) {
@@ -428,7 +486,12 @@ double SafetyController::ReturnMargin(double t, const control::PredictedReturn& 
       }
     }
     const control::ReturnSample& settled = path.samples[static_cast<std::size_t>(end)];
-    const SetTerms terms = TermsFor((settled.velocity - heli_v).norm(), settled.velocity, sigma);
+    // Settled is cruise: its acceleration is below kSettledAcceleration.
+    const double q = params_.speed_quantum;
+    const SetTerms terms = TermsAt(std::ceil((settled.velocity - heli_v).norm() / q) * q,
+                                   settled.velocity.norm() + params_.wind_bound,
+                                   params_.InflationFor(settled.velocity.norm(), sigma),
+                                   control::PredictedReturn::kSettledAcceleration);
     const std::shared_ptr<const reach::GuardedSet> set =
         SetFor(terms.rounded, terms.reaction.wcert, terms.inflation, terms.widened);
     m = std::min(m, SetMargin(e, *set, t + settled.time, settled.position, settled.velocity));

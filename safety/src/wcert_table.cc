@@ -96,7 +96,12 @@ std::string WcertTable::Case() const {
   }
   std::ostringstream text;
   text << "worst of " << directions << " air-velocity heading(s) and " << boundary_points
-       << " boundary point(s) per node, from level flight in trim, "
+       << " boundary point(s) per node, from level flight in trim";
+  if (start_acceleration > 0.0) {
+    text << " and from starts accelerating at " << start_acceleration
+         << " m/s^2 against, across and along the air velocity";
+  }
+  text << ", "
        << (compensate_drag ? "drag-compensating maneuver" : "the paper's maneuver");
   return text.str();
 }
@@ -183,6 +188,7 @@ void WcertTable::Write(const std::filesystem::path& csv, const std::filesystem::
   meta["boundary_points"] = boundary_points;
   meta["compensate_drag"] = compensate_drag;
   meta["max_wcert_s"] = max_wcert;
+  meta["start_acceleration_mps2"] = start_acceleration;
   meta["dt_s"] = dt;
   meta["delay_s"] = delay;
   meta["r_min_m"] = r_min;
@@ -253,6 +259,11 @@ WcertTable WcertTable::Read(const std::filesystem::path& json_path) {
         !(t.max_wcert > 0.0 && t.max_wcert <= 60.0)) {
       throw WcertTableError(who + ": directions and boundary_points must be >= 1 (directions >= 2 with air speeds "
                                   "above 0), max_wcert_s in (0, 60]");
+    }
+    // Absent in the tables computed before starts out of trim were searched: those are in trim.
+    t.start_acceleration = meta.value("start_acceleration_mps2", 0.0);
+    if (!(std::isfinite(t.start_acceleration) && t.start_acceleration >= 0.0 && t.start_acceleration <= 30.0)) {
+      throw WcertTableError(who + ": start_acceleration_mps2 must be in [0, 30]");
     }
     t.dt = meta.at("dt_s").get<double>();
     t.delay = meta.at("delay_s").get<double>();

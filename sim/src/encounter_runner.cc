@@ -398,15 +398,18 @@ std::shared_ptr<const safety::WcertTable> ApplyWcertTable(Scenario& sc) {
   auto table = std::make_shared<const safety::WcertTable>(safety::WcertTable::Read(sc.wcert_table));
   sc.hybrid.safety.wcert_table = table;
   sc.hybrid.safety.widened_wcert_tables = safety::ReadWcertTables(sc.widened_wcert_tables);
+  sc.hybrid.safety.out_of_trim_tables = safety::ReadWcertTables(sc.out_of_trim_tables);
   try {
     sc.hybrid.safety.Validate();
   } catch (const std::invalid_argument& e) {
     std::string files = sc.wcert_table;
     for (const std::string& file : sc.widened_wcert_tables) files += ", " + file;
+    for (const std::string& file : sc.out_of_trim_tables) files += ", " + file;
     throw std::invalid_argument(files + ": " + e.what());
   }
   sc.wcert_table.clear();
   sc.widened_wcert_tables.clear();
+  sc.out_of_trim_tables.clear();
   return table;
 }
 
@@ -414,9 +417,14 @@ double FarRange(const Scenario& sc) {
   const safety::SafetyParams& s = sc.hybrid.safety;
   const double v = sc.WorstClosingSpeed();
   // A table's reaction time at the leg's air speed, or at the table's top air speed if that is
-  // more (a maneuver's air speed is the table's to bound).
-  double reaction = s.ReactionTimeFor(v, sc.hybrid.control.position.cruise_speed + s.wind_bound).wcert;
-  if (s.wcert_table) reaction = std::max(reaction, s.ReactionTimeFor(v, s.wcert_table->grid.s_max).wcert);
+  // more (a maneuver's air speed is the table's to bound), at any acceleration (the largest
+  // out-of-trim table's, if any).
+  constexpr double kAnyAcceleration = INFINITY;
+  const double cruise_air = sc.hybrid.control.position.cruise_speed + s.wind_bound;
+  double reaction = s.ReactionTimeFor(v, cruise_air, kAnyAcceleration).wcert;
+  if (s.wcert_table) {
+    reaction = std::max(reaction, s.ReactionTimeFor(v, s.wcert_table->grid.s_max, kAnyAcceleration).wcert);
+  }
   // The set's top (its WCMMD) plus r across bounds every point's range; Extent() is looser
   // (conservative for put-off rebuilds), and a larger range here only flies longer.
   const std::shared_ptr<const reach::AvoidSetModel> avoid = safety::AvoidSetOf(s);
@@ -428,7 +436,8 @@ double FarRange(const Scenario& sc) {
   const double airspeeds[] = {sc.hybrid.control.position.cruise_speed + s.wind_bound,
                               s.wcert_table ? s.wcert_table->grid.s_max : 0.0};
   for (const double airspeed : airspeeds) {
-    if (const std::optional<safety::WcertBound> w = s.WidenedReactionTimeFor(v, airspeed, inflation)) {
+    if (const std::optional<safety::WcertBound> w =
+            s.WidenedReactionTimeFor(v, airspeed, inflation, kAnyAcceleration)) {
       const std::shared_ptr<const reach::AvoidSetModel> widened = avoid->Widened(inflation);
       reach = std::max(reach, widened->Wcmmd(v) + widened->min_separation() + v * w->wcert + slack);
     }

@@ -136,6 +136,14 @@ struct HybridController::System {
     return {z, z, params.control.position.max_vertical_speed, std::nullopt};
   }
 
+  // The ownship's horizontal acceleration, m/s^2: the plant's flow at x with the motors held
+  // (what an IMU measures), for the reaction times of starts out of trim. Allocation-free.
+  double AccelerationOf(double t, const ha::Vector& x, const ha::Vector& d) const {
+    hd::QuadrotorState xdot;
+    plant.HeldMotorsDerivative(t, x, d.segment<4>(HybridController::kMotors), wind.get(), xdot);
+    return xdot.segment<2>(hd::kVelocityIndex).norm();
+  }
+
   // The clear guard without the exit check: the paper's rule, or the maneuvering set's clear.
   static double ClearRule(double t, const ha::Vector& x, const ha::DiscreteState& d);
   // The exit check (SafetyParams::checked_exit), at each GPS fix: kReturnMargin is the margin of
@@ -270,6 +278,7 @@ void HybridController::System::AddBuiltIns() {
                                 run.outside.clear();
                                 run.safety.DropStale(t, run.dropped);
                                 run.safety.SetOwnVertical(sys->OwnVerticalOf(mode, x));
+                                run.safety.SetOwnAcceleration(sys->AccelerationOf(t, x, d));
                                 run.safety.Maintain(t, Velocity2(x), sys->PutOffAt(x, d), &run.outside);
                                 for (std::uint32_t a : run.dropped) {
                                   Logf(run, t, "track %06X dropped: no report for %.1f s", static_cast<unsigned>(a),
@@ -545,6 +554,7 @@ void HybridController::Deliver(const dynamics::AdsbReport& report) {
                         HybridRun& run = Run(d);
                         const unsigned address = report.address;
                         run.safety.SetOwnVertical(sys->OwnVerticalOf(run.mode, x));
+                        run.safety.SetOwnAcceleration(sys->AccelerationOf(t, x, d));
                         const safety::ReportResult result = run.safety.OnReport(report, Velocity2(x), sys->PutOffAt(x, d));
                         const safety::IntruderTrack& track = run.safety.track(result.track);
                         if (track.velocity_flag_raised()) {

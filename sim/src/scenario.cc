@@ -92,6 +92,9 @@ void Scenario::Validate() const {
   if (!widened_wcert_tables.empty() && wcert_table.empty()) {
     throw std::invalid_argument("Scenario.widened_wcert_tables: given without wcert_table, the table for r_min itself");
   }
+  if (!out_of_trim_tables.empty() && wcert_table.empty()) {
+    throw std::invalid_argument("Scenario.out_of_trim_tables: given without wcert_table, the table in trim");
+  }
   hybrid.Validate();
   link.Validate();
   if (hybrid.safety.track.latency_mode == safety::LatencyMode::kAddToReactionTime &&
@@ -171,13 +174,15 @@ std::vector<IntruderTruth> Scenario::Intruders() const {
   return all;
 }
 
-Scenario HeliguardScenario(const std::string& wcert_table, const std::vector<std::string>& widened_wcert_tables) {
+Scenario HeliguardScenario(const std::string& wcert_table, const std::vector<std::string>& widened_wcert_tables,
+                           const std::vector<std::string>& out_of_trim_tables) {
   Scenario s = Fig6Scenario();
   s.name = "Fig. 6 mission, heliguard's configuration";
   s.duration = 90.0;
   s.hybrid.safety.compensate_drag = true;
   s.wcert_table = wcert_table;
   s.widened_wcert_tables = widened_wcert_tables;
+  s.out_of_trim_tables = out_of_trim_tables;
   s.hybrid.safety.envelope_protection = true;
   s.hybrid.safety.vertical.enabled = true;
   s.hybrid.safety.checked_exit = true;
@@ -193,6 +198,8 @@ Scenario WithPapersConfiguration(Scenario s) {
   s.hybrid.safety.wcert_table.reset();
   s.widened_wcert_tables.clear();
   s.hybrid.safety.widened_wcert_tables.clear();
+  s.out_of_trim_tables.clear();
+  s.hybrid.safety.out_of_trim_tables.clear();
   s.hybrid.safety.envelope_protection = false;
   s.hybrid.safety.vertical.enabled = false;
   s.hybrid.safety.checked_exit = false;

@@ -86,9 +86,11 @@ Scenario ParseScenario(std::string_view text, const std::string& source, const S
   // Another table of the file's own: the base's widened tables are for the base's table.
   if (safety_table && (safety_table->contains("wcert_s") || safety_table->contains("wcert_table"))) {
     s.widened_wcert_tables.clear();
+    s.out_of_trim_tables.clear();
   }
   r.String("safety", "wcert_table", s.wcert_table);
   r.Strings("safety", "widened_wcert_tables", s.widened_wcert_tables);
+  r.Strings("safety", "out_of_trim_wcert_tables", s.out_of_trim_tables);
   // Relative to the scenario file.
   const auto relative_to_file = [&](std::string& file) {
     if (!file.empty() && std::filesystem::path(file).is_relative()) {
@@ -98,6 +100,9 @@ Scenario ParseScenario(std::string_view text, const std::string& source, const S
   relative_to_file(s.wcert_table);
   if (safety_table && safety_table->contains("widened_wcert_tables")) {
     for (std::string& file : s.widened_wcert_tables) relative_to_file(file);
+  }
+  if (safety_table && safety_table->contains("out_of_trim_wcert_tables")) {
+    for (std::string& file : s.out_of_trim_tables) relative_to_file(file);
   }
   r.String("traffic", "file", s.traffic.file);
   if (!s.traffic.file.empty() && std::filesystem::path(s.traffic.file).is_relative()) {

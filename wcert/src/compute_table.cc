@@ -5,6 +5,7 @@
 
 #include <heliguard/common/parallel.h>
 #include <heliguard/reach/avoid_set.h>
+#include <heliguard/safety/safety_controller.h>
 
 #include <algorithm>
 #include <atomic>
@@ -13,6 +14,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace heliguard::wcert {
 
@@ -25,10 +27,12 @@ safety::WcertTable ComputeWcertTable(safety::WcertConfiguration configuration, c
   }
   if (coverage.directions < 1 || coverage.boundary_points < 1 || (grid.s_max > 0.0 && coverage.directions < 2) ||
       !(coverage.max_wcert > 0.0 && coverage.max_wcert <= 60.0) ||
-      !(std::isfinite(coverage.min_separation) && coverage.min_separation > 0.0)) {
+      !(std::isfinite(coverage.min_separation) && coverage.min_separation > 0.0) ||
+      !(coverage.start_acceleration >= 0.0 && coverage.start_acceleration <= 30.0)) {
     throw std::invalid_argument(
         "ComputeWcertTable: directions and boundary_points must be >= 1, directions >= 2 when the grid has air "
-        "speeds above 0 (the air velocity's heading must be covered), max_wcert in (0, 60] s, min_separation > 0 m");
+        "speeds above 0 (the air velocity's heading must be covered), max_wcert in (0, 60] s, min_separation > 0 m, "
+        "start_acceleration in [0, 30] m/s^2");
   }
   safety::WcertTable t;
   t.configuration = configuration;
@@ -40,12 +44,21 @@ safety::WcertTable ComputeWcertTable(safety::WcertConfiguration configuration, c
   t.compensate_drag = coverage.compensate_drag;
   t.max_wcert = coverage.max_wcert;
   t.r_min = coverage.min_separation;
+  t.start_acceleration = coverage.start_acceleration;
   const int na = grid.a_count(), nv = grid.v_count(), ns = grid.s_count(), total = na * nv * ns;
   t.wcert.assign(static_cast<std::size_t>(total), 0.0);
   const safety::WcertConfiguration simulated =
       configuration == safety::WcertConfiguration::kRotationalInertiaDragDelay ? safety::WcertConfiguration::kRotationalInertiaDrag
                                                                        : configuration;
   const WcertSearch search(simulated, {}, {}, t.r_min);
+  const double max_force = safety::MaxManeuverForce(search.quad());
+  const double drag_per_mass = search.quad().translational_drag / search.quad().mass;
+  // The starts: in trim, or (start_acceleration) accelerating against the air velocity, across
+  // it either way and along it, as offsets from its heading.
+  std::vector<double> offsets;
+  if (coverage.start_acceleration > 0.0) {
+    offsets = {std::numbers::pi, 0.5 * std::numbers::pi, -0.5 * std::numbers::pi, 0.0};
+  }
   std::atomic<int> done{0};
   common::ParallelFor(
       static_cast<std::size_t>(total), threads,
@@ -56,8 +69,20 @@ safety::WcertTable ComputeWcertTable(safety::WcertConfiguration configuration, c
         // At rest the air velocity has no heading: one direction covers it.
         const int directions = s > 0.0 ? coverage.directions : 1;
         double worst = 0.0;
+        std::vector<WcertCondition> starts;
         for (int d = 0; d < directions; ++d) {
-          const WcertCondition condition{s, 2.0 * std::numbers::pi * d / directions, coverage.compensate_drag};
+          const double heading = 2.0 * std::numbers::pi * d / directions;
+          starts.push_back({s, heading, coverage.compensate_drag});
+          for (double offset : offsets) {
+            WcertCondition start{s, heading, coverage.compensate_drag};
+            start.acceleration = coverage.start_acceleration *
+                                 Eigen::Vector2d(std::cos(heading + offset), std::sin(heading + offset));
+            const Eigen::Vector2d air = s * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+            // A start the thrust cannot hold is not a state the vehicle can be in.
+            if ((drag_per_mass * air + start.acceleration).norm() <= max_force) starts.push_back(start);
+          }
+        }
+        for (const WcertCondition& condition : starts) {
           for (int b = 0; b < coverage.boundary_points; ++b) {
             const double theta =
                 coverage.boundary_points == 1 ? th_c : th_c * b / (coverage.boundary_points - 1);
@@ -68,7 +93,9 @@ safety::WcertTable ComputeWcertTable(safety::WcertConfiguration configuration, c
             } catch (const std::runtime_error& e) {
               std::ostringstream msg;
               msg << e.what() << " at a_max " << a << " m/s^2, v " << v << " m/s, air speed " << s << " m/s heading "
-                  << condition.direction * 180.0 / std::numbers::pi << " deg, th/th_c " << theta / th_c;
+                  << condition.direction * 180.0 / std::numbers::pi << " deg, th/th_c " << theta / th_c
+                  << ", start acceleration (" << condition.acceleration.x() << ", " << condition.acceleration.y()
+                  << ") m/s^2";
               throw std::runtime_error(msg.str());
             }
           }

@@ -75,6 +75,9 @@ struct CampaignParams {
   /// safety::SafetyParams::widened_wcert_tables: the reaction times of the sets widened for
   /// r_min + inflation (widen_separation); a set none covers is the disk offset.
   std::vector<std::shared_ptr<const safety::WcertTable>> widened_wcert_tables;
+  /// safety::SafetyParams::out_of_trim_tables: the reaction times of the sets built while the
+  /// ownship accelerates; empty: every start is taken as in trim.
+  std::vector<std::shared_ptr<const safety::WcertTable>> out_of_trim_tables;
   bool kinematic = false;
   /// The guarded sets' position-uncertainty radius, m: the larger of `inflation` and
   /// `inflation_sigmas` times the encounter's drawn position sigma (0 when kinematic). The noise

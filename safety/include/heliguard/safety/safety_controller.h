@@ -91,6 +91,17 @@ struct SafetyParams {
   /// covers is the disk offset, with wcert_table's reaction time. Used only with wcert_table;
   /// each must be for this maneuver and cover a_max, like it.
   std::vector<std::shared_ptr<const WcertTable>> widened_wcert_tables;
+  /// Tables for maneuvers that start out of trim (WcertTable::start_acceleration above 0), as a
+  /// second maneuver's while the waypoint controller brakes back to cruise. A set built while the
+  /// ownship accelerates (SafetyController::SetOwnAcceleration) at a above 0 takes the largest
+  /// reaction time of wcert_table and every table here whose start acceleration is at or below
+  /// the smallest one at or above a (the largest along the start acceleration, as along r_min:
+  /// the searched WCERT rises with it, but not at every node). Above the largest start
+  /// acceleration, the largest table's, and the set counts as built outside the envelope. A
+  /// widened set adds what that takes beyond wcert_table to its own (the excess is searched at
+  /// r_min, not at r + rho: a policy, docs/wcert.md). Used only with wcert_table; each must be
+  /// for this maneuver, r_min and cover a_max, like it. Empty: every start is taken as in trim.
+  std::vector<std::shared_ptr<const WcertTable>> out_of_trim_tables;
   /// What the wind can add to the ownship's ground speed to give its air speed, m/s, >= 0: the
   /// wind the mission is flown in (forecast or measured), as a bound on its speed.
   double wind_bound = 0.0;
@@ -151,7 +162,8 @@ struct SafetyParams {
   /// On: a maneuver ends only once the return the waypoint controller would fly from the
   /// ownship's state then (control::PredictReturn) keeps clear of every guarded set
   /// (SafetyController::ReturnMargin) by return_margin: so that the next activation, if any,
-  /// starts from its cruise, the state the WCERT table's nodes are computed for. Off: the
+  /// starts from its cruise, the state the WCERT table's nodes are computed for, or, with
+  /// out_of_trim_tables, is covered by the reaction time of the return's acceleration. Off: the
   /// paper's exit rule alone (past the closest approach, range above its value at activation),
   /// the default. On in heliguard's configuration (sim::HeliguardScenario) and the campaigns.
   bool checked_exit = false;
@@ -218,12 +230,20 @@ struct SafetyParams {
   /// The early-reaction time a set for relative speed v (m/s) gets at air-speed bound
   /// `airspeed` (m/s): the table's (WcertTable::Bound) plus the latency added, or
   /// EffectiveReactionTime() without a table. `outside`: the table's grid did not hold the point.
-  WcertBound ReactionTimeFor(double v, double airspeed) const;
+  /// With the ownship accelerating at `acceleration` (m/s^2, horizontal), also what the start
+  /// out of trim adds (OutOfTrimExcess).
+  WcertBound ReactionTimeFor(double v, double airspeed, double acceleration = 0.0) const;
   /// The same for a set widened by `inflation` (m), when widen_separation can widen it: from the
   /// widened table that covers r + inflation (widened_wcert_tables), or EffectiveReactionTime()
   /// without a table. Empty when the set is to be the disk offset instead (widen_separation off,
   /// v at or below the widened set's braking speed, or no widened table covers it).
-  std::optional<WcertBound> WidenedReactionTimeFor(double v, double airspeed, double inflation) const;
+  std::optional<WcertBound> WidenedReactionTimeFor(double v, double airspeed, double inflation,
+                                                   double acceleration = 0.0) const;
+  /// What a start out of trim at horizontal acceleration `acceleration` (m/s^2) adds to
+  /// wcert_table's reaction time for relative speed v (m/s) at air-speed bound `airspeed` (m/s),
+  /// s (see out_of_trim_tables): 0 at 0, without out_of_trim_tables or without wcert_table.
+  /// `outside`: above the largest start acceleration (or not finite), or off a table's grid.
+  WcertBound OutOfTrimExcess(double v, double airspeed, double acceleration) const;
   /// The cruise speed the envelope allows, m/s: the table's top air speed less wind_bound and
   /// envelope_margin, but at least kSlowestCruise (a wind that alone leaves the envelope is not
   /// cured by hovering: those sets are built outside the grid and counted). Infinite without
@@ -330,6 +350,12 @@ class SafetyController {
   /// The ownship's vertical state from now on: the vertical screening (SafetyParams::vertical)
   /// needs it; until it is given, every intruder is a threat.
   void SetOwnVertical(const OwnVertical& own) { own_vertical_ = own; }
+  /// The ownship's horizontal acceleration from now on, m/s^2 (its magnitude; what an IMU
+  /// gives): the sets built from now on take their reaction time for a start out of trim at it
+  /// (SafetyParams::out_of_trim_tables). Until it is given: 0, in trim. Not finite: beyond
+  /// every table.
+  void SetOwnAcceleration(double acceleration) { own_acceleration_ = acceleration; }
+  double own_acceleration() const { return own_acceleration_; }
   /// Removes the tracks stale at `t` and appends their addresses to `dropped`.
   void DropStale(double t, std::vector<std::uint32_t>& dropped);
 
@@ -354,8 +380,10 @@ class SafetyController {
   /// guards one, the maneuvering set), each intruder flown on along its track: the samples
   /// before the settled one against one set for the largest relative speed on them (rounded up
   /// to kReturnSpeedStep) with the reaction time and inflation of the largest ground speed on
-  /// them (sets grow with all three), the settled sample against the set a rebuild there would
-  /// give (the one the conflict guard will read in cruise). A large positive number without
+  /// them (sets grow with all three) and the largest acceleration on them, the ownship's now
+  /// included (SetOwnAcceleration, out_of_trim_tables: a conflict on the way back starts a
+  /// maneuver out of trim), the settled sample against the set a rebuild there would give (the
+  /// one the conflict guard will read in cruise, at PredictedReturn::kSettledAcceleration). A large positive number without
   /// tracks. Builds the sets it needs (cached as the others are); allocation-free once they are.
   double ReturnMargin(double t, const control::PredictedReturn& path);
   static constexpr double kReturnSpeedStep = 5.0;  ///< m/s
@@ -435,8 +463,9 @@ class SafetyController {
     bool widened;
   };
   SetTerms TermsFor(double speed, const Eigen::Vector2d& own_velocity, double track_sigma) const;
-  // The same for an already rounded speed (m/s), air-speed bound (m/s) and inflation (m).
-  SetTerms TermsAt(double rounded_speed, double airspeed, double inflation) const;
+  // The same for an already rounded speed (m/s), air-speed bound (m/s), inflation (m) and the
+  // ownship's acceleration (m/s^2).
+  SetTerms TermsAt(double rounded_speed, double airspeed, double inflation, double acceleration) const;
   // The maneuvering set's margin of e at time t with this reaction time (s) and inflation (m).
   reach::ManeuveringMargin TubeMargin(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                       const Eigen::Vector2d& own_velocity, double reaction_time, double inflation) const;
@@ -459,6 +488,7 @@ class SafetyController {
   std::optional<std::uint32_t> frozen_;
   long outside_builds_ = 0;
   std::optional<OwnVertical> own_vertical_;
+  double own_acceleration_ = 0.0;  // m/s^2, see SetOwnAcceleration()
 };
 
 }  // namespace heliguard::safety

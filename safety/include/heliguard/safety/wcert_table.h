@@ -69,6 +69,12 @@ class WcertTable {
   int boundary_points = 1;  ///< boundary points per node, >= 1
   bool compensate_drag = false;  ///< the maneuver flown (SafetyParams::compensate_drag)
   double max_wcert = 5.0;        ///< the largest WCERT the search would have accepted, s
+  /// 0: every start in level trim. Above 0 (m/s^2): each node is also the worst over starts
+  /// accelerating at this magnitude against the air velocity, across it either way and along it
+  /// (wcert::WcertCondition::acceleration; a start beyond the thrust's force is left out): the
+  /// table a maneuver that starts out of trim takes (SafetyParams::out_of_trim_tables). Tables
+  /// whose metadata has no such field were all computed in trim.
+  double start_acceleration = 0.0;
   std::vector<double> wcert;  ///< a-major, then v, then air speed: wcert[(i * v_count + j) * s_count + k], s
 
   double At(int i, int j, int k = 0) const {

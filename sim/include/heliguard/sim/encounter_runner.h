@@ -129,8 +129,9 @@ EncounterResult RunEncounter(const Scenario& scenario, const RunOptions& options
 double FarRange(const Scenario& scenario);
 
 /// Reads the table `scenario` names (Scenario::wcert_table, not empty) into its safety
-/// parameters (SafetyParams::wcert_table: every guarded set takes its reaction time from it) and
-/// clears the name. Errors name the table's file: one that cannot be read, or that is for
+/// parameters (SafetyParams::wcert_table: every guarded set takes its reaction time from it),
+/// with its widened and out-of-trim tables, and clears the names. Errors name the table's
+/// file: one that cannot be read, or that is for
 /// another maneuver, r_min or a_max (SafetyParams::Validate).
 std::shared_ptr<const safety::WcertTable> ApplyWcertTable(Scenario& scenario);
 

@@ -86,6 +86,10 @@ struct Scenario {
   /// SafetyParams::widen_separation widens (SafetyParams::widened_wcert_tables); only with
   /// wcert_table.
   std::vector<std::string> widened_wcert_tables;
+  /// Optional WCERT tables for maneuvers that start out of trim (their .json files), for the
+  /// sets built while the ownship accelerates (SafetyParams::out_of_trim_tables); only with
+  /// wcert_table.
+  std::vector<std::string> out_of_trim_tables;
   /// The wind speed the safety logic assumes at most (SafetyParams::wind_bound, which the
   /// runner sets from this), m/s; empty: the scenario's own wind speed, as a forecast that is right.
   std::optional<double> wind_bound;
@@ -115,8 +119,12 @@ Scenario Fig6Scenario();
 /// campaign/data/wcert/wcert_ri_drag.json), the envelope protection, the vertical screening,
 /// the checked exit and the sets widened for the estimate's error, with reaction times from
 /// `widened_wcert_tables` (the shipped one is campaign/data/wcert/widened/wcert_ri_drag.json;
-/// without them every set is the disk offset); 90 s, for the delivery to end after a maneuver.
-Scenario HeliguardScenario(const std::string& wcert_table, const std::vector<std::string>& widened_wcert_tables = {});
+/// without them every set is the disk offset) and, for the sets built while the ownship
+/// accelerates, from `out_of_trim_tables` (the shipped ones are in
+/// campaign/data/wcert/out_of_trim; without them every start is taken as in trim); 90 s, for the
+/// delivery to end after a maneuver.
+Scenario HeliguardScenario(const std::string& wcert_table, const std::vector<std::string>& widened_wcert_tables = {},
+                           const std::vector<std::string>& out_of_trim_tables = {});
 
 /// `scenario` with the paper's configuration instead of its own: the paper's maneuver (no drag
 /// compensation), the fixed WCERT 0.1 s, no table, no envelope protection, horizontal only.

@@ -40,6 +40,8 @@ class ScenarioError : public std::invalid_argument {
 ///              says passes this much wider)
 ///              widened_wcert_tables = ["r44.json"]   (tables for the widened sets' r_min + rho;
 ///              relative to this file; a file that sets wcert_s or wcert_table drops the base's)
+///              out_of_trim_wcert_tables = ["a4.json"]   (tables for maneuvers that start while
+///              the ownship accelerates; relative to this file; dropped with the widened ones)
 ///              risk_budget = 0   own_position_sigma_m = 5.0   (an inflation from the fix's and the
 ///              track's sigma that the error exceeds with this probability)
 ///              wcert_table = "wcert_ri_drag.json"   (relative to this file; each guarded set

@@ -20,6 +20,8 @@ struct WcertCoverage {
   bool compensate_drag = false;
   double max_wcert = 5.0;  ///< s: a node that needs more fails the computation
   double min_separation = 20.0;  ///< r_min, m, > 0 (WcertTable::r_min)
+  /// m/s^2, in [0, 30]: also the starts out of trim at this acceleration (WcertTable::start_acceleration)
+  double start_acceleration = 0.0;
 };
 
 /// Computes a table on `threads` threads (>= 1). `progress(done, total)` is called from the
