@@ -161,6 +161,16 @@ TEST(SafetyControllerTest, ATableThatDoesNotFitIsRefused) {
   EXPECT_THROW(p.Validate(), std::invalid_argument);
 }
 
+// Parameters SafetyParams::Validate refuses with an error that contains `what`.
+void ExpectRefused(const SafetyParams& q, const std::string& what) {
+  try {
+    q.Validate();
+    ADD_FAILURE() << "accepted: " << what;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
 // The graded table for another r_min, its values raised by `add` s.
 std::shared_ptr<const WcertTable> GradedTableFor(double r_min, double add) {
   auto t = std::make_shared<WcertTable>(*GradedTable());
@@ -226,23 +236,15 @@ TEST(SafetyControllerTest, AWidenedSetTakesTheTableThatCoversItsSeparation) {
   EXPECT_FALSE(off.WidenedReactionTimeFor(54.0, 4.0, 5.0).has_value());
 
   // Tables that do not fit are refused, naming themselves.
-  auto refused = [](SafetyParams q, const std::string& what) {
-    try {
-      q.Validate();
-      ADD_FAILURE() << "accepted: " << what;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
   SafetyParams bad = p;
   bad.widened_wcert_tables.push_back(GradedTableFor(20.0, 0.0));
-  refused(bad, "widened_wcert_tables[3] is for r_min 20 m, not above");
+  ExpectRefused(bad, "widened_wcert_tables[3] is for r_min 20 m, not above");
   bad = p;
   bad.wcert_table.reset();
-  refused(bad, "widened_wcert_tables[0] needs wcert_table");
+  ExpectRefused(bad, "widened_wcert_tables[0] needs wcert_table");
   bad = p;
   bad.widened_wcert_tables[2] = nullptr;
-  refused(bad, "widened_wcert_tables[2] is empty");
+  ExpectRefused(bad, "widened_wcert_tables[2] is empty");
 }
 
 // The graded table for starts out of trim at `start` m/s^2, its values raised by `add` s.
@@ -337,35 +339,27 @@ TEST(SafetyControllerTest, AStartOutOfTrimTakesTheTableOfItsAcceleration) {
   EXPECT_EQ(returning.ReturnMargin(0.3, steady), in_trim.ReturnMargin(0.3, steady));
 
   // Tables that do not fit are refused, naming themselves.
-  auto refused = [](SafetyParams q, const std::string& what) {
-    try {
-      q.Validate();
-      ADD_FAILURE() << "accepted: " << what;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
   SafetyParams bad = p;
   bad.out_of_trim_tables.push_back(GradedTableFor(20.0, 0.0));
-  refused(bad, "out_of_trim_tables[3] starts in trim");
+  ExpectRefused(bad, "out_of_trim_tables[3] starts in trim");
   bad = p;
   bad.out_of_trim_tables[1] = GradedTableFor(26.0, 0.0);
-  refused(bad, "out_of_trim_tables[1] starts in trim");
+  ExpectRefused(bad, "out_of_trim_tables[1] starts in trim");
   auto other = std::make_shared<WcertTable>(*OutOfTrimTable(1.0, 0.0));
   other->r_min = 26.0;
   bad.out_of_trim_tables[1] = other;
-  refused(bad, "out_of_trim_tables[1] is for r_min 26 m");
+  ExpectRefused(bad, "out_of_trim_tables[1] is for r_min 26 m");
   bad = p;
   bad.wcert_table.reset();
-  refused(bad, "out_of_trim_tables[0] needs wcert_table");
+  ExpectRefused(bad, "out_of_trim_tables[0] needs wcert_table");
   bad = p;
   bad.out_of_trim_tables[2] = nullptr;
-  refused(bad, "out_of_trim_tables[2] is empty");
+  ExpectRefused(bad, "out_of_trim_tables[2] is empty");
   auto narrow = std::make_shared<WcertTable>(*OutOfTrimTable(1.0, 0.0));
   narrow->grid.a_max = 10.0;
   bad = p;
   bad.out_of_trim_tables[0] = narrow;
-  refused(bad, "out_of_trim_tables[0] covers a_max 5 to 10 m/s^2");
+  ExpectRefused(bad, "out_of_trim_tables[0] covers a_max 5 to 10 m/s^2");
 }
 
 // The vertical screening: an intruder far above or below, level, is no threat (no margin, no
