@@ -1,6 +1,7 @@
 // The encounter runner: a scenario's WCERT table reaches the safety logic (a table for the other
 // maneuver refused, points outside it flown and counted), its options are checked, the recorded
 // and sampled modes agree, and ASTM F3442's events are measured, unmitigated flights included.
+#include <heliguard/safety/wcert_table.h>
 #include <heliguard/sim/encounter_runner.h>
 #include <heliguard/sim/scenario_file.h>
 #include <heliguard/traffic/traffic_log.h>
@@ -53,6 +54,32 @@ TEST(RunnerTest, AScenariosWcertTableGivesEachSetItsReactionTime) {
     EXPECT_NE(what.find("wcert_ri_drag.json"), std::string::npos) << what;
     EXPECT_NE(what.find("compensate_drag"), std::string::npos) << what;
   }
+}
+
+// Fig. 6 in heliguard's configuration: the conflict comes 5 s into the flight, while the
+// quadrotor still accelerates from rest toward its cruise. With the out-of-trim tables the set
+// entered was built for that acceleration (the hybrid controller feeds the plant's), and its
+// reaction time is above the one the same run takes with every start in trim (3.30 s against
+// 2.95 s; one search step, 0.05 s, is what the smallest out-of-trim table can add).
+TEST(RunnerTest, AStartWhileAcceleratingTakesTheOutOfTrimReactionTime) {
+  const std::vector<std::string> widened = safety::WcertTableFiles(HELIGUARD_WIDENED_WCERT_DIR);
+  const Scenario out_of_trim =
+      HeliguardScenario(HELIGUARD_WCERT_TABLE, widened, safety::WcertTableFiles(HELIGUARD_OUT_OF_TRIM_WCERT_DIR));
+  const Scenario in_trim = HeliguardScenario(HELIGUARD_WCERT_TABLE, widened);
+  RunOptions options;
+  options.baseline = Baseline::kNone;
+  std::unique_ptr<HybridController> a, b;
+  const EncounterResult ra = RunEncounter(out_of_trim, options, nullptr, &a);
+  const EncounterResult rb = RunEncounter(in_trim, options, nullptr, &b);
+  ASSERT_FALSE(a->activations().empty());
+  ASSERT_FALSE(b->activations().empty());
+  EXPECT_FALSE(a->params().safety.out_of_trim_tables.empty());
+  const ActivationRecord& first = a->activations().front();
+  EXPECT_GT(first.reaction_time, b->activations().front().reaction_time + 0.04);
+  // No earlier than in trim: the larger set is entered first.
+  EXPECT_LE(first.time, b->activations().front().time);
+  EXPECT_FALSE(ra.separation_violated);
+  EXPECT_FALSE(rb.separation_violated);
 }
 
 // Beyond the table's air speeds (cruise 28.3 plus 14.1 m/s of wind, over its 38.5 m/s) the run
