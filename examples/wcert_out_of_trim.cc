@@ -16,7 +16,6 @@
 // excess per magnitude, and where) and DIR/excess.png (excess against air speed) from the CSV.
 #include <heliguard/common/parallel.h>
 #include <heliguard/reach/avoid_set.h>
-#include <heliguard/safety/safety_controller.h>
 #include <heliguard/safety/wcert_table.h>
 #include <heliguard/wcert/wcert.h>
 
@@ -73,10 +72,6 @@ int Run(const ex::CommandLine& cli) {
                                        ? hs::WcertConfiguration::kRotationalInertiaDrag
                                        : table.configuration,
                                    {}, {}, table.r_min);
-  const double max_force = hs::MaxManeuverForce(search.quad());
-  const double drag_per_mass = search.quad().translational_drag / search.quad().mass;
-  // Against the air velocity, across it (both ways) and along it.
-  const double offsets[] = {std::numbers::pi, 0.5 * std::numbers::pi, -0.5 * std::numbers::pi, 0.0};
   heliguard::common::Progress progress("out of trim", static_cast<long>(nodes.size()), 0, "nodes");
   std::atomic<long> done{0};
   heliguard::common::ParallelFor(
@@ -90,15 +85,9 @@ int Run(const ex::CommandLine& cli) {
           int infeasible = 0, at_bound = 0;
           for (int d = 0; d < directions; ++d) {
             const double heading = 2.0 * std::numbers::pi * d / directions;
-            for (double offset : offsets) {
-              const Eigen::Vector2d accel = m * Eigen::Vector2d(std::cos(heading + offset), std::sin(heading + offset));
-              const Eigen::Vector2d air = node.s * Eigen::Vector2d(std::cos(heading), std::sin(heading));
-              if ((drag_per_mass * air + accel).norm() > max_force) {
-                ++infeasible;
-                continue;
-              }
-              hwcert::WcertCondition condition{node.s, heading, table.compensate_drag};
-              condition.acceleration = accel;
+            // Against the air velocity, across it (both ways) and along it.
+            for (const hwcert::WcertCondition& condition :
+                 hwcert::OutOfTrimStarts(search.quad(), node.s, heading, table.compensate_drag, m, &infeasible)) {
               for (int b = 0; b < table.boundary_points; ++b) {
                 const double theta = table.boundary_points == 1 ? th_c : th_c * b / (table.boundary_points - 1);
                 // Beyond the search's bound, the bound (counted): the excess is then at least what

@@ -146,30 +146,36 @@ WcertBound BoundOf(const WcertTable& t, double a, double v, double airspeed) {
   return t.Bound(a, v, t.grid.s_max > 0.0 ? airspeed : 0.0);
 }
 
-}  // namespace
-
-WcertBound SafetyParams::OutOfTrimExcess(double v, double airspeed, double acceleration) const {
-  if (!wcert_table || out_of_trim_tables.empty() || acceleration == 0.0) return {0.0, false};
+// SafetyParams::OutOfTrimExcess, given `trim`, wcert_table's bound at (v, airspeed), which the
+// callers have at hand.
+WcertBound ExcessOver(const SafetyParams& p, const WcertBound& trim, double v, double airspeed, double acceleration) {
+  if (!p.wcert_table || p.out_of_trim_tables.empty() || acceleration == 0.0) return {0.0, false};
   // The smallest start acceleration at or above the ownship's (none: beyond them all).
   double level = INFINITY;
-  for (const std::shared_ptr<const WcertTable>& t : out_of_trim_tables) {
+  for (const std::shared_ptr<const WcertTable>& t : p.out_of_trim_tables) {
     if (t->start_acceleration >= acceleration) level = std::min(level, t->start_acceleration);
   }
   const bool beyond = !std::isfinite(level);
-  const WcertBound trim = BoundOf(*wcert_table, max_acceleration, v, airspeed);
   WcertBound worst{trim.wcert, beyond};
-  for (const std::shared_ptr<const WcertTable>& t : out_of_trim_tables) {
+  for (const std::shared_ptr<const WcertTable>& t : p.out_of_trim_tables) {
     if (!beyond && t->start_acceleration > level) continue;
-    const WcertBound b = BoundOf(*t, max_acceleration, v, airspeed);
+    const WcertBound b = BoundOf(*t, p.max_acceleration, v, airspeed);
     worst = {std::max(worst.wcert, b.wcert), worst.outside || b.outside};
   }
   return {worst.wcert - trim.wcert, worst.outside || trim.outside};
 }
 
+}  // namespace
+
+WcertBound SafetyParams::OutOfTrimExcess(double v, double airspeed, double acceleration) const {
+  if (!wcert_table) return {0.0, false};
+  return ExcessOver(*this, BoundOf(*wcert_table, max_acceleration, v, airspeed), v, airspeed, acceleration);
+}
+
 WcertBound SafetyParams::ReactionTimeFor(double v, double airspeed, double acceleration) const {
   if (!wcert_table) return {EffectiveReactionTime(), false};
   WcertBound b = BoundOf(*wcert_table, max_acceleration, v, airspeed);
-  const WcertBound excess = OutOfTrimExcess(v, airspeed, acceleration);
+  const WcertBound excess = ExcessOver(*this, b, v, airspeed, acceleration);
   b = {b.wcert + excess.wcert + AddedLatency(), b.outside || excess.outside};
   return b;
 }
@@ -187,13 +193,14 @@ std::optional<WcertBound> SafetyParams::WidenedReactionTimeFor(double v, double 
   // The largest of that table's and every smaller r_min's, the base table's included: the
   // searched reaction times rise with r_min, but not at every node (a few fall by a search step
   // or three where the maneuver saturates), and a larger separation never needs less.
-  WcertBound b = BoundOf(*wcert_table, max_acceleration, v, airspeed);
+  const WcertBound trim = BoundOf(*wcert_table, max_acceleration, v, airspeed);
+  WcertBound b = trim;
   for (const std::shared_ptr<const WcertTable>& t : widened_wcert_tables) {
     if (t->r_min > best->r_min) continue;
     const WcertBound w = BoundOf(*t, max_acceleration, v, airspeed);
     b = {std::max(b.wcert, w.wcert), b.outside || w.outside};
   }
-  const WcertBound excess = OutOfTrimExcess(v, airspeed, acceleration);
+  const WcertBound excess = ExcessOver(*this, trim, v, airspeed, acceleration);
   b = {b.wcert + excess.wcert + AddedLatency(), b.outside || excess.outside};
   return b;
 }
@@ -292,10 +299,10 @@ bool SafetyController::VerticalThreat(const IntruderTrack& track, double t, doub
 }
 
 SafetyController::SetTerms SafetyController::TermsFor(double speed, const Eigen::Vector2d& own_velocity,
-                                                      double track_sigma) const {
+                                                      double track_sigma, double acceleration) const {
   const double q = params_.speed_quantum;
   return TermsAt(std::ceil(speed / q) * q, own_velocity.norm() + params_.wind_bound,
-                 params_.InflationFor(own_velocity.norm(), track_sigma), own_acceleration_);
+                 params_.InflationFor(own_velocity.norm(), track_sigma), acceleration);
 }
 
 SafetyController::SetTerms SafetyController::TermsAt(double rounded_speed, double airspeed, double inflation,
@@ -312,7 +319,8 @@ bool SafetyController::UpdateSet(Entry& e, double t, const Eigen::Vector2d& own_
   if (e.set && frozen_ == e.track.address()) return false;
   const double speed = (own_velocity - e.track.velocity()).norm();
   e.threat = VerticalThreat(e.track, t, range, speed);
-  const auto [rounded, reaction, inflation, widened] = TermsFor(speed, own_velocity, e.track.PositionSigmaAt(t));
+  const auto [rounded, reaction, inflation, widened] =
+      TermsFor(speed, own_velocity, e.track.PositionSigmaAt(t), own_acceleration_);
   // A set inflated by at most kInflationStep more than needed is kept (risk_budget): the track's
   // sigma grows between reports and falls at each, and a rebuild per swing buys nothing.
   const double spare = e.set ? e.set->inflation() - inflation : -1.0;
@@ -450,7 +458,8 @@ double SafetyController::ManeuveringMarginNow(std::size_t i, double t, const Eig
                                               const Eigen::Vector2d& own_velocity) const {
   const Entry& e = tracks_.at(i);
   if (!params_.UsesManeuveringSet(e.track.emitter_category())) return -INFINITY;
-  const SetTerms now = TermsFor((own_velocity - e.track.velocity()).norm(), own_velocity, e.track.PositionSigmaAt(t));
+  const SetTerms now = TermsFor((own_velocity - e.track.velocity()).norm(), own_velocity, e.track.PositionSigmaAt(t),
+                                own_acceleration_);
   const reach::ManeuveringMargin m = TubeMargin(e, t, own_position, own_velocity, now.reaction.wcert, now.inflation);
   return m.covered ? m.margin : -INFINITY;
 }
@@ -487,11 +496,8 @@ double SafetyController::ReturnMargin(double t, const control::PredictedReturn& 
     }
     const control::ReturnSample& settled = path.samples[static_cast<std::size_t>(end)];
     // Settled is cruise: its acceleration is below kSettledAcceleration.
-    const double q = params_.speed_quantum;
-    const SetTerms terms = TermsAt(std::ceil((settled.velocity - heli_v).norm() / q) * q,
-                                   settled.velocity.norm() + params_.wind_bound,
-                                   params_.InflationFor(settled.velocity.norm(), sigma),
-                                   control::PredictedReturn::kSettledAcceleration);
+    const SetTerms terms = TermsFor((settled.velocity - heli_v).norm(), settled.velocity, sigma,
+                                    control::PredictedReturn::kSettledAcceleration);
     const std::shared_ptr<const reach::GuardedSet> set =
         SetFor(terms.rounded, terms.reaction.wcert, terms.inflation, terms.widened);
     m = std::min(m, SetMargin(e, *set, t + settled.time, settled.position, settled.velocity));

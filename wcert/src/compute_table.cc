@@ -5,7 +5,6 @@
 
 #include <heliguard/common/parallel.h>
 #include <heliguard/reach/avoid_set.h>
-#include <heliguard/safety/safety_controller.h>
 
 #include <algorithm>
 #include <atomic>
@@ -51,14 +50,6 @@ safety::WcertTable ComputeWcertTable(safety::WcertConfiguration configuration, c
       configuration == safety::WcertConfiguration::kRotationalInertiaDragDelay ? safety::WcertConfiguration::kRotationalInertiaDrag
                                                                        : configuration;
   const WcertSearch search(simulated, {}, {}, t.r_min);
-  const double max_force = safety::MaxManeuverForce(search.quad());
-  const double drag_per_mass = search.quad().translational_drag / search.quad().mass;
-  // The starts: in trim, or (start_acceleration) accelerating against the air velocity, across
-  // it either way and along it, as offsets from its heading.
-  std::vector<double> offsets;
-  if (coverage.start_acceleration > 0.0) {
-    offsets = {std::numbers::pi, 0.5 * std::numbers::pi, -0.5 * std::numbers::pi, 0.0};
-  }
   std::atomic<int> done{0};
   common::ParallelFor(
       static_cast<std::size_t>(total), threads,
@@ -69,17 +60,16 @@ safety::WcertTable ComputeWcertTable(safety::WcertConfiguration configuration, c
         // At rest the air velocity has no heading: one direction covers it.
         const int directions = s > 0.0 ? coverage.directions : 1;
         double worst = 0.0;
+        // In trim and, with start_acceleration, out of trim (OutOfTrimStarts).
         std::vector<WcertCondition> starts;
         for (int d = 0; d < directions; ++d) {
           const double heading = 2.0 * std::numbers::pi * d / directions;
           starts.push_back({s, heading, coverage.compensate_drag});
-          for (double offset : offsets) {
-            WcertCondition start{s, heading, coverage.compensate_drag};
-            start.acceleration = coverage.start_acceleration *
-                                 Eigen::Vector2d(std::cos(heading + offset), std::sin(heading + offset));
-            const Eigen::Vector2d air = s * Eigen::Vector2d(std::cos(heading), std::sin(heading));
-            // A start the thrust cannot hold is not a state the vehicle can be in.
-            if ((drag_per_mass * air + start.acceleration).norm() <= max_force) starts.push_back(start);
+          if (coverage.start_acceleration > 0.0) {
+            for (const WcertCondition& start :
+                 OutOfTrimStarts(search.quad(), s, heading, coverage.compensate_drag, coverage.start_acceleration)) {
+              starts.push_back(start);
+            }
           }
         }
         for (const WcertCondition& condition : starts) {

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace heliguard::wcert {
 namespace {
@@ -209,6 +211,24 @@ double WcertSearch::FastSearch(double a, double v, double theta, double dt, doub
     wcert = (i + 1) * dt;
     if (wcert > max_wcert) throw std::runtime_error("WcertSearch: no WCERT up to " + std::to_string(max_wcert) + " s");
   }
+}
+
+std::vector<WcertCondition> OutOfTrimStarts(const dynamics::QuadrotorParams& quad, double airspeed, double heading,
+                                            bool compensate_drag, double magnitude, int* infeasible) {
+  const double max_force = safety::MaxManeuverForce(quad);
+  const double drag_per_mass = quad.translational_drag / quad.mass;
+  const Eigen::Vector2d air = airspeed * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+  std::vector<WcertCondition> starts;
+  for (double offset : {std::numbers::pi, 0.5 * std::numbers::pi, -0.5 * std::numbers::pi, 0.0}) {
+    WcertCondition start{airspeed, heading, compensate_drag};
+    start.acceleration = magnitude * Eigen::Vector2d(std::cos(heading + offset), std::sin(heading + offset));
+    if ((drag_per_mass * air + start.acceleration).norm() <= max_force) {
+      starts.push_back(start);
+    } else if (infeasible) {
+      ++*infeasible;
+    }
+  }
+  return starts;
 }
 
 }  // namespace heliguard::wcert

@@ -454,7 +454,8 @@ class SafetyController {
   reach::RelativeState Relative(const Entry& e, double t, const Eigen::Vector2d& own_position,
                                 const Eigen::Vector2d& own_velocity) const;
   // What a set built now for relative speed `speed` (m/s) at `own_velocity`, with the track's
-  // 1-sigma radius `track_sigma` (m), gets: the speed rounded up to speed_quantum, its reaction
+  // 1-sigma radius `track_sigma` (m) and the ownship accelerating at `acceleration` (m/s^2; what
+  // SetOwnAcceleration gave, for a set built now), gets: the speed rounded up to speed_quantum, its reaction
   // time, its inflation (m) and whether it is widened (widen_separation) or the disk offset.
   struct SetTerms {
     double rounded;
@@ -462,7 +463,7 @@ class SafetyController {
     double inflation;
     bool widened;
   };
-  SetTerms TermsFor(double speed, const Eigen::Vector2d& own_velocity, double track_sigma) const;
+  SetTerms TermsFor(double speed, const Eigen::Vector2d& own_velocity, double track_sigma, double acceleration) const;
   // The same for an already rounded speed (m/s), air-speed bound (m/s), inflation (m) and the
   // ownship's acceleration (m/s^2).
   SetTerms TermsAt(double rounded_speed, double airspeed, double inflation, double acceleration) const;

@@ -30,6 +30,14 @@ struct WcertCondition {
   Eigen::Vector2d acceleration = Eigen::Vector2d::Zero();
 };
 
+/// The starts out of trim at `magnitude` m/s^2 from level flight at `airspeed` (m/s) along
+/// `heading` (rad from north), flying the maneuver `compensate_drag` says: accelerating against
+/// the air velocity, across it either way and along it, in that order. A start whose force with
+/// the drag of its air velocity is beyond the thrust's (safety::MaxManeuverForce of `quad`) is
+/// left out, the vehicle cannot be in it, and counted in `infeasible` when given.
+std::vector<WcertCondition> OutOfTrimStarts(const dynamics::QuadrotorParams& quad, double airspeed, double heading,
+                                            bool compensate_drag, double magnitude, int* infeasible = nullptr);
+
 /// The ownship's horizontal displacement (m, N and E) from its constant-velocity path (from
 /// rest, in the paper's case), sampled every `step` s, while it flies the maneuver as the hybrid
 /// controller's safety mode does: full a_max along a fixed heading, converted to roll and pitch
