@@ -932,7 +932,7 @@ TEST(CampaignTest, ParametersAreChecked) {
   p.compensate_drag = false;
   p.wcert_table = PaperTable();
   p.widened_wcert_tables.clear();
-  refused(p, "out_of_trim_tables[0] is for r_min 20 m and the drag-compensating maneuver");
+  refused(p, "out_of_trim_tables[0] was computed for the drag-compensating maneuver, not the paper's one");
   auto narrow = std::make_shared<safety::WcertTable>(*OutOfTrimTables()[0]);
   narrow->grid.a_max = 10.0;
   p = Params();

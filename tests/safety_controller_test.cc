@@ -348,7 +348,7 @@ TEST(SafetyControllerTest, AStartOutOfTrimTakesTheTableOfItsAcceleration) {
   auto other = std::make_shared<WcertTable>(*OutOfTrimTable(1.0, 0.0));
   other->r_min = 26.0;
   bad.out_of_trim_tables[1] = other;
-  ExpectRefused(bad, "out_of_trim_tables[1] is for r_min 26 m");
+  ExpectRefused(bad, "out_of_trim_tables[1] is for r_min 26 m, not r_min 20 m");
   bad = p;
   bad.wcert_table.reset();
   ExpectRefused(bad, "out_of_trim_tables[0] needs wcert_table");
@@ -359,7 +359,7 @@ TEST(SafetyControllerTest, AStartOutOfTrimTakesTheTableOfItsAcceleration) {
   narrow->grid.a_max = 10.0;
   bad = p;
   bad.out_of_trim_tables[0] = narrow;
-  ExpectRefused(bad, "out_of_trim_tables[0] covers a_max 5 to 10 m/s^2");
+  ExpectRefused(bad, "out_of_trim_tables[0] covers a_max [5, 10] m/s^2, not [14, 14]");
 }
 
 // The vertical screening: an intruder far above or below, level, is no threat (no margin, no

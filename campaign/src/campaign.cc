@@ -138,21 +138,10 @@ void CampaignParams::Validate() const {
       }
     }
     for (std::size_t i = 0; i < out_of_trim_tables.size(); ++i) {
-      const safety::WcertTable* t = out_of_trim_tables[i].get();
-      std::ostringstream why;
-      if (t == nullptr || !(t->start_acceleration > 0.0)) {
-        why << (t == nullptr ? " is empty" : " starts in trim (start_acceleration 0)");
-      } else if (t->r_min != min_separation || t->compensate_drag != compensate_drag) {
-        why << " is for r_min " << t->r_min << " m and the " << (t->compensate_drag ? "drag-compensating" : "paper's")
-            << " maneuver, not r_min " << min_separation << " m and the "
-            << (compensate_drag ? "drag-compensating" : "paper's") << " one";
-      } else if (t->grid.a_min > max_acceleration.lo + 1e-9 ||
-                 t->grid.a(t->grid.a_count() - 1) < max_acceleration.hi - 1e-9) {
-        why << " covers a_max [" << t->grid.a_min << ", " << t->grid.a(t->grid.a_count() - 1) << "] m/s^2, not ["
-            << max_acceleration.lo << ", " << max_acceleration.hi << "]";
-      }
-      if (!why.str().empty()) {
-        throw std::invalid_argument("CampaignParams: out_of_trim_tables[" + std::to_string(i) + "]" + why.str());
+      const std::string why = safety::OutOfTrimTableMismatch(out_of_trim_tables[i].get(), min_separation,
+                                                             compensate_drag, max_acceleration.lo, max_acceleration.hi);
+      if (!why.empty()) {
+        throw std::invalid_argument("CampaignParams: out_of_trim_tables[" + std::to_string(i) + "]" + why);
       }
     }
   }

@@ -72,27 +72,10 @@ void SafetyParams::Validate() const {
     }
   }
   for (std::size_t i = 0; i < out_of_trim_tables.size(); ++i) {
-    const WcertTable* t = out_of_trim_tables[i].get();
-    std::ostringstream why;
-    if (t == nullptr) {
-      why << " is empty";
-    } else if (!wcert_table) {
-      why << " needs wcert_table, the table in trim";
-    } else if (!(t->start_acceleration > 0.0)) {
-      why << " starts in trim (start_acceleration 0): it belongs in wcert_table";
-    } else if (t->r_min != min_separation) {
-      why << " is for r_min " << t->r_min << " m, min_separation is " << min_separation << " m";
-    } else if (t->compensate_drag != compensate_drag) {
-      why << " was computed for the " << (t->compensate_drag ? "drag-compensating" : "paper's")
-          << " maneuver; compensate_drag says the other";
-    } else if (!(max_acceleration >= t->grid.a_min - 1e-9 &&
-                 max_acceleration <= t->grid.a(t->grid.a_count() - 1) + 1e-9)) {
-      why << " covers a_max " << t->grid.a_min << " to " << t->grid.a(t->grid.a_count() - 1)
-          << " m/s^2, max_acceleration is " << max_acceleration << " m/s^2";
-    }
-    if (!why.str().empty()) {
-      throw std::invalid_argument("SafetyParams.out_of_trim_tables[" + std::to_string(i) + "]" + why.str());
-    }
+    std::string why = OutOfTrimTableMismatch(out_of_trim_tables[i].get(), min_separation, compensate_drag,
+                                             max_acceleration, max_acceleration);
+    if (why.empty() && !wcert_table) why = " needs wcert_table, the table in trim";
+    if (!why.empty()) throw std::invalid_argument("SafetyParams.out_of_trim_tables[" + std::to_string(i) + "]" + why);
   }
   if (widen_separation && avoid_set && !avoid_set->Widened(0.0)) {
     throw std::invalid_argument("SafetyParams.widen_separation: the avoid_set model cannot widen");
@@ -121,21 +104,45 @@ void SafetyParams::Validate() const {
   }
 }
 
-std::string WidenedTableMismatch(const WcertTable* table, double r_min, bool compensate_drag, double a_lo,
-                                 double a_hi) {
+namespace {
+
+// Why `table` was not computed for the maneuver `compensate_drag` and a_max over [a_lo, a_hi]
+// (m/s^2); empty when it was.
+std::string ManeuverMismatch(const WcertTable& table, bool compensate_drag, double a_lo, double a_hi) {
   std::ostringstream msg;
-  if (table == nullptr) {
-    msg << " is empty";
-  } else if (!(table->r_min > r_min)) {
-    msg << " is for r_min " << table->r_min << " m, not above r_min " << r_min << " m";
-  } else if (table->compensate_drag != compensate_drag) {
-    msg << " was computed for the " << (table->compensate_drag ? "drag-compensating" : "paper's")
+  if (table.compensate_drag != compensate_drag) {
+    msg << " was computed for the " << (table.compensate_drag ? "drag-compensating" : "paper's")
         << " maneuver, not the " << (compensate_drag ? "drag-compensating" : "paper's") << " one";
-  } else if (table->grid.a_min > a_lo + 1e-9 || table->grid.a(table->grid.a_count() - 1) < a_hi - 1e-9) {
-    msg << " covers a_max [" << table->grid.a_min << ", " << table->grid.a(table->grid.a_count() - 1)
+  } else if (table.grid.a_min > a_lo + 1e-9 || table.grid.a(table.grid.a_count() - 1) < a_hi - 1e-9) {
+    msg << " covers a_max [" << table.grid.a_min << ", " << table.grid.a(table.grid.a_count() - 1)
         << "] m/s^2, not [" << a_lo << ", " << a_hi << "]";
   }
   return msg.str();
+}
+
+}  // namespace
+
+std::string WidenedTableMismatch(const WcertTable* table, double r_min, bool compensate_drag, double a_lo,
+                                 double a_hi) {
+  if (table == nullptr) return " is empty";
+  if (!(table->r_min > r_min)) {
+    std::ostringstream msg;
+    msg << " is for r_min " << table->r_min << " m, not above r_min " << r_min << " m";
+    return msg.str();
+  }
+  return ManeuverMismatch(*table, compensate_drag, a_lo, a_hi);
+}
+
+std::string OutOfTrimTableMismatch(const WcertTable* table, double r_min, bool compensate_drag, double a_lo,
+                                   double a_hi) {
+  if (table == nullptr) return " is empty";
+  if (!(table->start_acceleration > 0.0)) return " starts in trim (start_acceleration 0): it belongs in wcert_table";
+  if (table->r_min != r_min) {
+    std::ostringstream msg;
+    msg << " is for r_min " << table->r_min << " m, not r_min " << r_min << " m";
+    return msg.str();
+  }
+  return ManeuverMismatch(*table, compensate_drag, a_lo, a_hi);
 }
 
 namespace {

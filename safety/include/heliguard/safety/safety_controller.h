@@ -71,6 +71,13 @@ struct OwnVertical {
 std::string WidenedTableMismatch(const WcertTable* table, double r_min, bool compensate_drag, double a_lo,
                                  double a_hi);
 
+/// Why `table` cannot serve as an out-of-trim table (SafetyParams::out_of_trim_tables) for r_min
+/// `r_min` (m), the maneuver `compensate_drag` and a_max over [a_lo, a_hi] (m/s^2): " is empty",
+/// " starts in trim ...", " is for r_min ...", " was computed for ...", " covers a_max ...";
+/// empty when it can.
+std::string OutOfTrimTableMismatch(const WcertTable* table, double r_min, bool compensate_drag, double a_lo,
+                                   double a_hi);
+
 /// Safety-controller parameters (SI units). Defaults: the paper's Fig. 6 (a_max 14 m/s^2,
 /// r_min 20 m, WCERT 0.1 s) with the 5 m GPS error as the inflation radius.
 struct SafetyParams {
