@@ -1,5 +1,6 @@
 // The live service's logic on a fake clock: a head-on helicopter starts the maneuver the safety
-// logic chooses and commands its force; the fail-safes (no ownship: alert, no command; traffic
+// logic chooses and commands its force; the sets take the reaction times of the ownship's
+// acceleration; the fail-safes (no ownship: alert, no command; traffic
 // silent: the track goes stale and the maneuver ends) and the parameters it refuses.
 #include <heliguard/live/daa.h>
 
@@ -73,13 +74,14 @@ class HeadOn {
     }
   }
   void Fix() {
-    const traffic::Geodetic g = frame_.ToGeodetic(Eigen::Vector3d(kOwnSpeed * now_, 0.0, -kAltitude));
+    const double north = kOwnSpeed * now_ + 0.5 * own_acceleration * now_ * now_;
+    const traffic::Geodetic g = frame_.ToGeodetic(Eigen::Vector3d(north, 0.0, -kAltitude));
     mav::GlobalPositionInt m;
     m.time_boot_ms = static_cast<std::uint32_t>(std::lround(now_ * 1e3)) + 1;
     m.lat_e7 = static_cast<std::int32_t>(std::lround(g.latitude_deg * 1e7));
     m.lon_e7 = static_cast<std::int32_t>(std::lround(g.longitude_deg * 1e7));
     m.alt_mm = static_cast<std::int32_t>(std::lround(g.height_m * 1e3));
-    m.vx_cms = static_cast<std::int16_t>(kOwnSpeed * 100.0);
+    m.vx_cms = static_cast<std::int16_t>(std::lround((kOwnSpeed + own_acceleration * now_) * 100.0));
     ASSERT_TRUE(tracker_.OnGlobalPosition(m, now_));
   }
 
@@ -87,6 +89,7 @@ class HeadOn {
   const Recorder& log() const { return log_; }
   double now() const { return now_; }
   bool fixes = true, reports = true;
+  double own_acceleration = 0.0;  ///< m/s^2 north, the ownship's (its fixes' velocity changes with it)
   DaaCommand last;
   Eigen::Vector3d last_acceleration = Eigen::Vector3d::Zero();
   std::optional<double> first_safety;
@@ -223,6 +226,62 @@ TEST(DetectAndAvoidTest, WithTheCheckedExitTheManeuverEndsOnlyOnceTheReturnIsCle
   const double crossing = HeadOn::kHeliStart / (HeadOn::kOwnSpeed + HeadOn::kHeliSpeed);
   EXPECT_GT(clear->time, crossing);
   EXPECT_EQ(run.daa().mode(), DaaMode::kPosition);
+}
+
+// A table of one reaction time everywhere (a_max 5..15 m/s^2, closing 10..160 m/s, air speed
+// 0..100 m/s), for maneuvers that start at `start` m/s^2 (0: in trim).
+std::shared_ptr<const safety::WcertTable> FlatTable(double wcert, double start) {
+  auto t = std::make_shared<safety::WcertTable>();
+  t->grid = {5.0, 15.0, 5.0, 10.0, 160.0, 50.0, 0.0, 100.0, 50.0};
+  t->directions = 12;
+  t->wcert.assign(3 * 4 * 3, wcert);
+  t->start_acceleration = start;
+  return t;
+}
+
+// The sets take the reaction time of the ownship's acceleration, as the autopilot's velocities
+// show it (OwnshipState::acceleration_ne) and, while maneuvering, at least the net acceleration
+// commanded; before it is measured, beyond every out-of-trim table.
+TEST(DetectAndAvoidTest, ASetBuiltWhileTheOwnshipAcceleratesTakesItsOutOfTrimReactionTime) {
+  DaaParams params = PapersLogic();
+  params.safety.wcert_table = FlatTable(0.3, 0.0);
+  params.safety.out_of_trim_tables = {FlatTable(0.8, 1.0), FlatTable(1.5, 4.0)};
+  // The reaction time of the helicopter's set when it is first built (it is put off while far),
+  // before the maneuver.
+  const auto set_reaction_time = [&](double acceleration) {
+    HeadOn run(params);
+    run.own_acceleration = acceleration;
+    while (run.daa().safety().track_count() == 0 || run.daa().safety().guarded_set(0) == nullptr) {
+      if (run.now() > 30.0) {
+        ADD_FAILURE() << "no set built by 30 s";
+        return 0.0;
+      }
+      run.RunTo(run.now() + 0.02);
+    }
+    EXPECT_EQ(run.daa().mode(), DaaMode::kPosition) << acceleration << " m/s^2";
+    // Measured from velocities in whole cm/s, 0.005 m/s off at each end of 0.2 s or more.
+    EXPECT_NEAR(run.daa().safety().own_acceleration(), acceleration, 0.05 + 1e-12);
+    return run.daa().safety().guarded_set(0)->reaction_time();
+  };
+  const double steady = set_reaction_time(0.0);
+  EXPECT_NEAR(set_reaction_time(0.5) - steady, 0.8 - 0.3, 1e-12);  // the 1 m/s^2 table
+  EXPECT_NEAR(set_reaction_time(2.0) - steady, 1.5 - 0.3, 1e-12);  // the 4 m/s^2 one
+  // At the first report (0 s) one fix had come, no acceleration yet: beyond every table.
+  HeadOn run(params);
+  run.RunTo(0.01);
+  EXPECT_TRUE(std::isinf(run.daa().safety().own_acceleration()));
+  // While avoiding, the net acceleration commanded counts though the (scripted) fixes show none:
+  // the paper's maneuver, a_max along the heading less the drag of the ground velocity.
+  // At a whole second a fix, a report and a track check come together, and the velocity the
+  // track check takes is the fix's, not one carried forward with the maneuver's acceleration.
+  run.RunTo(std::ceil(FirstSafety(params) + 0.5) + 0.01);
+  const DaaEvent* conflict = run.log().First(DaaEvent::Kind::kConflict);
+  ASSERT_NE(conflict, nullptr);
+  ASSERT_EQ(run.daa().mode(), DaaMode::kSafety);
+  const Eigen::Vector2d net = params.safety.max_acceleration *
+                                  Eigen::Vector2d(std::cos(conflict->heading), std::sin(conflict->heading)) -
+                              params.quad.translational_drag / params.quad.mass * Eigen::Vector2d(HeadOn::kOwnSpeed, 0);
+  EXPECT_NEAR(run.daa().safety().own_acceleration(), net.norm(), 1e-9);
 }
 
 TEST(DetectAndAvoidTest, ParametersItCannotFlyAreNamed) {

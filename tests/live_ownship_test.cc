@@ -143,6 +143,50 @@ TEST(OwnshipTrackerTest, TheAutopilotsWindAndAFasterVelocityComeWithTheirTimes) 
   EXPECT_FALSE(t.At(15.2)->wind_ne);
 }
 
+TEST(OwnshipTrackerTest, TheAccelerationIsTheVelocitysChangeOverTheWindow) {
+  OwnshipTracker t{OwnshipParams{}};  // acceleration_window 0.2 s, stale_after 1 s
+  mav::GlobalPositionInt g = Fix(1, 483537000, 117861000, 550000);
+  g.vx_cms = 1000;
+  ASSERT_TRUE(t.OnGlobalPosition(g, 0.0));  // (10, -5) m/s at 0
+  EXPECT_FALSE(t.At(0.0)->acceleration_ne);
+  // LOCAL_POSITION_NED every 1/32 s (exact in binary) of a braking north and a turn east:
+  // v = (10 - 2 t, -5 + t) m/s, 2.24 m/s^2.
+  mav::LocalPositionNed l;
+  const auto local = [&](int k) {
+    const double at = k / 32.0;
+    l.vx = static_cast<float>(10.0 - 2.0 * at);
+    l.vy = static_cast<float>(-5.0 + at);
+    t.OnLocalPosition(l, at);
+    return at;
+  };
+  for (int k = 1; k <= 6; ++k) local(k);
+  EXPECT_FALSE(t.At(local(6))->acceleration_ne) << "0.19 s: not yet a window apart";
+  // At 7/32 s the difference from the fix's velocity, over 0.22 s; float velocities are
+  // within 1e-6 m/s, 5e-6 m/s^2 after the division.
+  std::optional<Eigen::Vector2d> a = t.At(local(7))->acceleration_ne;
+  ASSERT_TRUE(a);
+  EXPECT_NEAR(a->x(), -2.0, 1e-5);
+  EXPECT_NEAR(a->y(), 1.0, 1e-5);
+  // The next one differences from 7/32 s on: at 8/32 s it is the same as at 7/32 s.
+  EXPECT_EQ(t.At(local(8))->acceleration_ne, a);
+  for (int k = 9; k <= 14; ++k) local(k);
+  a = t.At(local(14))->acceleration_ne;
+  ASSERT_TRUE(a);
+  EXPECT_NEAR(a->x(), -2.0, 1e-5);
+  // A gap of more than stale_after between samples: nothing to difference from, until the
+  // next sample a window later.
+  g.time_boot_ms = 2;
+  ASSERT_TRUE(t.OnGlobalPosition(g, 2.0));
+  EXPECT_FALSE(t.At(2.0)->acceleration_ne);
+  g.time_boot_ms = 3;
+  g.vy_cms = -400;
+  ASSERT_TRUE(t.OnGlobalPosition(g, 2.25));
+  a = t.At(2.25)->acceleration_ne;
+  ASSERT_TRUE(a);
+  EXPECT_NEAR(a->x(), 0.0, 1e-12);
+  EXPECT_NEAR(a->y(), 4.0, 1e-12);
+}
+
 TEST(OwnshipTrackerTest, BadParametersAreNamed) {
   OwnshipParams p;
   p.stale_after = 0.0;
@@ -154,6 +198,14 @@ TEST(OwnshipTrackerTest, BadParametersAreNamed) {
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("velocity_fresh_for"), std::string::npos);
+  }
+  p = {};
+  p.acceleration_window = 0.0;
+  try {
+    OwnshipTracker t{p};
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("acceleration_window"), std::string::npos);
   }
   p = {};
   p.reference = traffic::Geodetic{91.0, 0.0, 0.0};

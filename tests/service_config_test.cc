@@ -34,6 +34,9 @@ TEST(ServiceConfigTest, TheShippedFileIsHeliguardsConfigurationOnTheVehiclesTabl
   EXPECT_TRUE(s.vertical.enabled);
   ASSERT_TRUE(s.wcert_table);
   EXPECT_EQ(s.widened_wcert_tables.size(), 5u);  // r_min + rho of 28 to 44 m
+  ASSERT_EQ(s.out_of_trim_tables.size(), 8u);  // starts at 0.5 to 24 m/s^2
+  EXPECT_EQ(s.out_of_trim_tables.front()->start_acceleration, 0.5);
+  EXPECT_EQ(p.ownship.acceleration_window, 0.2);
   ASSERT_TRUE(p.daa.waypoint);
   EXPECT_DOUBLE_EQ(p.daa.waypoint->latitude_deg, 48.3545);
   ASSERT_TRUE(p.gdl90_listen);
@@ -75,6 +78,11 @@ TEST(ServiceConfigTest, EachErrorNamesItsKey) {
   EXPECT_NE(ErrorOf("[safety]\nchecked_exit = false\n").find("safety.wcert_table' is required"), std::string::npos);
   EXPECT_NE(ErrorOf("[safety]\nwcert_s = 0.3\nwcert_table = \"t.json\"\n").find("both given"), std::string::npos);
   EXPECT_NE(ErrorOf("[safety]\nwcert_table = \"missing.json\"\n").find("'safety.wcert_table' cannot be used"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(fixed + "out_of_trim_wcert_tables = [\"a.json\"]\n")
+                .find("'safety.out_of_trim_wcert_tables' needs safety.wcert_table"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(fixed + "[ownship]\nacceleration_window_s = 0.0\n").find("'ownship.acceleration_window_s'"),
             std::string::npos);
   EXPECT_NE(ErrorOf(fixed + "[inputs]\nmavlink_listen = \"1.2.3:99\"\n").find("'inputs.mavlink_listen'"),
             std::string::npos);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -75,13 +76,22 @@ void DetectAndAvoid::OnReport(const dynamics::AdsbReport& report) {
   if (own) last_own_ = own;
   const Eigen::Vector2d vel = last_own_ ? Eigen::Vector2d(last_own_->velocity_ned.head<2>()) : Eigen::Vector2d::Zero();
   const Eigen::Vector2d fix = last_own_ ? Eigen::Vector2d(last_own_->position_ned.head<2>()) : Eigen::Vector2d::Zero();
+  safety_.SetOwnAcceleration(OwnAcceleration(own, vel));
   const safety::ReportResult result = safety_.OnReport(report, vel, PutOffAt(fix));
   if (result.outside_envelope) Emit(Event(DaaEvent::Kind::kOutsideEnvelope, report.time_of_receipt, report.address));
 }
 
-void DetectAndAvoid::TrackCheck(double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel) {
+double DetectAndAvoid::OwnAcceleration(const std::optional<OwnshipState>& own, const Eigen::Vector2d& vel) const {
+  if (!own || !own->acceleration_ne) return std::numeric_limits<double>::infinity();
+  const double measured = own->acceleration_ne->norm();
+  return mode_ == DaaMode::kSafety ? std::max(measured, NetAcceleration(vel).norm()) : measured;
+}
+
+void DetectAndAvoid::TrackCheck(double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel,
+                                const OwnshipState& own) {
   dropped_.clear();
   outside_.clear();
+  safety_.SetOwnAcceleration(OwnAcceleration(own, vel));
   safety_.DropStale(t, dropped_);
   safety_.Maintain(t, vel, PutOffAt(fix), &outside_);
   for (std::uint32_t a : dropped_) Emit(Event(DaaEvent::Kind::kTrackDropped, t, a));
@@ -200,7 +210,7 @@ const DaaCommand& DetectAndAvoid::Update(double now) {
   safety_.SetOwnVertical({std::min(z, wz), std::max(z, wz), 0.0, std::nullopt});
 
   if (!next_track_check_ || now >= *next_track_check_) {
-    TrackCheck(now, fix, vel);
+    TrackCheck(now, fix, vel, *own);
     // On the period's grid of the clock, as the simulation's periodic track check.
     next_track_check_ = params_.track_check_period * (std::floor(now / params_.track_check_period + 1e-9) + 1.0);
   }

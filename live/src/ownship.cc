@@ -15,6 +15,7 @@ void OwnshipParams::Validate() const {
   common::RequirePositive("OwnshipParams", "stale_after", stale_after, "s");
   common::RequirePositive("OwnshipParams", "velocity_fresh_for", velocity_fresh_for, "s");
   common::RequirePositive("OwnshipParams", "wind_fresh_for", wind_fresh_for, "s");
+  common::RequirePositive("OwnshipParams", "acceleration_window", acceleration_window, "s");
   if (reference) traffic::ValidateGeodetic(*reference, "OwnshipParams.reference");
 }
 
@@ -33,16 +34,30 @@ bool OwnshipTracker::Fix(const traffic::Geodetic& p, double now) {
   return true;
 }
 
+void OwnshipTracker::TakeVelocity(const Eigen::Vector3d& v, double t) {
+  last_->velocity_ned = v;
+  last_->velocity_time = t;
+  const double dt = t - anchor_time_;
+  if (!(dt >= 0.0 && dt <= params_.stale_after)) {
+    // The first sample, one after a gap, or the clock gone back: nothing to difference from.
+    anchor_time_ = t;
+    anchor_velocity_ = v;
+    last_->acceleration_ne.reset();
+  } else if (dt >= params_.acceleration_window) {
+    last_->acceleration_ne = Eigen::Vector2d((v - anchor_velocity_).head<2>() / dt);
+    anchor_time_ = t;
+    anchor_velocity_ = v;
+  }
+}
+
 bool OwnshipTracker::OnGlobalPosition(const traffic::mavlink::GlobalPositionInt& m, double now) {
   if (last_boot_ms_ && m.time_boot_ms == *last_boot_ms_) return false;
   if (!Fix({m.lat_e7 * 1e-7, m.lon_e7 * 1e-7, m.alt_mm * 1e-3}, now)) return false;
   last_boot_ms_ = m.time_boot_ms;
   if (now - local_velocity_time_ > params_.velocity_fresh_for) {
-    last_->velocity_ned = Eigen::Vector3d(m.vx_cms, m.vy_cms, m.vz_cms) * 1e-2;
-    last_->velocity_time = now;
+    TakeVelocity(Eigen::Vector3d(m.vx_cms, m.vy_cms, m.vz_cms) * 1e-2, now);
   } else {
-    last_->velocity_ned = local_velocity_;
-    last_->velocity_time = local_velocity_time_;
+    TakeVelocity(local_velocity_, local_velocity_time_);
   }
   return true;
 }
@@ -50,10 +65,7 @@ bool OwnshipTracker::OnGlobalPosition(const traffic::mavlink::GlobalPositionInt&
 void OwnshipTracker::OnLocalPosition(const traffic::mavlink::LocalPositionNed& m, double now) {
   local_velocity_ = Eigen::Vector3d(m.vx, m.vy, m.vz);
   local_velocity_time_ = now;
-  if (last_) {
-    last_->velocity_ned = local_velocity_;
-    last_->velocity_time = now;
-  }
+  if (last_) TakeVelocity(local_velocity_, now);
 }
 
 void OwnshipTracker::OnAttitude(const traffic::mavlink::Attitude& m, double now) {
@@ -69,13 +81,11 @@ void OwnshipTracker::OnWind(const traffic::mavlink::WindCov& m, double now) {
 bool OwnshipTracker::OnOwnshipReport(const traffic::TrafficRecord& r, double now) {
   if (!r.altitude_m || !Fix({r.latitude_deg, r.longitude_deg, *r.altitude_m}, now)) return false;
   if (now - local_velocity_time_ <= params_.velocity_fresh_for) {
-    last_->velocity_ned = local_velocity_;
-    last_->velocity_time = local_velocity_time_;
+    TakeVelocity(local_velocity_, local_velocity_time_);
     return true;
   }
   // Without a speed and a track the horizontal velocity is not known: taken as 0.
-  last_->velocity_ned = GroundVelocity(r).value_or(Eigen::Vector3d(0.0, 0.0, -r.vertical_rate_mps.value_or(0.0)));
-  last_->velocity_time = now;
+  TakeVelocity(GroundVelocity(r).value_or(Eigen::Vector3d(0.0, 0.0, -r.vertical_rate_mps.value_or(0.0))), now);
   return true;
 }
 

@@ -71,9 +71,10 @@ void SafetyKeys(Reader& r, safety::SafetyParams& s) {
 // likelier cause of a missing one).
 void WcertTables(Reader& r, const toml::table& root, const std::string& source, safety::SafetyParams& s) {
   std::string table;
-  std::vector<std::string> widened;
+  std::vector<std::string> widened, out_of_trim;
   r.String("safety", "wcert_table", table);
   r.Strings("safety", "widened_wcert_tables", widened);
+  r.Strings("safety", "out_of_trim_wcert_tables", out_of_trim);
   const toml::table* t = root["safety"].as_table();
   const bool fixed = t && t->contains("wcert_s");
   if (table.empty() && !fixed) {
@@ -82,6 +83,7 @@ void WcertTables(Reader& r, const toml::table& root, const std::string& source, 
   }
   if (!table.empty() && fixed) r.Fail("safety.wcert_s", "and safety.wcert_table are both given: give one");
   if (!widened.empty() && table.empty()) r.Fail("safety.widened_wcert_tables", "needs safety.wcert_table");
+  if (!out_of_trim.empty() && table.empty()) r.Fail("safety.out_of_trim_wcert_tables", "needs safety.wcert_table");
   const auto relative = [&](const std::string& file) {
     const std::filesystem::path p(file);
     return p.is_relative() ? (std::filesystem::path(source).parent_path() / p).string() : file;
@@ -98,6 +100,12 @@ void WcertTables(Reader& r, const toml::table& root, const std::string& source, 
     s.widened_wcert_tables = safety::ReadWcertTables(widened);
   } catch (const std::exception& e) {
     r.Fail("safety.widened_wcert_tables", std::string("cannot be used: ") + e.what());
+  }
+  try {
+    for (std::string& file : out_of_trim) file = relative(file);
+    s.out_of_trim_tables = safety::ReadWcertTables(out_of_trim);
+  } catch (const std::exception& e) {
+    r.Fail("safety.out_of_trim_wcert_tables", std::string("cannot be used: ") + e.what());
   }
 }
 
@@ -149,6 +157,7 @@ live::ServiceParams ParseConfig(std::string_view text, const std::string& source
 
   r.Number("ownship", "stale_after_s", p.ownship.stale_after, 0.0, 60.0, true);
   r.Number("ownship", "velocity_fresh_for_s", p.ownship.velocity_fresh_for, 0.0, 60.0, true);
+  r.Number("ownship", "acceleration_window_s", p.ownship.acceleration_window, 0.0, 60.0, true);
   r.Number("ownship", "gps_sigma_m", p.daa.gps_sigma, 0.0, 1e3);
   p.ownship.reference = GeodeticKeys(r, "ownship", "reference_");
 
@@ -163,6 +172,7 @@ live::ServiceParams ParseConfig(std::string_view text, const std::string& source
   SafetyKeys(r, p.daa.safety);
   r.Find("safety", "wcert_table");
   r.Find("safety", "widened_wcert_tables");
+  r.Find("safety", "out_of_trim_wcert_tables");
   r.CheckUnknown();
   WcertTables(r, root, source, p.daa.safety);
   try {

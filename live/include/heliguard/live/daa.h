@@ -121,7 +121,10 @@ struct DaaCommand {
 /// The ownship's fix is carried forward from its time to the call's at its velocity (the
 /// simulation's fix moves with the vehicle, its error held between fixes) and, while avoiding,
 /// with the maneuver's net acceleration (the force commanded less the drag of the ground
-/// velocity and the wind drag assumed). Without a fresh ownship nothing is decided: the mode is
+/// velocity and the wind drag assumed). The sets built at a report or a track check take the
+/// reaction times of the ownship's acceleration then (OwnAcceleration; the out-of-trim tables,
+/// SafetyParams::out_of_trim_tables), as the simulation's take the vehicle's.
+/// Without a fresh ownship nothing is decided: the mode is
 /// kept, the command alerts and holds no acceleration. Nothing allocates per call once the
 /// tracks (up to `kMaxTracks` reserved) and their sets are built, except where the safety logic
 /// builds a set.
@@ -161,7 +164,12 @@ class DetectAndAvoid final : public TrafficSink {
     if (log_) log_->OnEvent(e);
   }
   safety::PutOff PutOffAt(const Eigen::Vector2d& fix) const;
-  void TrackCheck(double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel);
+  // The ownship's horizontal acceleration the sets built now take their reaction times for
+  // (SafetyController::SetOwnAcceleration), m/s^2: the measured one (OwnshipState::acceleration_ne)
+  // and, while maneuvering, the net acceleration commanded at `vel`, whichever is larger; not
+  // measured (or no ownship): infinite, beyond every out-of-trim table.
+  double OwnAcceleration(const std::optional<OwnshipState>& own, const Eigen::Vector2d& vel) const;
+  void TrackCheck(double t, const Eigen::Vector2d& fix, const Eigen::Vector2d& vel, const OwnshipState& own);
   void FillThreats(double t, const OwnshipState& own);
 
   DaaParams params_;

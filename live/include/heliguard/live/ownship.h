@@ -26,6 +26,10 @@ struct OwnshipParams {
   std::optional<traffic::Geodetic> reference;
   /// s a WIND_COV estimate counts for (the autopilot streams it at about 1 Hz). > 0, finite.
   double wind_fresh_for = 5.0;
+  /// s, > 0, finite: the horizontal acceleration (OwnshipState::acceleration_ne) is the change of
+  /// the velocity between two samples at least this far apart, over their time apart. Shorter
+  /// differences amplify the velocity's noise: 0.05 m/s over 0.2 s is 0.25 m/s^2.
+  double acceleration_window = 0.2;
   /// Throws std::invalid_argument naming the field out of range.
   void Validate() const;
 };
@@ -42,6 +46,11 @@ struct OwnshipState {
   /// The autopilot's horizontal wind estimate (WIND_COV), m/s NE, the air's motion, when one
   /// came within wind_fresh_for.
   std::optional<Eigen::Vector2d> wind_ne;
+  /// The horizontal acceleration over ground, m/s^2 NE: the velocity's change over the last
+  /// acceleration_window or more, taken when the later sample came. Empty until two samples that
+  /// far apart, and again after a gap of more than stale_after between samples (or the clock
+  /// going back).
+  std::optional<Eigen::Vector2d> acceleration_ne;
 };
 
 /// Times are the service's monotonic clock at receipt, s (the autopilot's time_boot_ms is its own
@@ -74,6 +83,8 @@ class OwnshipTracker {
 
  private:
   bool Fix(const traffic::Geodetic& p, double now);
+  // Takes velocity `v` (m/s NED) of time t (s) into the last fix, and the acceleration from it.
+  void TakeVelocity(const Eigen::Vector3d& v, double t);
   OwnshipParams params_;
   std::optional<traffic::LocalNed> frame_;
   std::optional<OwnshipState> last_;
@@ -84,6 +95,9 @@ class OwnshipTracker {
   Eigen::Vector3d attitude_ = Eigen::Vector3d::Zero();
   double wind_time_ = -1e300;
   Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();
+  // The velocity sample the next acceleration is differenced from (time < -1e299: none).
+  double anchor_time_ = -1e300;
+  Eigen::Vector3d anchor_velocity_ = Eigen::Vector3d::Zero();
   long fixes_ = 0;
 };
 

@@ -35,14 +35,15 @@ live::ServiceParams DefaultServiceParams();
 ///   [service]   tick_period_s = 0.02   status_period_s = 1.0   max_datagrams_per_wake = 64
 ///               track_check_period_s = 0.5
 ///   [ownship]   stale_after_s = 1.0   velocity_fresh_for_s = 0.5   gps_sigma_m = 5.0
+///               acceleration_window_s = 0.2   (the velocity's change over it is the acceleration)
 ///               reference_latitude_deg, reference_longitude_deg, reference_height_m (all three
 ///               or none: the NED origin; none: the first fix)
 ///   [autopilot] lost_after_s = 3.0   system_id = 1 (absent: the first autopilot heard)
 ///   [mission]   waypoint_latitude_deg, waypoint_longitude_deg, waypoint_height_m (all three)
 ///               cruise_speed_mps = 28.3   (the autopilot's, for the exit check's prediction)
 ///   [safety]    the scenario files' keys: max_acceleration_mps2, min_separation_m, wcert_s,
-///               wcert_table, widened_wcert_tables, max_latency_s, inflation_m, stale_after_s,
-///               innovation_gate, compensate_drag, checked_exit, return_margin_m,
+///               wcert_table, widened_wcert_tables, out_of_trim_wcert_tables, max_latency_s,
+///               inflation_m, stale_after_s, innovation_gate, compensate_drag, checked_exit, return_margin_m,
 ///               widen_separation, drag_limited_heading, heading_margin_m, wind_bound_mps,
 ///               vertical, vertical_threshold_m, vertical_rate_margin_mps,
 ///               vertical_horizon_margin_s, pressure_uncertainty_m (sim/scenario_file.h)
