@@ -516,6 +516,36 @@ TEST(CampaignTest, TheCheckedExitKeepsTheFormerLogicViolation) {
   EXPECT_GT(paper.outside_envelope, checked.outside_envelope);
 }
 
+// Encounter 50418, the other loss of the logic identified in the 100,000 encounters the checked
+// exit was made for: a 27.8 m/s helicopter overtakes an 18.0 m/s quadrotor (9.8 m/s of closing).
+// With the paper's exit rule and every start taken as in trim (and the disk offset it was found
+// with), the quadrotor slows back to cruise in front of the helicopter and the next maneuver
+// starts too late (11.4 m). Either fix keeps r_min on its own: the checked exit (33.8 m), or the
+// out-of-trim reaction times (40.0 m), whose sets, built while the quadrotor accelerates, start
+// the maneuver earlier.
+TEST(CampaignTest, EitherFixKeepsTheFormerSlowOvertake) {
+  CampaignParams p;
+  p.wcert_table = Table();
+  p.widened_wcert_tables = WidenedTables();
+  p.widen_separation = false;
+  p.checked_exit = false;
+  p.Validate();
+  const EncounterRow paper = Fly(MakeEncounter(p, 50418));
+  EXPECT_TRUE(paper.violation) << paper.min_separation << " m";
+  EXPECT_FALSE(paper.NoiseViolation());  // the logic's
+  EXPECT_FALSE(paper.SideFlipViolation());
+  p.checked_exit = true;
+  const EncounterRow checked = Fly(MakeEncounter(p, 50418));
+  EXPECT_FALSE(checked.violation) << checked.min_separation << " m";
+  p.checked_exit = false;
+  p.out_of_trim_tables = OutOfTrimTables();
+  const EncounterRow out_of_trim = Fly(MakeEncounter(p, 50418));
+  EXPECT_FALSE(out_of_trim.violation) << out_of_trim.min_separation << " m";
+  p.checked_exit = true;
+  p.widen_separation = true;  // the default
+  EXPECT_FALSE(Fly(MakeEncounter(p, 50418)).violation);
+}
+
 // What the 100,000-encounter campaign still loses (6, each with one activation), and how a row
 // tells it: in encounter 51163 (head-on at 72 m/s, 3.4 m of miss, 4.5 m of GPS sigma) the
 // estimated relative state is within the set's inflation (the error of the miss it predicts is
