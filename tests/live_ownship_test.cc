@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace heliguard::live {
 namespace {
@@ -188,25 +189,24 @@ TEST(OwnshipTrackerTest, TheAccelerationIsTheVelocitysChangeOverTheWindow) {
 }
 
 TEST(OwnshipTrackerTest, BadParametersAreNamed) {
+  // `p` is refused with an error that names `field`.
+  const auto expect_named = [](const OwnshipParams& p, const std::string& field) {
+    try {
+      OwnshipTracker t{p};
+      ADD_FAILURE() << field << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
   OwnshipParams p;
   p.stale_after = 0.0;
   EXPECT_THROW(OwnshipTracker{p}, std::invalid_argument);
   p = {};
   p.velocity_fresh_for = std::numeric_limits<double>::quiet_NaN();
-  try {
-    OwnshipTracker t{p};
-    ADD_FAILURE();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("velocity_fresh_for"), std::string::npos);
-  }
+  expect_named(p, "velocity_fresh_for");
   p = {};
   p.acceleration_window = 0.0;
-  try {
-    OwnshipTracker t{p};
-    ADD_FAILURE();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("acceleration_window"), std::string::npos);
-  }
+  expect_named(p, "acceleration_window");
   p = {};
   p.reference = traffic::Geodetic{91.0, 0.0, 0.0};
   EXPECT_THROW(OwnshipTracker{p}, std::invalid_argument);
